@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.22)
+project(humanfit VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HUMANFIT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HUMANFIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HUMANFIT_BUILD_EXAMPLES "Build the examples" ON)
+option(HUMANFIT_BUILD_DEFAULT_MODEL "Build the default body model from the MakeHuman assets" ON)
+
+# Where the CC0 MakeHuman assets are read from: the environment variable
+# HUMANFIT_ASSETS wins over the default ../shared/assets/makehuman next to the source tree.
+if(DEFINED ENV{HUMANFIT_ASSETS} AND NOT "$ENV{HUMANFIT_ASSETS}" STREQUAL "")
+  set(_humanfit_assets_default "$ENV{HUMANFIT_ASSETS}")
+else()
+  get_filename_component(_humanfit_assets_default "${PROJECT_SOURCE_DIR}/../shared/assets/makehuman" ABSOLUTE)
+endif()
+set(HUMANFIT_ASSETS "${_humanfit_assets_default}" CACHE PATH "Folder of the MakeHuman assets (3dobjs/, rigs/, targets/, ...)")
+
+if(NOT MSVC)
+  add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# Adds a library target humanfit_<folder> from <folder>/src/*.cpp with public headers
+# under <folder>/include/humanfit/<folder>/.
+function(humanfit_add_library folder)
+  file(GLOB _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+  add_library(humanfit_${folder} ${_sources})
+  add_library(humanfit::${folder} ALIAS humanfit_${folder})
+  target_include_directories(humanfit_${folder} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+endfunction()
+
+set(HUMANFIT_DEFAULT_MODEL "${PROJECT_BINARY_DIR}/models/humanfit-default.npz")
+add_subdirectory(core)
+add_subdirectory(bodymodel)
+add_subdirectory(apps)
+
+if(HUMANFIT_BUILD_DEFAULT_MODEL)
+  if(NOT EXISTS "${HUMANFIT_ASSETS}/3dobjs/base.obj")
+    message(FATAL_ERROR
+      "MakeHuman assets not found at '${HUMANFIT_ASSETS}' (no 3dobjs/base.obj there).\n"
+      "Point the build at them with -DHUMANFIT_ASSETS=/path/to/makehuman or the environment "
+      "variable HUMANFIT_ASSETS, or configure with -DHUMANFIT_BUILD_DEFAULT_MODEL=OFF. "
+      "README.md says where these CC0 assets come from.")
+  endif()
+  add_custom_command(
+    OUTPUT "${HUMANFIT_DEFAULT_MODEL}"
+    COMMAND humanfit-build-default-model "${HUMANFIT_ASSETS}" "${HUMANFIT_DEFAULT_MODEL}"
+            "${PROJECT_BINARY_DIR}/models/humanfit-default.report.json"
+    DEPENDS humanfit-build-default-model
+    COMMENT "Building the default body model from ${HUMANFIT_ASSETS}"
+    VERBATIM)
+  add_custom_target(default_model ALL DEPENDS "${HUMANFIT_DEFAULT_MODEL}")
+endif()
+
+if(HUMANFIT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(HUMANFIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HUMANFIT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+# Each bench/*.cpp is one Google Benchmark program; run them by hand (never in tests).
+file(GLOB _bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+foreach(_source ${_bench_sources})
+  get_filename_component(_name ${_source} NAME_WE)
+  add_executable(${_name} ${_source})
+  target_link_libraries(${_name} PRIVATE humanfit_bodymodel benchmark::benchmark)
+  target_compile_definitions(${_name} PRIVATE HUMANFIT_BENCH_DEFAULT_MODEL="${HUMANFIT_DEFAULT_MODEL}")
+endforeach()

@@ -1,0 +1,14 @@
+#pragma once
+// Progress reporting for long library calls. Library code never prints; it calls this
+// callback, which the CLI turns into a progress bar on a terminal and plain lines otherwise.
+
+#include <functional>
+#include <string>
+
+namespace humanfit {
+
+// stage: what is being done ("sampling bodies"); fraction: 0..1 of that stage, or a
+// negative value when the stage's length is unknown.
+using ProgressCallback = std::function<void(const std::string& stage, double fraction)>;
+
+}  // namespace humanfit

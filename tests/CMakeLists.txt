@@ -1,0 +1,42 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest executable per library folder: tests/<folder>/*.cpp -> humanfit_<folder>_tests.
+# Tests find the default model, the assets and the humanfit program through these definitions.
+function(humanfit_add_test_suite folder)
+  file(GLOB _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
+  if(NOT _sources)
+    return()
+  endif()
+  add_executable(humanfit_${folder}_tests ${_sources})
+  target_link_libraries(humanfit_${folder}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(humanfit_${folder}_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(humanfit_${folder}_tests PRIVATE
+    HUMANFIT_TEST_DEFAULT_MODEL="${HUMANFIT_DEFAULT_MODEL}"
+    HUMANFIT_TEST_ASSETS="${HUMANFIT_ASSETS}"
+    HUMANFIT_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    HUMANFIT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET default_model)
+    add_dependencies(humanfit_${folder}_tests default_model)
+  endif()
+  gtest_discover_tests(humanfit_${folder}_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "HUMANFIT_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+humanfit_add_test_suite(core humanfit_core)
+humanfit_add_test_suite(bodymodel humanfit_bodymodel nlohmann_json::nlohmann_json ZLIB::ZLIB)
+humanfit_add_test_suite(apps humanfit_bodymodel nlohmann_json::nlohmann_json)
+if(TARGET humanfit_apps_tests)
+  add_dependencies(humanfit_apps_tests humanfit pose_body)
+  target_compile_definitions(humanfit_apps_tests PRIVATE
+    HUMANFIT_TEST_CLI="$<TARGET_FILE:humanfit>"
+    HUMANFIT_TEST_POSE_BODY="$<TARGET_FILE:pose_body>")
+endif()
+
+# The pkl-to-npz converter script, tested with plain numpy and a stand-in for chumpy objects.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME smpl_pkl_to_npz_script
+    COMMAND ${Python3_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_smpl_pkl_to_npz.py"
+            "${PROJECT_SOURCE_DIR}/scripts/smpl_pkl_to_npz.py")
+endif()
