@@ -1,0 +1,10 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app and runs through a callback.
+
+#include <CLI/CLI.hpp>
+
+namespace humanfit::cli {
+
+void addModelCommand(CLI::App& app);
+
+}  // namespace humanfit::cli

@@ -1,0 +1,104 @@
+#pragma once
+// Pose priors and joint limits for fitting (SMPLify-style regularisers).
+//
+// GaussianPosePrior: E(p) = (p - mu)^T Sigma^-1 (p - mu) over the 3#J axis-angle pose
+// values, written as residuals r = L (p - mu) with L^T L = Sigma^-1, so a Ceres problem
+// minimises |r|^2 = the Mahalanobis distance squared. The root (joint 0) carries no prior.
+//
+// JointLimits: per joint, the axis-angle vector expressed in a joint frame F_k (columns:
+// anatomical axes; identity = the world-aligned rest frame) must lie in a box
+// [lower, upper]; the soft-limit residual is the distance outside the box per component.
+
+#include <Eigen/Core>
+#include <ceres/cost_function.h>
+#include <string>
+#include <vector>
+
+#include "humanfit/bodymodel/body_model.h"
+
+namespace humanfit {
+
+class GaussianPosePrior {
+ public:
+  GaussianPosePrior() = default;
+  // mean: 3#J; variances: 3#J per-value variances (radians^2); a zero or negative variance
+  // is refused. Root entries (first 3) are ignored.
+  static GaussianPosePrior fromVariances(const Eigen::VectorXd& mean, const Eigen::VectorXd& variances);
+  // mean: 3#J; covariance: 3#J by 3#J symmetric positive definite (checked).
+  static GaussianPosePrior fromCovariance(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance);
+
+  int numPoseValues() const { return static_cast<int>(mean_.size()); }
+  const Eigen::VectorXd& mean() const { return mean_; }
+  // L: 3#J by 3#J, upper-triangular, zero rows and columns for the root.
+  const Eigen::MatrixXd& squareRootInformation() const { return square_root_information_; }
+
+  // (p - mu)^T Sigma^-1 (p - mu), root excluded.
+  double mahalanobisSquared(const Eigen::VectorXd& pose) const;
+
+  // residuals (3#J values) = L (pose - mean); templated for Jets.
+  template <typename T>
+  void residuals(const T* pose, T* out) const {
+    const int n = numPoseValues();
+    for (int r = 0; r < n; ++r) {
+      T sum = T(0);
+      for (int c = r; c < n; ++c) {
+        const double l = square_root_information_(r, c);
+        if (l != 0.0) sum += l * (pose[c] - mean_[c]);
+      }
+      out[r] = sum;
+    }
+  }
+
+  // A Ceres cost function of one parameter block (the 3#J pose) with 3#J residuals and its
+  // exact Jacobian L; `weight` scales the residuals. The caller owns the result (or hands it
+  // to a ceres::Problem).
+  ceres::CostFunction* makeCostFunction(double weight = 1.0) const;
+
+ private:
+  Eigen::VectorXd mean_;
+  Eigen::MatrixXd square_root_information_;
+};
+
+class JointLimits {
+ public:
+  // frames: #J rotation matrices (columns = the axes the limits are measured along);
+  // lower, upper: 3#J bounds in radians along those axes (lower <= upper, checked).
+  JointLimits(std::vector<Eigen::Matrix3d> frames, Eigen::VectorXd lower, Eigen::VectorXd upper);
+
+  int numPoseValues() const { return static_cast<int>(lower_.size()); }
+  const std::vector<Eigen::Matrix3d>& frames() const { return frames_; }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+
+  // True if every joint's pose lies inside its box.
+  bool contains(const Eigen::VectorXd& pose) const;
+
+  // residuals (3#J): for each joint and axis, how far F_k^T p_k lies outside [lower, upper]
+  // (zero inside). Continuous, piecewise linear.
+  template <typename T>
+  void residuals(const T* pose, T* out) const {
+    for (int k = 0; k < static_cast<int>(frames_.size()); ++k) {
+      for (int a = 0; a < 3; ++a) {
+        T along = T(0);
+        for (int c = 0; c < 3; ++c) along += frames_[k](c, a) * pose[3 * k + c];
+        const double lo = lower_[3 * k + a];
+        const double hi = upper_[3 * k + a];
+        out[3 * k + a] = along > T(hi) ? along - T(hi) : (along < T(lo) ? along - T(lo) : T(0));
+      }
+    }
+  }
+
+ private:
+  std::vector<Eigen::Matrix3d> frames_;
+  Eigen::VectorXd lower_;
+  Eigen::VectorXd upper_;
+};
+
+// Hand-set, anatomically sensible defaults for the game_engine rig of the default model
+// (joint names such as spine_01, calf_l, lowerarm_r, index_02_l), documented in
+// pose_prior_defaults.cpp; joints of other names get a broad prior (standard deviation 1 rad)
+// and no limits beyond +-pi.
+GaussianPosePrior defaultPosePrior(const BodyModel& model);
+JointLimits defaultJointLimits(const BodyModel& model);
+
+}  // namespace humanfit

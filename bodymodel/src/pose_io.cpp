@@ -1,0 +1,79 @@
+#include "humanfit/bodymodel/pose_io.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "humanfit/core/error.h"
+
+namespace humanfit {
+
+Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text,
+                              const std::string& source) {
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw Error(source + ": not valid JSON: " + error.what());
+  }
+  if (!document.is_object()) {
+    throw Error(source + ": expected a JSON object mapping joint names to [x, y, z] axis-angle values");
+  }
+  Eigen::VectorXd pose = Eigen::VectorXd::Zero(3 * model.numJoints());
+  for (const auto& [name, value] : document.items()) {
+    int joint = -1;
+    try {
+      joint = model.jointIndex(name);
+    } catch (const Error& error) {
+      throw Error(source + ": " + error.what());
+    }
+    if (!value.is_array() || value.size() != 3) {
+      throw Error(source + ": joint '" + name + "' must be an array of 3 numbers (axis-angle, radians)");
+    }
+    for (int c = 0; c < 3; ++c) {
+      if (!value[c].is_number() || !std::isfinite(value[c].get<double>())) {
+        throw Error(source + ": joint '" + name + "' component " + std::to_string(c) +
+                    " is not a finite number");
+      }
+      pose[3 * joint + c] = value[c].get<double>();
+    }
+  }
+  return pose;
+}
+
+Eigen::VectorXd readPoseJson(const BodyModel& model, const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw Error("cannot open pose file '" + path + "'");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return parsePoseJson(model, buffer.str(), path);
+}
+
+Eigen::VectorXd parseShapeList(const BodyModel& model, const std::string& list) {
+  std::vector<double> values;
+  std::stringstream stream(list);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+    if (used == 0 || used != item.size() || !std::isfinite(value)) {
+      throw Error("shape value " + std::to_string(values.size() + 1) + " ('" + item +
+                  "') is not a finite number; give comma-separated betas such as 1.5,-0.5,0");
+    }
+    values.push_back(value);
+  }
+  if (static_cast<int>(values.size()) > model.numShapeComponents()) {
+    throw Error(std::to_string(values.size()) + " shape values given but the model has " +
+                std::to_string(model.numShapeComponents()) + " shape components");
+  }
+  return Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+}  // namespace humanfit
