@@ -33,10 +33,13 @@ if(TARGET humanfit_apps_tests)
     HUMANFIT_TEST_POSE_BODY="$<TARGET_FILE:pose_body>")
 endif()
 
-# The pkl-to-npz converter script, tested with plain numpy and a stand-in for chumpy objects.
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
-  add_test(NAME smpl_pkl_to_npz_script
-    COMMAND ${Python3_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_smpl_pkl_to_npz.py"
-            "${PROJECT_SOURCE_DIR}/scripts/smpl_pkl_to_npz.py")
+# The pkl-to-npz converter script, tested with plain numpy and a stand-in for chumpy
+# objects. Debian's python3 (with python3-numpy from install-deps.sh) is preferred over
+# another python3 earlier on PATH that may lack numpy.
+find_program(HUMANFIT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT HUMANFIT_PYTHON3)
+  find_program(HUMANFIT_PYTHON3 NAMES python3 REQUIRED)
 endif()
+add_test(NAME smpl_pkl_to_npz_script
+  COMMAND ${HUMANFIT_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_smpl_pkl_to_npz.py"
+          "${PROJECT_SOURCE_DIR}/scripts/smpl_pkl_to_npz.py")
