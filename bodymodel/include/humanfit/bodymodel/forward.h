@@ -114,27 +114,30 @@ void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T
     }
   }
 
-  // Local rotations, world transforms G_k and skinning transforms A_k.
+  // Local rotations, world transforms G_k and skinning transforms A_k = [R^w_k | t_k].
+  // t_k = G_k.t - R^w_k J_k is computed by the equivalent recursion
+  // t_k = t_parent + (R^w_parent - R^w_k) J_k (t_root = (I - R^w_0) J_0), which is exactly
+  // zero in the rest pose, so pose zero reproduces the shaped mesh bit for bit.
   std::vector<Eigen::Matrix<T, 3, 3>> local_rotations(num_joints);
   state.joint_transforms.resize(num_joints);
   state.skinning_transforms.resize(num_joints);
   for (int k = 0; k < num_joints; ++k) {
     local_rotations[k] = axisAngleToRotation(pose + 3 * k);
     const int parent = model.parents[k];
-    RigidTransformOf<T>& world = state.joint_transforms[k];
-    if (parent < 0) {
-      world.template leftCols<3>() = local_rotations[k];
-      world.col(3) = state.rest_joints.row(k).transpose();
-    } else {
-      const RigidTransformOf<T>& parent_world = state.joint_transforms[parent];
-      const Eigen::Matrix<T, 3, 1> offset =
-          (state.rest_joints.row(k) - state.rest_joints.row(parent)).transpose();
-      world.template leftCols<3>() = parent_world.template leftCols<3>() * local_rotations[k];
-      world.col(3) = parent_world.template leftCols<3>() * offset + parent_world.col(3);
-    }
+    const Eigen::Matrix<T, 3, 1> joint = state.rest_joints.row(k).transpose();
     RigidTransformOf<T>& skinning = state.skinning_transforms[k];
-    skinning.template leftCols<3>() = world.template leftCols<3>();
-    skinning.col(3) = world.col(3) - world.template leftCols<3>() * state.rest_joints.row(k).transpose();
+    if (parent < 0) {
+      skinning.template leftCols<3>() = local_rotations[k];
+      skinning.col(3) = joint - local_rotations[k] * joint;
+    } else {
+      const RigidTransformOf<T>& parent_skinning = state.skinning_transforms[parent];
+      skinning.template leftCols<3>() = parent_skinning.template leftCols<3>() * local_rotations[k];
+      skinning.col(3) = parent_skinning.col(3) +
+                        (parent_skinning.template leftCols<3>() - skinning.template leftCols<3>()) * joint;
+    }
+    RigidTransformOf<T>& world = state.joint_transforms[k];
+    world.template leftCols<3>() = skinning.template leftCols<3>();
+    world.col(3) = skinning.col(3) + skinning.template leftCols<3>() * joint;
   }
 
   const Eigen::Matrix<T, 3, 1> global_translation(translation[0], translation[1], translation[2]);
@@ -162,16 +165,23 @@ void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T
                                          static_cast<int>(features.size()), pose_shaped.data());
   }
 
-  // v_i = scale * (sum_k W_ik A_k) [V_p,i; 1] + translation
+  // v_i = scale * (sum_k W_ik A_k) [V_p,i; 1] + translation, evaluated as
+  // V_p,i + sum_k W_ik (A_k - [I | 0]) [V_p,i; 1] (equal since the weights sum to one),
+  // which keeps the rest pose exact.
+  std::vector<RigidTransformOf<T>> displacements(num_joints);
+  for (int k = 0; k < num_joints; ++k) {
+    displacements[k] = state.skinning_transforms[k];
+    displacements[k].template leftCols<3>() -= Eigen::Matrix<T, 3, 3>::Identity();
+  }
   state.vertices.resize(num_vertices, 3);
   for (int i = 0; i < num_vertices; ++i) {
     RigidTransformOf<T> blended = RigidTransformOf<T>::Zero();
     for (SparseMatrixRowMajor::InnerIterator it(model.skinning_weights, i); it; ++it) {
-      blended += it.value() * state.skinning_transforms[it.col()];
+      blended += it.value() * displacements[it.col()];
     }
     const Eigen::Matrix<T, 3, 1> rest = pose_shaped.row(i).transpose();
-    state.vertices.row(i) =
-        (scale * (blended.template leftCols<3>() * rest + blended.col(3)) + global_translation).transpose();
+    const Eigen::Matrix<T, 3, 1> skinned = rest + blended.template leftCols<3>() * rest + blended.col(3);
+    state.vertices.row(i) = (scale * skinned + global_translation).transpose();
   }
 }
 

@@ -1,0 +1,84 @@
+// Forward pass timings: posed vertices without derivatives, and with Jet derivatives
+// (the reference derivative) with respect to every pose, shape, translation and scale
+// parameter, computed in chunks of 16 derivative directions per pass.
+//
+//   ./build/bench/bench_forward [--benchmark_filter=Smpl]
+#include <benchmark/benchmark.h>
+#include <ceres/jet.h>
+
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/bodymodel/model_io.h"
+#include "synthetic_model.h"
+
+namespace {
+
+using humanfit::BodyModel;
+
+const BodyModel& defaultModel() {
+  static const BodyModel model = humanfit::loadBodyModel(HUMANFIT_BENCH_DEFAULT_MODEL);
+  return model;
+}
+
+const BodyModel& smplSizedModel() {
+  static const BodyModel model = humanfit::bench::smplSizedModel();
+  return model;
+}
+
+// Models load on first use, so a filtered run only loads what it times.
+using ModelSource = const BodyModel& (*)();
+
+humanfit::BodyParameters somePose(const BodyModel& model) {
+  humanfit::BodyParameters parameters = humanfit::BodyParameters::restPose(model);
+  for (Eigen::Index i = 0; i < parameters.pose.size(); ++i) parameters.pose[i] = 0.1 * std::sin(1.7 * i);
+  for (Eigen::Index i = 0; i < parameters.shape.size(); ++i) parameters.shape[i] = 0.5 * std::cos(0.9 * i);
+  return parameters;
+}
+
+void forwardWithoutDerivatives(benchmark::State& state, ModelSource source, bool blend) {
+  const BodyModel& model = source();
+  const humanfit::BodyParameters parameters = somePose(model);
+  humanfit::ForwardOptions options;
+  options.use_pose_blend_shapes = blend;
+  humanfit::BodyState<double> body;
+  for (auto _ : state) {
+    humanfit::evaluateBody<double>(model, parameters.shape.data(), static_cast<int>(parameters.shape.size()),
+                                   parameters.pose.data(), parameters.translation.data(), parameters.scale,
+                                   body, options);
+    benchmark::DoNotOptimize(body.vertices.data());
+  }
+  state.counters["vertices"] = model.numVertices();
+}
+
+// One full Jacobian: ceil(#parameters / 16) Jet passes.
+void forwardWithJetJacobian(benchmark::State& state, ModelSource source) {
+  const BodyModel& model = source();
+  using Jet = ceres::Jet<double, 16>;
+  const humanfit::BodyParameters at = somePose(model);
+  const int ns = static_cast<int>(at.shape.size()), np = static_cast<int>(at.pose.size());
+  const int total = ns + np + 4;
+  Eigen::VectorXd flat(total);
+  flat << at.shape, at.pose, at.translation, at.scale;
+  humanfit::BodyState<Jet> body;
+  std::vector<Jet> x(total);
+  for (auto _ : state) {
+    for (int start = 0; start < total; start += 16) {
+      for (int i = 0; i < total; ++i) {
+        x[i] = Jet(flat[i]);
+        if (i >= start && i < start + 16) x[i].v[i - start] = 1.0;
+      }
+      humanfit::evaluateBody<Jet>(model, x.data(), ns, x.data() + ns, x.data() + ns + np, x[total - 1], body);
+      benchmark::DoNotOptimize(body.vertices.data());
+    }
+  }
+  state.counters["parameters"] = total;
+}
+
+BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_with_pose_blend, &smplSizedModel, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_no_pose_blend, &smplSizedModel, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithoutDerivatives, Default_model, &defaultModel, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithJetJacobian, Smpl_sized, &smplSizedModel)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithJetJacobian, Default_model, &defaultModel)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
