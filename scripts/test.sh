@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds humanfit (Release) and runs the whole test suite.
+# Usage: bash scripts/test.sh [BUILD_DIR]   (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir="${1:-build}"
+jobs="$(nproc 2>/dev/null || echo 2)"
+
+bash scripts/install-deps.sh
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build_dir" -j "$jobs"
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
