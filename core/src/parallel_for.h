@@ -1,0 +1,51 @@
+#pragma once
+// Private helper of humanfit_core (not installed): splits an index range over threads.
+
+#include <algorithm>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace humanfit {
+namespace internal {
+
+// Calls body(begin, end) on contiguous chunks covering [0, count), one chunk per thread,
+// on up to std::thread::hardware_concurrency() threads. Ranges shorter than
+// 2 * min_chunk run on the calling thread. body must be safe to call concurrently on
+// disjoint ranges. The first exception thrown by any chunk is rethrown here after all
+// threads have joined.
+template <typename Body>
+void parallelFor(int count, int min_chunk, const Body& body) {
+  if (count <= 0) return;
+  const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int num_threads = std::min(hardware, std::max(1, count / std::max(1, min_chunk)));
+  if (num_threads <= 1) {
+    body(0, count);
+    return;
+  }
+  std::exception_ptr first_error;
+  std::mutex error_mutex;
+  auto run = [&](int begin, int end) {
+    try {
+      body(begin, end);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!first_error) first_error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  threads.reserve(num_threads - 1);
+  const int chunk = (count + num_threads - 1) / num_threads;
+  for (int t = 1; t < num_threads; ++t) {
+    const int begin = std::min(count, t * chunk);
+    const int end = std::min(count, begin + chunk);
+    if (begin < end) threads.emplace_back(run, begin, end);
+  }
+  run(0, std::min(count, chunk));
+  for (std::thread& thread : threads) thread.join();
+  if (first_error) std::rethrow_exception(first_error);
+}
+
+}  // namespace internal
+}  // namespace humanfit
