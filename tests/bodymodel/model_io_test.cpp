@@ -273,12 +273,17 @@ TEST(ModelIo, TemplateMeshJointIndexAndDefaultPath) {
   EXPECT_THAT(errorOf([&] { model.jointIndex("elbow"); }),
               HasSubstr("no joint named 'elbow'; the model's joints are: joint_0, th\xc3\xafgh_l, joint_2, joint_3"));
 
+  // Restore the caller's HUMANFIT_MODEL afterwards: other tests in this process may use it.
+  const char* original = std::getenv("HUMANFIT_MODEL");
+  const std::string saved = original ? original : "";
+  const bool had_value = original != nullptr;
   ::setenv("HUMANFIT_MODEL", "/data/my_smpl.npz", 1);
   EXPECT_EQ(defaultModelPath(), "/data/my_smpl.npz");
   ::setenv("HUMANFIT_MODEL", "", 1);
   EXPECT_EQ(defaultModelPath(), HUMANFIT_TEST_DEFAULT_MODEL);
   ::unsetenv("HUMANFIT_MODEL");
   EXPECT_EQ(defaultModelPath(), HUMANFIT_TEST_DEFAULT_MODEL);
+  if (had_value) ::setenv("HUMANFIT_MODEL", saved.c_str(), 1);
 }
 
 // ---- file errors ---------------------------------------------------------------------
