@@ -30,6 +30,9 @@ if(TARGET humanfit_fitting)
 endif()
 humanfit_add_test_suite(apps humanfit_bodymodel nlohmann_json::nlohmann_json)
 if(TARGET humanfit_apps_tests)
+  if(NOT TARGET pose_body)
+    message(FATAL_ERROR "the CLI tests run the examples: configure with HUMANFIT_BUILD_EXAMPLES=ON or HUMANFIT_BUILD_TESTS=OFF")
+  endif()
   add_dependencies(humanfit_apps_tests humanfit pose_body)
   target_compile_definitions(humanfit_apps_tests PRIVATE
     HUMANFIT_TEST_CLI="$<TARGET_FILE:humanfit>"
