@@ -1,0 +1,174 @@
+// Extension dispatch and the validation shared by every format; the formats themselves
+// live in ply_io.cpp, obj_io.cpp, off_io.cpp and xyz_io.cpp.
+
+#include "humanfit/core/mesh_io.h"
+
+#include <sstream>
+
+#include "humanfit/core/atomic_file.h"
+#include "humanfit/core/error.h"
+#include "mesh_formats.h"
+#include "text_parsing.h"
+
+namespace humanfit {
+namespace {
+
+using detail::MeshFileData;
+using detail::MeshFileView;
+
+enum class FileFormat { Ply, Obj, Off, Xyz };
+
+// The format named by the extension of `path`, among those `accepted` lists (".ply .obj").
+FileFormat formatOf(const std::string& path, const std::string& accepted, const std::string& action) {
+  const std::string extension = detail::lowercaseExtension(path);
+  const bool known = !extension.empty() && (accepted + " ").find(extension + " ") != std::string::npos;
+  if (!known) {
+    std::string message = "cannot " + action + " '" + path + "': ";
+    message += extension.empty() ? "the file name has no extension" : "unknown extension '" + extension + "'";
+    message += " (expected " + accepted + ")";
+    if (extension == ".xyz") message += "; .xyz files hold point clouds";
+    throw Error(message);
+  }
+  if (extension == ".ply") return FileFormat::Ply;
+  if (extension == ".obj") return FileFormat::Obj;
+  if (extension == ".off") return FileFormat::Off;
+  return FileFormat::Xyz;
+}
+
+std::string rowText(const Points& points, Eigen::Index row) {
+  std::ostringstream text;
+  text << points(row, 0) << ", " << points(row, 1) << ", " << points(row, 2);
+  return text.str();
+}
+
+// Throws `prefix` + "vertex 5 has a non-finite <what> (nan, 1, 2)" for the first bad row.
+void checkFinite(const std::string& prefix, const Points& points, const std::string& what) {
+  if (points.allFinite()) return;
+  for (Eigen::Index row = 0; row < points.rows(); ++row) {
+    if (!points.row(row).allFinite()) {
+      throw Error(prefix + "vertex " + std::to_string(row) + " has a non-finite " + what + " (" + rowText(points, row) + ")");
+    }
+  }
+}
+
+MeshFileData readMeshFile(const std::string& path, FileFormat format) {
+  detail::FileReader file(path);
+  MeshFileData data;
+  switch (format) {
+    case FileFormat::Ply: data = detail::readPly(path, file); break;
+    case FileFormat::Obj: data = detail::readObj(path, file); break;
+    case FileFormat::Off: data = detail::readOff(path, file); break;
+    case FileFormat::Xyz: data = detail::readXyz(path, file); break;
+  }
+  if (data.vertices.numPoints() == 0) throw Error(path + ": has no vertices");
+  checkFinite(path + ": ", data.vertices.points, "coordinate");
+  checkFinite(path + ": ", data.vertices.normals, "normal");
+  return data;
+}
+
+bool isPlyWord(const std::string& name) {
+  if (name.empty()) return false;
+  for (const char character : name) {
+    if (character <= ' ' || character > '~') return false;
+  }
+  return true;
+}
+
+// Checks everything a writer relies on, before any file is created.
+void validateForWriting(const std::string& path, const MeshFileView& mesh, const char* items) {
+  const std::string prefix = "cannot write '" + path + "': ";
+  const Eigen::Index count = mesh.vertices.rows();
+  if (count == 0) throw Error(prefix + "there are no " + std::string(items));
+  if (mesh.normals.rows() != 0 && mesh.normals.rows() != count) {
+    throw Error(prefix + "there are " + std::to_string(mesh.normals.rows()) + " normals for " + std::to_string(count) +
+                " " + items);
+  }
+  if (mesh.colors.rows() != 0 && mesh.colors.rows() != count) {
+    throw Error(prefix + "there are " + std::to_string(mesh.colors.rows()) + " colours for " + std::to_string(count) +
+                " " + items);
+  }
+  for (const auto& [name, values] : mesh.scalars) {
+    if (values.size() != count) {
+      throw Error(prefix + "scalar '" + name + "' has " + std::to_string(values.size()) + " values for " +
+                  std::to_string(count) + " " + items);
+    }
+    if (!isPlyWord(name)) throw Error(prefix + "scalar name '" + name + "' is empty or has white space");
+    for (const char* reserved : {"x", "y", "z", "nx", "ny", "nz", "red", "green", "blue"}) {
+      if (name == reserved) throw Error(prefix + "scalar name '" + name + "' clashes with a standard vertex property");
+    }
+  }
+  checkFinite(prefix, mesh.vertices, "coordinate");
+  checkFinite(prefix, mesh.normals, "normal");
+  for (Eigen::Index face = 0; face < mesh.faces.rows(); ++face) {
+    for (int corner = 0; corner < 3; ++corner) {
+      const int vertex = mesh.faces(face, corner);
+      if (vertex < 0 || vertex >= count) {
+        throw Error(prefix + "face " + std::to_string(face) + " refers to vertex " + std::to_string(vertex) +
+                    " but there are " + std::to_string(count) + " vertices");
+      }
+    }
+  }
+}
+
+void writeMeshFile(const std::string& path, FileFormat format, const MeshFileView& mesh, const MeshWriteOptions& options) {
+  writeFileAtomically(path, [&](std::ostream& stream) {
+    try {
+      switch (format) {
+        case FileFormat::Ply: detail::writePly(mesh, options, stream); break;
+        case FileFormat::Obj: detail::writeObj(mesh, options, stream); break;
+        case FileFormat::Off: detail::writeOff(mesh, options, stream); break;
+        case FileFormat::Xyz: detail::writeXyz(mesh, options, stream); break;
+      }
+    } catch (const Error& error) {
+      throw Error("cannot write '" + path + "': " + error.what());
+    }
+  });
+}
+
+}  // namespace
+
+TriangleMesh readMesh(const std::string& path) {
+  MeshFileData data = readMeshFile(path, formatOf(path, ".ply .obj .off", "read a mesh from"));
+  if (data.faces.rows() == 0) throw Error(path + ": has no faces; read it as a point cloud");
+  TriangleMesh mesh;
+  mesh.vertices = std::move(data.vertices.points);
+  mesh.faces = std::move(data.faces);
+  mesh.normals = std::move(data.vertices.normals);
+  mesh.colors = std::move(data.vertices.colors);
+  return mesh;
+}
+
+PointCloud readPointCloud(const std::string& path) {
+  return readMeshFile(path, formatOf(path, ".ply .xyz .obj .off", "read a point cloud from")).vertices;
+}
+
+bool fileHasFaces(const std::string& path) {
+  const FileFormat format = formatOf(path, ".ply .xyz .obj .off", "read");
+  detail::FileReader file(path);
+  switch (format) {
+    case FileFormat::Ply: return detail::plyHasFaces(path, file);
+    case FileFormat::Obj: return detail::objHasFaces(file);
+    case FileFormat::Off: return detail::offHasFaces(path, file);
+    case FileFormat::Xyz: return false;
+  }
+  return false;
+}
+
+void writeMesh(const TriangleMesh& mesh, const std::string& path, const MeshWriteOptions& options) {
+  const FileFormat format = formatOf(path, ".ply .obj .off", "write a mesh to");
+  static const std::map<std::string, Eigen::VectorXd> kNoScalars;
+  const MeshFileView view{mesh.vertices, mesh.normals, mesh.colors, kNoScalars, mesh.faces};
+  validateForWriting(path, view, "vertices");
+  if (mesh.numFaces() == 0) throw Error("cannot write '" + path + "': the mesh has no faces; write it as a point cloud");
+  writeMeshFile(path, format, view, options);
+}
+
+void writePointCloud(const PointCloud& cloud, const std::string& path, const MeshWriteOptions& options) {
+  const FileFormat format = formatOf(path, ".ply .xyz .obj .off", "write a point cloud to");
+  static const Triangles kNoFaces;
+  const MeshFileView view{cloud.points, cloud.normals, cloud.colors, cloud.scalars, kNoFaces};
+  validateForWriting(path, view, "points");
+  writeMeshFile(path, format, view, options);
+}
+
+}  // namespace humanfit
