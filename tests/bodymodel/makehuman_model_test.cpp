@@ -1,0 +1,327 @@
+// Tests of the MakeHuman converter (buildMakeHumanModel) on the real CC0 assets.
+//
+// The model is built once per test process in SetUpTestSuite with a smaller population
+// than the default (400 training + 100 held-out bodies instead of 1500 + 200, same 20
+// components) so that each test process (ctest runs one per test) stays at a few seconds.
+// The default settings are measured by the build itself (apps/build_default_model.cpp
+// writes the same report); numbers quoted in comments below are from both.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "../../bodymodel/src/makehuman_assets.h"
+#include "../../bodymodel/src/makehuman_population.h"
+#include "../../bodymodel/src/makehuman_skeleton.h"
+#include "../../bodymodel/src/makehuman_targets.h"
+#include "humanfit/bodymodel/body_model.h"
+#include "humanfit/bodymodel/makehuman_model.h"
+#include "humanfit/core/error.h"
+
+namespace humanfit {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kAssets = HUMANFIT_TEST_ASSETS;
+
+MakeHumanModelOptions testOptions() {
+  MakeHumanModelOptions options;
+  options.assets_directory = kAssets;
+  options.population_size = 400;
+  options.held_out_size = 100;
+  options.num_shape_components = 20;
+  options.seed = 1;
+  return options;
+}
+
+class MakeHumanModelTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { built_ = std::make_unique<MakeHumanModel>(buildMakeHumanModel(testOptions())); }
+  static void TearDownTestSuite() { built_.reset(); }
+  static const BodyModel& model() { return built_->model; }
+  static const MakeHumanModelReport& report() { return built_->report; }
+
+ private:
+  static std::unique_ptr<MakeHumanModel> built_;
+};
+
+std::unique_ptr<MakeHumanModel> MakeHumanModelTest::built_;
+
+TEST_F(MakeHumanModelTest, SkeletonIsTheGameEngineRigWithoutRoot) {
+  const BodyModel& body = model();
+  ASSERT_EQ(body.numJoints(), 52);
+  EXPECT_EQ(body.joint_names[0], "pelvis");
+  EXPECT_EQ(body.parents[0], -1);
+  for (int k = 1; k < body.numJoints(); ++k) EXPECT_LT(body.parents[k], k) << body.joint_names[k];
+  EXPECT_EQ(std::count(body.joint_names.begin(), body.joint_names.end(), "Root"), 0);
+  const auto parentName = [&](const std::string& joint) { return body.joint_names[body.parents[body.jointIndex(joint)]]; };
+  EXPECT_EQ(parentName("calf_l"), "thigh_l");
+  EXPECT_EQ(parentName("thigh_r"), "pelvis");
+  EXPECT_EQ(parentName("spine_01"), "pelvis");
+  EXPECT_EQ(parentName("hand_l"), "lowerarm_l");
+  EXPECT_EQ(parentName("index_02_r"), "index_01_r");
+  EXPECT_EQ(parentName("head"), "neck_01");
+  EXPECT_NO_THROW(validateBodyModel(body, "MakeHuman model"));
+}
+
+TEST_F(MakeHumanModelTest, TemplateIsTheBodySurfaceInMetres) {
+  const BodyModel& body = model();
+  ASSERT_EQ(body.numVertices(), 13380);
+  ASSERT_EQ(body.numFaces(), 26756);
+  EXPECT_EQ(body.faces.minCoeff(), 0);
+  EXPECT_EQ(body.faces.maxCoeff(), 13379);
+  // A-pose mean body: its extent in Y is its height.
+  const double height = body.template_vertices.col(1).maxCoeff() - body.template_vertices.col(1).minCoeff();
+  EXPECT_GT(height, 1.5);
+  EXPECT_LT(height, 1.9);
+  // Facing +Z: the toes (lowest vertices) are in front of the heels.
+  EXPECT_GT(body.template_vertices.col(2).maxCoeff(), -body.template_vertices.col(2).minCoeff());
+  EXPECT_FALSE(body.hasPoseBlendShapes());
+  EXPECT_EQ(body.pose_directions.rows(), 3 * 13380);
+}
+
+TEST_F(MakeHumanModelTest, ShapeSpaceIsOrthogonalAndScaledByStandardDeviations) {
+  const BodyModel& body = model();
+  ASSERT_EQ(body.numShapeComponents(), 20);
+  ASSERT_EQ(body.shape_directions.rows(), 3 * 13380);
+  const Eigen::VectorXd& deviations = report().component_standard_deviations;
+  const Eigen::VectorXd& explained = report().explained_variance;
+  ASSERT_EQ(deviations.size(), 20);
+  ASSERT_EQ(explained.size(), 20);
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_NEAR(body.shape_directions.col(k).norm(), deviations(k), 1e-9 * deviations(k));
+    EXPECT_DOUBLE_EQ(body.shape_standard_deviations(k), deviations(k));
+    EXPECT_DOUBLE_EQ(body.shape_explained_variance(k), explained(k));
+    EXPECT_GT(explained(k), 0.0);
+    EXPECT_LT(explained(k), 1.0);
+    if (k > 0) {
+      EXPECT_LE(deviations(k), deviations(k - 1));
+      EXPECT_LE(explained(k), explained(k - 1));
+    }
+    for (int j = 0; j < k; ++j) {
+      const double cosine = body.shape_directions.col(k).dot(body.shape_directions.col(j)) /
+                            (body.shape_directions.col(k).norm() * body.shape_directions.col(j).norm());
+      EXPECT_LT(std::abs(cosine), 1e-8) << "components " << j << " and " << k;
+    }
+  }
+  EXPECT_LE(explained.sum(), 1.0 + 1e-12);
+}
+
+// A body sampled from MakeHuman's targets with a seed that the population did not use is
+// reproduced by the projection onto the first 16 components. Measured on 50 such bodies:
+// 3.1 mm mean vertex error (worst body 4.4 mm) with this test's 400-body PCA, 3.0 mm
+// (worst 4.6 mm) with the default 1500 bodies (2.4 mm with all 20 components).
+// Bound: 4 mm mean over these 10 bodies.
+TEST_F(MakeHumanModelTest, UnseenBodiesAreReproducedByTheFirstSixteenComponents) {
+  using namespace makehuman;
+  MakeHumanShapeAssets assets = readShapeAssets(kAssets);
+  const std::vector<BodyParameters> bodies =
+      sampleBodyParameters(10, 987654, false, static_cast<int>(assets.modifiers.size()));
+  const Population unseen = composeBodies(bodies, assets, {});
+  const BodyModel& body = model();
+  const Eigen::Map<const Eigen::VectorXd> mean(body.template_vertices.data(), 3 * body.numVertices());
+  const Eigen::MatrixXd basis = body.shape_directions.leftCols(16);
+  double mean_error = 0;
+  for (int s = 0; s < unseen.body_vertices.rows(); ++s) {
+    const Eigen::VectorXd offset = unseen.body_vertices.row(s).transpose().cast<double>() - mean;
+    // Orthogonal columns: the least-squares coefficients are S^T d / |S_k|^2.
+    const Eigen::VectorXd betas = (basis.transpose() * offset).cwiseQuotient(basis.colwise().squaredNorm().transpose());
+    const Eigen::VectorXd residual = offset - basis * betas;
+    double error = 0;
+    for (int i = 0; i < body.numVertices(); ++i) error += residual.segment<3>(3 * i).norm();
+    mean_error += error / body.numVertices() / unseen.body_vertices.rows();
+  }
+  EXPECT_LT(mean_error, 0.004);
+  EXPECT_GT(mean_error, 0.0);
+}
+
+TEST_F(MakeHumanModelTest, JointRegressorIsSparseConvexAndAccurate) {
+  const SparseMatrixRowMajor& regressor = model().joint_regressor;
+  ASSERT_EQ(regressor.rows(), 52);
+  ASSERT_EQ(regressor.cols(), 13380);
+  for (int joint = 0; joint < regressor.rows(); ++joint) {
+    double sum = 0;
+    int non_zeros = 0;
+    for (SparseMatrixRowMajor::InnerIterator it(regressor, joint); it; ++it) {
+      EXPECT_GE(it.value(), 1e-4) << model().joint_names[joint];
+      sum += it.value();
+      ++non_zeros;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-9) << model().joint_names[joint];
+    EXPECT_GT(non_zeros, 0);
+    EXPECT_LT(non_zeros, 300) << model().joint_names[joint];
+  }
+  ASSERT_EQ(report().joint_errors.size(), 52u);
+  EXPECT_LT(report().mean_joint_error, 0.005);
+  for (int joint = 0; joint < 52; ++joint) {
+    const JointRegressorError& error = report().joint_errors[joint];
+    EXPECT_EQ(error.joint_name, model().joint_names[joint]);
+    EXPECT_LE(error.mean_error, error.max_error);
+    EXPECT_LE(error.max_error, report().max_joint_error);
+    EXPECT_THAT(error.target_definition, ::testing::AnyOf("joint cube", "skin ring"));
+  }
+  // The knee cubes wander relative to the knee's skin (> 1 cm): redefined as skin rings;
+  // the wrists follow the skin to well under a millimetre.
+  EXPECT_EQ(report().joint_errors[model().jointIndex("calf_l")].target_definition, "skin ring");
+  EXPECT_EQ(report().joint_errors[model().jointIndex("hand_l")].target_definition, "joint cube");
+  EXPECT_LT(report().joint_errors[model().jointIndex("hand_l")].mean_error, 0.001);
+}
+
+TEST_F(MakeHumanModelTest, SkinningWeightsAndMirrorAreComplete) {
+  const BodyModel& body = model();
+  ASSERT_EQ(body.skinning_weights.rows(), 13380);
+  ASSERT_EQ(body.skinning_weights.cols(), 52);
+  for (int vertex = 0; vertex < body.numVertices(); ++vertex) {
+    double sum = 0;
+    for (SparseMatrixRowMajor::InnerIterator it(body.skinning_weights, vertex); it; ++it) {
+      ASSERT_GT(it.value(), 0.0);
+      sum += it.value();
+    }
+    ASSERT_NEAR(sum, 1.0, 1e-9) << "vertex " << vertex;
+  }
+  ASSERT_EQ(body.mirror.size(), 13380u);
+  double worst_asymmetry = 0;
+  for (int vertex = 0; vertex < body.numVertices(); ++vertex) {
+    const int image = body.mirror[vertex];
+    ASSERT_GE(image, 0);
+    ASSERT_LT(image, 13380);
+    ASSERT_EQ(body.mirror[image], vertex) << "vertex " << vertex;
+    const Eigen::RowVector3d reflected(-body.template_vertices(image, 0), body.template_vertices(image, 1),
+                                       body.template_vertices(image, 2));
+    worst_asymmetry = std::max(worst_asymmetry, (body.template_vertices.row(vertex) - reflected).norm());
+  }
+  // The population is symmetric (sided local targets get one value for both sides); the
+  // assets' own left/right asymmetry leaves 1.6 mm at worst.
+  EXPECT_LT(worst_asymmetry, 3e-3);
+}
+
+TEST_F(MakeHumanModelTest, ReportIsWrittenAsJson) {
+  const std::string folder = (std::filesystem::temp_directory_path() / "humanfit_makehuman_report_test").string();
+  std::filesystem::create_directories(folder);
+  const std::string path = folder + "/report.json";
+  writeMakeHumanReport(report(), path);
+  std::ifstream stream(path);
+  const nlohmann::json json = nlohmann::json::parse(stream);
+  EXPECT_EQ(json.at("population_size").get<int>(), 400);
+  EXPECT_EQ(json.at("held_out_size").get<int>(), 100);
+  EXPECT_EQ(json.at("explained_variance").size(), 20u);
+  EXPECT_DOUBLE_EQ(json.at("explained_variance")[0].get<double>(), report().explained_variance(0));
+  ASSERT_EQ(json.at("joint_errors").size(), 52u);
+  EXPECT_EQ(json.at("joint_errors")[0].at("joint").get<std::string>(), "pelvis");
+  EXPECT_DOUBLE_EQ(json.at("mean_joint_error_metres").get<double>(), report().mean_joint_error);
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) files += entry.is_regular_file();
+  EXPECT_EQ(files, 1);  // no temporary left behind
+  EXPECT_THAT(report().summary(), HasSubstr("calf_l"));
+  std::filesystem::remove_all(folder);
+}
+
+// Without building the model: the asset readers and the sampler.
+
+TEST(MakeHumanAssets, RigDefaultPositionsMatchTheDefaultBody) {
+  // MakeHuman's default human (every macro at 0.5, race 1/3 each) through our multilinear
+  // blend gives the rig's default_position of every joint after (x, y, z)_blender =
+  // (x, -z, y)_obj * 0.1: checks the blend, the cube means and the frame change at once.
+  using namespace makehuman;
+  MakeHumanShapeAssets assets = readShapeAssets(kAssets);
+  const int num_vertices = static_cast<int>(assets.base_mesh.vertices.rows());
+  const VertexGroups groups = readVertexGroups(kAssets + "/mesh_metadata/basemesh_vertex_groups.json");
+  const std::vector<RigBone> bones = readRig(kAssets + "/rigs/standard/rig.game_engine.json", groups, num_vertices);
+  const std::string weights_path = kAssets + "/rigs/standard/weights.game_engine.json";
+  const Skeleton skeleton =
+      buildSkeleton(bones, readSkinningWeights(weights_path, num_vertices), kBodyVertexCount, weights_path);
+  const Population body = composeBodies({BodyParameters{}}, assets, skeleton.head_vertices);
+  for (std::size_t joint = 0; joint < skeleton.joint_names.size(); ++joint) {
+    const Eigen::Vector3d position = body.point_positions.row(0).segment<3>(3 * joint).transpose();
+    EXPECT_LT((position - skeleton.default_positions[joint]).norm(), 1e-5) << skeleton.joint_names[joint];
+  }
+  // The base mesh alone is not the default body (the race targets move it).
+  EXPECT_GT((assets.base_mesh.vertices.row(skeleton.head_vertices[0][0]).transpose() -
+             skeleton.default_positions[0]).norm(), 1e-3);
+}
+
+TEST(MakeHumanAssets, MacroWeightsFollowMakeHuman) {
+  using namespace makehuman;
+  const MacroDefinition macros = readMacroDefinition(kAssets + "/targets/macrodetails/macro.json");
+  const auto age = macroLabelWeights(macros.variables.at("age"), 0.3);
+  ASSERT_EQ(age.size(), 2u);
+  EXPECT_EQ(age[0].first, "child");
+  EXPECT_NEAR(age[0].second, 0.64, 1e-6);
+  EXPECT_EQ(age[1].first, "young");
+  EXPECT_NEAR(age[1].second, 0.36, 1e-6);
+  const auto height = macroLabelWeights(macros.variables.at("height"), 0.25);
+  ASSERT_EQ(height.size(), 2u);
+  EXPECT_EQ(height[0].first, "minheight");
+  EXPECT_NEAR(height[0].second, 0.5, 1e-6);
+  EXPECT_NEAR(ageValueOfYears(25.0), 0.5, 1e-12);
+  EXPECT_NEAR(ageValueOfYears(11.0), 0.1875, 1e-12);
+  EXPECT_NEAR(ageValueOfYears(90.0), 1.0, 1e-12);
+  EXPECT_NEAR(ageValueOfYears(18.0), 0.34375, 1e-12);
+}
+
+TEST(MakeHumanAssets, SamplingIsDeterministicInTheSeed) {
+  using namespace makehuman;
+  const auto first = sampleBodyParameters(5, 7, false, 80);
+  const auto again = sampleBodyParameters(5, 7, false, 80);
+  const auto other = sampleBodyParameters(5, 8, false, 80);
+  for (int s = 0; s < 5; ++s) {
+    EXPECT_EQ(first[s].macro.gender, again[s].macro.gender);
+    EXPECT_EQ(first[s].local_values, again[s].local_values);
+    EXPECT_NE(first[s].macro.gender, other[s].macro.gender);
+    EXPECT_GE(first[s].macro.age, ageValueOfYears(18.0));
+    EXPECT_NEAR(first[s].macro.race[0] + first[s].macro.race[1] + first[s].macro.race[2], 1.0, 1e-12);
+  }
+}
+
+TEST(MakeHumanAssets, MissingAssetsFolderIsNamed) {
+  MakeHumanModelOptions options = testOptions();
+  options.assets_directory = "/nonexistent/makehuman-assets";
+  try {
+    buildMakeHumanModel(options);
+    FAIL() << "expected an error";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr("/nonexistent/makehuman-assets"));
+    EXPECT_THAT(error.what(), HasSubstr("HUMANFIT_ASSETS"));
+  }
+}
+
+TEST(MakeHumanAssets, MalformedTargetLineNamesFileAndLine) {
+  const std::string path = (std::filesystem::temp_directory_path() / "humanfit_malformed.target.gz").string();
+  gzFile file = gzopen(path.c_str(), "wb");
+  ASSERT_NE(file, nullptr);
+  const std::string content = "12 .1 0 -.2\n13 0.5 x 0\n";
+  gzwrite(file, content.data(), static_cast<unsigned>(content.size()));
+  gzclose(file);
+  try {
+    makehuman::readTarget(path, 19158);
+    FAIL() << "expected an error";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr(path));
+    EXPECT_THAT(error.what(), HasSubstr("line 2"));
+    EXPECT_THAT(error.what(), HasSubstr("13 0.5 x 0"));
+  }
+  // A well-formed file reads in metres.
+  file = gzopen(path.c_str(), "wb");
+  const std::string good = "12 .1 0 -.2\n# comment\n\n13 1.5e-1 2 0\n";
+  gzwrite(file, good.data(), static_cast<unsigned>(good.size()));
+  gzclose(file);
+  const makehuman::Target target = makehuman::readTarget(path, 19158);
+  ASSERT_EQ(target.vertices, (std::vector<int>{12, 13}));
+  EXPECT_NEAR(target.offsets[0], 0.01, 1e-7);
+  EXPECT_NEAR(target.offsets[2], -0.02, 1e-7);
+  EXPECT_NEAR(target.offsets[3], 0.015, 1e-7);
+  EXPECT_NEAR(target.offsets[4], 0.2, 1e-7);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace humanfit
