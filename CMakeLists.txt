@@ -73,6 +73,7 @@ if(HUMANFIT_BUILD_DEFAULT_MODEL)
     DEPENDS humanfit-build-default-model
     COMMENT "Building the default body model from ${HUMANFIT_ASSETS}"
     VERBATIM)
+  file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/models")
   add_custom_target(default_model ALL DEPENDS "${HUMANFIT_DEFAULT_MODEL}")
 endif()
 

@@ -13,6 +13,7 @@
 // e.g. knee flexion 0..145 degrees, elbow 0..140 degrees): they exist to stop a fit from
 // bending joints backwards, not to describe typical poses; the Gaussian prior does that.
 #include <cmath>
+#include <Eigen/Geometry>
 #include <limits>
 #include <string>
 

@@ -70,7 +70,8 @@ TEST(GaussianPosePrior, CeresCostHasExactJacobian) {
   Eigen::VectorXd pose = Eigen::VectorXd::LinSpaced(n, -1, 1);
   const double* parameters[] = {pose.data()};
   ceres::NumericDiffOptions numeric_options;
-  ceres::GradientChecker checker(cost.get(), nullptr, numeric_options);
+  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+  ceres::GradientChecker checker(cost.get(), no_manifolds, numeric_options);
   ceres::GradientChecker::ProbeResults results;
   EXPECT_TRUE(checker.Probe(parameters, 1e-8, &results)) << results.error_log;
   Eigen::VectorXd residuals(n);
