@@ -7,7 +7,7 @@
 #include <Eigen/LU>
 
 #include "humanfit/core/error.h"
-#include "makehuman_parallel.h"
+#include "humanfit/core/parallel_for.h"
 #include "makehuman_shape_space.h"
 
 namespace humanfit {
@@ -214,7 +214,7 @@ JointRegressorFit fitJointRegressor(const Eigen::MatrixXf& training_bodies, cons
 
   std::vector<JointFit> fits(num_joints);
   int done = 0;
-  parallelChunks(num_joints, [&](int begin, int end) {
+  parallelFor(num_joints, 1, [&](int begin, int end) {
     for (int joint = begin; joint < end; ++joint) {
       // The skin around a joint is weighted by its bone and its parent's bone (the root
       // has no parent bone: its children's).

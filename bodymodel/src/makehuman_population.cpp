@@ -6,7 +6,7 @@
 #include <set>
 
 #include "humanfit/core/error.h"
-#include "makehuman_parallel.h"
+#include "humanfit/core/parallel_for.h"
 
 namespace humanfit {
 namespace makehuman {
@@ -178,7 +178,7 @@ Population composeBodies(const std::vector<BodyParameters>& bodies, MakeHumanSha
   Population population;
   population.body_vertices.resize(count, 3 * kBodyVertexCount);
   population.point_positions.resize(count, 3 * num_points);
-  parallelChunks(count, [&](int begin, int end) {
+  parallelFor(count, 1, [&](int begin, int end) {
     std::vector<double> vertices(3 * static_cast<std::size_t>(num_vertices));
     for (int s = begin; s < end; ++s) {
       for (int i = 0; i < num_vertices; ++i) {

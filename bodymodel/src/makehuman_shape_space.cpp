@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "humanfit/core/error.h"
-#include "makehuman_parallel.h"
+#include "humanfit/core/parallel_for.h"
 
 namespace humanfit {
 namespace makehuman {
@@ -32,7 +32,7 @@ ShapeSpace computeShapeSpace(const Eigen::MatrixXf& bodies, int num_components) 
   const Eigen::Index block = 2048;
   const int num_blocks = static_cast<int>((dimension + block - 1) / block);
   Eigen::MatrixXd gram_halves[2] = {Eigen::MatrixXd::Zero(count, count), Eigen::MatrixXd::Zero(count, count)};
-  parallelChunks(num_blocks, [&](int begin, int end) {
+  parallelFor(num_blocks, 1, [&](int begin, int end) {
     Eigen::MatrixXd& gram = gram_halves[begin == 0 ? 0 : 1];
     for (int b = begin; b < end; ++b) {
       const Eigen::Index first = b * block;
@@ -63,7 +63,7 @@ ShapeSpace computeShapeSpace(const Eigen::MatrixXf& bodies, int num_components) 
     }
   }
   Eigen::MatrixXd directions(dimension, num_components);
-  parallelChunks(num_blocks, [&](int begin, int end) {
+  parallelFor(num_blocks, 1, [&](int begin, int end) {
     for (int b = begin; b < end; ++b) {
       const Eigen::Index first = b * block;
       const Eigen::Index width = std::min(block, dimension - first);

@@ -9,7 +9,7 @@
 
 #include "humanfit/core/error.h"
 #include "makehuman_assets.h"
-#include "makehuman_parallel.h"
+#include "humanfit/core/parallel_for.h"
 
 namespace humanfit {
 namespace makehuman {
@@ -165,7 +165,7 @@ void TargetLibrary::load(const std::set<std::string>& names) {
   std::vector<std::shared_ptr<const Target>> targets(missing.size());
   // Interleaved halves balance the two threads (file sizes vary with the name's order).
   const int count = static_cast<int>(missing.size());
-  parallelChunks(2, [&](int begin, int end) {
+  parallelFor(2, 1, [&](int begin, int end) {
     for (int part = begin; part < end; ++part) {
       for (int i = part; i < count; i += 2) {
         targets[i] = std::make_shared<const Target>(

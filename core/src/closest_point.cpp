@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "aabb_tree.h"
-#include "parallel_for.h"
+#include "humanfit/core/parallel_for.h"
 
 namespace humanfit {
 namespace {
@@ -205,7 +205,7 @@ void MeshClosestPoint::closestAll(const Points& queries, std::vector<SurfacePoin
     }
   }
   out.resize(static_cast<size_t>(queries.rows()));
-  internal::parallelFor(static_cast<int>(queries.rows()), kMinQueriesPerThread,
+  parallelFor(static_cast<int>(queries.rows()), kMinQueriesPerThread,
                         [&](int begin, int end) {
                           for (int q = begin; q < end; ++q) {
                             out[q] = impl_->tree.closest(queries.row(q).transpose());

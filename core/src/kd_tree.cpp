@@ -9,7 +9,7 @@
 #include <sstream>
 #include <utility>
 
-#include "parallel_for.h"
+#include "humanfit/core/parallel_for.h"
 
 namespace humanfit {
 namespace {
@@ -155,7 +155,7 @@ Eigen::VectorXi KdTree::nearestIndices(const Points& queries,
   const int count = static_cast<int>(queries.rows());
   Eigen::VectorXi indices(count);
   Eigen::VectorXd distances(count);
-  internal::parallelFor(count, kMinQueriesPerThread, [&](int begin, int end) {
+  parallelFor(count, kMinQueriesPerThread, [&](int begin, int end) {
     for (int q = begin; q < end; ++q) {
       uint32_t index = 0;
       impl_->kNearest(queries.row(q).transpose(), 1, &index, &distances[q]);
@@ -174,7 +174,7 @@ NeighborIndices KdTree::kNearestAll(const Points& queries, int k,
   const int columns = std::min(k, size());
   NeighborIndices indices(count, columns);
   NeighborDistances distances(count, columns);
-  internal::parallelFor(count, kMinQueriesPerThread, [&](int begin, int end) {
+  parallelFor(count, kMinQueriesPerThread, [&](int begin, int end) {
     std::vector<uint32_t> found(static_cast<size_t>(columns));
     for (int q = begin; q < end; ++q) {
       impl_->kNearest(queries.row(q).transpose(), columns, found.data(), distances.row(q).data());

@@ -1,5 +1,6 @@
 #pragma once
-// Private helper of humanfit_core (not installed): splits an index range over threads.
+// Splits an index range over threads: the one parallel loop of humanfit (k-d tree batch
+// queries, closest points, the MakeHuman converter, normal estimation).
 
 #include <algorithm>
 #include <exception>
@@ -8,7 +9,6 @@
 #include <vector>
 
 namespace humanfit {
-namespace internal {
 
 // Calls body(begin, end) on contiguous chunks covering [0, count), one chunk per thread,
 // on up to std::thread::hardware_concurrency() threads. Ranges shorter than
@@ -47,5 +47,4 @@ void parallelFor(int count, int min_chunk, const Body& body) {
   if (first_error) std::rethrow_exception(first_error);
 }
 
-}  // namespace internal
 }  // namespace humanfit
