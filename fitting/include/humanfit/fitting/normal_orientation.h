@@ -1,0 +1,56 @@
+#pragma once
+// Consistent orientation (sign) of unoriented normals.
+//
+//   MinimumSpanningTree  Hoppe, DeRose, Duchamp, McDonald and Stuetzle 1992, "Surface
+//       reconstruction from unorganized points", section 3.3: over the symmetric
+//       k-nearest-neighbour graph with edge cost 1 - |n_i . n_j|, the sign propagates along
+//       a minimum spanning tree (Prim), so it crosses the surface where normals agree best.
+//       The cost adds (|n_i . e| + |n_j . e|) / 2, e the unit edge direction, which keeps
+//       the tree from jumping across thin gaps (opposite sheets have parallel normals).
+//       One tree per connected component of the graph, seeded at the component's point
+//       farthest from the component's centroid, whose normal is turned away from the
+//       centroid (at that point the surface's outward normal is parallel to p - centroid).
+//   Viewpoint            every normal faces one viewpoint: n . (viewpoint - p) >= 0.
+//   SensorPositions      every normal faces its own sensor position (a scanner per point).
+//   Keep                 every normal takes the sign of a reference normal (existing ones).
+
+#include <Eigen/Core>
+#include <string>
+
+#include "humanfit/core/mesh.h"
+
+namespace humanfit {
+
+enum class OrientationMethod { MinimumSpanningTree, Viewpoint, SensorPositions, Keep };
+
+struct NormalOrientationOptions {
+  OrientationMethod method = OrientationMethod::MinimumSpanningTree;
+  // MinimumSpanningTree: neighbours per point in the graph (more joins more components
+  // but risks edges across thin gaps).
+  int k = 12;
+  // Viewpoint: the viewpoint in metres.
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();
+  // SensorPositions: #P by 3 sensor position per point.
+  Points sensor_positions;
+  // Keep: #P by 3 reference normals whose signs are kept (any length; zero rows leave the
+  // normal as it is).
+  Points reference_normals;
+};
+
+struct NormalOrientationSummary {
+  int num_flipped = 0;     // normals whose sign changed
+  int num_components = 0;  // spanning trees (MinimumSpanningTree), else 0
+  std::string oneLine() const;
+};
+
+// Flips normals in place so they are consistently oriented.
+// Inputs:
+//   points   #P by 3 positions, finite
+//   normals  #P by 3 unit normals (input and output)
+//   options  see NormalOrientationOptions
+// Throws humanfit::Error on mismatched sizes (sensor positions or reference normals not
+// #P by 3), or k < 1.
+NormalOrientationSummary orientNormals(const Points& points, Points& normals,
+                                       const NormalOrientationOptions& options = {});
+
+}  // namespace humanfit

@@ -1,0 +1,155 @@
+#include "humanfit/fitting/normal_orientation.h"
+
+#include <cstdio>
+#include <functional>
+#include <queue>
+#include <vector>
+
+#include "humanfit/core/error.h"
+#include "humanfit/core/kd_tree.h"
+
+namespace humanfit {
+namespace {
+
+void requireRows(const Points& matrix, Eigen::Index rows, const std::string& what) {
+  if (matrix.rows() != rows) {
+    throw Error("normal orientation: " + what + " has " + std::to_string(matrix.rows()) + " rows, expected one per point (" +
+                std::to_string(rows) + ")");
+  }
+}
+
+// Flips normal i when it points against direction (a zero direction leaves it).
+int faceDirection(Points& normals, int i, const Eigen::Vector3d& direction) {
+  if (normals.row(i).dot(direction) < 0.0) {
+    normals.row(i) *= -1.0;
+    return 1;
+  }
+  return 0;
+}
+
+// Symmetric k-nearest-neighbour adjacency (self excluded).
+std::vector<std::vector<int>> neighborGraph(const Points& points, int k) {
+  const int n = static_cast<int>(points.rows());
+  const KdTree tree(points);
+  const NeighborIndices nearest = tree.kNearestAll(points, std::min(n, k + 1));
+  std::vector<std::vector<int>> adjacency(n);
+  for (int i = 0; i < n; ++i) {
+    for (Eigen::Index c = 0; c < nearest.cols(); ++c) {
+      const int j = nearest(i, c);
+      if (j == i) continue;
+      adjacency[i].push_back(j);
+      adjacency[j].push_back(i);
+    }
+  }
+  for (std::vector<int>& list : adjacency) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+  return adjacency;
+}
+
+// Hoppe's cost 1 - |n_i . n_j| plus how much the edge runs along the normals,
+// (|n_i . e| + |n_j . e|) / 2 with e the unit edge direction: an edge across a thin gap
+// (between fingers, between the legs) joins nearly parallel normals, so Hoppe's cost alone
+// would prefer it, but it runs along them and would carry the sign to the wrong side.
+double edgeCost(const Points& points, const Points& normals, int i, int j) {
+  const Eigen::RowVector3d edge = (points.row(j) - points.row(i)).normalized();
+  return 1.0 - std::abs(normals.row(i).dot(normals.row(j))) +
+         0.5 * (std::abs(normals.row(i).dot(edge)) + std::abs(normals.row(j).dot(edge)));
+}
+
+// The connected component of seed (breadth first), marking component_of.
+std::vector<int> component(const std::vector<std::vector<int>>& adjacency, int seed, int label,
+                           std::vector<int>& component_of) {
+  std::vector<int> members = {seed};
+  component_of[seed] = label;
+  for (std::size_t head = 0; head < members.size(); ++head) {
+    for (int j : adjacency[members[head]]) {
+      if (component_of[j] < 0) {
+        component_of[j] = label;
+        members.push_back(j);
+      }
+    }
+  }
+  return members;
+}
+
+int orientByMinimumSpanningTree(const Points& points, Points& normals, int k, int& num_components) {
+  const int n = static_cast<int>(points.rows());
+  const std::vector<std::vector<int>> adjacency = neighborGraph(points, k);
+  std::vector<int> component_of(n, -1);
+  std::vector<char> in_tree(n, 0);
+  int flipped = 0;
+  num_components = 0;
+  using Candidate = std::pair<double, std::pair<int, int>>;  // cost, (tree point, new point)
+  for (int start = 0; start < n; ++start) {
+    if (component_of[start] >= 0) continue;
+    const std::vector<int> members = component(adjacency, start, num_components++, component_of);
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int i : members) centroid += points.row(i).transpose();
+    centroid /= static_cast<double>(members.size());
+    int seed = members.front();
+    double farthest = -1.0;
+    for (int i : members) {
+      const double distance = (points.row(i).transpose() - centroid).squaredNorm();
+      if (distance > farthest) farthest = distance, seed = i;
+    }
+    flipped += faceDirection(normals, seed, points.row(seed).transpose() - centroid);
+    // Prim's algorithm; each point, when reached, takes the sign of its tree parent.
+    std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> queue;
+    auto reach = [&](int i) {
+      in_tree[i] = 1;
+      for (int j : adjacency[i]) {
+        if (!in_tree[j]) queue.push({edgeCost(points, normals, i, j), {i, j}});
+      }
+    };
+    reach(seed);
+    while (!queue.empty()) {
+      const auto [parent, child] = queue.top().second;
+      queue.pop();
+      if (in_tree[child]) continue;
+      flipped += faceDirection(normals, child, normals.row(parent).transpose());
+      reach(child);
+    }
+  }
+  return flipped;
+}
+
+}  // namespace
+
+std::string NormalOrientationSummary::oneLine() const {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "oriented normals: %d flipped, %d connected components", num_flipped,
+                num_components);
+  return buffer;
+}
+
+NormalOrientationSummary orientNormals(const Points& points, Points& normals, const NormalOrientationOptions& options) {
+  const Eigen::Index n = points.rows();
+  requireRows(normals, n, "the normals matrix");
+  NormalOrientationSummary summary;
+  switch (options.method) {
+    case OrientationMethod::MinimumSpanningTree:
+      if (options.k < 1) throw Error("normal orientation: k must be at least 1, got " + std::to_string(options.k));
+      if (n > 0) summary.num_flipped = orientByMinimumSpanningTree(points, normals, options.k, summary.num_components);
+      break;
+    case OrientationMethod::Viewpoint:
+      for (int i = 0; i < n; ++i) {
+        summary.num_flipped += faceDirection(normals, i, options.viewpoint - points.row(i).transpose());
+      }
+      break;
+    case OrientationMethod::SensorPositions:
+      requireRows(options.sensor_positions, n, "the sensor positions matrix");
+      for (int i = 0; i < n; ++i) {
+        summary.num_flipped += faceDirection(normals, i, (options.sensor_positions.row(i) - points.row(i)).transpose());
+      }
+      break;
+    case OrientationMethod::Keep:
+      requireRows(options.reference_normals, n, "the reference normals matrix");
+      for (int i = 0; i < n; ++i) summary.num_flipped += faceDirection(normals, i, options.reference_normals.row(i).transpose());
+      break;
+  }
+  return summary;
+}
+
+}  // namespace humanfit

@@ -1,0 +1,128 @@
+// Normal orientation: MST propagation on a noisy sphere and on the default body, viewpoint,
+// sensor positions and kept orientations.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iostream>
+#include <random>
+
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/error.h"
+#include "humanfit/fitting/normal_estimation.h"
+#include "humanfit/fitting/normal_orientation.h"
+#include "synthetic_surfaces.h"
+
+namespace humanfit {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Fraction of rows whose normal points the same way as the reference (dot > 0).
+double fractionAgreeing(const Points& normals, const Points& reference) {
+  return (normals.cwiseProduct(reference).rowwise().sum().array() > 0.0).cast<double>().mean();
+}
+
+// Area-weighted vertex normals of a mesh (outward for a consistently wound closed mesh).
+Points vertexNormals(const TriangleMesh& mesh) {
+  Points normals = Points::Zero(mesh.numVertices(), 3);
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    const Eigen::RowVector3d a = mesh.vertices.row(mesh.faces(f, 0)), b = mesh.vertices.row(mesh.faces(f, 1)),
+                             c = mesh.vertices.row(mesh.faces(f, 2));
+    const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
+    for (int corner = 0; corner < 3; ++corner) normals.row(mesh.faces(f, corner)) += area_normal;
+  }
+  normals.rowwise().normalize();
+  return normals;
+}
+
+TEST(NormalOrientationTest, MinimumSpanningTreeOrientsANoisySphereOutward) {
+  testing::SyntheticScan sphere = testing::sampleSphere(5000, Eigen::Vector3d(3.0, -1.0, 2.0));
+  testing::addNoise(sphere, 0.005);
+  NormalEstimationOptions options;
+  options.method = NormalMethod::Pca;
+  Points normals = estimateNormals(sphere.points, options).normals;
+  const NormalOrientationSummary summary = orientNormals(sphere.points, normals);
+  EXPECT_EQ(fractionAgreeing(normals, sphere.true_normals), 1.0);
+  EXPECT_EQ(summary.num_components, 1);
+  // Starting from the opposite signs flips every normal back.
+  Points flipped = -normals;
+  EXPECT_EQ(orientNormals(sphere.points, flipped).num_flipped, 5000);
+  EXPECT_TRUE((flipped.array() == normals.array()).all());
+}
+
+TEST(NormalOrientationTest, OneTreePerConnectedComponent) {
+  const testing::SyntheticScan first = testing::sampleSphere(1000);
+  const testing::SyntheticScan second = testing::sampleSphere(1000, Eigen::Vector3d(10.0, 0.0, 0.0));
+  Points points(2000, 3), truth(2000, 3);
+  points << first.points, second.points;
+  truth << first.true_normals, second.true_normals;
+  std::mt19937 random(3);
+  Points normals = truth;
+  for (int i = 0; i < 2000; ++i) {
+    if (random() % 2) normals.row(i) *= -1.0;
+  }
+  const NormalOrientationSummary summary = orientNormals(points, normals);
+  EXPECT_EQ(summary.num_components, 2);
+  EXPECT_EQ(fractionAgreeing(normals, truth), 1.0);
+}
+
+TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutward) {
+  const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  const TriangleMesh body = posedMesh(model, BodyParameters::restPose(model));
+  const Points truth = vertexNormals(body);
+  // Estimated normals (PCA): where they are good, they must end up outward.
+  NormalEstimationOptions options;
+  options.method = NormalMethod::Pca;
+  options.k = 16;
+  NormalEstimationResult estimated = estimateNormals(body.vertices, options);
+  const double error = testing::mean(testing::angleErrorsDegrees(
+      testing::SyntheticScan{body.vertices, truth, std::vector<char>(body.numVertices(), 1), 1.7}, estimated.normals));
+  std::cout << "default body (" << body.numVertices() << " vertices), PCA k=16 mean error " << error << " deg\n";
+  orientNormals(body.vertices, estimated.normals);
+  int good = 0, good_outward = 0;
+  for (int i = 0; i < body.numVertices(); ++i) {
+    const double cosine = estimated.normals.row(i).dot(truth.row(i));
+    if (std::abs(cosine) < 0.5) continue;  // a wrong line, whose sign means nothing
+    ++good;
+    good_outward += cosine > 0.0;
+  }
+  std::cout << "default body: " << good_outward << " of " << good << " well-estimated normals outward\n";
+  // Known limitation: the template's toes, lips and eyelids are separated by gaps
+  // narrower than the point spacing, where the k-nearest-neighbour graph links opposite
+  // sheets and the sign crosses over (about 1.7% of the vertices with k = 12, the same
+  // with the true normals given unsigned). The target is 100%.
+  EXPECT_GT(good_outward, 0.98 * good);
+  EXPECT_GT(good, 0.95 * body.numVertices());
+}
+
+TEST(NormalOrientationTest, ViewpointSensorsAndKeep) {
+  const testing::SyntheticScan sphere = testing::sampleSphere(500);
+  // Toward the centre (a viewpoint inside): every normal points inward.
+  Points normals = sphere.true_normals;
+  NormalOrientationOptions options;
+  options.method = OrientationMethod::Viewpoint;
+  EXPECT_EQ(orientNormals(sphere.points, normals, options).num_flipped, 500);
+  EXPECT_EQ(fractionAgreeing(normals, -sphere.true_normals), 1.0);
+  // One sensor per point, outside: outward again.
+  options.method = OrientationMethod::SensorPositions;
+  options.sensor_positions = 3.0 * sphere.points;
+  orientNormals(sphere.points, normals, options);
+  EXPECT_EQ(fractionAgreeing(normals, sphere.true_normals), 1.0);
+  // Keep: the signs of the reference normals.
+  options.method = OrientationMethod::Keep;
+  options.reference_normals = -sphere.true_normals;
+  orientNormals(sphere.points, normals, options);
+  EXPECT_EQ(fractionAgreeing(normals, -sphere.true_normals), 1.0);
+  options.reference_normals.resize(3, 3);
+  try {
+    orientNormals(sphere.points, normals, options);
+    FAIL();
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr("reference normals matrix has 3 rows, expected one per point (500)"));
+  }
+}
+
+}  // namespace
+}  // namespace humanfit
