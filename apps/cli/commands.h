@@ -6,5 +6,6 @@
 namespace humanfit::cli {
 
 void addModelCommand(CLI::App& app);
+void addNormalsCommand(CLI::App& app);
 
 }  // namespace humanfit::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "humanfit 0.1.0");
   humanfit::cli::addModelCommand(app);
+  humanfit::cli::addNormalsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,0 +1,118 @@
+// End-to-end tests of `humanfit normals`: the written normals, their orientation, the
+// confidence scalar, and the errors for bad inputs.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "fitting/synthetic_surfaces.h"
+#include "humanfit/core/mesh_io.h"
+#include "run_command.h"
+
+namespace humanfit {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class NormalsCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() /
+                 ("humanfit_normals_cli_test_" + std::to_string(::getpid()) + "_" +
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(directory_);
+    sphere_ = testing::sampleSphere(3000, Eigen::Vector3d(0.5, 1.0, -2.0));
+    testing::addNoise(sphere_, 0.001);
+    PointCloud cloud;
+    cloud.points = sphere_.points;
+    writePointCloud(cloud, path("sphere.xyz"));
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+  std::string path(const std::string& name) const { return (directory_ / name).string(); }
+  void writeText(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
+  static std::string cli() { return std::string("'") + HUMANFIT_TEST_CLI + "' normals "; }
+  // Fraction of the written normals within 3 degrees of the true outward normal.
+  double fractionOutward(const PointCloud& written) const {
+    const Eigen::VectorXd cosines = written.normals.cwiseProduct(sphere_.true_normals).rowwise().sum();
+    return (cosines.array() > std::cos(3.0 * M_PI / 180.0)).cast<double>().mean();
+  }
+  fs::path directory_;
+  testing::SyntheticScan sphere_;
+};
+
+TEST_F(NormalsCliTest, WritesOutwardNormalsWithConfidence) {
+  const CommandResult result = run(cli() + path("sphere.xyz") + " -o " + path("out.ply") + " --k 16");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("robust normals: 3000 points"));
+  EXPECT_THAT(result.output, HasSubstr("wrote "));
+  const PointCloud written = readPointCloud(path("out.ply"));
+  ASSERT_EQ(written.numPoints(), 3000);
+  ASSERT_TRUE(written.hasNormals());
+  EXPECT_EQ(fractionOutward(written), 1.0);
+  ASSERT_EQ(written.scalars.count("confidence"), 1u);
+  ASSERT_EQ(written.scalars.count("inlier"), 1u);
+  EXPECT_GT(written.scalars.at("confidence").minCoeff(), 0.8);
+  EXPECT_LE(written.scalars.at("confidence").maxCoeff(), 1.0);
+  // Float PLY: the points are written back unchanged (to float precision).
+  EXPECT_LT((written.points - sphere_.points).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST_F(NormalsCliTest, ViewpointPcaRadiusAndDenoise) {
+  // A viewpoint at the centre turns every normal inward.
+  CommandResult result = run(cli() + path("sphere.xyz") + " -o " + path("in.ply") +
+                             " --method pca --radius 0.15 --orient viewpoint 0.5,1,-2");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  PointCloud written = readPointCloud(path("in.ply"));
+  EXPECT_EQ(fractionOutward(PointCloud{written.points, -written.normals, {}, {}}), 1.0);
+  result = run(cli() + path("sphere.xyz") + " -o " + path("denoised.ply") + " --loss tukey --denoise");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  written = readPointCloud(path("denoised.ply"));
+  const Eigen::RowVector3d centre(0.5, 1.0, -2.0);
+  const double before = ((sphere_.points.rowwise() - centre).rowwise().norm().array() - 1.0).abs().mean();
+  const double after = ((written.points.rowwise() - centre).rowwise().norm().array() - 1.0).abs().mean();
+  EXPECT_LT(after, 0.7 * before);
+}
+
+TEST_F(NormalsCliTest, KeepUsesTheInputNormalsSigns) {
+  PointCloud inward;
+  inward.points = sphere_.points;
+  inward.normals = -sphere_.true_normals;
+  writePointCloud(inward, path("inward.ply"));
+  CommandResult result = run(cli() + path("inward.ply") + " -o " + path("kept.ply") + " --orient keep --method pca");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const PointCloud written = readPointCloud(path("kept.ply"));
+  EXPECT_EQ(fractionOutward(PointCloud{written.points, -written.normals, {}, {}}), 1.0);
+  result = run(cli() + path("sphere.xyz") + " -o " + path("kept2.ply") + " --orient keep");
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("the input has no normals"));
+}
+
+TEST_F(NormalsCliTest, BadInputsFailWithClearMessagesAndWriteNothing) {
+  writeText("few.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n");
+  CommandResult result = run(cli() + path("few.xyz") + " -o " + path("out.ply"));
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("5 points, fewer than k = 20"));
+  writeText("nan.xyz", "0 0 0\nnan nan nan\n");
+  result = run(cli() + path("nan.xyz") + " -o " + path("out.ply"));
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("nan.xyz"));
+  writeText("empty.xyz", "# nothing\n");
+  result = run(cli() + path("empty.xyz") + " -o " + path("out.ply"));
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("empty.xyz"));
+  result = run(cli() + path("sphere.xyz") + " -o " + path("out.ply") + " --loss bisquare");
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("unknown robust loss 'bisquare'; valid names: least-squares"));
+  result = run(cli() + path("sphere.xyz") + " -o " + path("out.ply") + " --orient viewpoint 1,2");
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("expected X,Y,Z"));
+  result = run(cli() + path("sphere.xyz") + " -o " + path("out.ply") + " --method svd");
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("valid names: pca, robust, lms"));
+  EXPECT_FALSE(fs::exists(path("out.ply")));
+}
+
+}  // namespace
+}  // namespace humanfit
