@@ -92,9 +92,6 @@ void validate(const Points& points, const NormalEstimationOptions& options) {
   if (!(options.inlier_threshold > 0.0)) {
     throw Error("normal estimation: inlier_threshold must be positive, got " + std::to_string(options.inlier_threshold));
   }
-  if (options.method == NormalMethod::Lms) {
-    throw Error("normal estimation: the lms method is not implemented yet; use pca or robust");
-  }
   if (points.rows() == 0) throw Error("normal estimation: the point cloud is empty");
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     if (!points.row(i).allFinite()) {

@@ -5,7 +5,10 @@
 // sharp features", section 4). Regions are found one after the other on the points not
 // yet claimed; the reference point (the origin of the local coordinates) takes the plane
 // of the region it lies closest to, so a point near a crease gets the normal of its own
-// side, not the average of both.
+// side, not the average of both. The forward search grows in batches (every point within
+// the threshold of the current fit joins, then the region is refitted) rather than one
+// point at a time as in the paper; regions smaller than max(4, #N/8) are not kept, and a
+// neighbourhood without any region falls back to the weighted PCA plane.
 
 #include <Eigen/Core>
 #include <random>
