@@ -4,6 +4,7 @@
 // xyz_io.cpp).
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <ostream>
 #include <string>
@@ -50,6 +51,15 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
 void writeObj(const MeshFileView& mesh, const MeshWriteOptions& options, std::ostream& stream);
 void writeOff(const MeshFileView& mesh, const MeshWriteOptions& options, std::ostream& stream);
 void writeXyz(const MeshFileView& mesh, const MeshWriteOptions& options, std::ostream& stream);
+
+// A colour channel read from a text format as 0..1 (`byte_range` false) or 0..255 (true),
+// as a byte: scaled, rounded and clamped to 0..255 (NaN becomes 0).
+inline unsigned char colorByteFromText(double value, bool byte_range) {
+  const double scaled = byte_range ? value : value * 255.0;
+  if (!(scaled > 0)) return 0;
+  if (scaled >= 255) return 255;
+  return static_cast<unsigned char>(std::lround(scaled));
+}
 
 // Appends rows to a #R by 3 row-major matrix, growing its storage geometrically (Eigen
 // reallocates in place where it can, so large matrices are not copied on growth).

@@ -8,19 +8,10 @@
 #include "humanfit/core/error.h"
 #include "mesh_formats.h"
 #include "text_parsing.h"
+#include "text_writing.h"
 
 namespace humanfit::detail {
 namespace {
-
-[[noreturn]] void failAtLine(const std::string& path, int line, const std::string& message) {
-  throw Error(path + ": line " + std::to_string(line) + ": " + message);
-}
-
-double parseNumberAt(const std::string& path, int line, std::string_view word) {
-  double value;
-  if (!parseDouble(word, value)) failAtLine(path, line, "cannot parse " + quoted(word) + " as a number");
-  return value;
-}
 
 // Resolves an OBJ index (1-based, or negative = relative to the `defined` items so far)
 // to a 0-based index. Positive indices are range-checked later, once all are defined.
@@ -48,13 +39,6 @@ struct LargestReference {
     if (candidate > index) *this = {candidate, candidate_line, candidate_face};
   }
 };
-
-unsigned char colorByte(double value, bool byte_range) {
-  const double scaled = byte_range ? value : value * 255.0;
-  if (!(scaled > 0)) return 0;
-  if (scaled >= 255) return 255;
-  return static_cast<unsigned char>(std::lround(scaled));
-}
 
 }  // namespace
 
@@ -188,7 +172,7 @@ MeshFileData readObj(const std::string& path, FileReader& file) {
     data.vertices.colors.resize(vertex_count, 3);
     for (int vertex = 0; vertex < vertex_count; ++vertex) {
       for (int channel = 0; channel < 3; ++channel) {
-        data.vertices.colors(vertex, channel) = colorByte(color_rows(vertex, channel), byte_range);
+        data.vertices.colors(vertex, channel) = colorByteFromText(color_rows(vertex, channel), byte_range);
       }
     }
   }
@@ -211,18 +195,9 @@ void writeObj(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
   const bool with_normals = options.write_normals && mesh.normals.rows() > 0;
   const bool with_colors = options.write_colors && mesh.colors.rows() > 0;
   std::string text = "# written by humanfit\n";
-  const auto flush = [&](bool always) {
-    if (always || text.size() > (1 << 20)) {
-      stream.write(text.data(), static_cast<std::streamsize>(text.size()));
-      text.clear();
-    }
-  };
   for (Eigen::Index row = 0; row < mesh.vertices.rows(); ++row) {
     text += 'v';
-    for (int axis = 0; axis < 3; ++axis) {
-      text += ' ';
-      appendNumber(text, mesh.vertices(row, axis));
-    }
+    appendRow(text, mesh.vertices, row, true);
     if (with_colors) {
       for (int channel = 0; channel < 3; ++channel) {
         text += ' ';
@@ -230,17 +205,14 @@ void writeObj(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
       }
     }
     text += '\n';
-    flush(false);
+    flushBuffer(stream, text, false);
   }
   if (with_normals) {
     for (Eigen::Index row = 0; row < mesh.normals.rows(); ++row) {
       text += "vn";
-      for (int axis = 0; axis < 3; ++axis) {
-        text += ' ';
-        appendNumber(text, mesh.normals(row, axis));
-      }
+      appendRow(text, mesh.normals, row, true);
       text += '\n';
-      flush(false);
+      flushBuffer(stream, text, false);
     }
   }
   for (Eigen::Index face = 0; face < mesh.faces.rows(); ++face) {
@@ -255,9 +227,9 @@ void writeObj(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
       }
     }
     text += '\n';
-    flush(false);
+    flushBuffer(stream, text, false);
   }
-  flush(true);
+  flushBuffer(stream, text, true);
 }
 
 }  // namespace humanfit::detail

@@ -9,15 +9,10 @@
 #include "humanfit/core/error.h"
 #include "mesh_formats.h"
 #include "text_parsing.h"
+#include "text_writing.h"
 
 namespace humanfit::detail {
 namespace {
-
-[[noreturn]] void fail(const std::string& path, const std::string& message) { throw Error(path + ": " + message); }
-
-[[noreturn]] void failAtLine(const std::string& path, int line, const std::string& message) {
-  throw Error(path + ": line " + std::to_string(line) + ": " + message);
-}
 
 // Reads the next line that is not blank once its '#' comment is removed.
 bool nextDataLine(FileReader& reader, std::string_view& line, std::vector<std::string_view>& words) {
@@ -39,7 +34,7 @@ struct OffHeader {
 OffHeader parseOffHeader(const std::string& path, FileReader& reader) {
   std::string_view line;
   std::vector<std::string_view> words;
-  if (!nextDataLine(reader, line, words)) fail(path, "the file is empty (expected an 'OFF' header)");
+  if (!nextDataLine(reader, line, words)) failInFile(path, "the file is empty (expected an 'OFF' header)");
   OffHeader header;
   const std::string_view keyword = words[0];
   if (keyword == "OFF") {
@@ -59,7 +54,7 @@ OffHeader parseOffHeader(const std::string& path, FileReader& reader) {
   if (words.size() >= 2 && words[1] == "BINARY") failAtLine(path, reader.lineNumber(), "binary OFF files are not supported");
   std::vector<std::string_view> counts(words.begin() + 1, words.end());
   if (counts.empty()) {
-    if (!nextDataLine(reader, line, words)) fail(path, "the file ended before the vertex and face counts");
+    if (!nextDataLine(reader, line, words)) failInFile(path, "the file ended before the vertex and face counts");
     counts = words;
   }
   long long edge_count = 0;
@@ -81,19 +76,6 @@ OffHeader parseOffHeader(const std::string& path, FileReader& reader) {
   return header;
 }
 
-double parseNumberAt(const std::string& path, int line, std::string_view word) {
-  double value;
-  if (!parseDouble(word, value)) failAtLine(path, line, "cannot parse " + quoted(word) + " as a number");
-  return value;
-}
-
-unsigned char colorByte(double value, bool byte_range) {
-  const double scaled = byte_range ? value : value * 255.0;
-  if (!(scaled > 0)) return 0;
-  if (scaled >= 255) return 255;
-  return static_cast<unsigned char>(std::lround(scaled));
-}
-
 }  // namespace
 
 MeshFileData readOff(const std::string& path, FileReader& reader) {
@@ -110,7 +92,8 @@ MeshFileData readOff(const std::string& path, FileReader& reader) {
   std::vector<double> color_values;  // 4 per vertex: r g b a (a = -1 when absent)
   for (Eigen::Index vertex = 0; vertex < vertex_count; ++vertex) {
     if (!nextDataLine(reader, line, words)) {
-      fail(path, "the file ended after " + std::to_string(vertex) + " of " + std::to_string(vertex_count) + " vertices");
+      failInFile(
+          path, "the file ended after " + std::to_string(vertex) + " of " + std::to_string(vertex_count) + " vertices");
     }
     const int line_number = reader.lineNumber();
     const bool count_ok = header.has_colors ? (words.size() == base_values + 3 || words.size() == base_values + 4)
@@ -138,7 +121,7 @@ MeshFileData readOff(const std::string& path, FileReader& reader) {
     vertices.colors.resize(vertex_count, 3);
     for (Eigen::Index vertex = 0; vertex < vertex_count; ++vertex) {
       for (int channel = 0; channel < 3; ++channel) {
-        vertices.colors(vertex, channel) = colorByte(color_values[4 * vertex + channel], byte_range);
+        vertices.colors(vertex, channel) = colorByteFromText(color_values[4 * vertex + channel], byte_range);
       }
     }
   }
@@ -148,7 +131,8 @@ MeshFileData readOff(const std::string& path, FileReader& reader) {
   triangles.reserve(static_cast<Eigen::Index>(std::min<std::uintmax_t>(header.face_count, reader.fileSize() / 8)));
   for (long long face = 0; face < header.face_count; ++face) {
     if (!nextDataLine(reader, line, words)) {
-      fail(path, "the file ended after " + std::to_string(face) + " of " + std::to_string(header.face_count) + " faces");
+      failInFile(
+          path, "the file ended after " + std::to_string(face) + " of " + std::to_string(header.face_count) + " faces");
     }
     const int line_number = reader.lineNumber();
     long long corner_count;
@@ -203,23 +187,9 @@ void writeOff(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
   text += ' ';
   appendInteger(text, mesh.faces.rows());
   text += " 0\n";
-  const auto flush = [&](bool always) {
-    if (always || text.size() > (1 << 20)) {
-      stream.write(text.data(), static_cast<std::streamsize>(text.size()));
-      text.clear();
-    }
-  };
   for (Eigen::Index row = 0; row < mesh.vertices.rows(); ++row) {
-    for (int axis = 0; axis < 3; ++axis) {
-      if (axis > 0) text += ' ';
-      appendNumber(text, mesh.vertices(row, axis));
-    }
-    if (with_normals) {
-      for (int axis = 0; axis < 3; ++axis) {
-        text += ' ';
-        appendNumber(text, mesh.normals(row, axis));
-      }
-    }
+    appendRow(text, mesh.vertices, row, false);
+    if (with_normals) appendRow(text, mesh.normals, row, true);
     if (with_colors) {
       for (int channel = 0; channel < 3; ++channel) {
         text += ' ';
@@ -228,18 +198,13 @@ void writeOff(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
       text += " 255";
     }
     text += '\n';
-    flush(false);
+    flushBuffer(stream, text, false);
   }
   for (Eigen::Index face = 0; face < mesh.faces.rows(); ++face) {
-    text += '3';
-    for (int corner = 0; corner < 3; ++corner) {
-      text += ' ';
-      appendInteger(text, mesh.faces(face, corner));
-    }
-    text += '\n';
-    flush(false);
+    appendTriangleLine(text, mesh.faces, face);
+    flushBuffer(stream, text, false);
   }
-  flush(true);
+  flushBuffer(stream, text, true);
 }
 
 }  // namespace humanfit::detail

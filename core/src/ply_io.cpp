@@ -13,6 +13,7 @@
 #include "humanfit/core/error.h"
 #include "mesh_formats.h"
 #include "text_parsing.h"
+#include "text_writing.h"
 
 namespace humanfit::detail {
 namespace {
@@ -105,12 +106,6 @@ struct PlyHeader {
   std::vector<PlyElement> elements;
 };
 
-[[noreturn]] void fail(const std::string& path, const std::string& message) { throw Error(path + ": " + message); }
-
-[[noreturn]] void failAtLine(const std::string& path, int line, const std::string& message) {
-  throw Error(path + ": line " + std::to_string(line) + ": " + message);
-}
-
 // "vertex 5", "face 17", "'edge' element 3".
 std::string recordName(const PlyElement& element, long long index) {
   if (element.name == "vertex" || element.name == "face") return element.name + " " + std::to_string(index);
@@ -130,7 +125,7 @@ PlyHeader parsePlyHeader(const std::string& path, FileReader& reader) {
   std::string_view line;
   std::vector<std::string_view> words;
   if (!reader.nextLine(line) || (splitWords(line, words), words.size() != 1 || words[0] != "ply")) {
-    fail(path, "not a PLY file: the first line is not 'ply'");
+    failInFile(path, "not a PLY file: the first line is not 'ply'");
   }
   PlyHeader header;
   bool has_format = false;
@@ -198,8 +193,8 @@ PlyHeader parsePlyHeader(const std::string& path, FileReader& reader) {
       failAtLine(path, line_number, "unknown PLY header keyword " + quoted(keyword));
     }
   }
-  if (!has_end) fail(path, "the PLY header has no 'end_header' line");
-  if (!has_format) fail(path, "the PLY header has no 'format' line");
+  if (!has_end) failInFile(path, "the PLY header has no 'end_header' line");
+  if (!has_format) failInFile(path, "the PLY header has no 'format' line");
   return header;
 }
 
@@ -257,9 +252,9 @@ class PlyBodyReader {
     }
     const std::size_t extra = file.skipToEnd();
     if (extra > 0) {
-      fail(path_, "has " + std::to_string(extra) +
-                      " bytes of data after the last element the header declares (does a count in the header not "
-                      "match the data?)");
+      failInFile(path_, "has " + std::to_string(extra) +
+                            " bytes of data after the last element the header declares (does a count in the header not "
+                            "match the data?)");
     }
   }
 
@@ -271,8 +266,9 @@ class PlyBodyReader {
       const ElementPlan& plan = plans_[element_index];
       for (long long row = 0; row < element.count; ++row) {
         if (!nextDataLine(file, line)) {
-          fail(path_, "the file ended after " + std::to_string(row) + " of " + recordCount(element, element.count) +
-                          " (line " + std::to_string(file.lineNumber()) + ")");
+          failInFile(path_, "the file ended after " + std::to_string(row) + " of " +
+                                recordCount(element, element.count) + " (line " + std::to_string(file.lineNumber()) +
+                                ")");
         }
         const int line_number = file.lineNumber();
         splitWords(line, words);
@@ -322,20 +318,20 @@ class PlyBodyReader {
     const PlyElement* vertex_element = nullptr;
     for (const PlyElement& element : header_.elements) {
       if (element.name == "vertex") {
-        if (vertex_element) fail(path_, "the PLY header declares two 'vertex' elements");
+        if (vertex_element) failInFile(path_, "the PLY header declares two 'vertex' elements");
         vertex_element = &element;
       }
     }
-    if (!vertex_element) fail(path_, "the PLY header has no 'vertex' element");
+    if (!vertex_element) failInFile(path_, "the PLY header has no 'vertex' element");
     if (vertex_element->count > std::numeric_limits<int>::max()) {
-      fail(path_, "has " + std::to_string(vertex_element->count) + " vertices, more than humanfit supports");
+      failInFile(path_, "has " + std::to_string(vertex_element->count) + " vertices, more than humanfit supports");
     }
     vertex_count_ = vertex_element->count;
     // A corrupt count must not make us allocate far more than the file can hold; every
     // vertex takes at least 6 bytes ("0 0 0\n"; 3 one-byte values in binary).
     if (vertex_count_ > (1 << 20) && static_cast<std::uintmax_t>(vertex_count_) > file_size_ / 3) {
-      fail(path_, "the header declares " + std::to_string(vertex_count_) + " vertices but the file has only " +
-                      std::to_string(file_size_) + " bytes (is it truncated, or the count wrong?)");
+      failInFile(path_, "the header declares " + std::to_string(vertex_count_) + " vertices but the file has only " +
+                            std::to_string(file_size_) + " bytes (is it truncated, or the count wrong?)");
     }
     bool has_face_element = false;
     for (const PlyElement& element : header_.elements) {
@@ -352,12 +348,12 @@ class PlyBodyReader {
         for (std::size_t index = 0; index < element.properties.size(); ++index) {
           const PlyProperty& property = element.properties[index];
           if (property.name == "vertex_indices" || property.name == "vertex_index") {
-            if (!property.is_list) fail(path_, "the 'face' property '" + property.name + "' is not a list");
+            if (!property.is_list) failInFile(path_, "the 'face' property '" + property.name + "' is not a list");
             plan.face_index_property = static_cast<int>(index);
           }
         }
         if (plan.face_index_property < 0) {
-          if (element.count > 0) fail(path_, "the 'face' element has no 'vertex_indices' list property");
+          if (element.count > 0) failInFile(path_, "the 'face' element has no 'vertex_indices' list property");
           plan.kind = ElementPlan::Kind::Skipped;
         }
         // at least 4 bytes per face (a count and 3 one-byte indices)
@@ -376,21 +372,23 @@ class PlyBodyReader {
       const PlyProperty& property = element.properties[index];
       for (int name = 0; name < 9; ++name) {
         if (property.name == kNames[name]) {
-          if (property.is_list) fail(path_, "the vertex property '" + property.name + "' is a list");
+          if (property.is_list) failInFile(path_, "the vertex property '" + property.name + "' is a list");
           present[name] = static_cast<int>(index);
         }
       }
     }
     for (int name = 0; name < 3; ++name) {
-      if (present[name] < 0) fail(path_, "the 'vertex' element has no '" + std::string(kNames[name]) + "' property");
+      if (present[name] < 0) {
+        failInFile(path_, "the 'vertex' element has no '" + std::string(kNames[name]) + "' property");
+      }
     }
     const bool has_normals = present[3] >= 0 || present[4] >= 0 || present[5] >= 0;
     const bool has_colors = present[6] >= 0 || present[7] >= 0 || present[8] >= 0;
     if (has_normals && (present[3] < 0 || present[4] < 0 || present[5] < 0)) {
-      fail(path_, "the 'vertex' element has some but not all of the normal properties nx, ny, nz");
+      failInFile(path_, "the 'vertex' element has some but not all of the normal properties nx, ny, nz");
     }
     if (has_colors && (present[6] < 0 || present[7] < 0 || present[8] < 0)) {
-      fail(path_, "the 'vertex' element has some but not all of the colour properties red, green, blue");
+      failInFile(path_, "the 'vertex' element has some but not all of the colour properties red, green, blue");
     }
     const Eigen::Index rows = static_cast<Eigen::Index>(element.count);
     PointCloud& cloud = data_.vertices;
@@ -469,7 +467,7 @@ class PlyBodyReader {
         if (file.request(count_size) < count_size) failTruncated(element, row);
         const double list_length = decodeValue(file.data(), property.count_type, swap);
         file.consume(count_size);
-        if (list_length < 0) fail(path_, recordName(element, row) + " has a negative list length");
+        if (list_length < 0) failInFile(path_, recordName(element, row) + " has a negative list length");
         const bool is_face_indices =
             plan.kind == ElementPlan::Kind::Face && static_cast<int>(property_index) == plan.face_index_property;
         const std::size_t item_size = plyTypeSize(property.type);
@@ -520,8 +518,8 @@ class PlyBodyReader {
   }
 
   [[noreturn]] void failTruncated(const PlyElement& element, long long complete_records) const {
-    fail(path_, "the binary data ended after " + std::to_string(complete_records) + " of " +
-                    recordCount(element, element.count) + " (the file is truncated)");
+    failInFile(path_, "the binary data ended after " + std::to_string(complete_records) + " of " +
+                          recordCount(element, element.count) + " (the file is truncated)");
   }
 
   double parseAsciiValue(const std::vector<std::string_view>& words, std::size_t& word, const PlyProperty& property,
@@ -561,8 +559,8 @@ class PlyBodyReader {
   unsigned char colorByte(double value, PlyType type, long long row, const char* channel) const {
     if (isIntegerType(type)) {
       if (value < 0 || value > 255) {
-        fail(path_, "vertex " + std::to_string(row) + " has " + channel + " = " +
-                        std::to_string(static_cast<long long>(value)) + ", outside 0..255");
+        failInFile(path_, "vertex " + std::to_string(row) + " has " + channel + " = " +
+                              std::to_string(static_cast<long long>(value)) + ", outside 0..255");
       }
       return static_cast<unsigned char>(value);
     }
@@ -574,16 +572,17 @@ class PlyBodyReader {
   // Adds a vertex index to the current face, checking its range.
   void addCorner(double index, long long face) {
     if (index < 0 || index >= static_cast<double>(vertex_count_)) {
-      fail(path_, "face " + std::to_string(face) + " refers to vertex " + std::to_string(static_cast<long long>(index)) +
-                      " but there are " + std::to_string(vertex_count_) + " vertices");
+      failInFile(path_, "face " + std::to_string(face) + " refers to vertex " +
+                            std::to_string(static_cast<long long>(index)) + " but there are " +
+                            std::to_string(vertex_count_) + " vertices");
     }
     polygon_.push_back(static_cast<int>(index));
   }
 
   void addPolygon(long long face) {
     if (polygon_.size() < 3) {
-      fail(path_, "face " + std::to_string(face) + " has " + std::to_string(polygon_.size()) +
-                      " vertices; a face needs at least 3");
+      failInFile(path_, "face " + std::to_string(face) + " has " + std::to_string(polygon_.size()) +
+                            " vertices; a face needs at least 3");
     }
     triangles_.addPolygon(polygon_.data(), polygon_.size());
   }
@@ -671,7 +670,6 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
   header += "end_header\n";
   stream.write(header.data(), static_cast<std::streamsize>(header.size()));
 
-  constexpr std::size_t kFlushSize = 1 << 20;
   if (options.ply_encoding == PlyEncoding::Ascii) {
     std::string text;
     const auto appendValue = [&](double value, const char* what, Eigen::Index row) {
@@ -703,24 +701,13 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
         appendValue(values(row), "a scalar", row);
       }
       text += '\n';
-      if (text.size() > kFlushSize) {
-        stream.write(text.data(), static_cast<std::streamsize>(text.size()));
-        text.clear();
-      }
+      flushBuffer(stream, text, false);
     }
     for (Eigen::Index face = 0; face < mesh.faces.rows(); ++face) {
-      text += '3';
-      for (int corner = 0; corner < 3; ++corner) {
-        text += ' ';
-        appendInteger(text, mesh.faces(face, corner));
-      }
-      text += '\n';
-      if (text.size() > kFlushSize) {
-        stream.write(text.data(), static_cast<std::streamsize>(text.size()));
-        text.clear();
-      }
+      appendTriangleLine(text, mesh.faces, face);
+      flushBuffer(stream, text, false);
     }
-    stream.write(text.data(), static_cast<std::streamsize>(text.size()));
+    flushBuffer(stream, text, true);
     return;
   }
 
@@ -733,12 +720,6 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
       writer.put(checkedFloat(value, what, row));
     }
   };
-  const auto flush = [&](bool always) {
-    if (always || writer.buffer().size() > kFlushSize) {
-      stream.write(writer.buffer().data(), static_cast<std::streamsize>(writer.buffer().size()));
-      writer.buffer().clear();
-    }
-  };
   for (Eigen::Index row = 0; row < rows; ++row) {
     for (int axis = 0; axis < 3; ++axis) putValue(mesh.vertices(row, axis), "a coordinate", row);
     if (with_normals) {
@@ -748,14 +729,14 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
       for (int channel = 0; channel < 3; ++channel) writer.put(mesh.colors(row, channel));
     }
     for (const auto& [name, values] : mesh.scalars) putValue(values(row), "a scalar", row);
-    flush(false);
+    flushBuffer(stream, writer.buffer(), false);
   }
   for (Eigen::Index face = 0; face < mesh.faces.rows(); ++face) {
     writer.put(static_cast<std::uint8_t>(3));
     for (int corner = 0; corner < 3; ++corner) writer.put(static_cast<std::int32_t>(mesh.faces(face, corner)));
-    flush(false);
+    flushBuffer(stream, writer.buffer(), false);
   }
-  flush(true);
+  flushBuffer(stream, writer.buffer(), true);
 }
 
 }  // namespace humanfit::detail

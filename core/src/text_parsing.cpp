@@ -62,6 +62,18 @@ bool parseInteger(std::string_view word, long long& value) {
   return result.ec == std::errc() && result.ptr == end;
 }
 
+void failInFile(const std::string& path, const std::string& message) { throw Error(path + ": " + message); }
+
+void failAtLine(const std::string& path, int line, const std::string& message) {
+  throw Error(path + ": line " + std::to_string(line) + ": " + message);
+}
+
+double parseNumberAt(const std::string& path, int line, std::string_view word) {
+  double value;
+  if (!parseDouble(word, value)) failAtLine(path, line, "cannot parse " + quoted(word) + " as a number");
+  return value;
+}
+
 void appendNumber(std::string& text, double value) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);

@@ -1,6 +1,7 @@
 #pragma once
 // Internal helpers of the mesh readers and writers: word splitting, strict number parsing
-// (std::from_chars) and shortest round-trip number formatting (std::to_chars).
+// (std::from_chars), the errors readers throw, and shortest round-trip number formatting
+// (std::to_chars).
 
 #include <string>
 #include <string_view>
@@ -25,6 +26,14 @@ bool isBlank(std::string_view line);
 // "nan" and "inf" parse (callers check finiteness where it matters).
 bool parseDouble(std::string_view word, double& value);
 bool parseInteger(std::string_view word, long long& value);
+
+// Throw humanfit::Error "<path>: <message>" and "<path>: line <line>: <message>".
+[[noreturn]] void failInFile(const std::string& path, const std::string& message);
+[[noreturn]] void failAtLine(const std::string& path, int line, const std::string& message);
+
+// parseDouble() of `word`, found on line `line` of `path`; throws
+// "<path>: line <line>: cannot parse '<word>' as a number" when it is not one.
+double parseNumberAt(const std::string& path, int line, std::string_view word);
 
 // Appends the shortest decimal text that reads back as exactly `value`.
 void appendNumber(std::string& text, double value);

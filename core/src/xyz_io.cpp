@@ -5,16 +5,9 @@
 #include "humanfit/core/error.h"
 #include "mesh_formats.h"
 #include "text_parsing.h"
+#include "text_writing.h"
 
 namespace humanfit::detail {
-namespace {
-
-[[noreturn]] void failAtLine(const std::string& path, int line, const std::string& message) {
-  throw Error(path + ": line " + std::to_string(line) + ": " + message);
-}
-
-}  // namespace
-
 MeshFileData readXyz(const std::string& path, FileReader& file) {
   std::string_view line;
   std::vector<std::string_view> words;
@@ -40,11 +33,7 @@ MeshFileData readXyz(const std::string& path, FileReader& file) {
                      std::to_string(first_point_line) + ", found " + std::to_string(words.size()));
     }
     for (std::size_t index = 0; index < values_per_line; ++index) {
-      double value;
-      if (!parseDouble(words[index], value)) {
-        failAtLine(path, line_number, "cannot parse " + quoted(words[index]) + " as a number");
-      }
-      values[index] = value;
+      values[index] = parseNumberAt(path, line_number, words[index]);
     }
     positions.append(values[0], values[1], values[2]);
     if (values_per_line == 6) normals.append(values[3], values[4], values[5]);
@@ -59,23 +48,12 @@ void writeXyz(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
   const bool with_normals = options.write_normals && mesh.normals.rows() > 0;
   std::string text;
   for (Eigen::Index row = 0; row < mesh.vertices.rows(); ++row) {
-    for (int axis = 0; axis < 3; ++axis) {
-      if (axis > 0) text += ' ';
-      appendNumber(text, mesh.vertices(row, axis));
-    }
-    if (with_normals) {
-      for (int axis = 0; axis < 3; ++axis) {
-        text += ' ';
-        appendNumber(text, mesh.normals(row, axis));
-      }
-    }
+    appendRow(text, mesh.vertices, row, false);
+    if (with_normals) appendRow(text, mesh.normals, row, true);
     text += '\n';
-    if (text.size() > (1 << 20)) {
-      stream.write(text.data(), static_cast<std::streamsize>(text.size()));
-      text.clear();
-    }
+    flushBuffer(stream, text, false);
   }
-  stream.write(text.data(), static_cast<std::streamsize>(text.size()));
+  flushBuffer(stream, text, true);
 }
 
 }  // namespace humanfit::detail

@@ -1,0 +1,24 @@
+#pragma once
+// Internal helpers of the text mesh writers (OBJ, OFF, XYZ, ASCII PLY): rows of numbers,
+// triangle lines, and output in blocks so that a large file is never built in memory whole.
+
+#include <ostream>
+#include <string>
+
+#include "humanfit/core/mesh.h"
+
+namespace humanfit::detail {
+
+// Appends the 3 values of row `row` of `matrix` (#R by 3), shortest round-trip, separated
+// by spaces, with a space before the first one too when `leading_space`.
+void appendRow(std::string& text, const Points& matrix, Eigen::Index row, bool leading_space);
+
+// Appends "3 a b c\n" for row `face` of `faces` (#F by 3, 0-based indices), a face line of
+// OFF and ASCII PLY.
+void appendTriangleLine(std::string& text, const Triangles& faces, Eigen::Index face);
+
+// Writes `buffer` to `stream` and clears it when it holds more than 1 MiB, or whenever
+// `always` (at the end of the file). Text and binary bodies alike.
+void flushBuffer(std::ostream& stream, std::string& buffer, bool always);
+
+}  // namespace humanfit::detail
