@@ -12,9 +12,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +26,7 @@
 #include "humanfit/bodymodel/body_model.h"
 #include "humanfit/bodymodel/makehuman_model.h"
 #include "humanfit/core/error.h"
+#include "test_support/temporary_directory.h"
 
 namespace humanfit {
 namespace {
@@ -205,9 +207,8 @@ TEST_F(MakeHumanModelTest, SkinningWeightsAndMirrorAreComplete) {
 }
 
 TEST_F(MakeHumanModelTest, ReportIsWrittenAsJson) {
-  const std::string folder = (std::filesystem::temp_directory_path() / "humanfit_makehuman_report_test").string();
-  std::filesystem::create_directories(folder);
-  const std::string path = folder + "/report.json";
+  const testing::TemporaryDirectory folder("humanfit_makehuman_report_test");
+  const std::string path = folder.file("report.json");
   writeMakeHumanReport(report(), path);
   std::ifstream stream(path);
   const nlohmann::json json = nlohmann::json::parse(stream);
@@ -218,11 +219,8 @@ TEST_F(MakeHumanModelTest, ReportIsWrittenAsJson) {
   ASSERT_EQ(json.at("joint_errors").size(), 52u);
   EXPECT_EQ(json.at("joint_errors")[0].at("joint").get<std::string>(), "pelvis");
   EXPECT_DOUBLE_EQ(json.at("mean_joint_error_metres").get<double>(), report().mean_joint_error);
-  int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) files += entry.is_regular_file();
-  EXPECT_EQ(files, 1);  // no temporary left behind
+  EXPECT_EQ(folder.fileNames(), std::vector<std::string>{"report.json"});  // no temporary left behind
   EXPECT_THAT(report().summary(), HasSubstr("calf_l"));
-  std::filesystem::remove_all(folder);
 }
 
 // Without building the model: the asset readers and the sampler.
@@ -295,7 +293,8 @@ TEST(MakeHumanAssets, MissingAssetsFolderIsNamed) {
 }
 
 TEST(MakeHumanAssets, MalformedTargetLineNamesFileAndLine) {
-  const std::string path = (std::filesystem::temp_directory_path() / "humanfit_malformed.target.gz").string();
+  const testing::TemporaryDirectory folder("humanfit_makehuman_target_test");
+  const std::string path = folder.file("malformed.target.gz");
   gzFile file = gzopen(path.c_str(), "wb");
   ASSERT_NE(file, nullptr);
   const std::string content = "12 .1 0 -.2\n13 0.5 x 0\n";
@@ -320,7 +319,6 @@ TEST(MakeHumanAssets, MalformedTargetLineNamesFileAndLine) {
   EXPECT_NEAR(target.offsets[2], -0.02, 1e-7);
   EXPECT_NEAR(target.offsets[3], 0.015, 1e-7);
   EXPECT_NEAR(target.offsets[4], 0.2, 1e-7);
-  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -16,41 +16,16 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/npz.h"
+#include "test_support/error_message.h"
+#include "test_support/temporary_directory.h"
 
 namespace humanfit {
 namespace {
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
-
-class TemporaryFolder {
- public:
-  TemporaryFolder() {
-    std::random_device device;
-    path_ = fs::temp_directory_path() / ("humanfit_model_io_test_" + std::to_string(device()));
-    fs::create_directories(path_);
-  }
-  ~TemporaryFolder() { fs::remove_all(path_); }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> listing() const {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(path_)) names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string errorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no error";
-}
+using testing::errorMessage;
+using testing::TemporaryDirectory;
 
 // A random but valid model: `parents` fixes the joint count, rows of the weights and
 // the regressor are random non-negative and sum to one, with some exact zeros.
@@ -113,26 +88,26 @@ void expectIdentical(const BodyModel& expected, const BodyModel& actual) {
 // Saves `model`, lets `edit` change the file's arrays, writes them back and returns the
 // message of loading the result.
 std::string loadErrorAfterEdit(const BodyModel& model, const std::function<void(std::map<std::string, NpyArray>&)>& edit) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("model.npz");
   saveBodyModel(model, path);
   auto arrays = readNpz(path);
   edit(arrays);
   writeNpz(path, arrays);
-  return errorOf([&] { loadBodyModel(path); });
+  return errorMessage([&] { loadBodyModel(path); });
 }
 
 // Validation message of `model` after `edit`.
 std::string validationErrorAfter(std::function<void(BodyModel&)> edit) {
   BodyModel model = randomModel(kFourJoints);
   edit(model);
-  return errorOf([&] { validateBodyModel(model, "test model"); });
+  return errorMessage([&] { validateBodyModel(model, "test model"); });
 }
 
 // ---- round trips ---------------------------------------------------------------------
 
 TEST(ModelIo, SaveThenLoadIsExact) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const BodyModel model = randomModel(kFourJoints);
   ASSERT_NO_THROW(validateBodyModel(model));
   const std::string path = folder.file("model.npz");
@@ -140,11 +115,11 @@ TEST(ModelIo, SaveThenLoadIsExact) {
   const BodyModel loaded = loadBodyModel(path);
   expectIdentical(model, loaded);
   EXPECT_TRUE(loaded.hasPoseBlendShapes());
-  EXPECT_EQ(folder.listing(), std::vector<std::string>{"model.npz"});
+  EXPECT_EQ(folder.fileNames(), std::vector<std::string>{"model.npz"});
 }
 
 TEST(ModelIo, SavedFileHasTheDocumentedLayout) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const BodyModel model = randomModel(kFourJoints, 50, 3, /*pose_blend_shapes=*/false);
   const std::string path = folder.file("model.npz");
   saveBodyModel(model, path);
@@ -171,7 +146,7 @@ TEST(ModelIo, SavedFileHasTheDocumentedLayout) {
 // The SMPL family's dtypes: float32 arrays, uint32 faces, a uint32 kintree_table whose
 // root parent is 4294967295, and no humanfit extras.
 TEST(ModelIo, LoadsFloat32FilesWithUint32RootParent) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const BodyModel model = randomModel(kFourJoints);
   const std::string path = folder.file("smpl_style.npz");
   saveBodyModel(model, path);
@@ -203,7 +178,7 @@ TEST(ModelIo, LoadsFloat32FilesWithUint32RootParent) {
 
 TEST(ModelIo, KintreeIdsMapToColumnsAsInSmpl) {
   const BodyModel model = randomModel(kFourJoints);
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("ids.npz");
   saveBodyModel(model, path);
   auto arrays = readNpz(path);
@@ -214,14 +189,14 @@ TEST(ModelIo, KintreeIdsMapToColumnsAsInSmpl) {
 
   arrays.at("kintree_table").numbers = {-1, 10, 11, 11, 10, 11, 11, 13};
   writeNpz(path, arrays);
-  EXPECT_THAT(errorOf([&] { loadBodyModel(path); }),
+  EXPECT_THAT(errorMessage([&] { loadBodyModel(path); }),
               HasSubstr("'kintree_table' row 1 lists joint id 11 twice (columns 1 and 2)"));
 }
 
 TEST(ModelIo, StandardSmplJointNamesWhenTheTreeMatches) {
   const std::vector<int> smpl_parents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
                                          9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("smpl.npz");
   saveBodyModel(randomModel(smpl_parents, 60, 2, false), path);
   auto arrays = readNpz(path);
@@ -246,7 +221,7 @@ TEST(ModelIo, StandardSmplJointNamesWhenTheTreeMatches) {
 }
 
 TEST(ModelIo, ZeroShapeComponentsAndUnknownKeys) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("noshape.npz");
   BodyModel model = randomModel(kFourJoints, 20, 0, true);
   saveBodyModel(model, path);
@@ -270,7 +245,7 @@ TEST(ModelIo, TemplateMeshJointIndexAndDefaultPath) {
   EXPECT_EQ(mesh.faces, model.faces);
   EXPECT_FALSE(mesh.hasNormals());
   EXPECT_EQ(model.jointIndex("joint_3"), 3);
-  EXPECT_THAT(errorOf([&] { model.jointIndex("elbow"); }),
+  EXPECT_THAT(errorMessage([&] { model.jointIndex("elbow"); }),
               HasSubstr("no joint named 'elbow'; the model's joints are: joint_0, th\xc3\xafgh_l, joint_2, joint_3"));
 
   // Restore the caller's HUMANFIT_MODEL afterwards: other tests in this process may use it.
@@ -371,23 +346,23 @@ TEST(ModelIoErrors, FaceOutOfRange) {
 }
 
 TEST(ModelIoErrors, SaveToAnUnwritableFolderLeavesNothing) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   {
     std::ofstream(folder.file("not_a_folder")) << "x";
   }
   const std::string path = folder.file("not_a_folder") + "/model.npz";
-  EXPECT_THAT(errorOf([&] { saveBodyModel(randomModel(kFourJoints), path); }), HasSubstr(path));
-  EXPECT_EQ(folder.listing(), std::vector<std::string>{"not_a_folder"});
+  EXPECT_THAT(errorMessage([&] { saveBodyModel(randomModel(kFourJoints), path); }), HasSubstr(path));
+  EXPECT_EQ(folder.fileNames(), std::vector<std::string>{"not_a_folder"});
 }
 
 TEST(ModelIoErrors, InvalidModelIsNotSaved) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   BodyModel model = randomModel(kFourJoints);
   model.parents[3] = 3;
   const std::string path = folder.file("model.npz");
-  EXPECT_THAT(errorOf([&] { saveBodyModel(model, path); }),
+  EXPECT_THAT(errorMessage([&] { saveBodyModel(model, path); }),
               HasSubstr("cannot save " + path + ": the model is invalid: parent of joint 3 is 3"));
-  EXPECT_TRUE(folder.listing().empty());
+  EXPECT_TRUE(folder.fileNames().empty());
 }
 
 // ---- validation ----------------------------------------------------------------------

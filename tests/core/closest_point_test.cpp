@@ -12,19 +12,15 @@
 #include <utility>
 #include <vector>
 
+#include "test_support/error_message.h"
+#include "test_support/random_points.h"
+
 namespace humanfit {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string errorMessage(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no humanfit::Error thrown";
-}
+using testing::errorMessage;
+using testing::randomPoints;
 
 // A latitude-longitude sphere of the given radius whose vertex radii are scaled by a
 // random factor in [1 - noise, 1 + noise]; 2 * segments * (rings - 1) triangles.
@@ -59,16 +55,6 @@ TriangleMesh noisySphere(int rings, int segments, double radius, double noise, u
   mesh.faces.resize(static_cast<int>(faces.size()), 3);
   for (size_t f = 0; f < faces.size(); ++f) mesh.faces.row(f) = faces[f].transpose();
   return mesh;
-}
-
-Points randomPoints(int count, unsigned seed, double half_width) {
-  std::mt19937 generator(seed);
-  std::uniform_real_distribution<double> uniform(-half_width, half_width);
-  Points points(count, 3);
-  for (int i = 0; i < count; ++i) {
-    for (int j = 0; j < 3; ++j) points(i, j) = uniform(generator);
-  }
-  return points;
 }
 
 Eigen::Vector3d corner(const TriangleMesh& mesh, int face, int corner_index) {

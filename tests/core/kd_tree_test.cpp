@@ -14,20 +14,15 @@
 #include <utility>
 #include <vector>
 
+#include "test_support/error_message.h"
+#include "test_support/random_points.h"
+
 namespace humanfit {
 namespace {
 
 using ::testing::HasSubstr;
-
-Points randomPoints(int count, unsigned seed, double half_width = 1.0) {
-  std::mt19937 generator(seed);
-  std::uniform_real_distribution<double> uniform(-half_width, half_width);
-  Points points(count, 3);
-  for (int i = 0; i < count; ++i) {
-    for (int j = 0; j < 3; ++j) points(i, j) = uniform(generator);
-  }
-  return points;
-}
+using testing::errorMessage;
+using testing::randomPoints;
 
 // Squared distance summed in the same order as nanoflann's L2 metric.
 double squaredDistance(const Points& points, int i, const Eigen::Vector3d& q) {
@@ -43,15 +38,6 @@ std::vector<std::pair<double, int>> bruteForceSorted(const Points& points, const
   for (int i = 0; i < points.rows(); ++i) sorted.emplace_back(squaredDistance(points, i, q), i);
   std::sort(sorted.begin(), sorted.end());
   return sorted;
-}
-
-std::string errorMessage(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no humanfit::Error thrown";
 }
 
 TEST(KdTree, NearestMatchesBruteForce) {

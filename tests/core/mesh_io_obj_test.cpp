@@ -14,17 +14,17 @@ using ::testing::HasSubstr;
 using testing::errorMessage;
 using testing::sampleMesh;
 using testing::TemporaryDirectory;
-using testing::writeTextFile;
+using testing::writeFileBytes;
 
 TriangleMesh readObjText(const TemporaryDirectory& folder, const std::string& text) {
   const std::string path = folder.file("mesh.obj");
-  writeTextFile(path, text);
+  writeFileBytes(path, text);
   return readMesh(path);
 }
 
 std::string readObjError(const TemporaryDirectory& folder, const std::string& text) {
   const std::string path = folder.file("bad.obj");
-  writeTextFile(path, text);
+  writeFileBytes(path, text);
   return errorMessage([&] { readMesh(path); });
 }
 

@@ -13,18 +13,18 @@ using ::testing::HasSubstr;
 using testing::errorMessage;
 using testing::sampleMesh;
 using testing::TemporaryDirectory;
-using testing::writeTextFile;
+using testing::writeFileBytes;
 
 std::string readError(const TemporaryDirectory& folder, const std::string& name, const std::string& text) {
   const std::string path = folder.file(name);
-  writeTextFile(path, text);
+  writeFileBytes(path, text);
   return errorMessage([&] { readPointCloud(path); });
 }
 
 TEST(OffRead, CommentsPolygonsAndFaceColours) {
   TemporaryDirectory folder;
   const std::string path = folder.file("square.off");
-  writeTextFile(path,
+  writeFileBytes(path,
                 "OFF\n"
                 "# a square and a triangle\n"
                 "5 2 0\n"
@@ -49,13 +49,13 @@ TEST(OffRead, CommentsPolygonsAndFaceColours) {
 TEST(OffRead, CountsOnTheHeaderLineAndColourVariants) {
   TemporaryDirectory folder;
   const std::string path = folder.file("colours.off");
-  writeTextFile(path, "COFF 3 1 0\n0 0 0 255 0 10 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n");
+  writeFileBytes(path, "COFF 3 1 0\n0 0 0 255 0 10 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n");
   const TriangleMesh bytes = readMesh(path);
   ASSERT_TRUE(bytes.hasColors());
   EXPECT_EQ(bytes.colors.row(0).cast<int>(), Eigen::RowVector3i(255, 0, 10));
-  writeTextFile(path, "COFF\n3 1 0\n0 0 0 1 0 0.5\n1 0 0 0 1 0\n0 1 0 0 0 1\n3 0 1 2\n");
+  writeFileBytes(path, "COFF\n3 1 0\n0 0 0 1 0 0.5\n1 0 0 0 1 0\n0 1 0 0 0 1\n3 0 1 2\n");
   EXPECT_EQ(readMesh(path).colors.row(0).cast<int>(), Eigen::RowVector3i(255, 0, 128));
-  writeTextFile(path, "NOFF\n3 1\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0.6 0.8 0\n3 0 1 2\n");
+  writeFileBytes(path, "NOFF\n3 1\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0.6 0.8 0\n3 0 1 2\n");
   const TriangleMesh normals = readMesh(path);
   ASSERT_TRUE(normals.hasNormals());
   EXPECT_EQ(normals.normals.row(2), Eigen::RowVector3d(0.6, 0.8, 0));
@@ -66,7 +66,7 @@ TEST(OffRoundTrip, KeepsDoublesExactlyWithNormalsAndColours) {
   const TriangleMesh mesh = sampleMesh();
   const std::string path = folder.file("mesh.off");
   writeMesh(mesh, path);
-  EXPECT_EQ(testing::readTextFile(path).substr(0, 6), "CNOFF\n");
+  EXPECT_EQ(testing::readFileBytes(path).substr(0, 6), "CNOFF\n");
   const TriangleMesh read = readMesh(path);
   EXPECT_EQ(read.vertices, mesh.vertices);
   EXPECT_EQ(read.normals, mesh.normals);
@@ -77,7 +77,7 @@ TEST(OffRoundTrip, KeepsDoublesExactlyWithNormalsAndColours) {
   plain.normals.resize(0, 3);
   plain.colors.resize(0, 3);
   writeMesh(plain, path);
-  EXPECT_EQ(testing::readTextFile(path).substr(0, 4), "OFF\n");
+  EXPECT_EQ(testing::readFileBytes(path).substr(0, 4), "OFF\n");
   EXPECT_EQ(readMesh(path).vertices, mesh.vertices);
 
   PointCloud cloud;
@@ -120,14 +120,14 @@ TEST(OffReadErrors, HeaderCountsAndIndices) {
 TEST(XyzRead, WithAndWithoutNormals) {
   TemporaryDirectory folder;
   const std::string path = folder.file("points.xyz");
-  writeTextFile(path, "# scanner export\n0 0 0\n\n1 2 3   # a comment\n-1.5e-3\t4 5\n");
+  writeFileBytes(path, "# scanner export\n0 0 0\n\n1 2 3   # a comment\n-1.5e-3\t4 5\n");
   const PointCloud plain = readPointCloud(path);
   ASSERT_EQ(plain.numPoints(), 3);
   EXPECT_EQ(plain.points.row(2), Eigen::RowVector3d(-1.5e-3, 4, 5));
   EXPECT_FALSE(plain.hasNormals());
   EXPECT_FALSE(fileHasFaces(path));
 
-  writeTextFile(path, "0 0 0 0 0 1\r\n1 2 3 0 1 0\r\n");
+  writeFileBytes(path, "0 0 0 0 0 1\r\n1 2 3 0 1 0\r\n");
   const PointCloud with_normals = readPointCloud(path);
   ASSERT_TRUE(with_normals.hasNormals());
   EXPECT_EQ(with_normals.normals.row(1), Eigen::RowVector3d(0, 1, 0));

@@ -19,7 +19,7 @@ using testing::errorMessage;
 using testing::roundedToFloat;
 using testing::sampleMesh;
 using testing::TemporaryDirectory;
-using testing::writeTextFile;
+using testing::writeFileBytes;
 
 struct PlyCase {
   PlyEncoding encoding;
@@ -109,7 +109,7 @@ TEST(PlyWrite, DefaultIsBinaryLittleEndianFloat) {
   TemporaryDirectory folder;
   const std::string path = folder.file("mesh.ply");
   writeMesh(sampleMesh(), path);
-  const std::string text = testing::readTextFile(path);
+  const std::string text = testing::readFileBytes(path);
   EXPECT_THAT(text, HasSubstr("format binary_little_endian 1.0\n"));
   EXPECT_THAT(text, HasSubstr("property float x\n"));
   EXPECT_THAT(text, HasSubstr("property uchar red\n"));
@@ -135,7 +135,7 @@ TEST(PlyWrite, CanLeaveOutNormalsAndColours) {
 TEST(PlyRead, AsciiWithCommentsPolygonsFloatColoursAndSkippedElements) {
   TemporaryDirectory folder;
   const std::string path = folder.file("hand.ply");
-  writeTextFile(path,
+  writeFileBytes(path,
                 "ply\r\n"
                 "format ascii 1.0\r\n"
                 "comment made by hand\r\n"
@@ -231,7 +231,7 @@ TEST(PlyRead, BinaryOfAnyTypeInBothByteOrders) {
     SCOPED_TRACE(big_endian ? "big endian" : "little endian");
     TemporaryDirectory folder;
     const std::string path = folder.file("typed.PLY");
-    writeTextFile(path, handMadeBinaryPly(big_endian));
+    writeFileBytes(path, handMadeBinaryPly(big_endian));
     const PointCloud cloud = readPointCloud(path);
     ASSERT_EQ(cloud.numPoints(), 4);
     EXPECT_EQ(cloud.points.row(3), Eigen::RowVector3d(0.1 * 3, -4.5, -900));
@@ -263,7 +263,7 @@ std::string asciiTriangle(const std::string& body, int vertex_count = 3, int fac
 std::string readMeshError(const TemporaryDirectory& folder, const std::string& contents,
                           const std::string& name = "bad.ply") {
   const std::string path = folder.file(name);
-  writeTextFile(path, contents);
+  writeFileBytes(path, contents);
   return errorMessage([&] { readMesh(path); });
 }
 
@@ -274,7 +274,7 @@ TEST(PlyReadErrors, MissingFileAndUnknownExtension) {
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("folder.ply")); }), HasSubstr("it is a folder, not a file"));
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("mesh")); }), HasSubstr("the file name has no extension"));
   const std::string stl = folder.file("mesh.stl");
-  writeTextFile(stl, "solid");
+  writeFileBytes(stl, "solid");
   EXPECT_THAT(errorMessage([&] { readMesh(stl); }), HasSubstr("unknown extension '.stl' (expected .ply .obj .off)"));
   EXPECT_THAT(errorMessage([&] { readPointCloud(stl); }), HasSubstr("unknown extension '.stl'"));
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("cloud.xyz")); }), HasSubstr(".xyz files hold point clouds"));
@@ -308,12 +308,12 @@ TEST(PlyReadErrors, TruncatedAndOversizedBinaryBodies) {
   cloud.points = Points::Random(100, 3);
   const std::string path = folder.file("cloud.ply");
   writePointCloud(cloud, path);  // 12 bytes per vertex
-  const std::string full = testing::readTextFile(path);
+  const std::string full = testing::readFileBytes(path);
   const std::size_t body_start = full.find("end_header\n") + 11;
 
-  writeTextFile(path, full.substr(0, body_start + 12 * 12 + 7));
+  writeFileBytes(path, full.substr(0, body_start + 12 * 12 + 7));
   EXPECT_THAT(errorMessage([&] { readPointCloud(path); }), HasSubstr("ended after 12 of 100 vertices"));
-  writeTextFile(path, full + "extra");
+  writeFileBytes(path, full + "extra");
   EXPECT_THAT(errorMessage([&] { readPointCloud(path); }),
               HasSubstr("has 5 bytes of data after the last element the header declares"));
 

@@ -90,15 +90,15 @@ TEST(MeshWrite, FailedWriteKeepsThePreviousFile) {
   TemporaryDirectory folder;
   const std::string path = folder.file("mesh.obj");
   writeMesh(sampleMesh(), path);
-  const std::string before = testing::readTextFile(path);
+  const std::string before = testing::readFileBytes(path);
   TriangleMesh huge_ply = sampleMesh();
   huge_ply.vertices(2, 2) = -1e200;  // fails while writing the float PLY body
   const std::string ply_path = folder.file("mesh.ply");
   writeMesh(sampleMesh(), ply_path);
-  const std::string ply_before = testing::readTextFile(ply_path);
+  const std::string ply_before = testing::readFileBytes(ply_path);
   EXPECT_THAT(errorMessage([&] { writeMesh(huge_ply, ply_path); }), HasSubstr("a coordinate of vertex 2 is"));
-  EXPECT_EQ(testing::readTextFile(ply_path), ply_before);
-  EXPECT_EQ(testing::readTextFile(path), before);
+  EXPECT_EQ(testing::readFileBytes(ply_path), ply_before);
+  EXPECT_EQ(testing::readFileBytes(path), before);
   EXPECT_THAT(folder.fileNames(), ElementsAre("mesh.obj", "mesh.ply"));
 }
 
@@ -106,9 +106,9 @@ TEST(AtomicFile, WritesReplacesAndCleansUpOnFailure) {
   TemporaryDirectory folder;
   const std::string path = folder.file("notes.txt");
   writeFileAtomically(path, [](std::ostream& stream) { stream << "first"; });
-  EXPECT_EQ(testing::readTextFile(path), "first");
+  EXPECT_EQ(testing::readFileBytes(path), "first");
   writeFileAtomically(path, [](std::ostream& stream) { stream << "second"; });
-  EXPECT_EQ(testing::readTextFile(path), "second");
+  EXPECT_EQ(testing::readFileBytes(path), "second");
 
   EXPECT_THROW(writeFileAtomically(path,
                                    [](std::ostream& stream) {
@@ -116,7 +116,7 @@ TEST(AtomicFile, WritesReplacesAndCleansUpOnFailure) {
                                      throw std::runtime_error("interrupted");
                                    }),
                std::runtime_error);
-  EXPECT_EQ(testing::readTextFile(path), "second");
+  EXPECT_EQ(testing::readFileBytes(path), "second");
   EXPECT_THAT(folder.fileNames(), ElementsAre("notes.txt"));
 
   EXPECT_THAT(errorMessage([&] {

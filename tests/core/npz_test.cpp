@@ -17,6 +17,10 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/npz.h"
+#include "test_support/byte_builder.h"
+#include "test_support/error_message.h"
+#include "test_support/file_contents.h"
+#include "test_support/temporary_directory.h"
 
 namespace humanfit {
 namespace {
@@ -24,27 +28,11 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 using Type = NpyArray::Type;
-
-// A fresh empty folder, removed with its content at the end of the test.
-class TemporaryFolder {
- public:
-  TemporaryFolder() {
-    std::random_device device;
-    path_ = fs::temp_directory_path() / ("humanfit_npz_test_" + std::to_string(device()));
-    fs::create_directories(path_);
-  }
-  ~TemporaryFolder() { fs::remove_all(path_); }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> listing() const {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(path_)) names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
+using testing::bytesOf;
+using testing::errorMessage;
+using testing::readFileBytes;
+using testing::TemporaryDirectory;
+using testing::writeFileBytes;
 
 NpyArray numericArray(Type type, std::vector<std::size_t> shape, std::vector<double> numbers) {
   NpyArray array;
@@ -62,15 +50,6 @@ NpyArray stringArray(Type type, std::vector<std::size_t> shape, std::vector<std:
   return array;
 }
 
-std::string errorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "no error";
-}
-
 // ---- hand-made .npy and .zip bytes ---------------------------------------------------
 
 // An .npy file with the given header dict (padded like numpy's) and raw data.
@@ -85,18 +64,6 @@ std::string craftNpy(const std::string& dict, const std::string& data, int major
   bytes += '\0';
   for (int b = 0; b < (major == 1 ? 2 : 4); ++b) bytes += static_cast<char>((header.size() >> (8 * b)) & 0xFF);
   return bytes + header + data;
-}
-
-template <typename T>
-std::string bytesOf(const std::vector<T>& values, bool big_endian = false) {
-  std::string bytes;
-  for (T value : values) {
-    char buffer[sizeof(T)];
-    std::memcpy(buffer, &value, sizeof(T));  // the test machine is little-endian
-    if (big_endian) std::reverse(buffer, buffer + sizeof(T));
-    bytes.append(buffer, sizeof(T));
-  }
-  return bytes;
 }
 
 std::uint32_t crc32Of(const std::string& bytes) {
@@ -161,16 +128,6 @@ std::string craftStoredZip(const std::vector<std::pair<std::string, std::string>
   return local_part + central_part + end;
 }
 
-void writeBytes(const std::string& path, const std::string& bytes) {
-  std::ofstream stream(path, std::ios::binary);
-  stream.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
-std::string readBytes(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
-}
-
 // ---- round trips ---------------------------------------------------------------------
 
 std::map<std::string, NpyArray> everyNumericDtype() {
@@ -216,7 +173,7 @@ void expectSameArrays(const std::map<std::string, NpyArray>& expected,
 }
 
 TEST(Npz, EveryNumericDtypeRoundTripsDeflatedAndStored) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const auto arrays = everyNumericDtype();
   for (bool compress : {true, false}) {
     SCOPED_TRACE(compress ? "deflated" : "stored");
@@ -227,20 +184,20 @@ TEST(Npz, EveryNumericDtypeRoundTripsDeflatedAndStored) {
 }
 
 TEST(Npz, NanRoundTrips) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   writeNpz(folder.file("nan.npz"), {{"x", numericArray(Type::Float64, {1}, {std::nan("")})}});
   EXPECT_TRUE(std::isnan(readNpz(folder.file("nan.npz")).at("x").numbers[0]));
 }
 
 TEST(Npz, MembersAreDeflatedOrStoredAsAsked) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   std::map<std::string, NpyArray> arrays;
   arrays["zeros"] = numericArray(Type::Float64, {1000}, std::vector<double>(1000, 0.0));
   writeNpz(folder.file("deflated.npz"), arrays, true);
   writeNpz(folder.file("stored.npz"), arrays, false);
   // Byte 8 of the first local file header is the compression method (0 stored, 8 deflate).
-  const std::string deflated = readBytes(folder.file("deflated.npz"));
-  const std::string stored = readBytes(folder.file("stored.npz"));
+  const std::string deflated = readFileBytes(folder.file("deflated.npz"));
+  const std::string stored = readFileBytes(folder.file("stored.npz"));
   ASSERT_GT(deflated.size(), 10u);
   ASSERT_GT(stored.size(), 10u);
   EXPECT_EQ(deflated.substr(0, 4), "PK\x03\x04");
@@ -251,7 +208,7 @@ TEST(Npz, MembersAreDeflatedOrStoredAsAsked) {
 }
 
 TEST(Npz, UnicodeAndBytesRoundTrip) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   std::map<std::string, NpyArray> arrays;
   arrays["names"] = stringArray(Type::Unicode, {5},
                                 {"pelvis", "\xc3\xbc" "n" "\xc3\xaf" "c" "\xc3\xb6" "d" "\xc3\xa9", "\xe6\x97\xa5\xe6\x9c\xac",
@@ -266,26 +223,26 @@ TEST(Npz, UnicodeAndBytesRoundTrip) {
 }
 
 TEST(Npz, EmptyArchiveRoundTrips) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   writeNpz(folder.file("empty.npz"), {});
   EXPECT_TRUE(readNpz(folder.file("empty.npz")).empty());
 }
 
 TEST(Npz, WriteReplacesAnExistingFileAndLeavesNoTemporary) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("model.npz");
   writeNpz(path, {{"a", numericArray(Type::Int32, {1}, {1})}});
   writeNpz(path, {{"b", numericArray(Type::Int32, {1}, {2})}});
   const auto read = readNpz(path);
   ASSERT_EQ(read.size(), 1u);
   EXPECT_EQ(read.at("b").numbers, std::vector<double>{2});
-  EXPECT_EQ(folder.listing(), std::vector<std::string>{"model.npz"});
+  EXPECT_EQ(folder.fileNames(), std::vector<std::string>{"model.npz"});
 }
 
 // ---- hand-crafted arrays -------------------------------------------------------------
 
 TEST(Npz, ReadsFortranOrderArraysInCOrder) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   // a[i][j] = 10 i + j for shape (2, 3), stored column-major.
   const std::string matrix = craftNpy("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3), }",
                                       bytesOf<double>({0, 10, 1, 11, 2, 12}));
@@ -297,7 +254,7 @@ TEST(Npz, ReadsFortranOrderArraysInCOrder) {
   const std::string cube = craftNpy("{'descr': '<i4', 'fortran_order': True, 'shape': (2, 3, 2), }",
                                     bytesOf(fortran));
   const std::string path = folder.file("fortran.npz");
-  writeBytes(path, craftStoredZip({{"matrix.npy", matrix}, {"cube.npy", cube}}));
+  writeFileBytes(path, craftStoredZip({{"matrix.npy", matrix}, {"cube.npy", cube}}));
 
   const auto read = readNpz(path);
   EXPECT_EQ(read.at("matrix").shape, (std::vector<std::size_t>{2, 3}));
@@ -311,7 +268,7 @@ TEST(Npz, ReadsFortranOrderArraysInCOrder) {
 }
 
 TEST(Npz, ReadsBigEndianArrays) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string integers = craftNpy("{'descr': '>i4', 'fortran_order': False, 'shape': (3,), }",
                                         bytesOf<std::int32_t>({1, -2, 70000}, true));
   const std::string doubles = craftNpy("{'descr': '>f8', 'fortran_order': False, 'shape': (2,), }",
@@ -321,7 +278,7 @@ TEST(Npz, ReadsBigEndianArrays) {
   const std::string text = craftNpy("{'descr': '>U2', 'fortran_order': False, 'shape': (2,), }",
                                     bytesOf<std::uint32_t>({'h', 'i', 0x263A, 0}, true));
   const std::string path = folder.file("big.npz");
-  writeBytes(path, craftStoredZip({{"integers.npy", integers}, {"doubles.npy", doubles},
+  writeFileBytes(path, craftStoredZip({{"integers.npy", integers}, {"doubles.npy", doubles},
                                    {"unsigned64.npy", unsigned64}, {"text.npy", text}}));
   const auto read = readNpz(path);
   EXPECT_EQ(read.at("integers").numbers, (std::vector<double>{1, -2, 70000}));
@@ -347,9 +304,9 @@ TEST(Npz, ReadsFormatVersions2And3AndPython2Headers) {
 }
 
 TEST(Npz, SkipsMembersThatAreNotArrays) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("mixed.npz");
-  writeBytes(path, craftStoredZip({{"readme.txt", "hello"},
+  writeFileBytes(path, craftStoredZip({{"readme.txt", "hello"},
                                    {"a.npy", craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (), }",
                                                       bytesOf<double>({3.0}))}}));
   const auto read = readNpz(path);
@@ -361,29 +318,29 @@ TEST(Npz, SkipsMembersThatAreNotArrays) {
 // ---- errors --------------------------------------------------------------------------
 
 TEST(NpzErrors, MissingFile) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("absent.npz");
-  const std::string message = errorOf([&] { readNpz(path); });
+  const std::string message = errorMessage([&] { readNpz(path); });
   EXPECT_THAT(message, HasSubstr(path));
   EXPECT_THAT(message, HasSubstr("No such file"));
 }
 
 TEST(NpzErrors, NotAZip) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("text.npz");
-  writeBytes(path, "this is a text file, not a zip archive at all, but it is long enough");
-  const std::string message = errorOf([&] { readNpz(path); });
+  writeFileBytes(path, "this is a text file, not a zip archive at all, but it is long enough");
+  const std::string message = errorMessage([&] { readNpz(path); });
   EXPECT_THAT(message, HasSubstr(path));
   EXPECT_THAT(message, HasSubstr("not a zip archive"));
-  writeBytes(path, "");
-  EXPECT_THAT(errorOf([&] { readNpz(path); }), HasSubstr("is empty, not a zip archive"));
+  writeFileBytes(path, "");
+  EXPECT_THAT(errorMessage([&] { readNpz(path); }), HasSubstr("is empty, not a zip archive"));
 }
 
 TEST(NpzErrors, BadMagic) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("magic.npz");
-  writeBytes(path, craftStoredZip({{"weights.npy", "PK this is no npy data"}}));
-  const std::string message = errorOf([&] { readNpz(path); });
+  writeFileBytes(path, craftStoredZip({{"weights.npy", "PK this is no npy data"}}));
+  const std::string message = errorMessage([&] { readNpz(path); });
   EXPECT_THAT(message, HasSubstr(path + ": member 'weights'"));
   EXPECT_THAT(message, HasSubstr("bad magic"));
 }
@@ -393,7 +350,7 @@ TEST(NpzErrors, UnsupportedDtypeIsNamed) {
       {"<c16", "complex"}, {"|O", "Python objects"}, {"<f2", "float16"}, {"<M8[ns]", "'<M8[ns]'"}};
   for (const auto& [descr, detail] : cases) {
     SCOPED_TRACE(descr);
-    const std::string message = errorOf([&] {
+    const std::string message = errorMessage([&] {
       decodeNpy(craftNpy("{'descr': '" + descr + "', 'fortran_order': False, 'shape': (1,), }",
                          std::string(16, '\0')),
                 "model.npz: member 'x'");
@@ -401,7 +358,7 @@ TEST(NpzErrors, UnsupportedDtypeIsNamed) {
     EXPECT_THAT(message, HasSubstr("model.npz: member 'x': unsupported dtype '" + descr + "'"));
     EXPECT_THAT(message, HasSubstr(detail));
   }
-  const std::string structured = errorOf([&] {
+  const std::string structured = errorMessage([&] {
     decodeNpy(craftNpy("{'descr': [('a', '<f8')], 'fortran_order': False, 'shape': (1,), }",
                        std::string(8, '\0')),
               "m");
@@ -410,67 +367,67 @@ TEST(NpzErrors, UnsupportedDtypeIsNamed) {
 }
 
 TEST(NpzErrors, DataLengthDisagreesWithHeader) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("short.npz");
-  writeBytes(path, craftStoredZip({{"shapedirs.npy",
+  writeFileBytes(path, craftStoredZip({{"shapedirs.npy",
                                     craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (6890, 3, 10), }",
                                              std::string(1000, '\0'))}}));
-  EXPECT_EQ(errorOf([&] { readNpz(path); }),
+  EXPECT_EQ(errorMessage([&] { readNpz(path); }),
             path + ": member 'shapedirs': header says 6890x3x10 float64 = 1653600 bytes but the "
                    "member has 1000 bytes");
 }
 
 TEST(NpzErrors, MalformedHeaders) {
-  EXPECT_THAT(errorOf([&] { decodeNpy(craftNpy("{'descr': '<f8', 'shape': (1,), }", bytesOf<double>({1})), "m"); }),
+  EXPECT_THAT(errorMessage([&] { decodeNpy(craftNpy("{'descr': '<f8', 'shape': (1,), }", bytesOf<double>({1})), "m"); }),
               HasSubstr("no 'fortran_order'"));
-  EXPECT_THAT(errorOf([&] { decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,)",
+  EXPECT_THAT(errorMessage([&] { decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,)",
                                                bytesOf<double>({1})), "m"); }),
               HasSubstr("npy header"));
-  EXPECT_THAT(errorOf([&] { decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }",
+  EXPECT_THAT(errorMessage([&] { decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }",
                                                bytesOf<double>({1}), 4), "m"); }),
               HasSubstr("unsupported .npy format version 4.0"));
   std::string truncated = craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }", "");
   truncated.resize(40);
-  EXPECT_THAT(errorOf([&] { decodeNpy(truncated, "m"); }), HasSubstr("header says it is 118 bytes long"));
+  EXPECT_THAT(errorMessage([&] { decodeNpy(truncated, "m"); }), HasSubstr("header says it is 118 bytes long"));
 }
 
 TEST(NpzErrors, ValuesThatDoNotFitTheDtype) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("bad.npz");
-  EXPECT_THAT(errorOf([&] { writeNpz(path, {{"f", numericArray(Type::Int32, {2}, {1, 3.5})}}); }),
+  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"f", numericArray(Type::Int32, {2}, {1, 3.5})}}); }),
               HasSubstr("array 'f': value 3.5 at element 1 is not representable as int32"));
-  EXPECT_THAT(errorOf([&] { writeNpz(path, {{"u", numericArray(Type::UInt8, {1}, {256})}}); }),
+  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"u", numericArray(Type::UInt8, {1}, {256})}}); }),
               HasSubstr("value 256 at element 0 is not representable as uint8"));
-  EXPECT_THAT(errorOf([&] { writeNpz(path, {{"u", numericArray(Type::UInt32, {1}, {-1})}}); }),
+  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"u", numericArray(Type::UInt32, {1}, {-1})}}); }),
               HasSubstr("not representable as uint32"));
-  EXPECT_THAT(errorOf([&] { writeNpz(path, {{"n", numericArray(Type::Float64, {2, 2}, {1, 2, 3})}}); }),
+  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"n", numericArray(Type::Float64, {2, 2}, {1, 2, 3})}}); }),
               HasSubstr("array 'n': shape 2x2 has 4 elements but 3 numbers were given"));
   NpyArray short_strings = stringArray(Type::Unicode, {1}, {"abcd"});
   short_strings.string_length = 2;
-  EXPECT_THAT(errorOf([&] { writeNpz(path, {{"s", short_strings}}); }),
+  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"s", short_strings}}); }),
               HasSubstr("does not fit the declared length 2"));
-  EXPECT_THAT(errorOf([&] { writeNpz(path, {{"s", stringArray(Type::Unicode, {1}, {"\xff"})}}); }),
+  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"s", stringArray(Type::Unicode, {1}, {"\xff"})}}); }),
               HasSubstr("not valid UTF-8"));
-  EXPECT_TRUE(folder.listing().empty());
+  EXPECT_TRUE(folder.fileNames().empty());
 }
 
 TEST(NpzErrors, FailedWriteKeepsTheOldFileAndLeavesNoTemporary) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   const std::string path = folder.file("keep.npz");
   writeNpz(path, {{"a", numericArray(Type::Int32, {1}, {1})}});
   EXPECT_THROW(writeNpz(path, {{"a", numericArray(Type::Int32, {1}, {0.5})}}), Error);
   EXPECT_EQ(readNpz(path).at("a").numbers, std::vector<double>{1});
-  EXPECT_EQ(folder.listing(), std::vector<std::string>{"keep.npz"});
+  EXPECT_EQ(folder.fileNames(), std::vector<std::string>{"keep.npz"});
 }
 
 TEST(NpzErrors, UnwritableFolder) {
-  TemporaryFolder folder;
+  TemporaryDirectory folder;
   // A regular file where a folder should be: not writable even for root.
-  writeBytes(folder.file("file"), "x");
+  writeFileBytes(folder.file("file"), "x");
   const std::string path = folder.file("file") + "/model.npz";
-  const std::string message = errorOf([&] { writeNpz(path, {{"a", numericArray(Type::Int32, {1}, {1})}}); });
+  const std::string message = errorMessage([&] { writeNpz(path, {{"a", numericArray(Type::Int32, {1}, {1})}}); });
   EXPECT_THAT(message, HasSubstr(path));
-  EXPECT_EQ(folder.listing(), std::vector<std::string>{"file"});
+  EXPECT_EQ(folder.fileNames(), std::vector<std::string>{"file"});
 }
 
 }  // namespace
