@@ -191,19 +191,13 @@ void writeOff(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
     appendRow(text, mesh.vertices, row, false);
     if (with_normals) appendRow(text, mesh.normals, row, true);
     if (with_colors) {
-      for (int channel = 0; channel < 3; ++channel) {
-        text += ' ';
-        appendInteger(text, mesh.colors(row, channel));
-      }
+      appendColorRow(text, mesh.colors, row);
       text += " 255";
     }
     text += '\n';
     flushBuffer(stream, text, false);
   }
-  for (Eigen::Index face = 0; face < mesh.faces.rows(); ++face) {
-    appendTriangleLine(text, mesh.faces, face);
-    flushBuffer(stream, text, false);
-  }
+  appendTriangleLines(stream, text, mesh.faces);
   flushBuffer(stream, text, true);
 }
 

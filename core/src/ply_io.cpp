@@ -691,10 +691,7 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
         }
       }
       if (with_colors) {
-        for (int channel = 0; channel < 3; ++channel) {
-          text += ' ';
-          appendInteger(text, mesh.colors(row, channel));
-        }
+        appendColorRow(text, mesh.colors, row);
       }
       for (const auto& [name, values] : mesh.scalars) {
         text += ' ';
@@ -703,10 +700,7 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
       text += '\n';
       flushBuffer(stream, text, false);
     }
-    for (Eigen::Index face = 0; face < mesh.faces.rows(); ++face) {
-      appendTriangleLine(text, mesh.faces, face);
-      flushBuffer(stream, text, false);
-    }
+    appendTriangleLines(stream, text, mesh.faces);
     flushBuffer(stream, text, true);
     return;
   }

@@ -11,13 +11,23 @@ void appendRow(std::string& text, const Points& matrix, Eigen::Index row, bool l
   }
 }
 
-void appendTriangleLine(std::string& text, const Triangles& faces, Eigen::Index face) {
-  text += '3';
-  for (int corner = 0; corner < 3; ++corner) {
+void appendColorRow(std::string& text, const Colors& colors, Eigen::Index row) {
+  for (int channel = 0; channel < 3; ++channel) {
     text += ' ';
-    appendInteger(text, faces(face, corner));
+    appendInteger(text, colors(row, channel));
   }
-  text += '\n';
+}
+
+void appendTriangleLines(std::ostream& stream, std::string& text, const Triangles& faces) {
+  for (Eigen::Index face = 0; face < faces.rows(); ++face) {
+    text += '3';
+    for (int corner = 0; corner < 3; ++corner) {
+      text += ' ';
+      appendInteger(text, faces(face, corner));
+    }
+    text += '\n';
+    flushBuffer(stream, text, false);
+  }
 }
 
 void flushBuffer(std::ostream& stream, std::string& buffer, bool always) {
