@@ -23,9 +23,7 @@ TriangleMesh readObjText(const TemporaryDirectory& folder, const std::string& te
 }
 
 std::string readObjError(const TemporaryDirectory& folder, const std::string& text) {
-  const std::string path = folder.file("bad.obj");
-  writeFileBytes(path, text);
-  return errorMessage([&] { readMesh(path); });
+  return testing::meshReadError(folder, "bad.obj", text);
 }
 
 const char* const kSquareAndPentagonVertices =
@@ -96,30 +94,15 @@ TEST(ObjRead, VertexColoursInBothRanges) {
   EXPECT_FALSE(readObjText(folder, "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").hasColors());
 }
 
-TEST(ObjRoundTrip, KeepsDoublesExactlyWithNormalsAndColours) {
-  TemporaryDirectory folder;
-  const TriangleMesh mesh = sampleMesh();
-  const std::string path = folder.file("mesh.obj");
-  writeMesh(mesh, path);
-  const TriangleMesh read = readMesh(path);
-  EXPECT_EQ(read.vertices, mesh.vertices);
-  EXPECT_EQ(read.normals, mesh.normals);
-  EXPECT_EQ(read.colors, mesh.colors);
-  EXPECT_EQ(read.faces, mesh.faces);
-  EXPECT_TRUE(fileHasFaces(path));
-}
+// Exact round trips of meshes and point clouds: mesh_io_round_trip_test.cpp.
 
-TEST(ObjRoundTrip, PointCloudWithOneNormalPerVertex) {
+TEST(ObjRead, PointCloudFileIsNotAMesh) {
   TemporaryDirectory folder;
   PointCloud cloud;
   cloud.points = sampleMesh().vertices;
   cloud.normals = sampleMesh().normals;
   const std::string path = folder.file("cloud.obj");
   writePointCloud(cloud, path);
-  EXPECT_FALSE(fileHasFaces(path));
-  const PointCloud read = readPointCloud(path);
-  EXPECT_EQ(read.points, cloud.points);
-  EXPECT_EQ(read.normals, cloud.normals);  // one vn per v, no faces to assign them
   EXPECT_THAT(errorMessage([&] { readMesh(path); }), HasSubstr("has no faces; read it as a point cloud"));
 }
 

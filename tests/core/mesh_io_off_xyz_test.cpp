@@ -16,9 +16,7 @@ using testing::TemporaryDirectory;
 using testing::writeFileBytes;
 
 std::string readError(const TemporaryDirectory& folder, const std::string& name, const std::string& text) {
-  const std::string path = folder.file(name);
-  writeFileBytes(path, text);
-  return errorMessage([&] { readPointCloud(path); });
+  return testing::pointCloudReadError(folder, name, text);
 }
 
 TEST(OffRead, CommentsPolygonsAndFaceColours) {
@@ -61,17 +59,14 @@ TEST(OffRead, CountsOnTheHeaderLineAndColourVariants) {
   EXPECT_EQ(normals.normals.row(2), Eigen::RowVector3d(0.6, 0.8, 0));
 }
 
-TEST(OffRoundTrip, KeepsDoublesExactlyWithNormalsAndColours) {
+// Exact round trips of meshes and point clouds: mesh_io_round_trip_test.cpp.
+
+TEST(OffWrite, HeaderKeywordNamesTheVertexData) {
   TemporaryDirectory folder;
   const TriangleMesh mesh = sampleMesh();
   const std::string path = folder.file("mesh.off");
   writeMesh(mesh, path);
   EXPECT_EQ(testing::readFileBytes(path).substr(0, 6), "CNOFF\n");
-  const TriangleMesh read = readMesh(path);
-  EXPECT_EQ(read.vertices, mesh.vertices);
-  EXPECT_EQ(read.normals, mesh.normals);
-  EXPECT_EQ(read.colors, mesh.colors);
-  EXPECT_EQ(read.faces, mesh.faces);
 
   TriangleMesh plain = mesh;
   plain.normals.resize(0, 3);
@@ -79,15 +74,6 @@ TEST(OffRoundTrip, KeepsDoublesExactlyWithNormalsAndColours) {
   writeMesh(plain, path);
   EXPECT_EQ(testing::readFileBytes(path).substr(0, 4), "OFF\n");
   EXPECT_EQ(readMesh(path).vertices, mesh.vertices);
-
-  PointCloud cloud;
-  cloud.points = mesh.vertices;
-  cloud.normals = mesh.normals;
-  writePointCloud(cloud, path);
-  EXPECT_FALSE(fileHasFaces(path));
-  const PointCloud read_cloud = readPointCloud(path);
-  EXPECT_EQ(read_cloud.points, cloud.points);
-  EXPECT_EQ(read_cloud.normals, cloud.normals);
 }
 
 TEST(OffReadErrors, HeaderCountsAndIndices) {
@@ -131,20 +117,6 @@ TEST(XyzRead, WithAndWithoutNormals) {
   const PointCloud with_normals = readPointCloud(path);
   ASSERT_TRUE(with_normals.hasNormals());
   EXPECT_EQ(with_normals.normals.row(1), Eigen::RowVector3d(0, 1, 0));
-}
-
-TEST(XyzRoundTrip, KeepsDoublesExactly) {
-  TemporaryDirectory folder;
-  PointCloud cloud;
-  cloud.points = sampleMesh().vertices;
-  const std::string path = folder.file("cloud.xyz");
-  writePointCloud(cloud, path);
-  EXPECT_EQ(readPointCloud(path).points, cloud.points);
-  cloud.normals = sampleMesh().normals;
-  writePointCloud(cloud, path);
-  const PointCloud read = readPointCloud(path);
-  EXPECT_EQ(read.points, cloud.points);
-  EXPECT_EQ(read.normals, cloud.normals);
 }
 
 TEST(XyzReadErrors, InconsistentLinesAndBadNumbers) {

@@ -262,9 +262,7 @@ std::string asciiTriangle(const std::string& body, int vertex_count = 3, int fac
 
 std::string readMeshError(const TemporaryDirectory& folder, const std::string& contents,
                           const std::string& name = "bad.ply") {
-  const std::string path = folder.file(name);
-  writeFileBytes(path, contents);
-  return errorMessage([&] { readMesh(path); });
+  return testing::meshReadError(folder, name, contents);
 }
 
 TEST(PlyReadErrors, MissingFileAndUnknownExtension) {

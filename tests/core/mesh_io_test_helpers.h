@@ -8,12 +8,28 @@
 #include <string>
 
 #include "humanfit/core/mesh.h"
+#include "humanfit/core/mesh_io.h"
 #include "test_support/byte_builder.h"
 #include "test_support/error_message.h"
 #include "test_support/file_contents.h"
 #include "test_support/temporary_directory.h"
 
 namespace humanfit::testing {
+
+// Writes `contents` to the file `name` in `folder` and returns the message of the
+// humanfit::Error that reading it as a mesh (or as a point cloud) throws.
+inline std::string meshReadError(const TemporaryDirectory& folder, const std::string& name,
+                                 const std::string& contents) {
+  const std::string path = folder.file(name);
+  writeFileBytes(path, contents);
+  return errorMessage([&] { readMesh(path); });
+}
+inline std::string pointCloudReadError(const TemporaryDirectory& folder, const std::string& name,
+                                       const std::string& contents) {
+  const std::string path = folder.file(name);
+  writeFileBytes(path, contents);
+  return errorMessage([&] { readPointCloud(path); });
+}
 
 // A small mesh: 5 vertices with values that floats cannot hold exactly, one quad split in two
 // triangles plus two triangles, normals and colours.
