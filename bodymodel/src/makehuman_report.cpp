@@ -1,6 +1,7 @@
 // The MakeHuman converter's report: the text summary and the JSON file.
 
 #include <cstdio>
+#include <fstream>
 #include <ostream>
 #include <sstream>
 
@@ -8,6 +9,7 @@
 
 #include "humanfit/bodymodel/makehuman_model.h"
 #include "humanfit/core/atomic_file.h"
+#include "humanfit/core/error.h"
 
 namespace humanfit {
 namespace {
@@ -20,6 +22,10 @@ std::string formatted(const char* format, double value) {
 
 std::vector<double> toVector(const Eigen::VectorXd& values) {
   return std::vector<double>(values.data(), values.data() + values.size());
+}
+
+Eigen::VectorXd toEigen(const std::vector<double>& values) {
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
 }  // namespace
@@ -64,6 +70,35 @@ void writeMakeHumanReport(const MakeHumanModelReport& report, const std::string&
   }
   json["joint_errors"] = joints;
   writeFileAtomically(path, [&](std::ostream& stream) { stream << json.dump(2) << "\n"; });
+}
+
+MakeHumanModelReport readMakeHumanReport(const std::string& path) {
+  std::ifstream stream(path);
+  if (!stream) throw Error("cannot open MakeHuman model report '" + path + "'");
+  MakeHumanModelReport report;
+  try {
+    const nlohmann::json json = nlohmann::json::parse(stream);
+    report.population_size = json.at("population_size").get<int>();
+    report.held_out_size = json.at("held_out_size").get<int>();
+    report.explained_variance = toEigen(json.at("explained_variance").get<std::vector<double>>());
+    report.component_standard_deviations =
+        toEigen(json.at("component_standard_deviations_metres").get<std::vector<double>>());
+    report.mean_joint_error = json.at("mean_joint_error_metres").get<double>();
+    report.max_joint_error = json.at("max_joint_error_metres").get<double>();
+    for (const nlohmann::json& joint : json.at("joint_errors")) {
+      report.joint_errors.push_back({joint.at("joint").get<std::string>(), joint.at("mean_error_metres").get<double>(),
+                                     joint.at("max_error_metres").get<double>(),
+                                     joint.at("target_definition").get<std::string>()});
+    }
+  } catch (const nlohmann::json::exception& error) {
+    throw Error("MakeHuman model report '" + path + "': " + error.what());
+  }
+  if (report.explained_variance.size() != report.component_standard_deviations.size()) {
+    throw Error("MakeHuman model report '" + path + "': " + std::to_string(report.explained_variance.size()) +
+                " explained variances but " + std::to_string(report.component_standard_deviations.size()) +
+                " standard deviations");
+  }
+  return report;
 }
 
 }  // namespace humanfit

@@ -1,10 +1,9 @@
 // Tests of the MakeHuman converter (buildMakeHumanModel) on the real CC0 assets.
 //
-// The model is built once per test process in SetUpTestSuite with a smaller population
-// than the default (400 training + 100 held-out bodies instead of 1500 + 200, same 20
-// components) so that each test process (ctest runs one per test) stays at a few seconds.
-// The default settings are measured by the build itself (apps/build_default_model.cpp
-// writes the same report); numbers quoted in comments below are from both.
+// The model-level tests check the default model the build wrote with the default options
+// (apps/build_default_model.cpp: 1500 training and 200 held-out bodies, 20 components) and
+// the report written beside it, so what is asserted is the model users get; the asset
+// readers and the sampler are tested directly.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -25,6 +24,7 @@
 #include "../../bodymodel/src/makehuman_targets.h"
 #include "humanfit/bodymodel/body_model.h"
 #include "humanfit/bodymodel/makehuman_model.h"
+#include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/error.h"
 #include "test_support/temporary_directory.h"
 
@@ -35,19 +35,16 @@ using ::testing::HasSubstr;
 
 const std::string kAssets = HUMANFIT_TEST_ASSETS;
 
-MakeHumanModelOptions testOptions() {
-  MakeHumanModelOptions options;
-  options.assets_directory = kAssets;
-  options.population_size = 400;
-  options.held_out_size = 100;
-  options.num_shape_components = 20;
-  options.seed = 1;
-  return options;
-}
 
+// The model under test is the default model exactly as the build wrote it (default
+// options: 1500 training and 200 held-out bodies, 20 components), with its report.
 class MakeHumanModelTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { built_ = std::make_unique<MakeHumanModel>(buildMakeHumanModel(testOptions())); }
+  static void SetUpTestSuite() {
+    built_ = std::make_unique<MakeHumanModel>();
+    built_->model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+    built_->report = readMakeHumanReport(std::string(HUMANFIT_TEST_BINARY_DIR) + "/models/humanfit-default.report.json");
+  }
   static void TearDownTestSuite() { built_.reset(); }
   static const BodyModel& model() { return built_->model; }
   static const MakeHumanModelReport& report() { return built_->report; }
@@ -120,7 +117,7 @@ TEST_F(MakeHumanModelTest, ShapeSpaceIsOrthogonalAndScaledByStandardDeviations) 
 
 // A body sampled from MakeHuman's targets with a seed that the population did not use is
 // reproduced by the projection onto the first 16 components. Measured on 50 such bodies:
-// 3.1 mm mean vertex error (worst body 4.4 mm) with this test's 400-body PCA, 3.0 mm
+// 3.1 mm mean vertex error (worst body 4.4 mm) with a 400-body PCA, 3.0 mm
 // (worst 4.6 mm) with the default 1500 bodies (2.4 mm with all 20 components).
 // Bound: 4 mm mean over these 10 bodies.
 TEST_F(MakeHumanModelTest, UnseenBodiesAreReproducedByTheFirstSixteenComponents) {
@@ -212,8 +209,8 @@ TEST_F(MakeHumanModelTest, ReportIsWrittenAsJson) {
   writeMakeHumanReport(report(), path);
   std::ifstream stream(path);
   const nlohmann::json json = nlohmann::json::parse(stream);
-  EXPECT_EQ(json.at("population_size").get<int>(), 400);
-  EXPECT_EQ(json.at("held_out_size").get<int>(), 100);
+  EXPECT_EQ(json.at("population_size").get<int>(), MakeHumanModelOptions().population_size);
+  EXPECT_EQ(json.at("held_out_size").get<int>(), MakeHumanModelOptions().held_out_size);
   EXPECT_EQ(json.at("explained_variance").size(), 20u);
   EXPECT_DOUBLE_EQ(json.at("explained_variance")[0].get<double>(), report().explained_variance(0));
   ASSERT_EQ(json.at("joint_errors").size(), 52u);
@@ -221,6 +218,20 @@ TEST_F(MakeHumanModelTest, ReportIsWrittenAsJson) {
   EXPECT_DOUBLE_EQ(json.at("mean_joint_error_metres").get<double>(), report().mean_joint_error);
   EXPECT_EQ(folder.fileNames(), std::vector<std::string>{"report.json"});  // no temporary left behind
   EXPECT_THAT(report().summary(), HasSubstr("calf_l"));
+  const MakeHumanModelReport read_back = readMakeHumanReport(path);
+  EXPECT_EQ(read_back.explained_variance, report().explained_variance);
+  EXPECT_EQ(read_back.component_standard_deviations, report().component_standard_deviations);
+  ASSERT_EQ(read_back.joint_errors.size(), report().joint_errors.size());
+  EXPECT_EQ(read_back.joint_errors[17].max_error, report().joint_errors[17].max_error);
+  EXPECT_EQ(read_back.joint_errors[17].target_definition, report().joint_errors[17].target_definition);
+  std::ofstream(folder.file("broken.json")) << R"({"population_size": 10})";
+  try {
+    readMakeHumanReport(folder.file("broken.json"));
+    FAIL() << "expected an error";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr("broken.json"));
+    EXPECT_THAT(error.what(), HasSubstr("held_out_size"));
+  }
 }
 
 // Without building the model: the asset readers and the sampler.
@@ -281,7 +292,7 @@ TEST(MakeHumanAssets, SamplingIsDeterministicInTheSeed) {
 }
 
 TEST(MakeHumanAssets, MissingAssetsFolderIsNamed) {
-  MakeHumanModelOptions options = testOptions();
+  MakeHumanModelOptions options;
   options.assets_directory = "/nonexistent/makehuman-assets";
   try {
     buildMakeHumanModel(options);

@@ -74,4 +74,9 @@ MakeHumanModel buildMakeHumanModel(const MakeHumanModelOptions& options,
 // Writes the report as JSON (atomically).
 void writeMakeHumanReport(const MakeHumanModelReport& report, const std::string& path);
 
+// Reads a report written by writeMakeHumanReport (the build writes the default model's
+// beside it, models/humanfit-default.report.json); throws humanfit::Error naming the file
+// and the missing or malformed field.
+MakeHumanModelReport readMakeHumanReport(const std::string& path);
+
 }  // namespace humanfit
