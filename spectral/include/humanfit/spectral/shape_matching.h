@@ -1,0 +1,53 @@
+#pragma once
+// The whole spectral matching stage between two shapes: eigenbases, descriptors (WKS and
+// landmark wave-kernel maps), functional map estimation at size k0, ZoomOut to k1, and
+// the point-to-point map. The building blocks are in descriptors.h, functional_map.h,
+// map_conversion.h and zoomout.h.
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "humanfit/core/progress.h"
+#include "humanfit/spectral/descriptors.h"
+#include "humanfit/spectral/functional_map.h"
+#include "humanfit/spectral/spectral_shape.h"
+#include "humanfit/spectral/zoomout.h"
+
+namespace humanfit {
+
+struct MatchOptions {
+  // Eigenpairs the descriptors are computed from.
+  int descriptor_basis_size = 50;
+  // k0: size of the estimated functional map (ZoomOut start); ~20 for human bodies.
+  int initial_size = 20;
+  // k1: ZoomOut end; the shapes' eigenbases are computed up to max(k1, descriptor_basis_size).
+  int final_size = 100;
+  int zoomout_step = 1;
+  // WKS energies per descriptor, of which every descriptor_subsample-th is used (for the
+  // signature itself and for each landmark's wave-kernel map).
+  DescriptorOptions descriptors;
+  int descriptor_subsample = 5;
+  FunctionalMapOptions functional_map;
+  EigenpairOptions eigenpairs;
+};
+
+struct MatchResult {
+  Eigen::VectorXi point_map;             // #V_s target vertex per source vertex
+  Eigen::MatrixXd initial_functional_map;  // k0 x k0
+  Eigen::MatrixXd functional_map;        // k1 x k1 after ZoomOut
+  FunctionalMapSummary estimation;
+  ZoomOutResult zoomout;                 // (its point_map equals point_map)
+  std::string oneLine() const;
+};
+
+// Inputs:
+//   source, target  shapes (their eigenbases are computed and cached on them)
+//   landmarks       corresponding (source vertex, target vertex) pairs; may be empty
+// Throws humanfit::Error on invalid options or landmarks.
+MatchResult matchShapes(SpectralShape& source, SpectralShape& target,
+                        const std::vector<std::pair<int, int>>& landmarks, const MatchOptions& options = {},
+                        const ProgressCallback& progress = {});
+
+}  // namespace humanfit

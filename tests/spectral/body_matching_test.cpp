@@ -1,0 +1,200 @@
+// Spectral matching of the default body model's template to the same body in another pose
+// and shape: same connectivity (ground truth = identity), and remeshed to another
+// connectivity (ground truth = the target vertex whose rest-pose surface point is nearest).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <random>
+
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/closest_point.h"
+#include "humanfit/core/kd_tree.h"
+#include "humanfit/spectral/cotangent_laplacian.h"
+#include "humanfit/spectral/map_conversion.h"
+#include "humanfit/spectral/map_quality.h"
+#include "humanfit/spectral/shape_matching.h"
+
+namespace humanfit {
+namespace {
+
+const BodyModel& model() {
+  static const BodyModel loaded = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  return loaded;
+}
+
+BodyParameters otherPoseAndShape() {
+  BodyParameters parameters = BodyParameters::restPose(model());
+  parameters.shape = Eigen::VectorXd::Zero(std::min(4, model().numShapeComponents()));
+  parameters.shape.head(std::min(4, model().numShapeComponents())) << 1.2, -0.8, 0.6, 0.5;
+  auto set = [&](const char* joint, double x, double y, double z) {
+    parameters.pose.segment<3>(3 * model().jointIndex(joint)) = Eigen::Vector3d(x, y, z);
+  };
+  set("lowerarm_l", 0.0, 0.0, 0.7);
+  set("lowerarm_r", 0.0, -0.5, 0.0);
+  set("upperarm_l", 0.3, 0.0, 0.2);
+  set("thigh_l", -0.5, 0.0, 0.0);
+  set("calf_l", 0.6, 0.0, 0.0);
+  set("thigh_r", 0.2, 0.0, 0.1);
+  set("head", 0.2, 0.4, 0.0);
+  parameters.translation = Eigen::Vector3d(0.3, -0.1, 0.2);
+  return parameters;
+}
+
+// Head top, hands (extreme x), feet (lowest vertex on each side) of the rest template.
+std::vector<int> templateLandmarks() {
+  const Points& v = model().template_vertices;
+  int head = 0, left_hand = 0, right_hand = 0, left_foot = -1, right_foot = -1;
+  for (int i = 0; i < v.rows(); ++i) {
+    if (v(i, 1) > v(head, 1)) head = i;
+    if (v(i, 0) > v(left_hand, 0)) left_hand = i;
+    if (v(i, 0) < v(right_hand, 0)) right_hand = i;
+    if (v(i, 0) > 0.02 && (left_foot < 0 || v(i, 1) < v(left_foot, 1))) left_foot = i;
+    if (v(i, 0) < -0.02 && (right_foot < 0 || v(i, 1) < v(right_foot, 1))) right_foot = i;
+  }
+  return {head, left_hand, right_hand, left_foot, right_foot};
+}
+
+// A target with the same surface and another connectivity: about a third of the edges
+// flipped (where the flip keeps both triangles well shaped), every vertex moved within the
+// surface by up to 0.3 mean edge lengths (projected back onto the posed surface), and the
+// vertices shuffled. rest_points receives each new vertex's rest-pose surface point.
+TriangleMesh remeshed(const TriangleMesh& posed, Points& rest_points) {
+  std::mt19937 random(7);
+  TriangleMesh mesh = posed;
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      const int a = mesh.faces(f, c), b = mesh.faces(f, (c + 1) % 3);
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  }
+  std::vector<bool> used(mesh.numFaces(), false);
+  std::uniform_real_distribution<double> uniform(0, 1);
+  auto position = [&](int v) { return Eigen::Vector3d(mesh.vertices.row(v).transpose()); };
+  for (const auto& [edge, faces] : edge_faces) {
+    if (faces.size() != 2 || used[faces[0]] || used[faces[1]] || uniform(random) > 0.5) continue;
+    auto opposite = [&](int f) {
+      for (int c = 0; c < 3; ++c) {
+        if (mesh.faces(f, c) != edge.first && mesh.faces(f, c) != edge.second) return mesh.faces(f, c);
+      }
+      return -1;
+    };
+    const int p = opposite(faces[0]), q = opposite(faces[1]);
+    if (edge_faces.count({std::min(p, q), std::max(p, q)})) continue;
+    // Keep the orientation of face 0: it runs a -> b -> p for its edge (a, b).
+    int a = edge.first, b = edge.second;
+    for (int c = 0; c < 3; ++c) {
+      if (mesh.faces(faces[0], c) == edge.second && mesh.faces(faces[0], (c + 1) % 3) == edge.first) std::swap(a, b);
+    }
+    const Eigen::Vector3i first(a, q, p), second(q, b, p);
+    if (triangleQuality(position(a), position(q), position(p)) < 0.4 ||
+        triangleQuality(position(q), position(b), position(p)) < 0.4) continue;
+    mesh.faces.row(faces[0]) = first.transpose();
+    mesh.faces.row(faces[1]) = second.transpose();
+    used[faces[0]] = used[faces[1]] = true;
+  }
+  double edge_length = 0;
+  for (int f = 0; f < posed.numFaces(); ++f) edge_length += (position(posed.faces(f, 0)) - position(posed.faces(f, 1))).norm();
+  edge_length /= posed.numFaces();
+  const MeshClosestPoint surface(posed);
+  std::normal_distribution<double> normal(0, 0.15 * edge_length);
+  const Points& rest = model().template_vertices;
+  Points moved(mesh.numVertices(), 3);
+  Points moved_rest(mesh.numVertices(), 3);
+  for (int v = 0; v < mesh.numVertices(); ++v) {
+    const Eigen::Vector3d offset(normal(random), normal(random), normal(random));
+    const SurfacePoint point = surface.closest(position(v) + offset);
+    moved.row(v) = point.point.transpose();
+    moved_rest.row(v).setZero();
+    for (int c = 0; c < 3; ++c) moved_rest.row(v) += point.barycentric[c] * rest.row(posed.faces(point.face, c));
+  }
+  std::vector<int> order(mesh.numVertices());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), random);  // new vertex k is old vertex order[k]
+  std::vector<int> new_index(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) new_index[order[k]] = static_cast<int>(k);
+  TriangleMesh result;
+  result.vertices.resize(mesh.numVertices(), 3);
+  rest_points.resize(mesh.numVertices(), 3);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    result.vertices.row(k) = moved.row(order[k]);
+    rest_points.row(k) = moved_rest.row(order[k]);
+  }
+  result.faces = mesh.faces;
+  for (int f = 0; f < result.numFaces(); ++f) {
+    for (int c = 0; c < 3; ++c) result.faces(f, c) = new_index[mesh.faces(f, c)];
+  }
+  return result;
+}
+
+// Fraction of clearly lateral source vertices (|x| > 5 cm at rest) whose mapped target
+// vertex lies on the same side at rest (a left/right swap gives ~0).
+double sameSideFraction(const Eigen::VectorXi& point_map, const Points& target_rest_points) {
+  const Points& rest = model().template_vertices;
+  int lateral = 0, same = 0;
+  for (int i = 0; i < rest.rows(); ++i) {
+    if (std::abs(rest(i, 0)) < 0.05) continue;
+    ++lateral;
+    if ((rest(i, 0) > 0) == (target_rest_points(point_map[i], 0) > 0)) ++same;
+  }
+  return static_cast<double>(same) / lateral;
+}
+
+MatchOptions testOptions() {
+  MatchOptions options;
+  options.descriptor_basis_size = 50;
+  options.initial_size = 20;
+  options.final_size = 50;
+  options.zoomout_step = 5;  // 6 iterations instead of 30: the exact k-d tree search dominates
+  return options;
+}
+
+TEST(BodyMatching, SameConnectivityOtherPoseAndShape) {
+  const TriangleMesh source_mesh = templateMesh(model());
+  const TriangleMesh target_mesh = posedMesh(model(), otherPoseAndShape());
+  SpectralShape source(source_mesh), target(target_mesh);
+  std::vector<std::pair<int, int>> landmarks;
+  for (int l : templateLandmarks()) landmarks.emplace_back(l, l);
+  const MatchResult result = matchShapes(source, target, landmarks, testOptions());
+  Eigen::VectorXi identity(source_mesh.numVertices());
+  std::iota(identity.data(), identity.data() + identity.size(), 0);
+  const MapQuality quality = mapGeodesicError(target_mesh, result.point_map, identity);
+  const MapQuality initial = mapGeodesicError(
+      target_mesh, pointMapFromFunctionalMap(result.initial_functional_map, source.eigenbasis(50).eigenvectors,
+                                             target.eigenbasis(50).eigenvectors),
+      identity);
+  const double same_side = sameSideFraction(result.point_map, model().template_vertices);
+  std::printf("same connectivity: initial k=20 %s\n  ZoomOut 20->50 %s\n  same side %.4f; %s\n",
+              initial.oneLine().c_str(), quality.oneLine().c_str(), same_side, result.oneLine().c_str());
+  EXPECT_LT(quality.mean_error, 0.03);
+  EXPECT_LT(quality.mean_error, initial.mean_error);
+  EXPECT_GT(same_side, 0.97);
+}
+
+TEST(BodyMatching, RemeshedTargetOtherPoseAndShape) {
+  const TriangleMesh source_mesh = templateMesh(model());
+  Points target_rest_points;
+  const TriangleMesh target_mesh = remeshed(posedMesh(model(), otherPoseAndShape()), target_rest_points);
+  // Ground truth: the target vertex whose rest-pose point is nearest each template vertex.
+  const KdTree rest_tree(target_rest_points);
+  const Eigen::VectorXi ground_truth = rest_tree.nearestIndices(model().template_vertices);
+  SpectralShape source(source_mesh), target(target_mesh);
+  std::vector<std::pair<int, int>> landmarks;
+  for (int l : templateLandmarks()) landmarks.emplace_back(l, ground_truth[l]);
+  const MatchResult result = matchShapes(source, target, landmarks, testOptions());
+  const MapQuality quality = mapGeodesicError(target_mesh, result.point_map, ground_truth);
+  const double same_side = sameSideFraction(result.point_map, target_rest_points);
+  std::printf("remeshed: ZoomOut 20->50 %s\n  same side %.4f; %s\n", quality.oneLine().c_str(), same_side,
+              result.oneLine().c_str());
+  EXPECT_LT(quality.mean_error, 0.05);
+  EXPECT_GT(same_side, 0.97);
+}
+
+}  // namespace
+}  // namespace humanfit
