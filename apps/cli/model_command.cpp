@@ -1,6 +1,4 @@
 // `humanfit model info|pose|build-makehuman`: inspect, pose and build body models.
-#include <cstdlib>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -16,21 +14,6 @@
 
 namespace humanfit::cli {
 namespace {
-
-std::string modelPathOrDefault(const std::string& path) {
-  if (!path.empty()) return path;
-  const std::string default_path = defaultModelPath();
-  std::ifstream probe(default_path);
-  if (!probe) {
-    const char* from_environment = std::getenv("HUMANFIT_MODEL");
-    if (from_environment != nullptr && *from_environment != '\0') {
-      throw Error("the model named by HUMANFIT_MODEL, '" + default_path + "', does not exist");
-    }
-    throw Error("the default model '" + default_path + "' does not exist: build it with "
-                "`cmake --build build` (target default_model), set HUMANFIT_MODEL, or name a MODEL");
-  }
-  return default_path;
-}
 
 void printModelInfo(const std::string& path) {
   const BodyModel model = loadBodyModel(path);

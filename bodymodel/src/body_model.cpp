@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -261,6 +262,18 @@ std::string defaultModelPath() {
   const char* from_environment = std::getenv("HUMANFIT_MODEL");
   if (from_environment != nullptr && from_environment[0] != '\0') return from_environment;
   return HUMANFIT_DEFAULT_MODEL_PATH;
+}
+
+std::string modelPathOrDefault(const std::string& path) {
+  if (!path.empty()) return path;
+  const std::string default_path = defaultModelPath();
+  if (std::ifstream(default_path)) return default_path;
+  const char* from_environment = std::getenv("HUMANFIT_MODEL");
+  if (from_environment != nullptr && from_environment[0] != '\0') {
+    throw Error("the model named by HUMANFIT_MODEL, '" + default_path + "', does not exist");
+  }
+  throw Error("the default model '" + default_path + "' does not exist: build it with "
+              "`cmake --build build` (target default_model), set HUMANFIT_MODEL, or name a model file");
 }
 
 }  // namespace humanfit

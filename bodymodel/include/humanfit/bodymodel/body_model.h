@@ -70,4 +70,9 @@ TriangleMesh templateMesh(const BodyModel& model);
 // <build>/models/humanfit-default.npz.
 std::string defaultModelPath();
 
+// `path` itself when not empty; else defaultModelPath(), checked to exist (throws
+// humanfit::Error saying how to build or name a model otherwise). What every command
+// taking an optional MODEL uses.
+std::string modelPathOrDefault(const std::string& path);
+
 }  // namespace humanfit
