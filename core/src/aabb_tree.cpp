@@ -3,6 +3,7 @@
 #include <humanfit/core/error.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -26,6 +27,29 @@ double squaredDistanceToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& low
     sum += gap * gap;
   }
   return sum;
+}
+
+// Entry distance of the ray origin + t direction into the box, clipped to [0, max_t];
+// infinity when the ray misses the box within that range (the slab test).
+double rayEntryDistance(const Eigen::Vector3d& origin, const Eigen::Vector3d& inverse_direction,
+                        const Eigen::Vector3d& lower, const Eigen::Vector3d& upper, double max_t) {
+  double t_near = 0.0;
+  double t_far = max_t;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::isinf(inverse_direction[axis])) {  // parallel to this slab
+      if (origin[axis] < lower[axis] || origin[axis] > upper[axis]) {
+        return std::numeric_limits<double>::infinity();
+      }
+      continue;
+    }
+    double t0 = (lower[axis] - origin[axis]) * inverse_direction[axis];
+    double t1 = (upper[axis] - origin[axis]) * inverse_direction[axis];
+    if (t0 > t1) std::swap(t0, t1);
+    t_near = std::max(t_near, t0);
+    t_far = std::min(t_far, t1);
+    if (t_near > t_far) return std::numeric_limits<double>::infinity();
+  }
+  return t_near;
 }
 
 double surfaceArea(const Eigen::Vector3d& lower, const Eigen::Vector3d& upper) {
@@ -188,6 +212,60 @@ SurfacePoint AabbTree::closest(const Eigen::Vector3d& query) const {
                 "coordinates must be well below 1e150");
   }
   best.face = face_order_[best_leaf_index];
+  return best;
+}
+
+RayHit AabbTree::firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                          double max_distance) const {
+  struct Entry {
+    int node;
+    double entry_distance;  // where the ray enters the node's box
+  };
+  const Eigen::Vector3d inverse_direction = direction.cwiseInverse();
+  Entry stack[kMaxStack];
+  int top = 0;
+  RayHit best;
+  best.distance = max_distance;
+  const double root_entry =
+      rayEntryDistance(origin, inverse_direction, nodes_[0].lower, nodes_[0].upper, max_distance);
+  if (std::isfinite(root_entry)) stack[top++] = {0, root_entry};
+  int best_leaf_index = -1;
+  while (top > 0) {
+    const Entry entry = stack[--top];
+    if (entry.entry_distance > best.distance) continue;
+    const Node& node = nodes_[entry.node];
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        const Corners& corners = corners_[i];
+        double t = 0.0;
+        Eigen::Vector3d barycentric;
+        if (rayTriangleIntersection(origin, direction, corners.a, corners.b, corners.c, t,
+                                    barycentric) &&
+            t <= best.distance) {
+          best.distance = t;
+          best.barycentric = barycentric;
+          best_leaf_index = i;
+        }
+      }
+      continue;
+    }
+    // Visit the child the ray enters first: push it last.
+    int near_child = node.first;
+    int far_child = node.first + 1;
+    double near_entry = rayEntryDistance(origin, inverse_direction, nodes_[near_child].lower,
+                                         nodes_[near_child].upper, best.distance);
+    double far_entry = rayEntryDistance(origin, inverse_direction, nodes_[far_child].lower,
+                                        nodes_[far_child].upper, best.distance);
+    if (far_entry < near_entry) {
+      std::swap(near_child, far_child);
+      std::swap(near_entry, far_entry);
+    }
+    if (std::isfinite(far_entry)) stack[top++] = {far_child, far_entry};
+    if (std::isfinite(near_entry)) stack[top++] = {near_child, near_entry};
+  }
+  if (best_leaf_index < 0) return RayHit();
+  best.face = face_order_[best_leaf_index];
+  best.point = origin + best.distance * direction;
   return best;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Private helper of humanfit_core (not installed): a bounding-volume hierarchy of
-// axis-aligned boxes over the triangles of a mesh, for closest-point queries.
+// axis-aligned boxes over the triangles of a mesh, for closest-point and ray queries.
 //
 // The nodes live in one flat array in depth-first order; an internal node's two
 // children are adjacent (first, first + 1) and always come after their parent, so a
@@ -9,6 +9,7 @@
 
 #include <humanfit/core/closest_point.h>
 #include <humanfit/core/mesh.h>
+#include <humanfit/core/ray_cast.h>
 
 #include <Eigen/Core>
 #include <vector>
@@ -36,6 +37,12 @@ class AabbTree {
 
   // The closest point of all faces to query (face = row of the faces given to build()).
   SurfacePoint closest(const Eigen::Vector3d& query) const;
+
+  // The nearest intersection of the ray origin + t direction, 0 <= t <= max_distance,
+  // with any face (Moller-Trumbore per face, front and back faces alike). direction is
+  // unit length (trusted). Returns a RayHit with face -1 when nothing is hit.
+  RayHit firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                  double max_distance) const;
 
  private:
   struct Node {
