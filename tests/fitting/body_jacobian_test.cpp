@@ -1,0 +1,185 @@
+// The fitter's analytic Jacobians (BodyEvaluationCallback, CorrespondenceCost) against
+// ceres::Jet through evaluateBody<T> and against central finite differences, on the
+// default model at a random pose, shape, translation and scale (seeded).
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/fitting/body_evaluation_callback.h"
+#include "humanfit/fitting/correspondence_costs.h"
+
+namespace humanfit {
+namespace {
+
+constexpr int kNumShape = 10;
+constexpr int kJetSize = 16;
+using Jet = ceres::Jet<double, kJetSize>;
+
+const BodyModel& defaultModel() {
+  static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  return model;
+}
+
+BodyParameterBlocks randomBlocks(const BodyModel& model, unsigned seed) {
+  std::mt19937 random(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  BodyParameterBlocks blocks;
+  blocks.pose = Eigen::VectorXd::NullaryExpr(3 * model.numJoints(), [&] { return 0.3 * normal(random); });
+  blocks.shape = Eigen::VectorXd::NullaryExpr(kNumShape, [&] { return normal(random); });
+  blocks.translation = Eigen::Vector3d(0.1, -0.2, 0.3);
+  blocks.scale = 1.1;
+  return blocks;
+}
+
+// All parameters as one vector: pose (3#J), shape, translation, scale.
+Eigen::VectorXd flatten(const BodyParameterBlocks& blocks) {
+  Eigen::VectorXd x(blocks.pose.size() + blocks.shape.size() + 4);
+  x << blocks.pose, blocks.shape, blocks.translation, blocks.scale;
+  return x;
+}
+
+template <typename T>
+PointsOf<T> verticesAt(const BodyModel& model, const std::vector<T>& x) {
+  const int num_pose = 3 * model.numJoints();
+  BodyState<T> state;
+  ForwardOptions options;
+  options.use_pose_blend_shapes = false;
+  evaluateBody<T>(model, x.data() + num_pose, kNumShape, x.data(), x.data() + num_pose + kNumShape,
+                  x[num_pose + kNumShape + 3], state, options);
+  return state.vertices;
+}
+
+// The analytic Jacobian of vertex i as a dense 3 by (3#J + K + 4) matrix.
+Eigen::MatrixXd analyticJacobian(const BodyEvaluationCallback& body, int i) {
+  const BodyModel& model = body.model();
+  const int num_pose = 3 * model.numJoints();
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(3, num_pose + kNumShape + 4);
+  for (int s = 0; s < body.numInfluencingJoints(i); ++s) {
+    jacobian.middleCols(3 * body.influencingJoints(i)[s], 3) =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(body.poseJacobian(i, s));
+  }
+  jacobian.middleCols(num_pose, kNumShape) =
+      Eigen::Map<const Eigen::Matrix<double, 3, kNumShape, Eigen::RowMajor>>(body.shapeJacobian(i));
+  jacobian.middleCols(num_pose + kNumShape, 3).setIdentity();
+  jacobian.col(num_pose + kNumShape + 3) = Eigen::Map<const Eigen::Vector3d>(body.scaleJacobian(i));
+  return jacobian;
+}
+
+double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& reference) {
+  return (a - reference).lpNorm<Eigen::Infinity>() / std::max(1.0, reference.lpNorm<Eigen::Infinity>());
+}
+
+TEST(BodyJacobianTest, AnalyticMatchesJetsAndFiniteDifferences) {
+  const BodyModel& model = defaultModel();
+  BodyParameterBlocks blocks = randomBlocks(model, 11);
+  BodyEvaluationCallback body(model, blocks);
+  std::mt19937 random(12);
+  std::uniform_int_distribution<int> pick(0, model.numVertices() - 1);
+  std::vector<int> vertices;
+  for (int n = 0; n < 40; ++n) vertices.push_back(pick(random));
+  body.setJacobianVertices(vertices);
+  body.evaluate(true);
+
+  const Eigen::VectorXd x = flatten(blocks);
+  const int num_parameters = static_cast<int>(x.size());
+  // Values agree with the plain forward pass.
+  const PointsOf<double> plain = verticesAt<double>(model, std::vector<double>(x.data(), x.data() + x.size()));
+  EXPECT_LT((plain - body.vertices()).lpNorm<Eigen::Infinity>(), 1e-12);
+
+  // Jets, kJetSize parameters at a time.
+  std::vector<Eigen::MatrixXd> jet_jacobians(vertices.size(), Eigen::MatrixXd::Zero(3, num_parameters));
+  for (int first = 0; first < num_parameters; first += kJetSize) {
+    std::vector<Jet> jets(num_parameters);
+    for (int p = 0; p < num_parameters; ++p) jets[p] = Jet(x[p]);
+    for (int p = first; p < std::min(num_parameters, first + kJetSize); ++p) jets[p].v[p - first] = 1.0;
+    const PointsOf<Jet> posed = verticesAt<Jet>(model, jets);
+    for (size_t n = 0; n < vertices.size(); ++n) {
+      for (int c = 0; c < 3; ++c) {
+        for (int p = first; p < std::min(num_parameters, first + kJetSize); ++p) {
+          jet_jacobians[n](c, p) = posed(vertices[n], c).v[p - first];
+        }
+      }
+    }
+  }
+  // Central finite differences.
+  std::vector<Eigen::MatrixXd> numeric_jacobians(vertices.size(), Eigen::MatrixXd::Zero(3, num_parameters));
+  const double step = 1e-6;
+  for (int p = 0; p < num_parameters; ++p) {
+    std::vector<double> plus(x.data(), x.data() + num_parameters), minus = plus;
+    plus[p] += step;
+    minus[p] -= step;
+    const PointsOf<double> forward = verticesAt<double>(model, plus), backward = verticesAt<double>(model, minus);
+    for (size_t n = 0; n < vertices.size(); ++n) {
+      numeric_jacobians[n].col(p) = (forward.row(vertices[n]) - backward.row(vertices[n])).transpose() / (2 * step);
+    }
+  }
+  double worst_jet = 0.0, worst_numeric = 0.0;
+  for (size_t n = 0; n < vertices.size(); ++n) {
+    const Eigen::MatrixXd analytic = analyticJacobian(body, vertices[n]);
+    worst_jet = std::max(worst_jet, relativeError(analytic, jet_jacobians[n]));
+    worst_numeric = std::max(worst_numeric, relativeError(analytic, numeric_jacobians[n]));
+  }
+  EXPECT_LT(worst_jet, 1e-9);
+  EXPECT_LT(worst_numeric, 1e-6);
+}
+
+// A triangle point, point-to-plane and point-to-point: the cost's Jacobian blocks against
+// central differences of its residuals (the callback re-evaluated at each step).
+TEST(BodyJacobianTest, CorrespondenceCostMatchesFiniteDifferences) {
+  const BodyModel& model = defaultModel();
+  BodyParameterBlocks blocks = randomBlocks(model, 21);
+  BodyEvaluationCallback body(model, blocks);
+  const int face = 1234;
+  ModelPoint model_point;
+  model_point.num_corners = 3;
+  for (int c = 0; c < 3; ++c) model_point.vertices[c] = model.faces(face, c);
+  model_point.weights[0] = 0.2;
+  model_point.weights[1] = 0.5;
+  model_point.weights[2] = 0.3;
+  body.setJacobianVertices({model_point.vertices[0], model_point.vertices[1], model_point.vertices[2]});
+  const Eigen::Vector3d target(0.05, 0.9, 0.1);
+  const Eigen::Vector3d normal = Eigen::Vector3d(0.3, -0.4, 0.8).normalized();
+  for (const Eigen::Vector3d* plane : {&normal, static_cast<const Eigen::Vector3d*>(nullptr)}) {
+    const CorrespondenceCost cost(body, model_point, target, plane, 0.01);
+    std::vector<double*> pointers = cost.parameterBlocks(blocks);
+    const int num_residuals = cost.num_residuals();
+    ASSERT_EQ(num_residuals, plane ? 1 : 3);
+    ASSERT_EQ(pointers.size(), cost.parameter_block_sizes().size());
+    body.evaluate(true);
+    std::vector<std::vector<double>> jacobians(pointers.size());
+    std::vector<double*> jacobian_pointers;
+    for (size_t b = 0; b < pointers.size(); ++b) {
+      jacobians[b].resize(num_residuals * cost.parameter_block_sizes()[b]);
+      jacobian_pointers.push_back(jacobians[b].data());
+    }
+    std::vector<double> residuals(num_residuals);
+    ASSERT_TRUE(cost.Evaluate(pointers.data(), residuals.data(), jacobian_pointers.data()));
+    double worst = 0.0;
+    for (size_t b = 0; b < pointers.size(); ++b) {
+      const int size = cost.parameter_block_sizes()[b];
+      for (int p = 0; p < size; ++p) {
+        const double saved = pointers[b][p];
+        const double step = 1e-6;
+        std::vector<double> forward(num_residuals), backward(num_residuals);
+        pointers[b][p] = saved + step;
+        body.evaluate(false);
+        cost.Evaluate(pointers.data(), forward.data(), nullptr);
+        pointers[b][p] = saved - step;
+        body.evaluate(false);
+        cost.Evaluate(pointers.data(), backward.data(), nullptr);
+        pointers[b][p] = saved;
+        for (int r = 0; r < num_residuals; ++r) {
+          const double numeric = (forward[r] - backward[r]) / (2 * step);
+          const double analytic = jacobians[b][r * size + p];
+          worst = std::max(worst, std::abs(analytic - numeric) / std::max(1.0, std::abs(numeric)));
+        }
+      }
+    }
+    EXPECT_LT(worst, 1e-6) << (plane ? "point-to-plane" : "point-to-point");
+  }
+}
+
+}  // namespace
+}  // namespace humanfit
