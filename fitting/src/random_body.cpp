@@ -1,0 +1,52 @@
+#include "humanfit/fitting/random_body.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "humanfit/bodymodel/pose_prior.h"
+#include "humanfit/core/error.h"
+
+namespace humanfit {
+
+BodyParameters randomPlausibleBody(const BodyModel& model, uint64_t seed, const RandomBodyOptions& options) {
+  if (options.num_shape < 0 || !(options.shape_standard_deviation >= 0.0) || !(options.shape_clip >= 0.0) ||
+      !(options.pose_scale >= 0.0) || !std::isfinite(options.shape_standard_deviation + options.shape_clip + options.pose_scale)) {
+    throw Error("randomPlausibleBody: num_shape, shape_standard_deviation, shape_clip and pose_scale must be finite "
+                "and >= 0");
+  }
+  std::mt19937_64 random(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  BodyParameters parameters = BodyParameters::restPose(model);
+
+  const int num_shape = std::min(options.num_shape, model.numShapeComponents());
+  parameters.shape = Eigen::VectorXd::Zero(model.numShapeComponents());
+  for (int k = 0; k < num_shape; ++k) {
+    parameters.shape[k] =
+        std::clamp(options.shape_standard_deviation * normal(random), -options.shape_clip, options.shape_clip);
+  }
+
+  // The prior's square-root information is diag(1 / sigma) for a prior built from variances
+  // (defaultPosePrior is), zero for the root.
+  const GaussianPosePrior prior = defaultPosePrior(model);
+  const JointLimits limits = defaultJointLimits(model);
+  const Eigen::MatrixXd& information = prior.squareRootInformation();
+  for (int k = 1; k < model.numJoints(); ++k) {
+    Eigen::Vector3d rotation;
+    for (int c = 0; c < 3; ++c) {
+      const double l = information(3 * k + c, 3 * k + c);
+      rotation[c] = prior.mean()[3 * k + c] + (l > 0.0 ? options.pose_scale / l : 0.0) * normal(random);
+    }
+    const Eigen::Matrix3d& frame = limits.frames()[k];
+    const Eigen::Vector3d along = frame.transpose() * rotation;
+    const Eigen::Vector3d clamped = along.cwiseMax(limits.lower().segment<3>(3 * k)).cwiseMin(limits.upper().segment<3>(3 * k));
+    parameters.pose.segment<3>(3 * k) = frame * clamped;
+  }
+  if (options.random_heading) {
+    std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+    parameters.pose.segment<3>(0) = Eigen::Vector3d(0.0, angle(random), 0.0);
+  }
+  return parameters;
+}
+
+}  // namespace humanfit
