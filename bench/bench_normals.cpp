@@ -1,10 +1,28 @@
 // Normal estimation: throughput (points per second) of PCA and robust IRLS on a
 // 1-million-point cloud, and an accuracy table (mean and 90th-percentile angle error) of
 // PCA, robust and LMS under the noise and outlier levels of the tests.
-// Run: bench_normals [--benchmark_filter=...]; the accuracy table is printed first.
+//
+// Run: bench_normals [--skip-accuracy] [--skip-open3d] [--benchmark_filter=...]
+// The accuracy table is printed first, then the Google Benchmark timings: wall time per
+// run ("Time"), and "cpu_s", the CPU seconds of the whole process (all threads) per run,
+// which on a shared, loaded machine tells the work done from the waiting.
+//
+// Open3D comparison (optional, bench-only): when /usr/bin/python3 can import open3d
+// (Debian 12: `apt-get install python3-open3d`, not a project dependency), the same
+// 1M-point cloud is written to a temporary file and timed with Open3D's
+// estimate_normals(KDTreeSearchParamKNN(16)) against our PCA (k = 16) on 1 and 2 threads,
+// and the ratio printed.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "../tests/fitting/synthetic_surfaces.h"
 #include "humanfit/fitting/normal_estimation.h"
@@ -21,17 +39,31 @@ const testing::SyntheticScan& millionPointSphere() {
   return scan;
 }
 
-void benchmarkNormals(benchmark::State& state, NormalMethod method) {
-  const testing::SyntheticScan& scan = millionPointSphere();
+// CPU seconds used by the process so far, all threads.
+double processCpuSeconds() {
+  timespec time{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &time);
+  return time.tv_sec + 1e-9 * time.tv_nsec;
+}
+
+NormalEstimationOptions benchOptions(NormalMethod method, int num_threads) {
   NormalEstimationOptions options;
   options.method = method;
   options.k = 16;
   options.robust_iterations = 3;
-  options.num_threads = static_cast<int>(state.range(0));
+  options.num_threads = num_threads;
+  return options;
+}
+
+void benchmarkNormals(benchmark::State& state, NormalMethod method) {
+  const testing::SyntheticScan& scan = millionPointSphere();
+  const NormalEstimationOptions options = benchOptions(method, static_cast<int>(state.range(0)));
+  const double cpu_start = processCpuSeconds();
   for (auto _ : state) {
     const NormalEstimationResult result = estimateNormals(scan.points, options);
     benchmark::DoNotOptimize(result.normals.data());
   }
+  state.counters["cpu_s"] = (processCpuSeconds() - cpu_start) / state.iterations();
   state.SetItemsProcessed(state.iterations() * scan.points.rows());
 }
 
@@ -72,14 +104,96 @@ void printAccuracyTable() {
   std::fflush(stdout);
 }
 
+// The Open3D timing script: reads the raw little-endian doubles (#P by 3), times
+// estimate_normals with the 16 nearest neighbours (best of 2 runs) and prints
+// "<wall seconds> <cpu seconds>".
+const char* const kOpen3dScript = R"(import sys, time, numpy, open3d
+points = numpy.fromfile(sys.argv[1], dtype='<f8').reshape(-1, 3)
+cloud = open3d.geometry.PointCloud(open3d.utility.Vector3dVector(points))
+best = None
+for run in range(2):
+    wall, cpu = time.perf_counter(), time.process_time()
+    cloud.estimate_normals(open3d.geometry.KDTreeSearchParamKNN(16))
+    timing = (time.perf_counter() - wall, time.process_time() - cpu)
+    best = timing if best is None or timing[0] < best[0] else best
+print(best[0], best[1])
+)";
+
+// Open3D's wall and CPU seconds on the cloud with num_threads OpenMP threads; false if
+// python3 or open3d is unavailable.
+bool timeOpen3d(const std::string& cloud_file, const std::string& script_file, int num_threads, double& wall,
+                double& cpu) {
+  const std::string command = "OMP_NUM_THREADS=" + std::to_string(num_threads) + " /usr/bin/python3 " + script_file +
+                              " " + cloud_file + " 2>/dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return false;
+  const int parsed = std::fscanf(pipe, "%lf %lf", &wall, &cpu);
+  const int status = pclose(pipe);
+  return parsed == 2 && status == 0;
+}
+
+// Our PCA (k = 16) on the cloud: best wall time of 2 runs and its CPU seconds.
+void timeOurPca(int num_threads, double& wall, double& cpu) {
+  wall = 1e300;
+  for (int run = 0; run < 2; ++run) {
+    const double cpu_start = processCpuSeconds();
+    const auto start = std::chrono::steady_clock::now();
+    const NormalEstimationResult result = estimateNormals(millionPointSphere().points, benchOptions(NormalMethod::Pca, num_threads));
+    benchmark::DoNotOptimize(result.normals.data());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (seconds < wall) wall = seconds, cpu = processCpuSeconds() - cpu_start;
+  }
+}
+
+void compareWithOpen3d() {
+  const std::string stem = "/tmp/humanfit_bench_normals_" + std::to_string(getpid());
+  const std::string cloud_file = stem + ".f64", script_file = stem + ".py";
+  {
+    const Points& points = millionPointSphere().points;  // row-major: x y z per point
+    std::ofstream cloud(cloud_file, std::ios::binary);
+    cloud.write(reinterpret_cast<const char*>(points.data()), static_cast<std::streamsize>(points.size() * sizeof(double)));
+    std::ofstream script(script_file);
+    script << kOpen3dScript;
+  }
+  std::printf("Open3D comparison, 1M points, k = 16 (wall s / cpu s; ratio = Open3D wall / ours):\n");
+  for (int num_threads : {1, 2}) {
+    double open3d_wall = 0.0, open3d_cpu = 0.0;
+    if (!timeOpen3d(cloud_file, script_file, num_threads, open3d_wall, open3d_cpu)) {
+      std::printf("  Open3D unavailable (/usr/bin/python3 cannot import open3d); skipped\n");
+      break;
+    }
+    double our_wall = 0.0, our_cpu = 0.0;
+    timeOurPca(num_threads, our_wall, our_cpu);
+    std::printf("  %d thread(s): Open3D %.3f / %.3f, our PCA %.3f / %.3f: ours is %.2fx as fast\n", num_threads,
+                open3d_wall, open3d_cpu, our_wall, our_cpu, open3d_wall / our_wall);
+  }
+  std::fflush(stdout);
+  std::remove(cloud_file.c_str());
+  std::remove(script_file.c_str());
+}
+
+bool takeFlag(int& argc, char** argv, const char* flag) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], flag) == 0) {
+      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+      --argc;
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 }  // namespace humanfit
 
 int main(int argc, char** argv) {
+  const bool skip_accuracy = humanfit::takeFlag(argc, argv, "--skip-accuracy");
+  const bool skip_open3d = humanfit::takeFlag(argc, argv, "--skip-open3d");
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  humanfit::printAccuracyTable();
+  if (!skip_accuracy) humanfit::printAccuracyTable();
   benchmark::RunSpecifiedBenchmarks();
+  if (!skip_open3d) humanfit::compareWithOpen3d();
   benchmark::Shutdown();
   return 0;
 }

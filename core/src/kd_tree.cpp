@@ -129,6 +129,15 @@ void KdTree::kNearest(const Eigen::Vector3d& query, int k, std::vector<int>& ind
   indices.assign(found.begin(), found.end());
 }
 
+int KdTree::kNearest(const Eigen::Vector3d& query, int k, int* indices, double* squared_distances) const {
+  checkK(k);
+  checkQuery(query);
+  // int and uint32_t are the signed and unsigned variants of one type, so nanoflann may
+  // write its uint32_t indices straight into the int array (same size, aliasing allowed).
+  static_assert(sizeof(int) == sizeof(uint32_t), "int must be 32 bits");
+  return impl_->kNearest(query, std::min(k, size()), reinterpret_cast<uint32_t*>(indices), squared_distances);
+}
+
 void KdTree::radiusSearch(const Eigen::Vector3d& query, double radius, std::vector<int>& indices,
                           std::vector<double>& squared_distances) const {
   if (!std::isfinite(radius) || radius < 0.0) {

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -32,7 +33,20 @@ constexpr double kAdaptiveFactors[] = {0.5, 0.7, 1.0};
 struct PointFit {
   PlaneFit plane;
   double sigma_noise = 0.0;
-  Eigen::VectorXd weights;  // #N final weights of the neighbours in the plane fit
+};
+
+// Per-thread buffers of the per-point fits, allocated once per thread and reused for
+// every point (#N the neighbourhood size), so the hot loop does not touch the heap.
+struct Workspace {
+  std::vector<int> indices;             // #N neighbour indices (into the spatially ordered points)
+  std::vector<double> squared_distances;  // #N
+  LocalPoints local;                    // #N by 3 neighbours relative to the query point
+  Eigen::VectorXd localization;         // #N localisation weights
+  Eigen::VectorXd weights;              // #N weights of the current fit
+  Eigen::VectorXd residuals;            // #N signed distances to the current plane
+  Eigen::VectorXd best_weights;         // #N adaptive_scales: the weights of the best candidate
+  std::vector<double> scratch;          // median absolute deviation
+  std::mt19937 random;                  // lms sampler, re-seeded per point
 };
 
 // MLS denoising: the weighted least-squares quadric height field
@@ -41,7 +55,7 @@ struct PointFit {
 // the neighbourhood's weighted centroid, inside a convex surface by about the sagitta.
 // Returns the projection in local coordinates; the plane projection when the quadric is
 // ill-posed (too few weighted points).
-Eigen::Vector3d projectOnLocalQuadric(const LocalPoints& local, const PointFit& fit) {
+Eigen::Vector3d projectOnLocalQuadric(const LocalPoints& local, const PointFit& fit, const Eigen::VectorXd& weights) {
   const Eigen::Vector3d& n = fit.plane.normal;
   const Eigen::Vector3d u_axis = n.unitOrthogonal();
   const Eigen::Vector3d v_axis = n.cross(u_axis);
@@ -50,14 +64,14 @@ Eigen::Vector3d projectOnLocalQuadric(const LocalPoints& local, const PointFit& 
   Eigen::Matrix<double, 6, 1> right_side = Eigen::Matrix<double, 6, 1>::Zero();
   int weighted = 0;
   for (Eigen::Index j = 0; j < local.rows(); ++j) {
-    if (!(fit.weights[j] > 0.0)) continue;
+    if (!(weights[j] > 0.0)) continue;
     ++weighted;
     const Eigen::Vector3d d = local.row(j).transpose() - fit.plane.centroid;
     const double u = d.dot(u_axis), v = d.dot(v_axis), h = d.dot(n);
     Eigen::Matrix<double, 6, 1> basis;
     basis << u * u, u * v, v * v, u, v, 1.0;
-    normal_matrix.noalias() += fit.weights[j] * basis * basis.transpose();
-    right_side.noalias() += fit.weights[j] * h * basis;
+    normal_matrix.noalias() += weights[j] * basis * basis.transpose();
+    right_side.noalias() += weights[j] * h * basis;
   }
   if (weighted < 10) return plane_projection;
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> solver(normal_matrix);
@@ -107,72 +121,90 @@ void validate(const Points& points, const NormalEstimationOptions& options) {
   }
 }
 
-Eigen::VectorXd localizationWeights(const LocalPoints& local, const Eigen::Vector3d& reference, double sigma_loc) {
+// w_j = exp(-|q_j - reference|^2 / (2 sigma_loc^2)) into weights (#N).
+void localizationWeights(const LocalPoints& local, const Eigen::Vector3d& reference, double sigma_loc,
+                         Eigen::VectorXd& weights) {
   const double scale = -0.5 / (sigma_loc * sigma_loc);
-  return ((local.rowwise() - reference.transpose()).rowwise().squaredNorm() * scale).array().exp().matrix();
+  weights.resize(local.rows());
+  for (Eigen::Index j = 0; j < local.rows(); ++j) {
+    weights[j] = std::exp((local.row(j) - reference.transpose()).squaredNorm() * scale);
+  }
 }
 
-double noiseScale(const NormalEstimationOptions& options, const Eigen::VectorXd& residuals, double sigma_loc) {
+double noiseScale(const NormalEstimationOptions& options, Workspace& workspace, double sigma_loc) {
   if (options.noise_scale > 0.0) return options.noise_scale;
-  return std::max(medianAbsoluteDeviationScale(residuals), kNoiseFloor * sigma_loc);
+  return std::max(medianAbsoluteDeviationScale(workspace.residuals, workspace.scratch), kNoiseFloor * sigma_loc);
 }
 
-Eigen::VectorXd planeResiduals(const LocalPoints& local, const PlaneFit& plane) {
-  return (local.rowwise() - plane.centroid.transpose()) * plane.normal;
+void planeResiduals(const LocalPoints& local, const PlaneFit& plane, Eigen::VectorXd& residuals) {
+  residuals.resize(local.rows());
+  const double offset = plane.centroid.dot(plane.normal);
+  for (Eigen::Index j = 0; j < local.rows(); ++j) {
+    residuals[j] = local(j, 0) * plane.normal.x() + local(j, 1) * plane.normal.y() + local(j, 2) * plane.normal.z() - offset;
+  }
 }
 
-// PCA start, then robust_iterations IRLS steps (normal_estimation.h).
-PointFit fitRobust(const LocalPoints& local, double sigma_loc, const NormalEstimationOptions& options) {
-  const Eigen::VectorXd pca_weights = localizationWeights(local, Eigen::Vector3d::Zero(), sigma_loc);
+// PCA start, then robust_iterations IRLS steps (normal_estimation.h), on workspace.local.
+// Leaves the final fit's weights in workspace.weights.
+PointFit fitRobust(Workspace& workspace, double sigma_loc, const NormalEstimationOptions& options) {
+  const LocalPoints& local = workspace.local;
+  Eigen::VectorXd& weights = workspace.weights;
+  localizationWeights(local, Eigen::Vector3d::Zero(), sigma_loc, workspace.localization);
+  weights = workspace.localization;
   PointFit fit;
-  fit.plane = fitWeightedPlane(local, pca_weights);
-  fit.weights = pca_weights;
-  Eigen::VectorXd residuals = planeResiduals(local, fit.plane);
-  fit.sigma_noise = noiseScale(options, residuals, sigma_loc);
+  fit.plane = fitWeightedPlane(local, weights);
+  planeResiduals(local, fit.plane, workspace.residuals);
+  fit.sigma_noise = noiseScale(options, workspace, sigma_loc);
   if (options.method == NormalMethod::Pca) return fit;
-  Eigen::VectorXd localization = pca_weights;
-  Eigen::VectorXd weights(local.rows());
   for (int iteration = 0; iteration < options.robust_iterations; ++iteration) {
     if (options.recenter) {
       // The reference point moves to the projection of the input point (the origin).
       const Eigen::Vector3d reference = fit.plane.normal * fit.plane.centroid.dot(fit.plane.normal);
-      localization = localizationWeights(local, reference, sigma_loc);
+      localizationWeights(local, reference, sigma_loc, workspace.localization);
     }
     const RobustLoss loss = makeRobustLoss(options.loss, fit.sigma_noise);
-    for (Eigen::Index j = 0; j < local.rows(); ++j) weights[j] = localization[j] * loss.weight(residuals[j]);
-    if (!(weights.sum() > 0.0)) break;  // every point rejected (Tukey): keep the last plane
+    double total = 0.0;
+    for (Eigen::Index j = 0; j < local.rows(); ++j) {
+      weights[j] = workspace.localization[j] * loss.weight(workspace.residuals[j]);
+      total += weights[j];
+    }
+    if (!(total > 0.0)) break;  // every point rejected (Tukey): keep the last plane
     fit.plane = fitWeightedPlane(local, weights);
-    fit.weights = weights;
-    residuals = planeResiduals(local, fit.plane);
-    fit.sigma_noise = noiseScale(options, residuals, sigma_loc);
+    planeResiduals(local, fit.plane, workspace.residuals);
+    fit.sigma_noise = noiseScale(options, workspace, sigma_loc);
   }
   return fit;
 }
 
-PointFit fitAtScale(const LocalPoints& local, double sigma_loc, const NormalEstimationOptions& options,
-                    std::mt19937& random) {
-  if (options.method != NormalMethod::Lms) return fitRobust(local, sigma_loc, options);
+PointFit fitAtScale(Workspace& workspace, double sigma_loc, const NormalEstimationOptions& options) {
+  if (options.method != NormalMethod::Lms) return fitRobust(workspace, sigma_loc, options);
   LmsPlaneOptions lms;
   lms.num_samples = options.lms_samples;
   lms.inlier_threshold = options.inlier_threshold;
   lms.noise_scale = options.noise_scale;
   lms.noise_floor = kNoiseFloor * sigma_loc;
-  const LmsPlaneFit region = fitLmsPlane(local, localizationWeights(local, Eigen::Vector3d::Zero(), sigma_loc), lms, random);
-  return {region.plane, region.sigma_noise, region.weights};
+  localizationWeights(workspace.local, Eigen::Vector3d::Zero(), sigma_loc, workspace.localization);
+  const LmsPlaneFit region = fitLmsPlane(workspace.local, workspace.localization, lms, workspace.random);
+  workspace.weights = region.weights;
+  return {region.plane, region.sigma_noise};
 }
 
 // The fit of one point: at the default scale, or the best of the adaptive candidates.
-PointFit fitPoint(const LocalPoints& local, double default_sigma_loc, const NormalEstimationOptions& options,
-                  std::mt19937& random) {
-  if (!options.adaptive_scales) return fitAtScale(local, default_sigma_loc, options, random);
+// Leaves the chosen fit's weights in workspace.weights.
+PointFit fitPoint(Workspace& workspace, double default_sigma_loc, const NormalEstimationOptions& options) {
+  if (!options.adaptive_scales) return fitAtScale(workspace, default_sigma_loc, options);
   PointFit best;
   double best_goodness = 0.0;
   bool first = true;
   for (double factor : kAdaptiveFactors) {
-    const PointFit candidate = fitAtScale(local, factor * default_sigma_loc, options, random);
+    const PointFit candidate = fitAtScale(workspace, factor * default_sigma_loc, options);
     const double goodness = candidate.plane.eigenvalues[0] / std::max(candidate.plane.eigenvalues[1], 1e-300);
-    if (first || goodness < best_goodness) best = candidate, best_goodness = goodness, first = false;
+    if (first || goodness < best_goodness) {
+      best = candidate, best_goodness = goodness, first = false;
+      workspace.best_weights = workspace.weights;
+    }
   }
+  workspace.weights.swap(workspace.best_weights);
   return best;
 }
 
@@ -211,8 +243,13 @@ NormalEstimationResult estimateNormals(const Points& points, const NormalEstimat
   const auto start = std::chrono::steady_clock::now();
   validate(points, options);
   const int n = static_cast<int>(points.rows());
-  const KdTree tree(points);
+  // The points in spatial (Morton) order, and the tree over them: consecutive queries and
+  // the tree's leaves then touch nearby memory. Position p of the order is point order[p].
   const std::vector<int> order = mortonOrder(points);
+  Points ordered(n, 3);
+  for (int position = 0; position < n; ++position) ordered.row(position) = points.row(order[position]);
+  const KdTree tree(ordered);
+  const int k = std::min(options.k, n);
 
   NormalEstimationResult result;
   result.normals.resize(n, 3);
@@ -226,54 +263,77 @@ NormalEstimationResult estimateNormals(const Points& points, const NormalEstimat
 #ifdef _OPENMP
   const int num_threads = options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
 #endif
-  // Blocks of the spatial order, so the calling thread can report progress between them.
-  const int block = std::max(4096, n / 100 + 1);
-  for (int block_begin = 0; block_begin < n; block_begin += block) {
-    const int block_end = std::min(n, block_begin + block);
+  // The fit of the point at `position` of the spatial order (called directly: no
+  // std::function in the loop), with the calling thread's buffers.
+  const auto estimateAt = [&](int position, Workspace& workspace) {
+    std::vector<int>& indices = workspace.indices;
+    std::vector<double>& squared_distances = workspace.squared_distances;
+    const int i = order[position];
+    const Eigen::Vector3d query = ordered.row(position).transpose();
+    bool use_k_nearest = options.radius == 0.0;
+    if (!use_k_nearest) {
+      tree.radiusSearch(query, options.radius, indices, squared_distances);
+      if (indices.size() < 3) use_k_nearest = true, fallback[i] = 1;
+    }
+    if (use_k_nearest) {
+      indices.resize(k);
+      squared_distances.resize(k);
+      tree.kNearest(query, k, indices.data(), squared_distances.data());
+    }
+    double sigma_loc = options.localization_scale;
+    if (sigma_loc == 0.0) {
+      sigma_loc = use_k_nearest ? std::sqrt(squared_distances.back()) : options.radius;
+      if (!(sigma_loc > 0.0)) sigma_loc = 1.0;  // all neighbours coincide: any scale gives the same weights
+    }
+    const int count = static_cast<int>(indices.size());
+    LocalPoints& local = workspace.local;
+    local.resize(count, 3);
+    for (int j = 0; j < count; ++j) local.row(j) = ordered.row(indices[j]) - query.transpose();
+    // The sampler's seed depends on the point only, so results do not depend on threads.
+    if (options.method == NormalMethod::Lms) workspace.random.seed(options.seed * 2654435761u + static_cast<unsigned>(i));
+    const PointFit fit = fitPoint(workspace, sigma_loc, options);
+    const double own_residual = fit.plane.centroid.dot(fit.plane.normal);  // the origin's distance, signed
+    result.normals.row(i) = fit.plane.normal.transpose();
+    result.confidence[i] = fit.plane.planarity();
+    result.noise_scale[i] = fit.sigma_noise;
+    result.inlier[i] = std::abs(own_residual) <= options.inlier_threshold * fit.sigma_noise;
+    if (options.denoise) {
+      result.denoised.row(i) = (query + projectOnLocalQuadric(local, fit, workspace.weights)).transpose();
+    }
+    neighbor_count[i] = count;
+  };
+
+  // Chunks of the spatial order are claimed by the threads one after the other, in one
+  // parallel region for the whole cloud (no barrier per block, where the threads that
+  // finish first would spin on a loaded machine); the calling thread (OpenMP thread 0)
+  // reports progress between its chunks.
+  constexpr int kChunk = 256;
+  std::atomic<int> next_chunk{0};
+  std::atomic<int> num_done{0};
 #ifdef _OPENMP
 #pragma omp parallel num_threads(num_threads)
 #endif
-    {
-      std::vector<int> indices;
-      std::vector<double> squared_distances;
-      LocalPoints local;
+  {
+    Workspace workspace;
 #ifdef _OPENMP
-#pragma omp for schedule(dynamic, 64)
+    const bool calling_thread = omp_get_thread_num() == 0;
+#else
+    const bool calling_thread = true;
 #endif
-      for (int position = block_begin; position < block_end; ++position) {
-        const int i = order[position];
-        const Eigen::Vector3d query = points.row(i).transpose();
-        double sigma_loc = options.localization_scale;
-        if (options.radius > 0.0) {
-          tree.radiusSearch(query, options.radius, indices, squared_distances);
-          if (indices.size() < 3) {
-            tree.kNearest(query, options.k, indices, squared_distances);
-            fallback[i] = 1;
-          }
-        } else {
-          tree.kNearest(query, options.k, indices, squared_distances);
-        }
-        if (sigma_loc == 0.0) {
-          sigma_loc = options.radius > 0.0 && !fallback[i] ? options.radius : std::sqrt(squared_distances.back());
-          if (!(sigma_loc > 0.0)) sigma_loc = 1.0;  // all neighbours coincide: any scale gives the same weights
-        }
-        const int count = static_cast<int>(indices.size());
-        local.resize(count, 3);
-        for (int j = 0; j < count; ++j) local.row(j) = points.row(indices[j]) - query.transpose();
-        // The sampler's seed depends on the point only, so results do not depend on threads.
-        std::mt19937 random(options.seed * 2654435761u + static_cast<unsigned>(i));
-        const PointFit fit = fitPoint(local, sigma_loc, options, random);
-        const double own_residual = fit.plane.centroid.dot(fit.plane.normal);  // the origin's distance, signed
-        result.normals.row(i) = fit.plane.normal.transpose();
-        result.confidence[i] = fit.plane.planarity();
-        result.noise_scale[i] = fit.sigma_noise;
-        result.inlier[i] = std::abs(own_residual) <= options.inlier_threshold * fit.sigma_noise;
-        if (options.denoise) result.denoised.row(i) = (query + projectOnLocalQuadric(local, fit)).transpose();
-        neighbor_count[i] = count;
+    int last_reported = 0;
+    for (;;) {
+      const long long begin = static_cast<long long>(kChunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
+      if (begin >= n) break;
+      const int end = static_cast<int>(std::min<long long>(n, begin + kChunk));
+      for (int position = static_cast<int>(begin); position < end; ++position) estimateAt(position, workspace);
+      const int done = num_done.fetch_add(end - static_cast<int>(begin)) + end - static_cast<int>(begin);
+      if (progress && calling_thread && done < n && done - last_reported >= n / 100) {
+        progress("estimating normals", static_cast<double>(done) / n);
+        last_reported = done;
       }
     }
-    if (progress) progress("estimating normals", static_cast<double>(block_end) / n);
   }
+  if (progress) progress("estimating normals", 1.0);
 
   NormalEstimationSummary& summary = result.summary;
   summary.num_points = n;

@@ -189,8 +189,14 @@ std::unique_ptr<ceres::LossFunction> makeCeresLoss(const RobustLoss& loss) {
 }
 
 double medianAbsoluteDeviationScale(const Eigen::Ref<const Eigen::VectorXd>& residuals) {
+  std::vector<double> scratch;
+  return medianAbsoluteDeviationScale(residuals, scratch);
+}
+
+double medianAbsoluteDeviationScale(const Eigen::Ref<const Eigen::VectorXd>& residuals, std::vector<double>& scratch) {
   if (residuals.size() == 0) return 0.0;
-  std::vector<double> magnitudes(residuals.size());
+  std::vector<double>& magnitudes = scratch;
+  magnitudes.resize(residuals.size());
   for (Eigen::Index i = 0; i < residuals.size(); ++i) magnitudes[i] = std::abs(residuals[i]);
   const std::size_t middle = magnitudes.size() / 2;
   std::nth_element(magnitudes.begin(), magnitudes.begin() + middle, magnitudes.end());

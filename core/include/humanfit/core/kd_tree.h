@@ -54,6 +54,14 @@ class KdTree {
   void kNearest(const Eigen::Vector3d& query, int k, std::vector<int>& indices,
                 std::vector<double>& squared_distances) const;
 
+  // kNearest without allocating, for hot loops (one call per point of a large cloud):
+  // writes the min(k, #P) nearest points into caller-provided arrays and returns how many.
+  // Outputs:
+  //   indices            at least min(k, #P) entries; point indices, nearest first
+  //   squared_distances  at least min(k, #P) entries; their squared distances, ascending
+  // Throws humanfit::Error if k <= 0 or the query is not finite.
+  int kNearest(const Eigen::Vector3d& query, int k, int* indices, double* squared_distances) const;
+
   // All points whose distance to query is strictly less than radius, nearest first.
   // radius is a distance in metres, NOT squared (the wrapper squares it for nanoflann).
   // Outputs (resized): indices and squared distances as in kNearest.

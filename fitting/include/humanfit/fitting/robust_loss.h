@@ -90,5 +90,8 @@ std::unique_ptr<ceres::LossFunction> makeCeresLoss(const RobustLoss& loss);
 // residuals (Rousseeuw and Leroy 1987). The residuals are copied (partial sort).
 // Returns 0 for an empty vector.
 double medianAbsoluteDeviationScale(const Eigen::Ref<const Eigen::VectorXd>& residuals);
+// The same, with the caller's scratch buffer for the copy (no allocation once its capacity
+// suffices; for per-point hot loops).
+double medianAbsoluteDeviationScale(const Eigen::Ref<const Eigen::VectorXd>& residuals, std::vector<double>& scratch);
 
 }  // namespace humanfit
