@@ -1,0 +1,150 @@
+#pragma once
+// Fits the body model (shape, pose, translation and optionally scale) to a scan with Ceres.
+//
+// Energy (every data term is a mean over its pairs, so weights do not depend on the point
+// count; distances are divided by FitOptions::distance_scale, and each loss's sigma is in
+// metres):
+//   E = w_s2m mean_i rho_s2m(d(scan_i, model)^2)      scan point -> closest model surface point
+//     + w_m2s mean_j rho_m2s(d(model_j, scan)^2)      model vertex -> nearest scan point
+//     + w_lm  mean_l rho_lm(|v_l - landmark_l|^2)     model vertex -> 3D landmark
+//     + w_shape |b|^2                                 per-component Gaussian (betas ~ N(0, I))
+//     + w_pose (p - mu)^T Sigma^-1 (p - mu)           defaultPosePrior (root excluded)
+//     + w_limits |outside(p)|^2                       defaultJointLimits, soft
+// Distances are point-to-plane (model face normal for scan-to-model, scan normal for
+// model-to-scan when the scan has normals) or point-to-point. Pairs whose normals (when the
+// scan has them; they must point out of the body) differ by more than
+// normal_threshold_degrees are dropped.
+//
+// Stages (each a Ceres solve, restarted with fresh correspondences every
+// refresh_every iterations): rigid (global rotation, translation, scale if fit_scale),
+// pose (+ every joint), pose+shape (+ betas). Without initial parameters the fit starts
+// from the model's rest pose after an initial alignment (initial_alignment.h).
+//
+// Pose blend shapes are not used (the analytic Jacobians leave them out): the fitted mesh
+// is the model evaluated without them.
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "humanfit/bodymodel/body_model.h"
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/core/mesh.h"
+#include "humanfit/core/progress.h"
+
+namespace humanfit {
+
+// One robust data term.
+struct DataTermOptions {
+  double weight = 1.0;
+  std::string loss = "cauchy";  // a name of robust_loss.h's zoo
+  double loss_sigma = 0.01;     // noise scale of the loss, metres
+  bool point_to_plane = true;   // false: point-to-point
+};
+
+struct FitStageOptions {
+  std::string name;
+  bool fit_pose = false;   // every joint's rotation (the global rotation is always free)
+  bool fit_shape = false;  // the betas
+  int iterations = 10;     // Ceres iterations in total for the stage
+  int refresh_every = 5;   // iterations between correspondence updates
+};
+
+struct FitOptions {
+  // The stages, in order. Default: rigid (12 iterations, refresh every 3),
+  // pose (30, refresh 5), pose+shape (30, refresh 5).
+  std::vector<FitStageOptions> stages = {
+      {"rigid", false, false, 12, 3},
+      {"pose", true, false, 30, 5},
+      {"pose+shape", true, true, 30, 5},
+  };
+  // Number of betas fitted (at most the model's); the rest stay zero.
+  int num_shape = 10;
+  // Also fit the global scale (scans in unknown units); off: scale stays as initialised.
+  bool fit_scale = false;
+
+  // Distances are divided by this (metres) before the losses: the unit of the data terms.
+  double distance_scale = 0.01;
+  DataTermOptions scan_to_model = {1.0, "cauchy", 0.01, true};
+  // Weaker than scan-to-model: model vertices in hidden or concave places (mouth, between
+  // fingers and toes) pair with wrong scan points; at 1.0 the test body's vertex error
+  // roughly doubled.
+  DataTermOptions model_to_scan = {0.1, "cauchy", 0.01, true};
+  // Model vertices used for the model-to-scan term: every vertex if the model has at
+  // most this many, else an evenly strided subset.
+  int model_to_scan_max_vertices = 4000;
+  // Pairs with normals further apart than this (degrees) are dropped; 180 keeps all.
+  double normal_threshold_degrees = 60.0;
+  DataTermOptions landmarks = {10.0, "least-squares", 0.01, false};
+
+  double shape_prior_weight = 1e-3;
+  double pose_prior_weight = 3e-2;
+  double joint_limits_weight = 1.0;
+
+  // Partial scans (single views, cropped scans): no model-to-scan term.
+  bool partial = false;
+  // Scans with many outliers: the model-to-scan term's weight is multiplied by
+  // outliers_model_to_scan_factor.
+  bool outliers = false;
+  double outliers_model_to_scan_factor = 0.2;
+
+  // Initial alignment (when FitInput has no initial parameters): candidate rotations
+  // about the up axis, rigid ICP iterations per candidate, scan points used.
+  int alignment_rotations = 8;
+  int alignment_iterations = 4;
+  int alignment_points = 1500;
+
+  int num_threads = 2;  // Ceres threads
+};
+
+struct FitInput {
+  Points points;                  // #P by 3 scan points (required, finite)
+  Points normals;                 // empty or #P by 3 unit normals pointing out of the body
+  Eigen::VectorXd confidences;    // empty or #P weights >= 0 of the scan-to-model pairs
+  Triangles faces;                // empty or the scan's triangles (not used by the fit yet)
+  std::map<int, Eigen::Vector3d> landmarks;  // model vertex -> 3D scan position
+  std::optional<BodyParameters> initial;     // start here instead of aligning the rest pose
+};
+
+struct FitStageReport {
+  std::string name;
+  double initial_cost = 0.0;  // Ceres cost (1/2 sum of the loss) at the stage's start
+  double final_cost = 0.0;    // and end, each with the correspondences of its solve
+  int iterations = 0;         // Ceres iterations run
+  int refreshes = 0;          // correspondence updates
+  double seconds = 0.0;
+};
+
+struct FitResult {
+  BodyParameters parameters;
+  TriangleMesh mesh;                  // the fitted body (model faces)
+  Eigen::VectorXd residual_distances; // #P: distance of each scan point to the fitted mesh, metres
+  std::vector<FitStageReport> stages;
+  double alignment_seconds = 0.0;
+
+  // One line per stage plus the residual statistics.
+  std::string summary() const;
+};
+
+class Fitter {
+ public:
+  // The model must outlive the fitter. Throws humanfit::Error on bad options (unknown loss
+  // name, non-positive scales, num_shape above the model's, a stage with iterations < 1).
+  Fitter(const BodyModel& model, FitOptions options = {});
+
+  // Throws humanfit::Error on bad input: no points, a non-finite point, normals or
+  // confidences of the wrong size, a landmark naming a vertex outside the model, initial
+  // parameters of the wrong size, a scan more than 3 times (or less than a third) as tall
+  // as the model while fit_scale is off.
+  FitResult fit(const FitInput& input, const ProgressCallback& progress = {}) const;
+
+  const FitOptions& options() const { return options_; }
+
+ private:
+  const BodyModel& model_;
+  FitOptions options_;
+};
+
+}  // namespace humanfit

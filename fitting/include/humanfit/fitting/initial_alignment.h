@@ -1,0 +1,42 @@
+#pragma once
+// Initial alignment of a body model to a scan in any orientation (and, optionally, scale).
+//
+// The scan's principal axis of largest variance is taken as the up axis; candidate model
+// orientations map the model's +Y to either sign of it and the model's facing +Z to
+// num_rotations directions about it. Each candidate is refined by a few rigid ICP
+// iterations (scan point -> closest point of the model surface, then the best rigid or
+// similarity transform, Umeyama 1991) on a subset of the scan, and scored by the 90%
+// trimmed mean squared distance scan -> model plus (unless partial) model -> scan. The
+// best candidate is returned as body parameters: root rotation, translation and scale
+// (the model posed and shaped as `start`).
+
+#include <Eigen/Core>
+
+#include "humanfit/bodymodel/body_model.h"
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/core/mesh.h"
+
+namespace humanfit {
+
+struct InitialAlignmentOptions {
+  int num_rotations = 8;   // candidate facing directions about the up axis
+  int icp_iterations = 4;  // rigid ICP iterations per candidate
+  int max_points = 1500;   // scan points used (evenly strided subset)
+  bool fit_scale = false;  // similarity (scale from the height, then refined) vs rigid
+  bool partial = false;    // score by scan -> model only
+};
+
+struct InitialAlignment {
+  BodyParameters parameters;  // start with the root rotation, translation, scale replaced
+  double score = 0.0;         // trimmed mean squared distance of the best candidate, m^2
+  double height_ratio = 1.0;  // scan extent along the up axis / model extent along +Y
+};
+
+// Inputs:
+//   model  the body model
+//   scan   #P by 3 scan points, #P >= 3
+//   start  parameters whose shape and non-root pose are kept (usually the rest pose)
+InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, const BodyParameters& start,
+                                 const InitialAlignmentOptions& options = {});
+
+}  // namespace humanfit

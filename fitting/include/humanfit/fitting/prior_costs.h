@@ -1,0 +1,24 @@
+#pragma once
+// Regulariser residual blocks of the fit over BodyParameterBlocks (one block per joint):
+//   shape prior   r = sqrt(w) b                          (betas ~ N(0, I))
+//   pose prior    r = sqrt(w) L (p - mu)                 (GaussianPosePrior, root excluded)
+//   joint limits  r_k = sqrt(w) outside_k(p_k), one cost per joint (JointLimits, soft)
+
+#include <ceres/cost_function.h>
+
+#include <vector>
+
+#include "humanfit/bodymodel/pose_prior.h"
+
+namespace humanfit {
+
+// One block of num_shape values, num_shape residuals.
+ceres::CostFunction* makeShapePriorCost(int num_shape, double weight);
+
+// #J blocks of 3 values (joint 0 first), 3#J residuals. The prior must outlive the cost.
+ceres::CostFunction* makePosePriorCost(const GaussianPosePrior& prior, double weight);
+
+// One block (joint `joint`'s 3 values), 3 residuals. The limits must outlive the cost.
+ceres::CostFunction* makeJointLimitCost(const JointLimits& limits, int joint, double weight);
+
+}  // namespace humanfit

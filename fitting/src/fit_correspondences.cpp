@@ -1,0 +1,85 @@
+// Closest-point correspondences in both directions, with normal compatibility.
+#include "humanfit/fitting/fit_correspondences.h"
+
+#include <Eigen/Geometry>
+
+
+namespace humanfit {
+
+Points faceNormals(const Points& vertices, const Triangles& faces) {
+  Points normals(faces.rows(), 3);
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const Eigen::Vector3d a = vertices.row(faces(f, 0)), b = vertices.row(faces(f, 1)), c = vertices.row(faces(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double length = n.norm();
+    normals.row(f) = length > 0.0 ? Eigen::RowVector3d((n / length).transpose()) : Eigen::RowVector3d::Zero();
+  }
+  return normals;
+}
+
+Points vertexNormals(const Points& vertices, const Triangles& faces) {
+  Points normals = Points::Zero(vertices.rows(), 3);
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const Eigen::Vector3d a = vertices.row(faces(f, 0)), b = vertices.row(faces(f, 1)), c = vertices.row(faces(f, 2));
+    const Eigen::RowVector3d area_normal = (b - a).cross(c - a).transpose();  // twice the area
+    for (int corner = 0; corner < 3; ++corner) normals.row(faces(f, corner)) += area_normal;
+  }
+  for (Eigen::Index v = 0; v < normals.rows(); ++v) {
+    const double length = normals.row(v).norm();
+    if (length > 0.0) normals.row(v) /= length;
+  }
+  return normals;
+}
+
+std::vector<Correspondence> scanToModelCorrespondences(const MeshClosestPoint& model_surface, const Points& vertices,
+                                                       const Triangles& faces, const Points& scan,
+                                                       const Points& scan_normals, double cos_threshold) {
+  std::vector<SurfacePoint> closest;
+  model_surface.closestAll(scan, closest);
+  const Points normals = faceNormals(vertices, faces);
+  std::vector<Correspondence> pairs;
+  pairs.reserve(closest.size());
+  for (size_t i = 0; i < closest.size(); ++i) {
+    const int face = closest[i].face;
+    const Eigen::Vector3d normal = normals.row(face).transpose();
+    if (scan_normals.rows() > 0 && normal.dot(scan_normals.row(i).transpose()) < cos_threshold) continue;
+    Correspondence pair;
+    pair.model_point.num_corners = 3;
+    for (int c = 0; c < 3; ++c) {
+      pair.model_point.vertices[c] = faces(face, c);
+      pair.model_point.weights[c] = closest[i].barycentric[c];
+    }
+    pair.scan_index = static_cast<int>(i);
+    pair.normal = normal;
+    pairs.push_back(pair);
+  }
+  return pairs;
+}
+
+std::vector<Correspondence> modelToScanCorrespondences(const Points& vertices, const Triangles& faces,
+                                                       const std::vector<int>& model_vertices, const KdTree& scan_tree,
+                                                       const Points& scan_normals, double cos_threshold) {
+  const int count = static_cast<int>(model_vertices.size());
+  Points queries(count, 3);
+  for (int n = 0; n < count; ++n) queries.row(n) = vertices.row(model_vertices[n]);
+  const Eigen::VectorXi nearest = scan_tree.nearestIndices(queries);
+  const bool has_normals = scan_normals.rows() > 0;
+  const Points normals = has_normals ? vertexNormals(vertices, faces) : Points();
+  std::vector<Correspondence> pairs;
+  pairs.reserve(count);
+  for (int n = 0; n < count; ++n) {
+    const int vertex = model_vertices[n];
+    Correspondence pair;
+    pair.model_point.num_corners = 1;
+    pair.model_point.vertices[0] = vertex;
+    pair.scan_index = nearest[n];
+    if (has_normals) {
+      pair.normal = scan_normals.row(nearest[n]).transpose();
+      if (normals.row(vertex).dot(pair.normal.transpose()) < cos_threshold) continue;
+    }
+    pairs.push_back(pair);
+  }
+  return pairs;
+}
+
+}  // namespace humanfit

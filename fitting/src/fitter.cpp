@@ -1,0 +1,321 @@
+// The staged Ceres fit: alignment, then per stage rounds of (correspondences, solve).
+#include "humanfit/fitting/fitter.h"
+
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "humanfit/bodymodel/pose_prior.h"
+#include "humanfit/core/closest_point.h"
+#include "humanfit/core/error.h"
+#include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/body_evaluation_callback.h"
+#include "humanfit/fitting/correspondence_costs.h"
+#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/fitting/initial_alignment.h"
+#include "humanfit/fitting/prior_costs.h"
+#include "humanfit/fitting/robust_loss.h"
+
+namespace humanfit {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void validateTerm(const DataTermOptions& term, const std::string& name) {
+  if (!(term.weight >= 0.0) || !std::isfinite(term.weight)) {
+    throw Error("fit options: " + name + ".weight must be a finite value >= 0, got " + std::to_string(term.weight));
+  }
+  makeRobustLoss(term.loss, term.loss_sigma);  // throws on an unknown name or a bad sigma
+}
+
+void validateInput(const BodyModel& model, const FitInput& input) {
+  const Eigen::Index count = input.points.rows();
+  if (count == 0) throw Error("fit: the scan has no points");
+  for (Eigen::Index i = 0; i < count; ++i) {
+    if (!input.points.row(i).allFinite()) {
+      throw Error("fit: scan point " + std::to_string(i) + " is not finite (NaN or infinity)");
+    }
+  }
+  if (input.normals.rows() != 0 && input.normals.rows() != count) {
+    throw Error("fit: the scan has " + std::to_string(count) + " points but " + std::to_string(input.normals.rows()) +
+                " normals (expected one per point or none)");
+  }
+  for (Eigen::Index i = 0; i < input.normals.rows(); ++i) {
+    if (!input.normals.row(i).allFinite()) throw Error("fit: scan normal " + std::to_string(i) + " is not finite");
+  }
+  if (input.confidences.size() != 0 && input.confidences.size() != count) {
+    throw Error("fit: the scan has " + std::to_string(count) + " points but " +
+                std::to_string(input.confidences.size()) + " confidences (expected one per point or none)");
+  }
+  for (Eigen::Index i = 0; i < input.confidences.size(); ++i) {
+    if (!(input.confidences[i] >= 0.0) || !std::isfinite(input.confidences[i])) {
+      throw Error("fit: confidence " + std::to_string(i) + " is " + std::to_string(input.confidences[i]) +
+                  " (expected a finite value >= 0)");
+    }
+  }
+  for (const auto& [vertex, position] : input.landmarks) {
+    if (vertex < 0 || vertex >= model.numVertices()) {
+      throw Error("fit: landmark vertex " + std::to_string(vertex) + " does not exist (the model has " +
+                  std::to_string(model.numVertices()) + " vertices)");
+    }
+    if (!position.allFinite()) throw Error("fit: landmark of vertex " + std::to_string(vertex) + " is not finite");
+  }
+  if (input.initial) {
+    if (input.initial->pose.size() != 3 * model.numJoints()) {
+      throw Error("fit: the initial pose has " + std::to_string(input.initial->pose.size()) + " values; the model's " +
+                  std::to_string(model.numJoints()) + " joints need " + std::to_string(3 * model.numJoints()));
+    }
+    if (input.initial->shape.size() > model.numShapeComponents()) {
+      throw Error("fit: the initial shape has " + std::to_string(input.initial->shape.size()) +
+                  " betas; the model has " + std::to_string(model.numShapeComponents()));
+    }
+    if (!(input.initial->scale > 0.0)) throw Error("fit: the initial scale must be positive");
+  }
+}
+
+std::vector<int> stridedVertices(int num_vertices, int max_count) {
+  std::vector<int> vertices;
+  const int count = std::min(num_vertices, max_count);
+  for (int n = 0; n < count; ++n) vertices.push_back(static_cast<int>(static_cast<long long>(n) * num_vertices / count));
+  return vertices;
+}
+
+// Everything one round adds to a ceres::Problem.
+class RoundProblem {
+ public:
+  RoundProblem(BodyEvaluationCallback& body, BodyParameterBlocks& blocks) : body_(body), blocks_(blocks) {
+    ceres::Problem::Options options;
+    options.evaluation_callback = &body;
+    options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_ = std::make_unique<ceres::Problem>(options);
+  }
+
+  // Pairs of one data term; weights[n] multiplies pair n's term weight (empty: all 1).
+  void addPairs(const std::vector<Correspondence>& pairs, const Points& targets, const DataTermOptions& term,
+                double weight, double distance_scale, bool point_to_plane, const Eigen::VectorXd& confidences) {
+    if (pairs.empty() || weight <= 0.0) return;
+    const RobustLoss loss = makeRobustLoss(term.loss, term.loss_sigma / distance_scale);
+    base_losses_.push_back(makeCeresLoss(loss));
+    ceres::LossFunction* base = base_losses_.back().get();
+    const double pair_weight = weight / static_cast<double>(pairs.size());
+    for (const Correspondence& pair : pairs) {
+      double w = pair_weight;
+      if (confidences.size() > 0) w *= confidences[pair.scan_index];
+      if (w <= 0.0) continue;
+      auto* cost = new CorrespondenceCost(body_, pair.model_point, targets.row(pair.scan_index).transpose(),
+                                          point_to_plane ? &pair.normal : nullptr, distance_scale);
+      scaled_losses_.push_back(std::make_unique<ceres::ScaledLoss>(base, w, ceres::DO_NOT_TAKE_OWNERSHIP));
+      problem_->AddResidualBlock(cost, scaled_losses_.back().get(), cost->parameterBlocks(blocks_));
+      for (int c = 0; c < pair.model_point.num_corners; ++c) used_vertices_.push_back(pair.model_point.vertices[c]);
+    }
+  }
+
+  ceres::Problem& problem() { return *problem_; }
+  std::vector<int>& usedVertices() { return used_vertices_; }
+
+ private:
+  BodyEvaluationCallback& body_;
+  BodyParameterBlocks& blocks_;
+  std::vector<std::unique_ptr<ceres::LossFunction>> base_losses_;
+  std::vector<std::unique_ptr<ceres::LossFunction>> scaled_losses_;
+  std::unique_ptr<ceres::Problem> problem_;  // destroyed first (declared last)
+  std::vector<int> used_vertices_;
+};
+
+}  // namespace
+
+std::string FitResult::summary() const {
+  std::ostringstream out;
+  out.precision(4);
+  out << "initial alignment: " << alignment_seconds << " s\n";
+  for (const FitStageReport& stage : stages) {
+    out << "stage " << stage.name << ": cost " << stage.initial_cost << " -> " << stage.final_cost << ", "
+        << stage.iterations << " iterations, " << stage.refreshes << " correspondence updates, " << stage.seconds
+        << " s\n";
+  }
+  if (residual_distances.size() > 0) {
+    std::vector<double> sorted(residual_distances.data(), residual_distances.data() + residual_distances.size());
+    std::sort(sorted.begin(), sorted.end());
+    out << "scan-to-fit distance: mean " << 1000.0 * residual_distances.mean() << " mm, median "
+        << 1000.0 * sorted[sorted.size() / 2] << " mm, 90% " << 1000.0 * sorted[sorted.size() * 9 / 10] << " mm\n";
+  }
+  return out.str();
+}
+
+Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), options_(std::move(options)) {
+  if (options_.num_shape < 0 || options_.num_shape > model.numShapeComponents()) {
+    throw Error("fit options: num_shape is " + std::to_string(options_.num_shape) + " but the model has " +
+                std::to_string(model.numShapeComponents()) + " shape components");
+  }
+  if (!(options_.distance_scale > 0.0)) throw Error("fit options: distance_scale must be positive");
+  if (options_.stages.empty()) throw Error("fit options: no stages");
+  for (const FitStageOptions& stage : options_.stages) {
+    if (stage.iterations < 1 || stage.refresh_every < 1) {
+      throw Error("fit options: stage '" + stage.name + "' needs iterations >= 1 and refresh_every >= 1");
+    }
+  }
+  validateTerm(options_.scan_to_model, "scan_to_model");
+  validateTerm(options_.model_to_scan, "model_to_scan");
+  validateTerm(options_.landmarks, "landmarks");
+  for (double w : {options_.shape_prior_weight, options_.pose_prior_weight, options_.joint_limits_weight}) {
+    if (!(w >= 0.0) || !std::isfinite(w)) throw Error("fit options: prior weights must be finite values >= 0");
+  }
+}
+
+FitResult Fitter::fit(const FitInput& input, const ProgressCallback& progress) const {
+  validateInput(model_, input);
+  FitResult result;
+  const Clock::time_point alignment_start = Clock::now();
+  BodyParameters start = input.initial ? *input.initial : BodyParameters::restPose(model_);
+  if (!input.initial) {
+    InitialAlignmentOptions alignment_options;
+    alignment_options.num_rotations = options_.alignment_rotations;
+    alignment_options.icp_iterations = options_.alignment_iterations;
+    alignment_options.max_points = options_.alignment_points;
+    alignment_options.fit_scale = options_.fit_scale;
+    alignment_options.partial = options_.partial;
+    const InitialAlignment alignment = alignBodyToScan(model_, input.points, start, alignment_options);
+    if (!options_.fit_scale && (alignment.height_ratio > 3.0 || alignment.height_ratio < 1.0 / 3.0)) {
+      throw Error("fit: the scan is " + std::to_string(alignment.height_ratio) +
+                  " times as tall as the model; give the scan in metres or enable fit_scale");
+    }
+    start = alignment.parameters;
+  }
+  result.alignment_seconds = secondsSince(alignment_start);
+
+  BodyParameterBlocks blocks = BodyParameterBlocks::fromParameters(model_, start, options_.num_shape);
+  BodyEvaluationCallback body(model_, blocks);
+  body.evaluate(false);
+  TriangleMesh posed;
+  posed.vertices = body.vertices();
+  posed.faces = model_.faces;
+  MeshClosestPoint model_surface(posed);
+  const KdTree scan_tree(input.points);
+  const std::vector<int> model_to_scan_vertices =
+      stridedVertices(model_.numVertices(), options_.model_to_scan_max_vertices);
+  const GaussianPosePrior pose_prior = defaultPosePrior(model_);
+  const JointLimits joint_limits = defaultJointLimits(model_);
+  const double cos_threshold = std::cos(options_.normal_threshold_degrees * M_PI / 180.0);
+  double model_to_scan_weight = options_.partial ? 0.0 : options_.model_to_scan.weight;
+  if (options_.outliers) model_to_scan_weight *= options_.outliers_model_to_scan_factor;
+  Points landmark_targets(input.landmarks.size(), 3);
+  std::vector<Correspondence> landmark_pairs;
+  for (const auto& [vertex, position] : input.landmarks) {
+    Correspondence pair;
+    pair.model_point.vertices[0] = vertex;
+    pair.scan_index = static_cast<int>(landmark_pairs.size());
+    landmark_targets.row(pair.scan_index) = position.transpose();
+    landmark_pairs.push_back(pair);
+  }
+
+  int total_rounds = 0;
+  for (const FitStageOptions& stage : options_.stages) {
+    total_rounds += (stage.iterations + stage.refresh_every - 1) / stage.refresh_every;
+  }
+  int rounds_done = 0;
+  for (const FitStageOptions& stage : options_.stages) {
+    const Clock::time_point stage_start = Clock::now();
+    FitStageReport report;
+    report.name = stage.name;
+    int iterations_left = stage.iterations;
+    while (iterations_left > 0) {
+      body.evaluate(false);
+      model_surface.update(body.vertices());
+      const std::vector<Correspondence> scan_pairs = scanToModelCorrespondences(
+          model_surface, body.vertices(), model_.faces, input.points, input.normals, cos_threshold);
+      const std::vector<Correspondence> model_pairs =
+          model_to_scan_weight > 0.0
+              ? modelToScanCorrespondences(body.vertices(), model_.faces, model_to_scan_vertices, scan_tree,
+                                           input.normals, cos_threshold)
+              : std::vector<Correspondence>();
+      RoundProblem round(body, blocks);
+      round.addPairs(scan_pairs, input.points, options_.scan_to_model, options_.scan_to_model.weight,
+                     options_.distance_scale, options_.scan_to_model.point_to_plane, input.confidences);
+      round.addPairs(model_pairs, input.points, options_.model_to_scan, model_to_scan_weight, options_.distance_scale,
+                     options_.model_to_scan.point_to_plane && input.normals.rows() > 0, Eigen::VectorXd());
+      round.addPairs(landmark_pairs, landmark_targets, options_.landmarks, options_.landmarks.weight,
+                     options_.distance_scale, false, Eigen::VectorXd());
+      ceres::Problem& problem = round.problem();
+      if (stage.fit_shape && options_.num_shape > 0 && options_.shape_prior_weight > 0.0) {
+        problem.AddResidualBlock(makeShapePriorCost(options_.num_shape, options_.shape_prior_weight), nullptr,
+                                 blocks.shape.data());
+      }
+      if (stage.fit_pose && options_.pose_prior_weight > 0.0) {
+        std::vector<double*> joint_blocks;
+        for (int k = 0; k < model_.numJoints(); ++k) joint_blocks.push_back(blocks.jointBlock(k));
+        problem.AddResidualBlock(makePosePriorCost(pose_prior, options_.pose_prior_weight), nullptr, joint_blocks);
+      }
+      if (stage.fit_pose && options_.joint_limits_weight > 0.0) {
+        for (int k = 1; k < model_.numJoints(); ++k) {
+          problem.AddResidualBlock(makeJointLimitCost(joint_limits, k, options_.joint_limits_weight), nullptr,
+                                   blocks.jointBlock(k));
+        }
+      }
+      if (problem.NumResidualBlocks() == 0) throw Error("fit: no correspondences (every pair was rejected)");
+      std::vector<int>& used = round.usedVertices();
+      std::sort(used.begin(), used.end());
+      used.erase(std::unique(used.begin(), used.end()), used.end());
+      body.setJacobianVertices(used);
+      // Free blocks: the global rotation and translation always, the rest per stage.
+      for (int k = 1; k < model_.numJoints(); ++k) {
+        if (!stage.fit_pose && problem.HasParameterBlock(blocks.jointBlock(k))) {
+          problem.SetParameterBlockConstant(blocks.jointBlock(k));
+        }
+      }
+      if (options_.num_shape > 0 && !stage.fit_shape && problem.HasParameterBlock(blocks.shape.data())) {
+        problem.SetParameterBlockConstant(blocks.shape.data());
+      }
+      if (!options_.fit_scale && problem.HasParameterBlock(&blocks.scale)) {
+        problem.SetParameterBlockConstant(&blocks.scale);
+      }
+
+      ceres::Solver::Options solver_options;
+      solver_options.max_num_iterations = std::min(stage.refresh_every, iterations_left);
+      solver_options.num_threads = options_.num_threads;
+      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      ceres::Solver::Summary summary;
+      ceres::Solve(solver_options, &problem, &summary);
+      const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+      if (report.refreshes == 0) report.initial_cost = summary.initial_cost;
+      report.final_cost = summary.final_cost;
+      report.iterations += iterations;
+      report.refreshes += 1;
+      iterations_left -= std::max(1, solver_options.max_num_iterations);
+      ++rounds_done;
+      if (progress) progress("fitting: " + stage.name, static_cast<double>(rounds_done) / total_rounds);
+      // Converged before the budget with these correspondences: the next round would
+      // only repeat them unless the body moved; stop the stage once nothing changes.
+      if (iterations < solver_options.max_num_iterations && summary.initial_cost - summary.final_cost <=
+                                                                1e-6 * std::max(summary.initial_cost, 1e-12)) {
+        break;
+      }
+    }
+    report.seconds = secondsSince(stage_start);
+    result.stages.push_back(report);
+  }
+
+  body.evaluate(false);
+  result.parameters = blocks.toParameters();
+  result.mesh.vertices = body.vertices();
+  result.mesh.faces = model_.faces;
+  model_surface.update(body.vertices());
+  std::vector<SurfacePoint> closest;
+  model_surface.closestAll(input.points, closest);
+  result.residual_distances.resize(input.points.rows());
+  for (Eigen::Index i = 0; i < input.points.rows(); ++i) {
+    result.residual_distances[i] = std::sqrt(closest[i].squared_distance);
+  }
+  return result;
+}
+
+}  // namespace humanfit

@@ -1,0 +1,152 @@
+// Principal-axes candidates refined by short rigid ICP runs; see the header.
+#include "humanfit/fitting/initial_alignment.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "humanfit/core/closest_point.h"
+#include "humanfit/core/error.h"
+#include "humanfit/core/kd_tree.h"
+
+namespace humanfit {
+namespace {
+
+struct Similarity {  // x -> scale * rotation * x + translation
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+};
+
+Points stridedRows(const Points& points, int max_rows) {
+  const int count = static_cast<int>(points.rows());
+  if (count <= max_rows) return points;
+  Points subset(max_rows, 3);
+  for (int r = 0; r < max_rows; ++r) subset.row(r) = points.row(static_cast<Eigen::Index>(r) * count / max_rows);
+  return subset;
+}
+
+// Mean of the smallest 90% of the values.
+double trimmedMean(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const size_t kept = std::max<size_t>(1, values.size() * 9 / 10);
+  std::nth_element(values.begin(), values.begin() + (kept - 1), values.end());
+  double sum = 0.0;
+  for (size_t i = 0; i < kept; ++i) sum += values[i];
+  return sum / static_cast<double>(kept);
+}
+
+// One ICP step: pairs (closest model point, scan point), then Umeyama. Returns the trimmed
+// mean squared scan -> model distance before the step.
+double icpStep(const MeshClosestPoint& model_surface, const Points& scan, bool fit_scale, Similarity& transform) {
+  const int count = static_cast<int>(scan.rows());
+  Points in_model_frame(count, 3);
+  for (int i = 0; i < count; ++i) {
+    in_model_frame.row(i) =
+        (transform.rotation.transpose() * (scan.row(i).transpose() - transform.translation) / transform.scale).transpose();
+  }
+  std::vector<SurfacePoint> closest;
+  model_surface.closestAll(in_model_frame, closest);
+  Eigen::Matrix3Xd source(3, count), target(3, count);
+  std::vector<double> squared(count);
+  for (int i = 0; i < count; ++i) {
+    source.col(i) = closest[i].point;
+    target.col(i) = scan.row(i).transpose();
+    squared[i] = transform.scale * transform.scale * closest[i].squared_distance;
+  }
+  const Eigen::Matrix4d fitted = Eigen::umeyama(source, target, fit_scale);
+  const Eigen::Matrix3d linear = fitted.topLeftCorner<3, 3>();
+  transform.scale = fit_scale ? std::cbrt(linear.determinant()) : 1.0;
+  transform.rotation = linear / transform.scale;
+  transform.translation = fitted.topRightCorner<3, 1>();
+  return trimmedMean(squared);
+}
+
+double modelToScanScore(const Points& model_points, const KdTree& scan_tree, const Similarity& transform) {
+  std::vector<double> squared(model_points.rows());
+  for (Eigen::Index j = 0; j < model_points.rows(); ++j) {
+    const Eigen::Vector3d moved =
+        transform.scale * transform.rotation * model_points.row(j).transpose() + transform.translation;
+    scan_tree.nearest(moved, &squared[j]);
+  }
+  return trimmedMean(squared);
+}
+
+}  // namespace
+
+InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, const BodyParameters& start,
+                                 const InitialAlignmentOptions& options) {
+  if (scan.rows() < 3) {
+    throw Error("initial alignment: the scan has " + std::to_string(scan.rows()) + " points; at least 3 are needed");
+  }
+  if (options.num_rotations < 1 || options.icp_iterations < 1 || options.max_points < 3) {
+    throw Error("initial alignment: num_rotations and icp_iterations must be >= 1 and max_points >= 3");
+  }
+  ForwardOptions no_blend_shapes;
+  no_blend_shapes.use_pose_blend_shapes = false;  // as the fit evaluates the model
+  const BodyState<double> start_state = evaluateBody(model, start, no_blend_shapes);
+  TriangleMesh start_mesh;
+  start_mesh.vertices = start_state.vertices;
+  start_mesh.faces = model.faces;
+  const MeshClosestPoint model_surface(start_mesh);
+  const Points scan_subset = stridedRows(scan, options.max_points);
+  const KdTree scan_tree(scan_subset);
+  const Points model_subset = stridedRows(start_mesh.vertices, options.max_points);
+
+  // Principal axes of the scan.
+  const Eigen::RowVector3d scan_centroid = scan_subset.colwise().mean();
+  const Points centred = scan_subset.rowwise() - scan_centroid;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(centred.transpose() * centred);
+  const Eigen::Vector3d up = axes.eigenvectors().col(2);  // largest eigenvalue last
+  const Eigen::Vector3d side = axes.eigenvectors().col(1);
+  const Eigen::VectorXd heights = centred * up;
+  const double scan_height = heights.maxCoeff() - heights.minCoeff();
+  const double model_height = start_mesh.vertices.col(1).maxCoeff() - start_mesh.vertices.col(1).minCoeff();
+  InitialAlignment best;
+  best.height_ratio = scan_height / model_height;
+  best.score = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d model_centroid = start_mesh.vertices.colwise().mean().transpose();
+
+  Similarity best_transform;
+  for (double sign : {1.0, -1.0}) {
+    const Eigen::Vector3d model_up = sign * up;
+    for (int r = 0; r < options.num_rotations; ++r) {
+      const double angle = 2.0 * M_PI * r / options.num_rotations;
+      const Eigen::Vector3d facing = std::cos(angle) * side + std::sin(angle) * model_up.cross(side);
+      Similarity transform;
+      transform.rotation.col(0) = model_up.cross(facing);
+      transform.rotation.col(1) = model_up;
+      transform.rotation.col(2) = facing;
+      transform.scale = options.fit_scale ? best.height_ratio : 1.0;
+      transform.translation = scan_centroid.transpose() - transform.scale * transform.rotation * model_centroid;
+      for (int iteration = 0; iteration < options.icp_iterations; ++iteration) {
+        icpStep(model_surface, scan_subset, options.fit_scale, transform);
+      }
+      Similarity scored = transform;
+      double score = icpStep(model_surface, scan_subset, options.fit_scale, scored);
+      if (!options.partial) score += modelToScanScore(model_subset, scan_tree, transform);
+      if (score < best.score) {
+        best.score = score;
+        best_transform = transform;
+      }
+    }
+  }
+
+  // Compose the similarity with the start's root rotation, scale and translation (see
+  // forward.h: the root rotates about the rest root joint J_0).
+  const Eigen::Vector3d root_joint = start_state.rest_joints.row(0).transpose();
+  const Eigen::Matrix3d start_root = axisAngleToRotation(start.pose.data());
+  const Eigen::AngleAxisd root(best_transform.rotation * start_root);
+  best.parameters = start;
+  best.parameters.pose.head<3>() = root.angle() * root.axis();
+  best.parameters.scale = best_transform.scale * start.scale;
+  best.parameters.translation = best_transform.scale * best_transform.rotation * start.translation +
+                                best_transform.translation +
+                                best.parameters.scale * (best_transform.rotation * root_joint - root_joint);
+  return best;
+}
+
+}  // namespace humanfit

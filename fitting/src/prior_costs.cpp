@@ -1,0 +1,88 @@
+// Shape prior, pose prior and joint-limit residual blocks (formulas in the header).
+#include "humanfit/fitting/prior_costs.h"
+
+#include <ceres/autodiff_cost_function.h>
+
+#include <cmath>
+
+namespace humanfit {
+namespace {
+
+class ShapePriorCost : public ceres::CostFunction {
+ public:
+  ShapePriorCost(int num_shape, double weight) : num_shape_(num_shape), root_weight_(std::sqrt(weight)) {
+    set_num_residuals(num_shape);
+    mutable_parameter_block_sizes()->push_back(num_shape);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    for (int k = 0; k < num_shape_; ++k) residuals[k] = root_weight_ * parameters[0][k];
+    if (jacobians && jacobians[0]) {
+      Eigen::Map<Eigen::MatrixXd>(jacobians[0], num_shape_, num_shape_) =
+          root_weight_ * Eigen::MatrixXd::Identity(num_shape_, num_shape_);
+    }
+    return true;
+  }
+
+ private:
+  int num_shape_;
+  double root_weight_;
+};
+
+class PosePriorCost : public ceres::CostFunction {
+ public:
+  PosePriorCost(const GaussianPosePrior& prior, double weight) : prior_(prior), root_weight_(std::sqrt(weight)) {
+    set_num_residuals(prior.numPoseValues());
+    mutable_parameter_block_sizes()->assign(prior.numPoseValues() / 3, 3);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int n = prior_.numPoseValues();
+    Eigen::VectorXd pose(n);
+    for (int k = 0; k < n / 3; ++k) pose.segment<3>(3 * k) = Eigen::Map<const Eigen::Vector3d>(parameters[k]);
+    prior_.residuals(pose.data(), residuals);
+    Eigen::Map<Eigen::VectorXd>(residuals, n) *= root_weight_;
+    if (jacobians == nullptr) return true;
+    const Eigen::MatrixXd& root_information = prior_.squareRootInformation();
+    for (int k = 0; k < n / 3; ++k) {
+      if (jacobians[k] == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[k], n, 3) =
+          root_weight_ * root_information.middleCols<3>(3 * k);
+    }
+    return true;
+  }
+
+ private:
+  const GaussianPosePrior& prior_;
+  double root_weight_;
+};
+
+// JointLimits::residuals is defined over the whole pose; this evaluates it with only
+// joint `joint` set and keeps that joint's three residuals (which depend on it alone).
+struct JointLimitResidual {
+  const JointLimits& limits;
+  int joint;
+  double root_weight;
+  template <typename T>
+  bool operator()(const T* rotation, T* residuals) const {
+    const int n = limits.numPoseValues();
+    std::vector<T> pose(n, T(0)), all(n);
+    for (int c = 0; c < 3; ++c) pose[3 * joint + c] = rotation[c];
+    limits.residuals(pose.data(), all.data());
+    for (int c = 0; c < 3; ++c) residuals[c] = root_weight * all[3 * joint + c];
+    return true;
+  }
+};
+
+}  // namespace
+
+ceres::CostFunction* makeShapePriorCost(int num_shape, double weight) { return new ShapePriorCost(num_shape, weight); }
+
+ceres::CostFunction* makePosePriorCost(const GaussianPosePrior& prior, double weight) {
+  return new PosePriorCost(prior, weight);
+}
+
+ceres::CostFunction* makeJointLimitCost(const JointLimits& limits, int joint, double weight) {
+  return new ceres::AutoDiffCostFunction<JointLimitResidual, 3, 3>(
+      new JointLimitResidual{limits, joint, std::sqrt(weight)});
+}
+
+}  // namespace humanfit
