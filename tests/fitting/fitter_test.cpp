@@ -54,14 +54,14 @@ struct Scan {
   BodyParameters truth;
 };
 
-// 4000 points, Gaussian noise of 2 mm along the surface normal, plus `outlier_fraction`
+// `count` points, Gaussian noise of 2 mm along the surface normal, plus `outlier_fraction`
 // times as many points uniform in the bounding box grown by 20 cm.
-Scan syntheticScan(unsigned seed, double outlier_fraction) {
+Scan syntheticScan(unsigned seed, double outlier_fraction, int count = 4000) {
   const BodyModel& model = defaultModel();
   Scan scan;
   scan.truth = randomBody(model, seed);
   const TriangleMesh truth_mesh = posedMesh(model, scan.truth);
-  const testing::SurfaceSamples samples = testing::sampleSurfaceUniformly(truth_mesh, 4000, seed + 1);
+  const testing::SurfaceSamples samples = testing::sampleSurfaceUniformly(truth_mesh, count, seed + 1);
   std::mt19937 random(seed + 2);
   std::normal_distribution<double> noise(0.0, 0.002);
   Points points = samples.points;
@@ -114,8 +114,8 @@ TEST(FitterTest, FitsAUniformScanOfARandomBody) {
 
 TEST(FitterTest, TenPercentOutliersCostAtMostHalfAgainTheError) {
   const Fitter fitter(defaultModel());
-  const Scan clean = syntheticScan(202, 0.0);
-  const Scan noisy = syntheticScan(202, 0.1);
+  const Scan clean = syntheticScan(202, 0.0, 3000);
+  const Scan noisy = syntheticScan(202, 0.1, 3000);
   const Errors clean_errors = fitErrors(clean.truth, fitter.fit(clean.input));
   const Errors noisy_errors = fitErrors(noisy.truth, fitter.fit(noisy.input));
   std::cout << "vertex error " << 1000 * clean_errors.vertex << " mm clean, " << 1000 * noisy_errors.vertex
@@ -140,10 +140,10 @@ TEST(FitterTest, RejectsBadInput) {
   with_nan.points = Points::Zero(5, 3);
   with_nan.points(3, 1) = std::nan("");
   EXPECT_THAT(fitError(with_nan), HasSubstr("scan point 3 is not finite"));
-  FitInput huge = syntheticScan(7, 0.0).input;
+  FitInput huge = syntheticScan(7, 0.0, 500).input;
   huge.points *= 1000.0;
   EXPECT_THAT(fitError(huge), HasSubstr("times as tall as the model"));
-  FitInput landmarks = syntheticScan(7, 0.0).input;
+  FitInput landmarks = syntheticScan(7, 0.0, 500).input;
   landmarks.landmarks[defaultModel().numVertices()] = Eigen::Vector3d::Zero();
   EXPECT_THAT(fitError(landmarks), HasSubstr("landmark vertex " + std::to_string(defaultModel().numVertices())));
   FitOptions bad_loss;

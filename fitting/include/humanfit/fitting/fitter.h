@@ -94,7 +94,7 @@ struct FitOptions {
   // about the up axis, rigid ICP iterations per candidate, scan points used.
   int alignment_rotations = 8;
   int alignment_iterations = 4;
-  int alignment_points = 1500;
+  int alignment_points = 1000;
 
   int num_threads = 2;  // Ceres threads
 };
