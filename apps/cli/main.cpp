@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "humanfit 0.1.0");
   humanfit::cli::addModelCommand(app);
   humanfit::cli::addNormalsCommand(app);
+  humanfit::cli::addSimulateCommand(app);
   humanfit::cli::addSpectrumCommand(app);
   humanfit::cli::addMatchCommand(app);
   try {
