@@ -44,7 +44,9 @@ TEST(NormalEstimationTest, PcaOnCleanSmoothSurfacesIsUnderOneDegree) {
 // noise most near-surface outliers (1% to 5% of the size, i.e. 2 to 10 sigma) hide in the
 // noise and the noise alone costs PCA 2.0 (sphere) / 3.0 (cylinder) degrees against 5.0 /
 // 7.4 with outliers: no plane fit of 21 inliers out of 30 gets under half, so the bound
-// there is 0.7.
+// there is 0.7. Measured: PCA of the clean points alone (outliers removed by their labels,
+// k = 21 clean neighbours) gets 0.49 (sphere) and 0.53 (cylinder) of PCA with outliers;
+// Cauchy gets 0.61 / 0.65, Tukey or Welsch with 10 iterations 0.57 / 0.61.
 void expectRobustBeatsPcaWithOutliers(SyntheticScan scan, double noise, const std::string& name) {
   testing::addNoise(scan, noise);
   testing::addNearSurfaceOutliers(scan, 0.2);

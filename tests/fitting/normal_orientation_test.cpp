@@ -92,7 +92,12 @@ TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutwar
   // Known limitation: the template's toes, lips and eyelids are separated by gaps
   // narrower than the point spacing, where the k-nearest-neighbour graph links opposite
   // sheets and the sign crosses over (about 1.7% of the vertices with k = 12, the same
-  // with the true normals given unsigned). The target is 100%.
+  // with the true normals given unsigned). The target is 100%. Measured and not
+  // kept: penalising or dropping edges whose offset leaves the tangent plane, a majority
+  // vote over such edges and a winding-number sign test (Jacobson et al. 2013, on the
+  // oriented points) leave 176 to 244 of the 239 wrong (feet and head); with the true
+  // normals given unsigned about 550 to 630 stay wrong, so the k-nearest-neighbour graph,
+  // not the normal estimate, decides.
   EXPECT_GT(good_outward, 0.98 * good);
   EXPECT_GT(good, 0.95 * body.numVertices());
 }
