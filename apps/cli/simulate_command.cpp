@@ -7,7 +7,6 @@
 //                    the posed model mesh (-1 for outliers), and for depth views the view
 //                    and its sensor position
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -40,16 +39,6 @@ struct SimulateArguments {
   bool has_views = false;
   bool has_remesh = false;
 };
-
-std::string simulationModelPath(const std::string& path) {
-  if (!path.empty()) return path;
-  const std::string default_path = defaultModelPath();
-  if (!std::ifstream(default_path)) {
-    throw Error("the default model '" + default_path + "' does not exist: build it with "
-                "`cmake --build build` (target default_model), set HUMANFIT_MODEL, or name a MODEL");
-  }
-  return default_path;
-}
 
 // "scan.ply" -> "scan"; the truth files go beside the scan.
 std::string truthStem(const std::string& output) {
@@ -143,7 +132,7 @@ void simulate(SimulateArguments arguments) {
   }
   validateVirtualScanOptions(options);  // before the model is loaded
 
-  const std::string model_path = simulationModelPath(arguments.model_path);
+  const std::string model_path = modelPathOrDefault(arguments.model_path);
   const BodyModel model = loadBodyModel(model_path);
   BodyParameters parameters = BodyParameters::restPose(model);
   if (arguments.has_random_pose) parameters = randomPlausibleBody(model, arguments.random_pose_seed);
