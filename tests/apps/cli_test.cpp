@@ -12,6 +12,7 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/core/mesh_io.h"
+#include "cli_test_fixture.h"
 #include "run_command.h"
 
 namespace humanfit {
@@ -20,19 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class CliTest : public ::testing::Test {
+class CliTest : public CliTestFixture {
  protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("humanfit_cli_test_" + std::to_string(::getpid()) + "_" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-  std::string path(const std::string& name) const { return (directory_ / name).string(); }
-  void writeText(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
   static std::string cli() { return std::string("'") + HUMANFIT_TEST_CLI + "'"; }
-  fs::path directory_;
 };
 
 TEST_F(CliTest, HelpListsSubcommands) {

@@ -8,6 +8,7 @@
 
 #include "fitting/synthetic_surfaces.h"
 #include "humanfit/core/mesh_io.h"
+#include "cli_test_fixture.h"
 #include "run_command.h"
 
 namespace humanfit {
@@ -16,29 +17,21 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class NormalsCliTest : public ::testing::Test {
+class NormalsCliTest : public CliTestFixture {
  protected:
   void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("humanfit_normals_cli_test_" + std::to_string(::getpid()) + "_" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(directory_);
     sphere_ = testing::sampleSphere(3000, Eigen::Vector3d(0.5, 1.0, -2.0));
     testing::addNoise(sphere_, 0.001);
     PointCloud cloud;
     cloud.points = sphere_.points;
     writePointCloud(cloud, path("sphere.xyz"));
   }
-  void TearDown() override { fs::remove_all(directory_); }
-  std::string path(const std::string& name) const { return (directory_ / name).string(); }
-  void writeText(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
   static std::string cli() { return std::string("'") + HUMANFIT_TEST_CLI + "' normals "; }
   // Fraction of the written normals within 3 degrees of the true outward normal.
   double fractionOutward(const PointCloud& written) const {
     const Eigen::VectorXd cosines = written.normals.cwiseProduct(sphere_.true_normals).rowwise().sum();
     return (cosines.array() > std::cos(3.0 * M_PI / 180.0)).cast<double>().mean();
   }
-  fs::path directory_;
   testing::SyntheticScan sphere_;
 };
 

@@ -12,6 +12,8 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/core/npz.h"
+#include "cli_test_fixture.h"
+#include "spectral/test_meshes.h"
 #include "run_command.h"
 
 namespace humanfit {
@@ -20,51 +22,13 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-// Unit sphere: an octahedron subdivided `levels` times and projected.
-TriangleMesh unitSphere(int levels) {
-  std::vector<Eigen::Vector3d> v = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  std::vector<Eigen::Vector3i> f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> middle;
-    auto mid = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      if (!middle.count(key)) {
-        v.push_back((v[a] + v[b]).normalized());
-        middle[key] = static_cast<int>(v.size()) - 1;
-      }
-      return middle[key];
-    };
-    std::vector<Eigen::Vector3i> finer;
-    for (const auto& t : f) {
-      const int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
-      finer.insert(finer.end(), {{t[0], ab, ca}, {t[1], bc, ab}, {t[2], ca, bc}, {ab, bc, ca}});
-    }
-    f = finer;
-  }
-  TriangleMesh mesh;
-  mesh.vertices.resize(static_cast<int>(v.size()), 3);
-  for (std::size_t i = 0; i < v.size(); ++i) mesh.vertices.row(i) = v[i].transpose();
-  mesh.faces.resize(static_cast<int>(f.size()), 3);
-  for (std::size_t i = 0; i < f.size(); ++i) mesh.faces.row(i) = f[i].transpose();
-  return mesh;
-}
-
-class SpectralCliTest : public ::testing::Test {
+class SpectralCliTest : public CliTestFixture {
  protected:
-  void SetUp() override {
-    directory_ = fs::temp_directory_path() /
-                 ("humanfit_spectral_cli_test_" + std::to_string(::getpid()) + "_" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-  std::string path(const std::string& name) const { return (directory_ / name).string(); }
   static std::string cli() { return std::string("'") + HUMANFIT_TEST_CLI + "' "; }
-  fs::path directory_;
 };
 
 TEST_F(SpectralCliTest, SpectrumTextAndNpzMatchTheSphere) {
-  writeMesh(unitSphere(4), path("sphere.ply"), {PlyEncoding::BinaryLittleEndian, PlyValueType::Float64});
+  writeMesh(test::icosphere(4), path("sphere.ply"), {PlyEncoding::BinaryLittleEndian, PlyValueType::Float64});
   CommandResult result = run(cli() + "spectrum " + path("sphere.ply") + " -k 9 -o " + path("spectrum.txt") +
                              " --ply " + path("colored.ply") + " --color-function 1");
   ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -72,7 +36,7 @@ TEST_F(SpectralCliTest, SpectrumTextAndNpzMatchTheSphere) {
   std::ifstream in(path("spectrum.txt"));
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header, "# humanfit spectrum 1026 9");
+  EXPECT_EQ(header, "# humanfit spectrum 2562 9");
   std::vector<double> values(9);
   for (double& value : values) in >> value;
   EXPECT_NEAR(values[0], 0.0, 1e-8);
@@ -89,7 +53,7 @@ TEST_F(SpectralCliTest, SpectrumTextAndNpzMatchTheSphere) {
     EXPECT_EQ(count, 9);
     ++rows;
   }
-  EXPECT_EQ(rows, 1026);
+  EXPECT_EQ(rows, 2562);
   const TriangleMesh colored = readMesh(path("colored.ply"));
   EXPECT_TRUE(colored.hasColors());
 
@@ -97,7 +61,7 @@ TEST_F(SpectralCliTest, SpectrumTextAndNpzMatchTheSphere) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto arrays = readNpz(path("spectrum.npz"));
   ASSERT_EQ(arrays.count("eigenvalues"), 1u);
-  EXPECT_EQ(arrays.at("eigenvectors").shape, (std::vector<std::size_t>{1026, 9}));
+  EXPECT_EQ(arrays.at("eigenvectors").shape, (std::vector<std::size_t>{2562, 9}));
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(arrays.at("eigenvalues").numbers[i], values[i], 1e-12 * (1 + values[i]));
 }
 
@@ -106,10 +70,10 @@ TEST_F(SpectralCliTest, SpectrumErrors) {
   CommandResult result = run(cli() + "spectrum " + path("cloud.xyz") + " -o " + path("out.txt"));
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_THAT(result.output, HasSubstr("has no faces; point-cloud spectra are not implemented yet"));
-  writeMesh(unitSphere(1), path("small.ply"));
+  writeMesh(test::icosphere(0), path("small.ply"));
   result = run(cli() + "spectrum " + path("small.ply") + " -k 40 -o " + path("out.txt"));
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_THAT(result.output, HasSubstr("asked for 40 eigenpairs of a 18-vertex shape"));
+  EXPECT_THAT(result.output, HasSubstr("asked for 40 eigenpairs of a 12-vertex shape"));
   EXPECT_FALSE(fs::exists(path("out.txt")));
 }
 
@@ -155,7 +119,7 @@ TEST_F(SpectralCliTest, MatchTemplateToPosedBody) {
 }
 
 TEST_F(SpectralCliTest, MatchRejectsBadLandmarksAndZoomOut) {
-  writeMesh(unitSphere(2), path("a.ply"));
+  writeMesh(test::icosphere(2), path("a.ply"));
   std::ofstream(path("bad.txt")) << "1 2\n3 x\n";
   CommandResult result = run(cli() + "match " + path("a.ply") + " " + path("a.ply") + " -o " + path("map.txt") +
                              " --landmarks " + path("bad.txt"));
