@@ -8,6 +8,7 @@ namespace humanfit::cli {
 void addModelCommand(CLI::App& app);
 void addNormalsCommand(CLI::App& app);
 void addSimulateCommand(CLI::App& app);
+void addFitCommand(CLI::App& app);
 void addSpectrumCommand(CLI::App& app);
 void addMatchCommand(CLI::App& app);
 

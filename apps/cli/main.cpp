@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   humanfit::cli::addModelCommand(app);
   humanfit::cli::addNormalsCommand(app);
   humanfit::cli::addSimulateCommand(app);
+  humanfit::cli::addFitCommand(app);
   humanfit::cli::addSpectrumCommand(app);
   humanfit::cli::addMatchCommand(app);
   try {
