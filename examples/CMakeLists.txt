@@ -1,3 +1,5 @@
 # Small demos of the library API, each runnable with the default model.
 add_executable(pose_body pose_body.cpp)
 target_link_libraries(pose_body PRIVATE humanfit_bodymodel)
+add_executable(fit_scan fit_scan.cpp)
+target_link_libraries(fit_scan PRIVATE humanfit_fitting)
