@@ -29,15 +29,16 @@ humanfit_add_test_suite(fitting humanfit_fitting)
 if(TARGET humanfit_spectral)
   humanfit_add_test_suite(spectral humanfit_spectral humanfit_bodymodel)
 endif()
-humanfit_add_test_suite(apps humanfit_bodymodel nlohmann_json::nlohmann_json)
+humanfit_add_test_suite(apps humanfit_bodymodel humanfit_fitting nlohmann_json::nlohmann_json)
 if(TARGET humanfit_apps_tests)
   if(NOT TARGET pose_body)
     message(FATAL_ERROR "the CLI tests run the examples: configure with HUMANFIT_BUILD_EXAMPLES=ON or HUMANFIT_BUILD_TESTS=OFF")
   endif()
-  add_dependencies(humanfit_apps_tests humanfit pose_body)
+  add_dependencies(humanfit_apps_tests humanfit pose_body fit_scan)
   target_compile_definitions(humanfit_apps_tests PRIVATE
     HUMANFIT_TEST_CLI="$<TARGET_FILE:humanfit>"
-    HUMANFIT_TEST_POSE_BODY="$<TARGET_FILE:pose_body>")
+    HUMANFIT_TEST_POSE_BODY="$<TARGET_FILE:pose_body>"
+    HUMANFIT_TEST_FIT_SCAN="$<TARGET_FILE:fit_scan>")
 endif()
 
 # The pkl-to-npz converter script, tested with plain numpy and a stand-in for chumpy

@@ -9,7 +9,9 @@
 //                  updates, seconds; the initial alignment's seconds; scan-to-fit distance
 //                  statistics (metres)
 // Every input is read and the whole fit runs before OUTDIR is created, so bad input leaves
-// no files; each file is written atomically.
+// no files (an empty scan or one with NaNs is refused by readPointCloud, an unknown landmark
+// vertex or config key here, a scan in the wrong units by the fitter); each file is written
+// atomically.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -238,7 +240,6 @@ void writeJson(const std::string& path, const json& value) {
 
 void fitScan(const FitArguments& arguments) {
   const PointCloud scan = readPointCloud(arguments.scan);
-  if (scan.numPoints() == 0) throw Error(arguments.scan + ": the scan has no points");
   FitOptions options = arguments.config_file.empty() ? FitOptions() : readFitConfig(arguments.config_file);
   if (arguments.partial) options.partial = true;
   const std::string model_path = modelPathOrDefault(arguments.model_path);

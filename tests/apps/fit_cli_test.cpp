@@ -1,0 +1,228 @@
+// End-to-end tests of `humanfit fit` and of examples/fit_scan: a virtual scan of a random
+// plausible body (randomPlausibleBody seed 11; 3000 uniform surface samples, 2 mm noise,
+// scanner seed 11) fitted from the rest pose; the output files, the accuracy against the
+// ground truth (the bounds of tests/fitting/fitter_test.cpp), --config and --landmarks,
+// and bad input that is refused with a clear message and no output folder.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/bodymodel/pose_io.h"
+#include "humanfit/core/mesh_io.h"
+#include "humanfit/fitting/random_body.h"
+#include "humanfit/fitting/virtual_scanner.h"
+#include "run_command.h"
+#include "test_support/temporary_directory.h"
+
+namespace humanfit {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+// The bounds the fitter's own tests hold it to (fitter_test.cpp): mean vertex error (the
+// reached 14 mm, not the issue's 6 mm), mean joint error, mean scan-to-fit distance.
+constexpr double kVertexBound = 0.014;
+constexpr double kJointBound = 0.010;
+constexpr double kResidualBound = 0.004;
+
+const BodyModel& defaultModel() {
+  static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  return model;
+}
+
+std::string fitCommand(const std::string& scan, const std::string& output, const std::string& extra = "") {
+  return std::string("'") + HUMANFIT_TEST_CLI + "' fit '" + scan + "' -o '" + output + "' --model '" +
+         HUMANFIT_TEST_DEFAULT_MODEL + "' " + extra;
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream file(path);
+  return nlohmann::json::parse(file);
+}
+
+void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+struct SimulatedScan {
+  BodyParameters truth;
+  Points points;
+};
+
+const SimulatedScan& simulatedScan() {
+  static const SimulatedScan scan = [] {
+    SimulatedScan result;
+    result.truth = randomPlausibleBody(defaultModel(), 11);
+    VirtualScanOptions options;
+    options.num_points = 3000;
+    options.noise_mm = 2.0;
+    options.seed = 11;
+    result.points = virtualScanOfBody(defaultModel(), result.truth, options).cloud.points;
+    return result;
+  }();
+  return scan;
+}
+
+// Writes the simulated scan (as double PLY) to `path`, scaled by `scale`.
+void writeScan(const std::string& path, double scale = 1.0) {
+  PointCloud cloud;
+  cloud.points = scale * simulatedScan().points;
+  MeshWriteOptions options;
+  options.ply_value_type = PlyValueType::Float64;
+  writePointCloud(cloud, path, options);
+}
+
+BodyParameters parametersFromJson(const nlohmann::json& params) {
+  BodyParameters parameters = BodyParameters::restPose(defaultModel());
+  const std::vector<double> shape = params.at("shape").get<std::vector<double>>();
+  parameters.shape = Eigen::Map<const Eigen::VectorXd>(shape.data(), static_cast<Eigen::Index>(shape.size()));
+  parameters.pose = parsePoseJson(defaultModel(), params.at("pose").dump(), "params.json pose");
+  const std::vector<double> translation = params.at("translation").get<std::vector<double>>();
+  parameters.translation = Eigen::Vector3d(translation.at(0), translation.at(1), translation.at(2));
+  parameters.scale = params.at("scale").get<double>();
+  return parameters;
+}
+
+TEST(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writeScan(folder.file("scan.ply"));
+  const std::string output = folder.file("out/nested");  // created with its parent
+  const CommandResult result = run(fitCommand(folder.file("scan.ply"), output));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("stage pose+shape"));
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(output)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_THAT(names, ElementsAre("fitted.ply", "params.json", "report.json", "residuals.ply"));
+
+  // params.json: 52 joints by name, in the model's order; 10 betas; scale 1 (not fitted).
+  const nlohmann::json params = readJson(output + "/params.json");
+  ASSERT_EQ(params.at("pose").size(), 52u);
+  for (const std::string& joint : defaultModel().joint_names) EXPECT_TRUE(params.at("pose").contains(joint)) << joint;
+  EXPECT_EQ(params.at("shape").size(), 10u);
+  EXPECT_EQ(params.at("scale").get<double>(), 1.0);
+
+  // Accuracy against the ground truth, from params.json and from fitted.ply.
+  const BodyModel& model = defaultModel();
+  const BodyParameters fitted_parameters = parametersFromJson(params);
+  const BodyState<double> expected = evaluateBody(model, simulatedScan().truth);
+  const BodyState<double> fitted = evaluateBody(model, fitted_parameters);
+  const TriangleMesh fitted_mesh = readMesh(output + "/fitted.ply");
+  ASSERT_EQ(fitted_mesh.numVertices(), model.numVertices());
+  EXPECT_EQ(fitted_mesh.faces, model.faces);
+  EXPECT_LT((fitted_mesh.vertices - fitted.vertices).cwiseAbs().maxCoeff(), 1e-5);  // float PLY vs params.json
+  const double vertex_error = (fitted_mesh.vertices - expected.vertices).rowwise().norm().mean();
+  const double joint_error = (fitted.posed_joints - expected.posed_joints).rowwise().norm().mean();
+  std::cout << "vertex error " << 1000 * vertex_error << " mm, joint error " << 1000 * joint_error << " mm\n";
+  EXPECT_LT(vertex_error, kVertexBound);
+  EXPECT_LT(joint_error, kJointBound);
+
+  // residuals.ply: every scan point with its distance, coloured blue (0) to red (>= 2 cm).
+  const PointCloud residuals = readPointCloud(output + "/residuals.ply");
+  ASSERT_EQ(residuals.numPoints(), simulatedScan().points.rows());
+  ASSERT_EQ(residuals.scalars.count("distance"), 1u);
+  const Eigen::VectorXd& distance = residuals.scalars.at("distance");
+  EXPECT_LT(distance.mean(), kResidualBound);
+  EXPECT_GE(distance.minCoeff(), 0.0);
+  ASSERT_TRUE(residuals.hasColors());
+  for (Eigen::Index i = 0; i < residuals.numPoints(); ++i) {
+    const double red = 255.0 * std::min(1.0, distance[i] / 0.02);
+    ASSERT_NEAR(residuals.colors(i, 0), red, 1.0) << "point " << i;
+    ASSERT_EQ(residuals.colors(i, 1), 0) << "point " << i;
+    ASSERT_NEAR(residuals.colors(i, 2), 255.0 - red, 1.0) << "point " << i;
+  }
+
+  // report.json: the three default stages with costs that did not rise, and the statistics.
+  const nlohmann::json report = readJson(output + "/report.json");
+  ASSERT_EQ(report.at("stages").size(), 3u);
+  const std::vector<std::string> stage_names = {"rigid", "pose", "pose+shape"};
+  for (size_t n = 0; n < 3; ++n) {
+    const nlohmann::json& stage = report["stages"][n];
+    EXPECT_EQ(stage.at("name"), stage_names[n]);
+    EXPECT_LE(stage.at("final_cost").get<double>(), stage.at("initial_cost").get<double>());
+    EXPECT_GE(stage.at("iterations").get<int>(), 1);
+    EXPECT_GT(stage.at("seconds").get<double>(), 0.0);
+  }
+  EXPECT_NEAR(report.at("residuals").at("mean").get<double>(), distance.mean(), 1e-6);
+  EXPECT_EQ(report.at("residuals").at("points").get<int>(), residuals.numPoints());
+  EXPECT_LE(report["residuals"]["median"].get<double>(), report["residuals"]["p90"].get<double>());
+  EXPECT_NEAR(report["residuals"]["max"].get<double>(), distance.maxCoeff(), 1e-6);
+}
+
+TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writeScan(folder.file("scan.ply"));
+  writeText(folder.file("config.json"),
+            R"({"stages": [{"name": "only-rigid", "iterations": 2, "refresh_every": 1}], "num_shape": 4})");
+  // Two landmarks at the true positions of model vertices 0 and 100.
+  const Points truth_vertices = evaluateBody(defaultModel(), simulatedScan().truth).vertices;
+  nlohmann::json landmarks;
+  for (int vertex : {0, 100}) {
+    landmarks[std::to_string(vertex)] = {truth_vertices(vertex, 0), truth_vertices(vertex, 1), truth_vertices(vertex, 2)};
+  }
+  writeText(folder.file("landmarks.json"), landmarks.dump());
+  const CommandResult result =
+      run(fitCommand(folder.file("scan.ply"), folder.file("out"),
+                     "--config '" + folder.file("config.json") + "' --landmarks '" + folder.file("landmarks.json") + "'"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json report = readJson(folder.file("out/report.json"));
+  ASSERT_EQ(report.at("stages").size(), 1u);
+  EXPECT_EQ(report["stages"][0].at("name"), "only-rigid");
+  EXPECT_LE(report["stages"][0].at("iterations").get<int>(), 2);
+  EXPECT_EQ(readJson(folder.file("out/params.json")).at("shape").size(), 4u);
+}
+
+// Runs `humanfit fit` on input that must be refused; returns its output after checking it
+// failed and left no output folder.
+std::string refusedFitOutput(const testing::TemporaryDirectory& folder, const std::string& scan,
+                             const std::string& extra = "") {
+  const std::string output = folder.file("out");
+  const CommandResult result = run(fitCommand(scan, output, extra));
+  EXPECT_NE(result.exit_code, 0) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(output)) << result.output;
+  return result.output;
+}
+
+TEST(FitCliTest, RefusesBadInputWithAClearMessageAndWritesNothing) {
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writeText(folder.file("empty.ply"), "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                                      "property float z\nend_header\n");
+  EXPECT_THAT(refusedFitOutput(folder, folder.file("empty.ply")), HasSubstr("empty.ply: has no vertices"));
+
+  writeText(folder.file("nan.xyz"), "0 0 0\n0 1 0\n1 0 0\n0 nan 1\n");
+  EXPECT_THAT(refusedFitOutput(folder, folder.file("nan.xyz")), HasSubstr("vertex 3 has a non-finite coordinate"));
+
+  writeScan(folder.file("huge.ply"), 1000.0);  // millimetres given as metres
+  EXPECT_THAT(refusedFitOutput(folder, folder.file("huge.ply")), HasSubstr("times as tall as the model"));
+
+  writeScan(folder.file("scan.ply"));
+  const std::string missing = std::to_string(defaultModel().numVertices());
+  writeText(folder.file("landmarks.json"), "{\"12\": [0, 1, 0], \"" + missing + "\": [0, 0, 0]}");
+  EXPECT_THAT(refusedFitOutput(folder, folder.file("scan.ply"), "--landmarks '" + folder.file("landmarks.json") + "'"),
+              HasSubstr("landmarks.json: landmark vertex " + missing + " does not exist"));
+
+  writeText(folder.file("config.json"), R"({"num_shapes": 5})");
+  EXPECT_THAT(refusedFitOutput(folder, folder.file("scan.ply"), "--config '" + folder.file("config.json") + "'"),
+              HasSubstr("config.json: unknown key 'num_shapes'"));
+  writeText(folder.file("config.json"), R"({"scan_to_model": {"loss": "cauchy", "sigma": 0.01}})");
+  EXPECT_THAT(refusedFitOutput(folder, folder.file("scan.ply"), "--config '" + folder.file("config.json") + "'"),
+              HasSubstr("scan_to_model: unknown key 'sigma'"));
+}
+
+TEST(FitScanExampleTest, PrintsAMeanVertexErrorWithinTheFittersBound) {
+  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_FIT_SCAN + "' '" + HUMANFIT_TEST_DEFAULT_MODEL + "'");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(result.output, match, std::regex("mean vertex error: ([0-9.eE+-]+) mm"))) << result.output;
+  const double error_mm = std::stod(match[1]);
+  EXPECT_GT(error_mm, 0.0);
+  EXPECT_LT(error_mm, 1000.0 * kVertexBound) << result.output;
+}
+
+}  // namespace
+}  // namespace humanfit
