@@ -1,0 +1,67 @@
+// The fitter on 50k- and 200k-point virtual scans (uniform surface samples, 2 mm noise) of
+// a random plausible body (randomPlausibleBody seed 3, scanner seed 3), fitted from the
+// rest pose (initial alignment included) with the default FitOptions on 2 threads.
+//
+// Run: bench_fit [--benchmark_filter=...]
+// Each run is one fit ("Time" is its wall time). Counters (seconds, wall time of the last
+// run): alignment_s, one <stage>_s per stage of FitOptions, and cpu_s, the CPU seconds of
+// the whole process per run (all threads; on a shared machine it tells work from waiting);
+// vertex_error_mm, the mean distance between fitted and true vertices.
+#include <benchmark/benchmark.h>
+
+#include <ctime>
+
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/fitting/fitter.h"
+#include "humanfit/fitting/random_body.h"
+#include "humanfit/fitting/virtual_scanner.h"
+
+namespace humanfit {
+namespace {
+
+const BodyModel& defaultModel() {
+  static const BodyModel model = loadBodyModel(HUMANFIT_BENCH_DEFAULT_MODEL);
+  return model;
+}
+
+double processCpuSeconds() {
+  timespec time{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &time);
+  return time.tv_sec + 1e-9 * time.tv_nsec;
+}
+
+void benchmarkFit(benchmark::State& state) {
+  const BodyModel& model = defaultModel();
+  const BodyParameters truth = randomPlausibleBody(model, 3);
+  VirtualScanOptions scan_options;
+  scan_options.num_points = static_cast<int>(state.range(0));
+  scan_options.noise_mm = 2.0;
+  scan_options.seed = 3;
+  FitInput input;
+  input.points = virtualScanOfBody(model, truth, scan_options).cloud.points;
+  FitOptions options;
+  options.num_threads = 2;
+  const Fitter fitter(model, options);
+  const Points expected = posedMesh(model, truth).vertices;
+
+  FitResult fit;
+  double cpu_seconds = 0.0;
+  for (auto _ : state) {
+    const double cpu_start = processCpuSeconds();
+    fit = fitter.fit(input);
+    cpu_seconds += processCpuSeconds() - cpu_start;
+    benchmark::DoNotOptimize(fit.mesh.vertices.data());
+  }
+  state.counters["alignment_s"] = fit.alignment_seconds;
+  for (const FitStageReport& stage : fit.stages) state.counters[stage.name + "_s"] = stage.seconds;
+  state.counters["cpu_s"] = cpu_seconds / static_cast<double>(state.iterations());
+  state.counters["vertex_error_mm"] = 1000.0 * (fit.mesh.vertices - expected).rowwise().norm().mean();
+}
+
+BENCHMARK(benchmarkFit)->Arg(50000)->Arg(200000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
+}  // namespace humanfit
+
+BENCHMARK_MAIN();
