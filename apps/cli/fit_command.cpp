@@ -24,6 +24,7 @@
 
 #include "commands.h"
 #include "humanfit/bodymodel/model_io.h"
+#include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/core/atomic_file.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
@@ -178,19 +179,6 @@ std::map<int, Eigen::Vector3d> readLandmarks(const std::string& path, const Body
   return result;
 }
 
-json vectorJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json parametersJson(const BodyModel& model, const BodyParameters& parameters) {
-  json params;
-  params["shape"] = std::vector<double>(parameters.shape.data(), parameters.shape.data() + parameters.shape.size());
-  json pose = json::object();
-  for (int k = 0; k < model.numJoints(); ++k) pose[model.joint_names[k]] = vectorJson(parameters.pose.segment<3>(3 * k));
-  params["pose"] = pose;
-  params["translation"] = vectorJson(parameters.translation);
-  params["scale"] = parameters.scale;
-  return params;
-}
-
 json reportJson(const FitArguments& arguments, const std::string& model_path, const FitResult& fit) {
   json report;
   report["scan"] = arguments.scan;
@@ -260,7 +248,7 @@ void fitScan(const FitArguments& arguments) {
 
   const std::filesystem::path directory(arguments.output_directory);
   std::filesystem::create_directories(directory);
-  writeJson((directory / "params.json").string(), parametersJson(model, fit.parameters));
+  writeJson((directory / "params.json").string(), bodyParametersToJson(model, fit.parameters));
   writeMesh(fit.mesh, (directory / "fitted.ply").string());
   writePointCloud(residualCloud(scan.points, fit.residual_distances), (directory / "residuals.ply").string());
   writeJson((directory / "report.json").string(), reportJson(arguments, model_path, fit));

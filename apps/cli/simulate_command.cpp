@@ -57,16 +57,8 @@ nlohmann::json truthJson(const BodyModel& model, const std::string& model_path, 
   const VirtualScanOptions& o = scan.options;
   nlohmann::json truth;
   truth["model"] = model_path;
-  truth["shape"] = std::vector<double>(scan.parameters.shape.data(), scan.parameters.shape.data() + scan.parameters.shape.size());
-  // The same layout as a --pose file: joint name -> axis-angle [x, y, z].
-  nlohmann::json pose = nlohmann::json::object();
-  for (int k = 0; k < model.numJoints(); ++k) {
-    const Eigen::Vector3d rotation = scan.parameters.pose.segment<3>(3 * k);
-    pose[model.joint_names[k]] = {rotation.x(), rotation.y(), rotation.z()};
-  }
-  truth["pose"] = pose;
-  truth["translation"] = {scan.parameters.translation.x(), scan.parameters.translation.y(), scan.parameters.translation.z()};
-  truth["scale"] = scan.parameters.scale;
+  // shape, pose (the layout of a --pose file), translation, scale: as in params.json.
+  truth.update(bodyParametersToJson(model, scan.parameters));
   if (arguments.has_random_pose) truth["random_pose_seed"] = arguments.random_pose_seed;
   if (!arguments.pose_file.empty()) truth["pose_file"] = arguments.pose_file;
   truth["seed"] = o.seed;

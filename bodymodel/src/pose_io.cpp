@@ -9,14 +9,9 @@
 
 namespace humanfit {
 
-Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text,
-                              const std::string& source) {
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw Error(source + ": not valid JSON: " + error.what());
-  }
+namespace {
+
+Eigen::VectorXd poseFromJson(const BodyModel& model, const nlohmann::json& document, const std::string& source) {
   if (!document.is_object()) {
     throw Error(source + ": expected a JSON object mapping joint names to [x, y, z] axis-angle values");
   }
@@ -40,6 +35,69 @@ Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text,
     }
   }
   return pose;
+}
+
+nlohmann::json vectorJson(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+std::vector<double> finiteNumbers(const nlohmann::json& value, const std::string& what) {
+  if (!value.is_array()) throw Error(what + " must be an array of numbers");
+  std::vector<double> numbers;
+  for (const nlohmann::json& item : value) {
+    if (!item.is_number() || !std::isfinite(item.get<double>())) throw Error(what + " holds a value that is not a finite number");
+    numbers.push_back(item.get<double>());
+  }
+  return numbers;
+}
+
+}  // namespace
+
+Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text,
+                              const std::string& source) {
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw Error(source + ": not valid JSON: " + error.what());
+  }
+  return poseFromJson(model, document, source);
+}
+
+nlohmann::json bodyParametersToJson(const BodyModel& model, const BodyParameters& parameters) {
+  nlohmann::json json;
+  json["shape"] = std::vector<double>(parameters.shape.data(), parameters.shape.data() + parameters.shape.size());
+  nlohmann::json pose = nlohmann::json::object();
+  for (int k = 0; k < model.numJoints(); ++k) pose[model.joint_names[k]] = vectorJson(parameters.pose.segment<3>(3 * k));
+  json["pose"] = pose;
+  json["translation"] = vectorJson(parameters.translation);
+  json["scale"] = parameters.scale;
+  return json;
+}
+
+BodyParameters bodyParametersFromJson(const BodyModel& model, const nlohmann::json& json,
+                                      const std::string& source) {
+  if (!json.is_object()) throw Error(source + ": expected a JSON object with shape, pose, translation, scale");
+  BodyParameters parameters = BodyParameters::restPose(model);
+  if (json.contains("shape")) {
+    const std::vector<double> shape = finiteNumbers(json["shape"], source + ": \"shape\"");
+    if (static_cast<int>(shape.size()) > model.numShapeComponents()) {
+      throw Error(source + ": " + std::to_string(shape.size()) + " shape values but the model has " +
+                  std::to_string(model.numShapeComponents()) + " shape components");
+    }
+    parameters.shape = Eigen::Map<const Eigen::VectorXd>(shape.data(), static_cast<Eigen::Index>(shape.size()));
+  }
+  if (json.contains("pose")) parameters.pose = poseFromJson(model, json["pose"], source + ": \"pose\"");
+  if (json.contains("translation")) {
+    const std::vector<double> translation = finiteNumbers(json["translation"], source + ": \"translation\"");
+    if (translation.size() != 3) throw Error(source + ": \"translation\" must hold 3 numbers");
+    parameters.translation = Eigen::Vector3d(translation[0], translation[1], translation[2]);
+  }
+  if (json.contains("scale")) {
+    if (!json["scale"].is_number() || !(json["scale"].get<double>() > 0)) {
+      throw Error(source + ": \"scale\" must be a positive number");
+    }
+    parameters.scale = json["scale"].get<double>();
+  }
+  return parameters;
 }
 
 Eigen::VectorXd readPoseJson(const BodyModel& model, const std::string& path) {

@@ -6,9 +6,11 @@
 // Joints not named keep zero rotation.
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "humanfit/bodymodel/body_model.h"
+#include "humanfit/bodymodel/forward.h"
 
 namespace humanfit {
 
@@ -19,6 +21,16 @@ Eigen::VectorXd readPoseJson(const BodyModel& model, const std::string& path);
 // Same, from JSON text; `source` names it in error messages.
 Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text,
                               const std::string& source);
+
+// Body parameters as JSON, the layout of `humanfit fit`'s params.json and of a simulated
+// scan's truth file: {"shape": [betas], "pose": {joint name: [x, y, z]} (a pose file),
+// "translation": [x, y, z] (metres), "scale": s}.
+nlohmann::json bodyParametersToJson(const BodyModel& model, const BodyParameters& parameters);
+
+// The inverse; `source` names the file in error messages. Missing "translation" and
+// "scale" mean none; the pose must name model joints only.
+BodyParameters bodyParametersFromJson(const BodyModel& model, const nlohmann::json& json,
+                                      const std::string& source);
 
 // Parses comma-separated betas ("0.5,-1,0"); throws on a non-number or more values than
 // the model's shape components.
