@@ -1,36 +1,25 @@
 // The non-allocating KdTree::kNearest overload (caller-provided arrays) used by normal
 // estimation's hot loop: the same neighbours as the vector overload, k clamped to #P, and
-// the same errors. (Kept here rather than in tests/core/kd_tree_test.cpp, which was being
-// reworked concurrently.)
+// the same errors.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "test_support/random_points.h"
 
 namespace humanfit {
 namespace {
 
 using ::testing::HasSubstr;
 
-Points uniformPoints(int count, unsigned seed) {
-  std::mt19937 random(seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  Points points(count, 3);
-  for (int i = 0; i < count; ++i) {
-    for (int c = 0; c < 3; ++c) points(i, c) = unit(random);
-  }
-  return points;
-}
-
 TEST(KdTreeBufferTest, ArrayOverloadMatchesTheVectorOverload) {
-  const Points points = uniformPoints(3000, 11);
-  const Points queries = uniformPoints(200, 12);
+  const Points points = testing::randomPoints(3000, 11);
+  const Points queries = testing::randomPoints(200, 12);
   const KdTree tree(points);
   for (int k : {1, 16, 40}) {
     std::vector<int> expected_indices, indices(k, -1);
@@ -46,7 +35,7 @@ TEST(KdTreeBufferTest, ArrayOverloadMatchesTheVectorOverload) {
 }
 
 TEST(KdTreeBufferTest, KIsClampedAndErrorsAreReported) {
-  const Points points = uniformPoints(5, 13);
+  const Points points = testing::randomPoints(5, 13);
   const KdTree tree(points);
   int indices[8];
   double distances[8];
