@@ -10,17 +10,13 @@
 
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/fitting/body_evaluation_callback.h"
+#include "bench_support.h"
 #include "synthetic_model.h"
 
 namespace {
 
 using humanfit::BodyModel;
 using ModelSource = const BodyModel& (*)();
-
-const BodyModel& defaultModel() {
-  static const BodyModel model = humanfit::loadBodyModel(HUMANFIT_BENCH_DEFAULT_MODEL);
-  return model;
-}
 
 // SMPL's size without its pose blend shapes (the fitter does not use them).
 const BodyModel& smplSizedModel() {
@@ -51,8 +47,8 @@ void modelPass(benchmark::State& state, ModelSource source, bool jacobians) {
 
 BENCHMARK_CAPTURE(modelPass, Smpl_sized_values, &smplSizedModel, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(modelPass, Smpl_sized_all_jacobians, &smplSizedModel, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(modelPass, Default_model_values, &defaultModel, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(modelPass, Default_model_all_jacobians, &defaultModel, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(modelPass, Default_model_values, &humanfit::bench::defaultModel, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(modelPass, Default_model_all_jacobians, &humanfit::bench::defaultModel, true)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -9,30 +9,19 @@
 // vertex_error_mm, the mean distance between fitted and true vertices.
 #include <benchmark/benchmark.h>
 
-#include <ctime>
 
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/fitting/fitter.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "bench_support.h"
 
 namespace humanfit {
 namespace {
 
-const BodyModel& defaultModel() {
-  static const BodyModel model = loadBodyModel(HUMANFIT_BENCH_DEFAULT_MODEL);
-  return model;
-}
-
-double processCpuSeconds() {
-  timespec time{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &time);
-  return time.tv_sec + 1e-9 * time.tv_nsec;
-}
-
 void benchmarkFit(benchmark::State& state) {
-  const BodyModel& model = defaultModel();
+  const BodyModel& model = bench::defaultModel();
   const BodyParameters truth = randomPlausibleBody(model, 3);
   VirtualScanOptions scan_options;
   scan_options.num_points = static_cast<int>(state.range(0));
@@ -48,9 +37,9 @@ void benchmarkFit(benchmark::State& state) {
   FitResult fit;
   double cpu_seconds = 0.0;
   for (auto _ : state) {
-    const double cpu_start = processCpuSeconds();
+    const double cpu_start = bench::processCpuSeconds();
     fit = fitter.fit(input);
-    cpu_seconds += processCpuSeconds() - cpu_start;
+    cpu_seconds += bench::processCpuSeconds() - cpu_start;
     benchmark::DoNotOptimize(fit.mesh.vertices.data());
   }
   state.counters["alignment_s"] = fit.alignment_seconds;

@@ -8,16 +8,12 @@
 
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
+#include "bench_support.h"
 #include "synthetic_model.h"
 
 namespace {
 
 using humanfit::BodyModel;
-
-const BodyModel& defaultModel() {
-  static const BodyModel model = humanfit::loadBodyModel(HUMANFIT_BENCH_DEFAULT_MODEL);
-  return model;
-}
 
 const BodyModel& smplSizedModel() {
   static const BodyModel model = humanfit::bench::smplSizedModel();
@@ -75,9 +71,9 @@ void forwardWithJetJacobian(benchmark::State& state, ModelSource source) {
 
 BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_with_pose_blend, &smplSizedModel, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_no_pose_blend, &smplSizedModel, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(forwardWithoutDerivatives, Default_model, &defaultModel, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithoutDerivatives, Default_model, &humanfit::bench::defaultModel, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithJetJacobian, Smpl_sized, &smplSizedModel)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(forwardWithJetJacobian, Default_model, &defaultModel)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithJetJacobian, Default_model, &humanfit::bench::defaultModel)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

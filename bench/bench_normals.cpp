@@ -18,13 +18,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <string>
 
 #include <unistd.h>
 
 #include "../tests/fitting/synthetic_surfaces.h"
+#include "bench_support.h"
 #include "humanfit/fitting/normal_estimation.h"
 
 namespace humanfit {
@@ -39,13 +39,6 @@ const testing::SyntheticScan& millionPointSphere() {
   return scan;
 }
 
-// CPU seconds used by the process so far, all threads.
-double processCpuSeconds() {
-  timespec time{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &time);
-  return time.tv_sec + 1e-9 * time.tv_nsec;
-}
-
 NormalEstimationOptions benchOptions(NormalMethod method, int num_threads) {
   NormalEstimationOptions options;
   options.method = method;
@@ -58,12 +51,12 @@ NormalEstimationOptions benchOptions(NormalMethod method, int num_threads) {
 void benchmarkNormals(benchmark::State& state, NormalMethod method) {
   const testing::SyntheticScan& scan = millionPointSphere();
   const NormalEstimationOptions options = benchOptions(method, static_cast<int>(state.range(0)));
-  const double cpu_start = processCpuSeconds();
+  const double cpu_start = bench::processCpuSeconds();
   for (auto _ : state) {
     const NormalEstimationResult result = estimateNormals(scan.points, options);
     benchmark::DoNotOptimize(result.normals.data());
   }
-  state.counters["cpu_s"] = (processCpuSeconds() - cpu_start) / state.iterations();
+  state.counters["cpu_s"] = (bench::processCpuSeconds() - cpu_start) / state.iterations();
   state.SetItemsProcessed(state.iterations() * scan.points.rows());
 }
 
@@ -136,12 +129,12 @@ bool timeOpen3d(const std::string& cloud_file, const std::string& script_file, i
 void timeOurPca(int num_threads, double& wall, double& cpu) {
   wall = 1e300;
   for (int run = 0; run < 2; ++run) {
-    const double cpu_start = processCpuSeconds();
+    const double cpu_start = bench::processCpuSeconds();
     const auto start = std::chrono::steady_clock::now();
     const NormalEstimationResult result = estimateNormals(millionPointSphere().points, benchOptions(NormalMethod::Pca, num_threads));
     benchmark::DoNotOptimize(result.normals.data());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (seconds < wall) wall = seconds, cpu = processCpuSeconds() - cpu_start;
+    if (seconds < wall) wall = seconds, cpu = bench::processCpuSeconds() - cpu_start;
   }
 }
 

@@ -13,6 +13,7 @@
 #include "humanfit/spectral/map_conversion.h"
 #include "humanfit/spectral/spectral_shape.h"
 #include "humanfit/spectral/zoomout.h"
+#include "bench_support.h"
 
 namespace {
 
@@ -58,21 +59,16 @@ BENCHMARK(BM_EigenpairsTorus)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
-const BodyModel& model() {
-  static const BodyModel loaded = loadBodyModel(HUMANFIT_BENCH_DEFAULT_MODEL);
-  return loaded;
-}
-
-void BM_EigenpairsTemplate(benchmark::State& state) { eigenpairs(state, templateMesh(model())); }
+void BM_EigenpairsTemplate(benchmark::State& state) { eigenpairs(state, templateMesh(bench::defaultModel())); }
 BENCHMARK(BM_EigenpairsTemplate)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_ZoomOutTemplateToPosed(benchmark::State& state) {
-  BodyParameters parameters = BodyParameters::restPose(model());
-  parameters.pose.segment<3>(3 * model().jointIndex("lowerarm_l")) = Eigen::Vector3d(0, 0, 0.7);
-  SpectralShape source(templateMesh(model())), target(posedMesh(model(), parameters));
+  BodyParameters parameters = BodyParameters::restPose(bench::defaultModel());
+  parameters.pose.segment<3>(3 * bench::defaultModel().jointIndex("lowerarm_l")) = Eigen::Vector3d(0, 0, 0.7);
+  SpectralShape source(templateMesh(bench::defaultModel())), target(posedMesh(bench::defaultModel(), parameters));
   const Eigenbasis source_basis = source.eigenbasis(100), target_basis = target.eigenbasis(100);
   // Start from the exact 20 x 20 map of the identity correspondence.
-  Eigen::VectorXi identity(model().numVertices());
+  Eigen::VectorXi identity(bench::defaultModel().numVertices());
   for (int i = 0; i < identity.size(); ++i) identity[i] = i;
   const Eigen::MatrixXd initial = functionalMapFromPointMap(identity, source_basis.eigenvectors, source.mass(), 20,
                                                             target_basis.eigenvectors, 20);
