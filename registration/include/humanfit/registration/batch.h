@@ -17,8 +17,7 @@
 //
 //   #SBATCH --array=0-9
 //   #SBATCH --cpus-per-task=4
-//   humanfit register --manifest scans.txt -o out --jobs 4 \
-//       --shard ${SLURM_ARRAY_TASK_ID}/10
+//   humanfit register --manifest scans.txt -o out --jobs 4 --shard ${SLURM_ARRAY_TASK_ID}/10
 //
 // and likewise `parallel humanfit register --manifest scans.txt -o out --shard {}/4
 // ::: 0 1 2 3` with GNU parallel, or JOB_COMPLETION_INDEX in an indexed Kubernetes Job.
