@@ -21,7 +21,38 @@ void hashBytes(std::uint64_t& hash, const void* data, std::size_t size) {
 SpectralShape::SpectralShape(TriangleMesh mesh, const SpectralShapeOptions& options)
     : mesh_(std::move(mesh)), options_(options) {}
 
+SpectralShape SpectralShape::fromPointCloud(const PointCloud& cloud, const PointCloudLaplacianOptions& options) {
+  TriangleMesh mesh;
+  mesh.vertices = cloud.points;
+  mesh.faces.resize(0, 3);
+  mesh.normals = cloud.normals;
+  mesh.colors = cloud.colors;
+  SpectralShape shape(std::move(mesh));
+  shape.point_cloud_options_ = options;
+  return shape;
+}
+
+void SpectralShape::computePointCloudOperators() {
+  if (point_cloud_operators_) return;
+  PointCloud cloud;
+  cloud.points = mesh_.vertices;
+  cloud.normals = mesh_.normals;
+  point_cloud_operators_ = pointCloudLaplacian(cloud, *point_cloud_options_);
+  laplacian_summary_ = LaplacianSummary{};
+  laplacian_summary_.negative_weight_edges = point_cloud_operators_->summary.negative_weight_edges;
+}
+
+const PointCloudOperators& SpectralShape::pointCloudOperators() {
+  if (!isPointCloud()) throw Error("SpectralShape::pointCloudOperators: this shape is a mesh, not a point cloud");
+  computePointCloudOperators();
+  return *point_cloud_operators_;
+}
+
 const SparseMatrix& SpectralShape::laplacian() {
+  if (isPointCloud()) {
+    computePointCloudOperators();
+    return point_cloud_operators_->laplacian;
+  }
   if (!laplacian_) laplacian_ = cotangentLaplacian(mesh_, options_.laplacian, &laplacian_summary_);
   return *laplacian_;
 }
@@ -32,6 +63,10 @@ const LaplacianSummary& SpectralShape::laplacianSummary() {
 }
 
 const SparseMatrix& SpectralShape::mass() {
+  if (isPointCloud()) {
+    computePointCloudOperators();
+    return point_cloud_operators_->mass;
+  }
   if (!mass_) mass_ = massMatrix(mesh_, options_.mass_type, options_.laplacian);
   return *mass_;
 }

@@ -1,7 +1,10 @@
 #pragma once
-// A triangle mesh that owns its expensive spectral quantities (geometry-central style):
-// Laplacian, mass matrix, area and eigenbasis are computed on first request and cached.
-// The shape keeps its own copy of the mesh, so the cache can never go stale.
+// A triangle mesh or a point cloud that owns its expensive spectral quantities
+// (geometry-central style): Laplacian, mass matrix, area and eigenbasis are computed on
+// first request and cached. The shape keeps its own copy of the mesh, so the cache can
+// never go stale. A shape made by fromPointCloud has a mesh() without faces and uses the
+// point-cloud Laplacian (point_cloud_laplacian.h); everything else works the same, so
+// matchShapes can map a template mesh to a scan given as points.
 //
 // EigenbasisCache keeps eigenbases for many meshes, keyed on a fingerprint of the mesh's
 // vertex and face arrays (and the operator choices), for callers that see the same mesh
@@ -16,6 +19,7 @@
 #include "humanfit/core/mesh.h"
 #include "humanfit/spectral/cotangent_laplacian.h"
 #include "humanfit/spectral/eigenpairs.h"
+#include "humanfit/spectral/point_cloud_laplacian.h"
 
 namespace humanfit {
 
@@ -28,14 +32,22 @@ struct SpectralShapeOptions {
 class SpectralShape {
  public:
   explicit SpectralShape(TriangleMesh mesh, const SpectralShapeOptions& options = {});
+  // A shape on a point cloud: mesh() has the cloud's points as vertices (and its normals),
+  // no faces; laplacian() and mass() are pointCloudLaplacian's L and lumped M (computed on
+  // first request; options().mass_type and options().laplacian are not used). Throws as
+  // pointCloudLaplacian when they are first computed.
+  static SpectralShape fromPointCloud(const PointCloud& cloud, const PointCloudLaplacianOptions& options = {});
 
   const TriangleMesh& mesh() const { return mesh_; }
+  bool isPointCloud() const { return point_cloud_options_.has_value(); }
   int numVertices() const { return mesh_.numVertices(); }
   const SpectralShapeOptions& options() const { return options_; }
 
   const SparseMatrix& laplacian();  // #V by #V, PSD
   const SparseMatrix& mass();       // #V by #V
-  const LaplacianSummary& laplacianSummary();
+  const LaplacianSummary& laplacianSummary();  // (all zero for a point cloud)
+  // For a point cloud: the local triangles and their summary; throws for a mesh.
+  const PointCloudOperators& pointCloudOperators();
   double area();                    // sum of the mass matrix (area of the faces kept)
 
   // The first `count` eigenpairs. Computed once for the largest count asked so far; a
@@ -46,8 +58,12 @@ class SpectralShape {
   int eigenbasisComputations() const { return eigenbasis_computations_; }
 
  private:
+  void computePointCloudOperators();
+
   TriangleMesh mesh_;
   SpectralShapeOptions options_;
+  std::optional<PointCloudLaplacianOptions> point_cloud_options_;
+  std::optional<PointCloudOperators> point_cloud_operators_;
   std::optional<SparseMatrix> laplacian_;
   std::optional<SparseMatrix> mass_;
   LaplacianSummary laplacian_summary_;
