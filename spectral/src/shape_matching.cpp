@@ -15,7 +15,9 @@ Eigen::MatrixXd everyNthColumn(const Eigen::MatrixXd& matrix, int step) {
   return result;
 }
 
-Eigen::MatrixXd descriptorsOf(const Eigenbasis& basis, const std::vector<int>& landmarks, const MatchOptions& options) {
+}  // namespace
+
+Eigen::MatrixXd matchingDescriptors(const Eigenbasis& basis, const std::vector<int>& landmarks, const MatchOptions& options) {
   const Eigen::MatrixXd wks = everyNthColumn(waveKernelSignature(basis, options.descriptors), options.descriptor_subsample);
   if (landmarks.empty()) return wks;
   Eigen::MatrixXd result(wks.rows(), wks.cols() * (1 + static_cast<int>(landmarks.size())));
@@ -27,8 +29,6 @@ Eigen::MatrixXd descriptorsOf(const Eigenbasis& basis, const std::vector<int>& l
   }
   return result;
 }
-
-}  // namespace
 
 std::string MatchResult::oneLine() const {
   std::ostringstream out;
@@ -65,9 +65,9 @@ MatchResult matchShapes(SpectralShape& source, SpectralShape& target,
   const Eigenbasis target_basis = target.eigenbasis(basis_size, options.eigenpairs);
   if (progress) progress("descriptors", -1);
   const Eigen::MatrixXd source_descriptors =
-      descriptorsOf(truncateEigenbasis(source_basis, options.descriptor_basis_size), source_landmarks, options);
+      matchingDescriptors(truncateEigenbasis(source_basis, options.descriptor_basis_size), source_landmarks, options);
   const Eigen::MatrixXd target_descriptors =
-      descriptorsOf(truncateEigenbasis(target_basis, options.descriptor_basis_size), target_landmarks, options);
+      matchingDescriptors(truncateEigenbasis(target_basis, options.descriptor_basis_size), target_landmarks, options);
   MatchResult result;
   if (progress) progress("functional map", -1);
   result.initial_functional_map = estimateFunctionalMap(

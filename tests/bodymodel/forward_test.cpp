@@ -7,6 +7,7 @@
 #include <fstream>
 #include <random>
 
+#include "humanfit/bodymodel/body_transform.h"
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 
@@ -292,6 +293,29 @@ TEST_F(DefaultModelForward, JetsMatchFiniteDifferences) {
   reduced.faces.resize(0, 3);
   std::mt19937 random(22);
   expectJetDerivativesMatchFiniteDifferences(reduced, randomParameters(reduced, random, 0.3), 1e-6);
+}
+
+}  // namespace
+}  // namespace humanfit
+
+namespace humanfit {
+namespace {
+
+TEST(BodyTransformTest, TransformedParametersPoseTheTransformedBody) {
+  const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  BodyParameters parameters = BodyParameters::restPose(model);
+  parameters.shape = Eigen::VectorXd::LinSpaced(4, -1.0, 1.0);
+  parameters.pose.head<3>() = Eigen::Vector3d(0.2, -0.4, 0.1);
+  parameters.pose.segment<3>(3 * 5) = Eigen::Vector3d(0.3, 0.1, -0.2);
+  parameters.translation = Eigen::Vector3d(0.5, -0.2, 1.0);
+  parameters.scale = 1.1;
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const double scale = 0.8;
+  const Eigen::Vector3d translation(-1.0, 2.0, 0.3);
+  const Points before = posedMesh(model, parameters).vertices;
+  const Points after = posedMesh(model, transformBodyParameters(model, parameters, rotation, scale, translation)).vertices;
+  const Points expected = ((scale * before * rotation.transpose()).rowwise() + translation.transpose()).eval();
+  EXPECT_LT((after - expected).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 }  // namespace

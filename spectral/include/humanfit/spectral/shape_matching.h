@@ -42,6 +42,11 @@ struct MatchResult {
   std::string oneLine() const;
 };
 
+// The descriptors matchShapes pairs: the WKS (every descriptor_subsample-th energy), then one
+// block of the same width per landmark, its wave-kernel map. #V by (1 + #landmarks) blocks.
+Eigen::MatrixXd matchingDescriptors(const Eigenbasis& basis, const std::vector<int>& landmarks,
+                                    const MatchOptions& options);
+
 // Inputs:
 //   source, target  shapes (their eigenbases are computed and cached on them)
 //   landmarks       corresponding (source vertex, target vertex) pairs; may be empty

@@ -1,0 +1,150 @@
+#pragma once
+// The registration pipeline end to end (DESIGN.md, Registration; FARM, Marin et al. 2020):
+//
+//   1. preprocess   clean, scale, orient normals, working shape   (scan_preprocessing.h)
+//   2. landmarks    five extremities on template and scan         (extremities.h)
+//   3. spectral     template-to-scan map, symmetry fixed          (spectral_initialisation.h)
+//   4. fit          the model fitted to the map's correspondences, then by chamfer
+//                   (fitting/fitter.h), with pose prior, shape prior and joint limits
+//   5. refine       non-rigid refinement of the fitted mesh       (nonrigid_refinement.h),
+//                   optionally on a Loop-subdivided template      (loop_subdivision.h)
+//
+// Each step is a library call of its own; registerScan chains them. Steps can be skipped
+// or replaced through RegistrationOptions: given landmarks replace steps 2-3 (the fit
+// starts from the similarity that best maps the landmark vertices onto their positions);
+// a given initial fit replaces steps 2-4's correspondence fit (the chamfer fit starts
+// there); Initialisation::Alignment skips steps 2-3 and lets the fitter align the rest
+// pose itself (initial_alignment.h); refine = false stops after step 4.
+//
+// Frames: every stage works on the preprocessed scan (metres, PreparedScan::scale times the
+// input). The meshes of RegistrationResult are mapped back to the input's coordinates
+// (divided by the scale); the body parameters describe the body in metres.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "humanfit/bodymodel/body_model.h"
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/core/mesh.h"
+#include "humanfit/core/progress.h"
+#include "humanfit/fitting/fitter.h"
+#include "humanfit/registration/extremities.h"
+#include "humanfit/registration/nonrigid_refinement.h"
+#include "humanfit/registration/scan_preprocessing.h"
+#include "humanfit/registration/spectral_initialisation.h"
+
+namespace humanfit {
+
+enum class Initialisation {
+  Spectral,   // steps 2-3: extremities, functional map, symmetry check (FARM)
+  Alignment,  // the fitter's own initial alignment of the rest pose (no spectral stage)
+};
+// "spectral" or "alignment". Throws humanfit::Error listing the names.
+Initialisation parseInitialisation(const std::string& name);
+std::string initialisationName(Initialisation initialisation);
+
+struct RegistrationOptions {
+  PreprocessOptions preprocess;
+  ExtremityOptions extremities;
+  SpectralInitialisationOptions spectral;
+  Initialisation initialisation = Initialisation::Spectral;
+  // Step 4a: the fit to the spectral map's correspondences (template vertex -> scan point,
+  // an evenly strided subset of at most max_map_correspondences reliable ones) as landmarks
+  // with a robust loss, plus the chamfer terms at a lower weight.
+  FitOptions correspondence_fit = defaultCorrespondenceFit();
+  int max_map_correspondences = 1500;
+  // Step 4b: the chamfer fit (fitter.h defaults) from 4a's result.
+  FitOptions chamfer_fit;
+  // Step 5.
+  bool refine = true;
+  int subdivision_levels = 0;  // Loop subdivisions of the fitted mesh before refinement (0-2)
+  NonrigidOptions refinement;
+  // Replacements (see the file comment). Landmark positions are in the scan's input units.
+  std::map<int, Eigen::Vector3d> landmarks;   // model vertex -> scan position
+  std::optional<BodyParameters> initial_fit;  // in metres, the preprocessed scan's frame
+  int num_threads = 2;
+
+  static FitOptions defaultCorrespondenceFit();
+};
+
+// What the pipeline needs of the model, computed once and shared by many registrations
+// (batch runs, several threads): the template, its spectral shape with the eigenbasis
+// computed up front (so concurrent registrations only read it), its ordered extremities
+// and the orientation triples of the symmetry check.
+class RegistrationTemplate {
+ public:
+  // Throws humanfit::Error when the model is unusable (no faces) or its eigenpairs fail.
+  RegistrationTemplate(const BodyModel& model, const SpectralInitialisationOptions& spectral = {},
+                       const ExtremityOptions& extremity_options = {});
+  const BodyModel& model() const { return model_; }
+  const TriangleMesh& mesh() const { return mesh_; }
+  SpectralShape& spectralShape() const { return *shape_; }
+  const Extremities& extremities() const { return extremities_; }
+  const OrientationTriples& triples() const { return triples_; }
+  double seconds() const { return seconds_; }
+
+ private:
+  const BodyModel& model_;
+  TriangleMesh mesh_;
+  std::unique_ptr<SpectralShape> shape_;
+  Extremities extremities_;
+  OrientationTriples triples_;
+  double seconds_ = 0;
+};
+
+struct StageTiming {
+  std::string name;
+  double seconds = 0;
+  std::string detail;  // one line of what the stage did
+};
+
+// Distances of the scan's points to a surface: input units.
+struct DistanceStatistics {
+  double mean = 0, median = 0, p95 = 0, max = 0;
+  int count = 0;
+};
+DistanceStatistics distanceStatistics(const Eigen::VectorXd& distances);
+
+struct RegistrationResult {
+  PreparedScan scan;  // the preprocessed scan every stage worked on
+  std::optional<ExtremityResult> scan_extremities;
+  std::optional<SpectralCorrespondences> spectral;
+  std::optional<FitResult> correspondence_fit;
+  FitResult fit;                             // the final model fit (chamfer)
+  std::optional<NonrigidResult> refinement;  // absent with refine = false
+  BodyParameters parameters;                 // of the fit, metres
+  TriangleMesh fitted;                       // the fitted model, input coordinates
+  TriangleMesh registered;                   // the refined mesh (model topology, or subdivided), input coordinates
+  DistanceStatistics fitted_distances;       // input scan points to `fitted`
+  DistanceStatistics registered_distances;   // input scan points to `registered`
+  std::vector<StageTiming> stages;
+  double seconds = 0;
+  std::string summary() const;  // one line per stage
+};
+
+// Registers a scan (vertices, faces when a mesh, optional normals) to the model.
+// Throws humanfit::Error on bad input (see each stage) or invalid options.
+RegistrationResult registerScan(const RegistrationTemplate& model_template, const TriangleMesh& scan,
+                                const RegistrationOptions& options = {}, const ProgressCallback& progress = {});
+
+// The stages as separate calls (registerScan chains them).
+// Step 2 on the scan: its extremities (indices into prepared.working).
+ExtremityResult scanExtremities(const PreparedScan& prepared, const ExtremityOptions& options = {});
+// Step 3: the map on the working shape, as template vertex -> cleaned scan vertex (-1
+// where unreliable).
+SpectralCorrespondences spectralStage(const RegistrationTemplate& model_template, const PreparedScan& prepared,
+                                      const Extremities& scan_extremities,
+                                      const SpectralInitialisationOptions& options = {},
+                                      const ProgressCallback& progress = {});
+// Step 4a: the fit to (template vertex -> scan position) correspondences. The start is the
+// similarity (Umeyama 1991, no scale) that best maps the rest template's vertices onto
+// their positions, re-estimated once without the worst 20% of the pairs.
+// Throws humanfit::Error with fewer than 3 correspondences.
+FitResult fitToCorrespondences(const BodyModel& model, const PreparedScan& prepared,
+                               const std::map<int, Eigen::Vector3d>& correspondences, const FitOptions& options,
+                               const ProgressCallback& progress = {});
+
+}  // namespace humanfit
