@@ -1,7 +1,8 @@
 #pragma once
 // Geodesic distances along mesh edges (Dijkstra): exact shortest paths in the edge graph,
 // an upper bound of the surface geodesic (typically a few percent above it on regular
-// meshes). The heat method is not implemented yet.
+// meshes). Surface geodesics by the heat method, on meshes and point clouds, are in
+// heat_geodesics.h.
 
 #include <Eigen/Core>
 #include <limits>
