@@ -20,7 +20,12 @@
 //      no face are dropped as well); point clouds into the components of the graph that
 //      joins each point to its neighbours within component_spacing_factor times the median
 //      nearest-neighbour spacing. Components with fewer than min_component_fraction of the
-//      points are removed.
+//      points are removed (the largest component always stays). The spacing is global, as
+//      for a fused or depth scan of near-uniform density: on a four-view depth scan of 60k
+//      points it removes 1 point, and with 2% outliers 1115 of 1216 of them (the others are
+//      near-surface "flying pixels", left to the robust losses). A cloud whose density varies
+//      by more than component_spacing_factor (a mesh's vertices without its faces: dense
+//      hands and face) falls apart; give such a scan its faces, or raise the factor.
 //   5. Normals: kept from the scan when it has them (normalised); meshes without normals
 //      get area-weighted vertex normals of their faces (sum of the faces' cross products),
 //      all flipped when the mesh's signed volume (1/6 sum over faces of v0 . (v1 x v2)) is

@@ -1,0 +1,127 @@
+// Connected components and vertex normals of a scan (helpers of preprocessScan).
+#include <Eigen/Geometry>
+#include <cmath>
+#include <algorithm>
+#include <numeric>
+#include <vector>
+
+#include "humanfit/core/kd_tree.h"
+#include "scan_preprocessing_internal.h"
+
+namespace humanfit::preprocessing {
+namespace {
+
+// Union-find with path halving and union by size.
+class DisjointSets {
+ public:
+  explicit DisjointSets(int count) : parent_(count), size_(count, 1) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
+  int find(int a) {
+    while (parent_[a] != a) {
+      parent_[a] = parent_[parent_[a]];
+      a = parent_[a];
+    }
+    return a;
+  }
+  void join(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (size_[a] < size_[b]) std::swap(a, b);
+    parent_[b] = a;
+    size_[a] += size_[b];
+  }
+
+ private:
+  std::vector<int> parent_;
+  std::vector<int> size_;
+};
+
+// Labels 0..C-1 for the sets of the vertices with used[v] (others -1).
+Components labelSets(DisjointSets& sets, const std::vector<bool>& used) {
+  const int n = static_cast<int>(used.size());
+  Components components;
+  components.label = Eigen::VectorXi::Constant(n, -1);
+  std::vector<int> root_label(n, -1);
+  for (int v = 0; v < n; ++v) {
+    if (!used[v]) continue;
+    const int root = sets.find(v);
+    if (root_label[root] < 0) {
+      root_label[root] = static_cast<int>(components.sizes.size());
+      components.sizes.push_back(0);
+    }
+    components.label[v] = root_label[root];
+    ++components.sizes[root_label[root]];
+  }
+  return components;
+}
+
+}  // namespace
+
+Components meshComponents(const Triangles& faces, int num_vertices) {
+  DisjointSets sets(num_vertices);
+  std::vector<bool> used(num_vertices, false);
+  for (int f = 0; f < faces.rows(); ++f) {
+    for (int c = 0; c < 3; ++c) used[faces(f, c)] = true;
+    sets.join(faces(f, 0), faces(f, 1));
+    sets.join(faces(f, 0), faces(f, 2));
+  }
+  return labelSets(sets, used);
+}
+
+Components cloudComponents(const Points& points, double spacing_factor, int neighbors) {
+  const int n = static_cast<int>(points.rows());
+  std::vector<bool> used(n, true);
+  DisjointSets sets(n);
+  if (n >= 2) {
+    const KdTree tree(points);
+    NeighborDistances squared;
+    const NeighborIndices nearest = tree.kNearestAll(points, neighbors + 1, &squared);
+    // Column 0 is the point itself (or an exact duplicate at distance 0, which is as near).
+    std::vector<double> spacing(n);
+    for (int i = 0; i < n; ++i) spacing[i] = squared(i, 1);
+    std::nth_element(spacing.begin(), spacing.begin() + n / 2, spacing.end());
+    const double median_spacing = std::sqrt(spacing[n / 2]);
+    const double limit = spacing_factor * median_spacing;
+    const double squared_limit = limit * limit;
+    for (int i = 0; i < n; ++i) {
+      for (int k = 1; k < nearest.cols(); ++k) {
+        if (squared(i, k) <= squared_limit) sets.join(i, nearest(i, k));
+      }
+    }
+  }
+  return labelSets(sets, used);
+}
+
+Points areaWeightedVertexNormals(const TriangleMesh& mesh) {
+  Points normals = Points::Zero(mesh.numVertices(), 3);
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(f, 0));
+    const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(f, 1));
+    const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(f, 2));
+    // |(b - a) x (c - a)| is twice the face's area: the sum weights faces by area.
+    const Eigen::Vector3d cross = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) normals.row(mesh.faces(f, k)) += cross.transpose();
+  }
+  for (int v = 0; v < normals.rows(); ++v) {
+    const double length = normals.row(v).norm();
+    if (length > 0) normals.row(v) /= length;
+  }
+  return normals;
+}
+
+double signedVolume(const TriangleMesh& mesh) {
+  if (mesh.numVertices() == 0) return 0.0;
+  const Eigen::RowVector3d centroid = mesh.vertices.colwise().mean();
+  double volume = 0.0;
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    const Eigen::Vector3d a = (mesh.vertices.row(mesh.faces(f, 0)) - centroid).transpose();
+    const Eigen::Vector3d b = (mesh.vertices.row(mesh.faces(f, 1)) - centroid).transpose();
+    const Eigen::Vector3d c = (mesh.vertices.row(mesh.faces(f, 2)) - centroid).transpose();
+    volume += a.dot(b.cross(c));
+  }
+  return volume / 6.0;
+}
+
+}  // namespace humanfit::preprocessing

@@ -1,0 +1,52 @@
+#pragma once
+// Pieces of preprocessScan (scan_preprocessing.h) in files of their own: connected
+// components (scan_cleaning.cpp) and the working shape (working_shape.cpp).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "humanfit/core/mesh.h"
+
+namespace humanfit::preprocessing {
+
+// Component label per vertex (0..#components-1, -1 for a vertex in no component) and the
+// number of vertices per component.
+struct Components {
+  Eigen::VectorXi label;
+  std::vector<int> sizes;
+};
+
+// Face-connected components: vertices sharing a face are connected; vertices used by no
+// face get label -1.
+Components meshComponents(const Triangles& faces, int num_vertices);
+
+// Components of the graph joining each point to those of its `neighbors` nearest that lie
+// closer than spacing_factor times the median nearest-neighbour distance.
+Components cloudComponents(const Points& points, double spacing_factor, int neighbors);
+
+// Area-weighted vertex normals (sum of the incident faces' cross products, normalised;
+// zero for a vertex whose faces all have zero area).
+Points areaWeightedVertexNormals(const TriangleMesh& mesh);
+
+// Signed volume 1/6 sum_f v0 . (v1 x v2) (positive when the faces wind outward; computed
+// about the centroid, so an open scan's missing caps matter less).
+double signedVolume(const TriangleMesh& mesh);
+
+struct DecimatedMesh {
+  TriangleMesh mesh;            // vertices and faces only
+  Eigen::VectorXi original;     // #mesh.vertices: index of each vertex in the input mesh
+  int refused_faces = 0;        // input faces OpenMesh could not add (non-manifold)
+};
+
+// Quadric edge-collapse decimation to target_vertices (OpenMesh; no collapse turns a face
+// normal by more than max_normal_deviation_degrees). Throws humanfit::Error when OpenMesh
+// cannot initialise the decimater.
+DecimatedMesh decimateMesh(const TriangleMesh& mesh, int target_vertices, double max_normal_deviation_degrees);
+
+// Farthest-point sampling (Euclidean) of `count` points, starting at the point farthest
+// from the centroid. Each new sample only lowers the distances of points closer to it than
+// the current largest distance, so a k-d tree radius search bounds the work.
+// Returns `count` distinct indices (all points when count >= #P).
+Eigen::VectorXi farthestPointSample(const Points& points, int count);
+
+}  // namespace humanfit::preprocessing

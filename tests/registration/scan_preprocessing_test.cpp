@@ -1,0 +1,324 @@
+// preprocessScan on the default template and on virtual scans of the default body: unit
+// detection, duplicate merging, small-component removal, normals, the working shape, the
+// index maps and input validation.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <vector>
+
+#include "humanfit/bodymodel/body_model.h"
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/closest_point.h"
+#include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/virtual_scanner.h"
+#include "humanfit/registration/scan_preprocessing.h"
+#include "test_support/error_message.h"
+
+namespace humanfit {
+namespace {
+
+const BodyModel& model() {
+  static const BodyModel loaded = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  return loaded;
+}
+
+const TriangleMesh& reference() {
+  static const TriangleMesh mesh = templateMesh(model());
+  return mesh;
+}
+
+// A point-cloud scan of the rest body with 20000 points and its ground truth.
+const VirtualScan& cloudScan() {
+  static const VirtualScan scan = [] {
+    VirtualScanOptions options;
+    options.mode = ScanMode::SurfaceSamples;
+    options.num_points = 20000;
+    options.noise_mm = 1.0;
+    options.seed = 7;
+    return virtualScanOfBody(model(), BodyParameters::restPose(model()), options);
+  }();
+  return scan;
+}
+
+TriangleMesh scaled(const TriangleMesh& mesh, double factor) {
+  TriangleMesh result = mesh;
+  result.vertices *= factor;
+  return result;
+}
+
+// Every cleaned vertex is `scale` times its source vertex; source indices are distinct.
+void expectConsistentIndexMaps(const TriangleMesh& scan, const PreparedScan& prepared) {
+  ASSERT_EQ(prepared.source_index.size(), prepared.mesh.numVertices());
+  std::set<int> distinct;
+  for (int v = 0; v < prepared.mesh.numVertices(); ++v) {
+    const int source = prepared.source_index[v];
+    ASSERT_GE(source, 0);
+    ASSERT_LT(source, scan.numVertices());
+    distinct.insert(source);
+    ASSERT_LT((prepared.mesh.vertices.row(v) - prepared.scale * scan.vertices.row(source)).norm(), 1e-12) << v;
+  }
+  EXPECT_EQ(static_cast<int>(distinct.size()), prepared.mesh.numVertices());
+  ASSERT_EQ(prepared.working_to_mesh.size(), prepared.working.numVertices());
+  ASSERT_EQ(prepared.working.normals.rows(), prepared.working.numVertices());
+  for (int w = 0; w < prepared.working.numVertices(); ++w) {
+    const int v = prepared.working_to_mesh[w];
+    ASSERT_GE(v, 0);
+    ASSERT_LT(v, prepared.mesh.numVertices());
+    ASSERT_EQ((prepared.working.vertices.row(w) - prepared.mesh.vertices.row(v)).norm(), 0.0) << w;
+  }
+  for (int f = 0; f < prepared.working.numFaces(); ++f) {
+    ASSERT_GE(prepared.working.faces.row(f).minCoeff(), 0);
+    ASSERT_LT(prepared.working.faces.row(f).maxCoeff(), prepared.working.numVertices());
+  }
+}
+
+TEST(ScanPreprocessing, MillimetreScanGetsTheExactUnitFactor) {
+  const TriangleMesh scan = scaled(reference(), 1000.0);
+  const PreparedScan prepared = preprocessScan(scan, reference());
+  std::printf("%s\n", prepared.summary.oneLine().c_str());
+  EXPECT_EQ(prepared.scale, 0.001);
+  EXPECT_EQ(prepared.summary.scale_mode, ScaleMode::Auto);
+  EXPECT_NE(prepared.summary.scale_reason.find("millimetres"), std::string::npos) << prepared.summary.scale_reason;
+  EXPECT_EQ(prepared.mesh.numVertices(), reference().numVertices());
+  EXPECT_EQ(prepared.mesh.numFaces(), reference().numFaces());
+  EXPECT_EQ(prepared.summary.merged_duplicates, 0);
+  EXPECT_EQ(prepared.summary.removed_components, 0);
+  EXPECT_NEAR((prepared.mesh.vertices - reference().vertices).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  expectConsistentIndexMaps(scan, prepared);
+}
+
+TEST(ScanPreprocessing, CentimetreAndInchScansGetTheirUnitFactors) {
+  PreprocessOptions options;
+  options.working_vertices = 100000;  // no decimation: only the scale matters here
+  EXPECT_EQ(preprocessScan(scaled(reference(), 100.0), reference(), options).scale, 0.01);
+  EXPECT_EQ(preprocessScan(scaled(reference(), 1.0 / 0.0254), reference(), options).scale, 0.0254);
+  EXPECT_EQ(preprocessScan(reference(), reference(), options).scale, 1.0);
+}
+
+TEST(ScanPreprocessing, ImplausibleSizeFallsBackToAreaForMeshesAndHeightForClouds) {
+  const PreparedScan mesh = preprocessScan(scaled(reference(), 3.7), reference());
+  EXPECT_EQ(mesh.summary.scale_mode, ScaleMode::Area);
+  EXPECT_NEAR(mesh.scale, 1.0 / 3.7, 1e-9);
+  TriangleMesh cloud;
+  cloud.vertices = 3.7 * cloudScan().cloud.points;
+  PreprocessOptions options;
+  options.normals.method = NormalMethod::Pca;
+  const PreparedScan points = preprocessScan(cloud, reference(), options);
+  EXPECT_EQ(points.summary.scale_mode, ScaleMode::Height);
+  EXPECT_EQ(points.mesh.numVertices(), cloud.numVertices());
+  EXPECT_NEAR(points.scale, principalHeight(reference().vertices) / principalHeight(cloud.vertices), 1e-12);
+  EXPECT_NEAR(points.summary.height, principalHeight(reference().vertices), 1e-9);
+  EXPECT_TRUE(points.mesh.faces.rows() == 0);
+}
+
+TEST(ScanPreprocessing, MeshNormalsPointOutwardEvenWhenFacesWindInward) {
+  const PreparedScan outward = preprocessScan(reference(), reference());
+  EXPECT_EQ(outward.summary.normals_source, "faces");
+  TriangleMesh inward = reference();
+  inward.faces.col(1).swap(inward.faces.col(2));
+  const PreparedScan flipped = preprocessScan(inward, reference());
+  EXPECT_EQ(flipped.summary.normals_source, "faces (flipped)");
+  EXPECT_LT((flipped.mesh.normals - outward.mesh.normals).cwiseAbs().maxCoeff(), 1e-12);
+  // The highest vertex (top of the head) has an upward normal, the lowest a downward one.
+  int top = 0, bottom = 0;
+  outward.mesh.vertices.col(1).maxCoeff(&top);
+  outward.mesh.vertices.col(1).minCoeff(&bottom);
+  EXPECT_GT(outward.mesh.normals(top, 1), 0.7);
+  EXPECT_LT(outward.mesh.normals(bottom, 1), -0.7);
+}
+
+TEST(ScanPreprocessing, DuplicatesAreMergedAndFacesReindexed) {
+  // A triangle soup: every face has its own three corners (3 #F vertices), some of them
+  // moved by 20 micrometres (under the 0.1 mm tolerance).
+  const TriangleMesh& mesh = reference();
+  TriangleMesh soup;
+  soup.vertices.resize(3 * mesh.numFaces(), 3);
+  soup.faces.resize(mesh.numFaces(), 3);
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      soup.vertices.row(3 * f + c) = mesh.vertices.row(mesh.faces(f, c));
+      if ((f + c) % 7 == 0) soup.vertices(3 * f + c, 0) += 2e-5;
+      soup.faces(f, c) = 3 * f + c;
+    }
+  }
+  const PreparedScan prepared = preprocessScan(soup, reference());
+  std::printf("%s\n", prepared.summary.oneLine().c_str());
+  EXPECT_EQ(prepared.summary.merged_duplicates, 3 * mesh.numFaces() - mesh.numVertices());
+  EXPECT_EQ(prepared.mesh.numVertices(), mesh.numVertices());
+  EXPECT_EQ(prepared.mesh.numFaces(), mesh.numFaces());
+  EXPECT_EQ(prepared.summary.dropped_faces, 0);
+  EXPECT_EQ(prepared.summary.removed_components, 0);  // welded into one piece again
+  expectConsistentIndexMaps(soup, prepared);
+  // The welded faces are the template's faces (same corners up to the 20 um moves).
+  for (int f = 0; f < mesh.numFaces(); f += 97) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_LT((prepared.mesh.vertices.row(prepared.mesh.faces(f, c)) - mesh.vertices.row(mesh.faces(f, c))).norm(), 3e-5);
+    }
+  }
+
+  // A point cloud with 500 points repeated 30 micrometres away.
+  const VirtualScan& scan = cloudScan();
+  TriangleMesh cloud;
+  cloud.vertices.resize(scan.numPoints() + 500, 3);
+  cloud.vertices.topRows(scan.numPoints()) = scan.cloud.points;
+  for (int i = 0; i < 500; ++i) {
+    cloud.vertices.row(scan.numPoints() + i) = scan.cloud.points.row(37 * i) + Eigen::RowVector3d(0, 3e-5, 0);
+  }
+  PreprocessOptions options;
+  options.normals.method = NormalMethod::Pca;
+  const PreparedScan points = preprocessScan(cloud, reference(), options);
+  EXPECT_EQ(points.summary.merged_duplicates, 500);
+  EXPECT_EQ(points.mesh.numVertices(), scan.numPoints());
+  expectConsistentIndexMaps(cloud, points);
+}
+
+TEST(ScanPreprocessing, TinyFloatingComponentsAreRemoved) {
+  // The template plus an octahedron of 6 vertices half a metre in front of it.
+  const TriangleMesh& mesh = reference();
+  TriangleMesh scan;
+  const int n = mesh.numVertices();
+  scan.vertices.resize(n + 6, 3);
+  scan.vertices.topRows(n) = mesh.vertices;
+  const Eigen::RowVector3d centre(0.0, 1.0, 0.6);
+  const double r = 0.01;
+  scan.vertices.bottomRows(6) << r, 0, 0, -r, 0, 0, 0, r, 0, 0, -r, 0, 0, 0, r, 0, 0, -r;
+  scan.vertices.bottomRows(6).rowwise() += centre;
+  scan.faces.resize(mesh.numFaces() + 8, 3);
+  scan.faces.topRows(mesh.numFaces()) = mesh.faces;
+  scan.faces.bottomRows(8) << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
+  scan.faces.bottomRows(8).array() += n;
+  const PreparedScan prepared = preprocessScan(scan, reference());
+  EXPECT_EQ(prepared.summary.removed_components, 1);
+  EXPECT_EQ(prepared.summary.removed_component_points, 6);
+  EXPECT_EQ(prepared.mesh.numVertices(), n);
+  EXPECT_EQ(prepared.mesh.numFaces(), mesh.numFaces());
+  EXPECT_LT(prepared.source_index.maxCoeff(), n);
+  expectConsistentIndexMaps(scan, prepared);
+
+  // A point cloud with a blob of 60 points 40 cm beside the body.
+  const VirtualScan& body = cloudScan();
+  TriangleMesh cloud;
+  cloud.vertices.resize(body.numPoints() + 60, 3);
+  cloud.vertices.topRows(body.numPoints()) = body.cloud.points;
+  for (int i = 0; i < 60; ++i) {
+    cloud.vertices.row(body.numPoints() + i) =
+        Eigen::RowVector3d(1.2, 1.0, 0.0) + 0.003 * Eigen::RowVector3d(i % 4, (i / 4) % 5, i / 20);
+  }
+  PreprocessOptions options;
+  options.normals.method = NormalMethod::Pca;
+  const PreparedScan points = preprocessScan(cloud, reference(), options);
+  std::printf("%s\n", points.summary.oneLine().c_str());
+  EXPECT_EQ(points.summary.removed_components, 1);
+  EXPECT_EQ(points.summary.removed_component_points, 60);
+  EXPECT_EQ(points.mesh.numVertices(), body.numPoints());
+  EXPECT_LT(points.source_index.maxCoeff(), body.numPoints());
+}
+
+TEST(ScanPreprocessing, PointCloudGetsOutwardNormals) {
+  const VirtualScan& scan = cloudScan();
+  TriangleMesh cloud;
+  cloud.vertices = scan.cloud.points;
+  const PreparedScan prepared = preprocessScan(cloud, reference());
+  std::printf("%s\n", prepared.summary.oneLine().c_str());
+  EXPECT_EQ(prepared.summary.normals_source, "estimated");
+  EXPECT_EQ(prepared.scale, 1.0);
+  ASSERT_EQ(prepared.mesh.normals.rows(), prepared.mesh.numVertices());
+  int agree = 0;
+  for (int v = 0; v < prepared.mesh.numVertices(); ++v) {
+    const int face = scan.source_faces[prepared.source_index[v]];
+    const Eigen::Vector3d a = scan.surface.vertices.row(scan.surface.faces(face, 0));
+    const Eigen::Vector3d b = scan.surface.vertices.row(scan.surface.faces(face, 1));
+    const Eigen::Vector3d c = scan.surface.vertices.row(scan.surface.faces(face, 2));
+    const Eigen::Vector3d truth = (b - a).cross(c - a).normalized();
+    if (truth.dot(prepared.mesh.normals.row(v).transpose()) > 0) ++agree;
+  }
+  const double fraction = static_cast<double>(agree) / prepared.mesh.numVertices();
+  std::printf("outward normals: %.2f%% agree with the truth\n", 100.0 * fraction);
+  EXPECT_GT(fraction, 0.97);
+}
+
+TEST(ScanPreprocessing, WorkingMeshIsDecimatedAndStaysOnTheScan) {
+  const TriangleMesh& scan = reference();
+  PreprocessOptions options;
+  options.working_vertices = 6000;
+  const PreparedScan prepared = preprocessScan(scan, reference(), options);
+  std::printf("%s\n", prepared.summary.oneLine().c_str());
+  EXPECT_NEAR(prepared.working.numVertices(), 6000, 60);
+  EXPECT_GT(prepared.working.numFaces(), 11000);
+  expectConsistentIndexMaps(scan, prepared);
+  // Every scan vertex is near the working surface.
+  const MeshClosestPoint working(prepared.working);
+  std::vector<double> distances(prepared.mesh.numVertices());
+  for (int v = 0; v < prepared.mesh.numVertices(); ++v) {
+    distances[v] = std::sqrt(working.closest(prepared.mesh.vertices.row(v).transpose()).squared_distance);
+  }
+  std::sort(distances.begin(), distances.end());
+  const double p99 = distances[static_cast<int>(0.99 * (distances.size() - 1))];
+  std::printf("scan to working mesh: median %.2f mm, 99%% %.2f mm, max %.2f mm\n",
+              1000 * distances[distances.size() / 2], 1000 * p99, 1000 * distances.back());
+  EXPECT_LT(p99, 0.002);
+  EXPECT_LT(distances.back(), 0.006);
+  // Working normals are the cleaned mesh's normals at those vertices.
+  for (int w = 0; w < prepared.working.numVertices(); w += 13) {
+    EXPECT_EQ((prepared.working.normals.row(w) - prepared.mesh.normals.row(prepared.working_to_mesh[w])).norm(), 0.0);
+  }
+}
+
+TEST(ScanPreprocessing, WorkingCloudIsAnEvenSubsample) {
+  const VirtualScan& scan = cloudScan();
+  TriangleMesh cloud;
+  cloud.vertices = scan.cloud.points;
+  PreprocessOptions options;
+  options.normals.method = NormalMethod::Pca;
+  options.working_vertices = 6000;
+  const PreparedScan prepared = preprocessScan(cloud, reference(), options);
+  EXPECT_EQ(prepared.working.numVertices(), 6000);
+  EXPECT_EQ(prepared.working.numFaces(), 0);
+  expectConsistentIndexMaps(cloud, prepared);
+  // Farthest-point sampling covers the cloud: every point has a sample within 2 cm.
+  const KdTree samples(prepared.working.vertices);
+  Eigen::VectorXd squared;
+  samples.nearestIndices(prepared.mesh.vertices, &squared);
+  std::printf("cloud to working subsample: max %.2f mm\n", 1000 * std::sqrt(squared.maxCoeff()));
+  EXPECT_LT(std::sqrt(squared.maxCoeff()), 0.02);
+
+  // A scan smaller than the working size is kept as it is.
+  options.working_vertices = 30000;
+  const PreparedScan whole = preprocessScan(cloud, reference(), options);
+  EXPECT_EQ(whole.working.numVertices(), whole.mesh.numVertices());
+}
+
+TEST(ScanPreprocessing, InvalidScansAreRejectedNamingTheElement) {
+  using testing::errorMessage;
+  EXPECT_EQ(errorMessage([] { preprocessScan(TriangleMesh(), reference()); }), "preprocessScan: the scan has no points");
+  TriangleMesh bad = reference();
+  bad.vertices(3, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(errorMessage([&] { preprocessScan(bad, reference()); }),
+            "preprocessScan: scan point 3 has a non-finite coordinate");
+  bad = reference();
+  bad.faces(5, 2) = bad.numVertices();
+  EXPECT_EQ(errorMessage([&] { preprocessScan(bad, reference()); }),
+            "preprocessScan: scan face 5 refers to vertex " + std::to_string(bad.numVertices()) + ", outside [0, " +
+                std::to_string(bad.numVertices()) + ")");
+  PreprocessOptions options;
+  options.working_vertices = 3;
+  EXPECT_EQ(errorMessage([&] { preprocessScan(reference(), reference(), options); }),
+            "preprocessScan: option working_vertices = 3 is invalid; it must be >= 10");
+  options = {};
+  options.scale_mode = ScaleMode::Area;
+  TriangleMesh cloud;
+  cloud.vertices = reference().vertices;
+  EXPECT_EQ(errorMessage([&] { preprocessScan(cloud, reference(), options); }),
+            "preprocessScan: area scaling needs a mesh, but the scan is a point cloud (use scale mode height)");
+  EXPECT_EQ(parseScaleMode("Height"), ScaleMode::Height);
+  EXPECT_EQ(errorMessage([] { parseScaleMode("feet"); }), "unknown scale mode 'feet'; expected auto, area, height or none");
+}
+
+}  // namespace
+}  // namespace humanfit
