@@ -100,7 +100,7 @@ TEST(PointCloudMatching, TemplateToPosedBodyPointCloud) {
   const TriangleMesh source_mesh = templateMesh(model());
   const TriangleMesh posed = posedMesh(model(), otherPoseAndShape());
   Points rest_points;
-  const PointCloud cloud = sampleSurface(posed, 5000, 17, rest_points);
+  const PointCloud cloud = sampleSurface(posed, 3000, 17, rest_points);
   // Landmarks: the cloud point whose rest-pose point is nearest each template landmark.
   const KdTree rest_tree(rest_points);
   std::vector<std::pair<int, int>> landmarks;
@@ -138,7 +138,7 @@ TEST(PointCloudMatching, TemplateToPosedBodyPointCloud) {
     if ((x > 0) == (rest_points(result.point_map[i], 0) > 0)) ++same;
   }
   const double same_side = static_cast<double>(same) / lateral;
-  std::printf("point cloud (5000 points, %d local triangles): ZoomOut 20->50 %s\n  scoring floor %s\n"
+  std::printf("point cloud (3000 points, %d local triangles): ZoomOut 20->50 %s\n  scoring floor %s\n"
               "  same side %.4f; %s\n",
               target.pointCloudOperators().summary.local_triangles, quality.oneLine().c_str(),
               floor.oneLine().c_str(), same_side, result.oneLine().c_str());
