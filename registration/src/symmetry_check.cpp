@@ -1,5 +1,6 @@
 #include "humanfit/registration/symmetry_check.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <iomanip>
 #include <sstream>

@@ -1,0 +1,158 @@
+#include "humanfit/registration/registration_outputs.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+
+#include "humanfit/bodymodel/pose_io.h"
+#include "humanfit/core/atomic_file.h"
+#include "humanfit/core/closest_point.h"
+#include "humanfit/core/error.h"
+#include "humanfit/core/mesh_io.h"
+
+namespace humanfit {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr double kRedDistanceMetres = 0.01;
+
+json statisticsJson(const DistanceStatistics& statistics) {
+  return {{"unit", "scan units"}, {"points", statistics.count}, {"mean", statistics.mean},
+          {"median", statistics.median}, {"p95", statistics.p95}, {"max", statistics.max}};
+}
+
+json reportJson(const RegistrationTemplate& model_template, const std::string& scan_path,
+                const RegistrationResult& result) {
+  json report;
+  report["status"] = "ok";
+  report["scan"] = scan_path;
+  report["model_vertices"] = model_template.model().numVertices();
+  report["scale"] = result.scan.scale;
+  report["preprocess"] = result.scan.summary.oneLine();
+  report["seconds"] = result.seconds;
+  report["stages"] = json::array();
+  for (const StageTiming& stage : result.stages) {
+    report["stages"].push_back({{"name", stage.name}, {"seconds", stage.seconds}, {"detail", stage.detail}});
+  }
+  if (result.spectral) {
+    const SymmetryReport& symmetry = result.spectral->symmetry;
+    json regions = json::array();
+    for (const RegionOrientation& region : symmetry.regions) {
+      regions.push_back({{"name", region.name}, {"triples", region.triples}, {"score_before", region.score_before},
+                         {"score_after", region.score_after}, {"action", region.action}});
+    }
+    report["symmetry"] = {{"whole_body_before", symmetry.whole_body_before},
+                          {"whole_body_after", symmetry.whole_body_after},
+                          {"mirrored_whole_body", symmetry.mirrored_whole_body},
+                          {"labelling_scores", result.spectral->labelling_scores},
+                          {"fixes", symmetry.fixes},
+                          {"regions", regions}};
+  }
+  json fit_stages = json::array();
+  for (const FitStageReport& stage : result.fit.stages) {
+    fit_stages.push_back({{"name", stage.name}, {"initial_cost", stage.initial_cost}, {"final_cost", stage.final_cost},
+                          {"iterations", stage.iterations}, {"seconds", stage.seconds}});
+  }
+  report["chamfer_fit_stages"] = fit_stages;
+  if (result.refinement) {
+    json rounds = json::array();
+    for (const NonrigidRoundReport& round : result.refinement->rounds) {
+      rounds.push_back({{"cost", round.cost}, {"mean_scan_to_model_distance_m", round.mean_scan_to_model_distance},
+                        {"seconds", round.seconds}});
+    }
+    report["refinement_rounds"] = rounds;
+  }
+  report["errors"] = {{"scan_to_fitted", statisticsJson(result.fitted_distances)},
+                      {"scan_to_registered", statisticsJson(result.registered_distances)}};
+  report["outputs"] = registrationOutputFiles();
+  return report;
+}
+
+void writeCorrespondences(const std::string& path, const TriangleMesh& registered, const Points& scan_points,
+                          Eigen::VectorXd& distances) {
+  const MeshClosestPoint closest(registered);
+  std::vector<SurfacePoint> hits;
+  closest.closestAll(scan_points, hits);
+  distances.resize(scan_points.rows());
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out << "# humanfit correspondences: one line per scan vertex, in the scan's order\n"
+           "# vertex face b0 b1 b2 distance   (face of registered.ply, barycentric weights of its corners, "
+           "distance in scan units)\n";
+    out << std::setprecision(9);
+    for (Eigen::Index i = 0; i < scan_points.rows(); ++i) {
+      const SurfacePoint& hit = hits[static_cast<std::size_t>(i)];
+      distances[i] = std::sqrt(hit.squared_distance);
+      out << i << ' ' << hit.face << ' ' << hit.barycentric[0] << ' ' << hit.barycentric[1] << ' '
+          << hit.barycentric[2] << ' ' << distances[i] << '\n';
+    }
+  });
+}
+
+Colors distanceColors(const Eigen::VectorXd& distances, double red_distance) {
+  Colors colors(distances.size(), 3);
+  for (Eigen::Index i = 0; i < distances.size(); ++i) {
+    const double t = std::min(1.0, distances[i] / red_distance);
+    colors.row(i) << static_cast<unsigned char>(std::lround(255.0 * t)), 0,
+        static_cast<unsigned char>(std::lround(255.0 * (1.0 - t)));
+  }
+  return colors;
+}
+
+void writeJson(const std::string& path, const json& value) {
+  writeFileAtomically(path, [&](std::ostream& out) { out << value.dump(2) << "\n"; });
+}
+
+}  // namespace
+
+const std::vector<std::string>& registrationOutputFiles() {
+  static const std::vector<std::string> files = {"registered.ply",  "fitted.ply", "params.json",
+                                                 "correspondences.txt", "error.ply", "report.json"};
+  return files;
+}
+
+void writeRegistrationOutputs(const std::string& directory, const RegistrationTemplate& model_template,
+                              const TriangleMesh& scan, const std::string& scan_path, const RegistrationResult& result) {
+  const fs::path folder(directory);
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (error) throw Error("cannot create the output folder '" + directory + "': " + error.message());
+  fs::remove(folder / "report.json", error);  // the folder is incomplete until the new report lands
+
+  writeMesh(result.registered, (folder / "registered.ply").string());
+  writeMesh(result.fitted, (folder / "fitted.ply").string());
+  writeJson((folder / "params.json").string(), bodyParametersToJson(model_template.model(), result.parameters));
+  Eigen::VectorXd distances;
+  writeCorrespondences((folder / "correspondences.txt").string(), result.registered, scan.vertices, distances);
+  const Colors colors = distanceColors(distances, kRedDistanceMetres / result.scan.scale);
+  if (scan.numFaces() > 0) {
+    TriangleMesh coloured;
+    coloured.vertices = scan.vertices;
+    coloured.faces = scan.faces;
+    coloured.colors = colors;
+    writeMesh(coloured, (folder / "error.ply").string());
+  } else {
+    PointCloud coloured;
+    coloured.points = scan.vertices;
+    coloured.colors = colors;
+    coloured.scalars["distance"] = distances;
+    writePointCloud(coloured, (folder / "error.ply").string());
+  }
+  writeJson((folder / "report.json").string(), reportJson(model_template, scan_path, result));
+}
+
+bool registrationOutputsComplete(const std::string& directory) {
+  const fs::path folder(directory);
+  std::ifstream file(folder / "report.json");
+  if (!file) return false;
+  const json report = json::parse(file, nullptr, false);
+  if (report.is_discarded() || !report.is_object() || report.value("status", "") != "ok") return false;
+  for (const std::string& name : registrationOutputFiles()) {
+    if (!fs::exists(folder / name)) return false;
+  }
+  return true;
+}
+
+}  // namespace humanfit
