@@ -34,15 +34,17 @@ const TriangleMesh& reference() {
 }
 
 // A point-cloud scan of the rest body with 20000 points and its ground truth.
+VirtualScan restCloudScan(uint64_t seed) {
+  VirtualScanOptions options;
+  options.mode = ScanMode::SurfaceSamples;
+  options.num_points = 20000;
+  options.noise_mm = 1.0;
+  options.seed = seed;
+  return virtualScanOfBody(model(), BodyParameters::restPose(model()), options);
+}
+
 const VirtualScan& cloudScan() {
-  static const VirtualScan scan = [] {
-    VirtualScanOptions options;
-    options.mode = ScanMode::SurfaceSamples;
-    options.num_points = 20000;
-    options.noise_mm = 1.0;
-    options.seed = 7;
-    return virtualScanOfBody(model(), BodyParameters::restPose(model()), options);
-  }();
+  static const VirtualScan scan = restCloudScan(7);
   return scan;
 }
 
@@ -220,28 +222,47 @@ TEST(ScanPreprocessing, TinyFloatingComponentsAreRemoved) {
   EXPECT_LT(points.source_index.maxCoeff(), body.numPoints());
 }
 
-TEST(ScanPreprocessing, PointCloudGetsOutwardNormals) {
-  const VirtualScan& scan = cloudScan();
+// Seed 4: the spanning tree alone turns every normal inward; the flux test turns them back.
+class PointCloudNormals : public ::testing::TestWithParam<int> {};
+
+TEST_P(PointCloudNormals, AreOutward) {
+  const VirtualScan scan = restCloudScan(GetParam());
   TriangleMesh cloud;
   cloud.vertices = scan.cloud.points;
   const PreparedScan prepared = preprocessScan(cloud, reference());
   std::printf("%s\n", prepared.summary.oneLine().c_str());
-  EXPECT_EQ(prepared.summary.normals_source, "estimated");
+  EXPECT_EQ(prepared.summary.normals_source.rfind("estimated", 0), 0u) << prepared.summary.normals_source;
   EXPECT_EQ(prepared.scale, 1.0);
   ASSERT_EQ(prepared.mesh.normals.rows(), prepared.mesh.numVertices());
-  int agree = 0;
+  // The template's mouth cavity is an inner pocket whose sides no orientation from outside
+  // gets right; most of the disagreement is there, so the rest of the body is checked too.
+  const Points joint_positions = evaluateBody(model(), scan.parameters).posed_joints;
+  const int head_joint = model().jointIndex("head");
+  int agree = 0, outside_head = 0, agree_outside_head = 0;
   for (int v = 0; v < prepared.mesh.numVertices(); ++v) {
     const int face = scan.source_faces[prepared.source_index[v]];
     const Eigen::Vector3d a = scan.surface.vertices.row(scan.surface.faces(face, 0));
     const Eigen::Vector3d b = scan.surface.vertices.row(scan.surface.faces(face, 1));
     const Eigen::Vector3d c = scan.surface.vertices.row(scan.surface.faces(face, 2));
     const Eigen::Vector3d truth = (b - a).cross(c - a).normalized();
-    if (truth.dot(prepared.mesh.normals.row(v).transpose()) > 0) ++agree;
+    const bool agrees = truth.dot(prepared.mesh.normals.row(v).transpose()) > 0;
+    if (agrees) ++agree;
+    int nearest_joint = 0;
+    (joint_positions.rowwise() - prepared.mesh.vertices.row(v)).rowwise().squaredNorm().minCoeff(&nearest_joint);
+    if (nearest_joint != head_joint) {
+      ++outside_head;
+      if (agrees) ++agree_outside_head;
+    }
   }
   const double fraction = static_cast<double>(agree) / prepared.mesh.numVertices();
-  std::printf("outward normals: %.2f%% agree with the truth\n", 100.0 * fraction);
+  const double fraction_outside_head = static_cast<double>(agree_outside_head) / outside_head;
+  std::printf("outward normals: %.2f%% agree with the truth, %.2f%% away from the head\n", 100.0 * fraction,
+              100.0 * fraction_outside_head);
   EXPECT_GT(fraction, 0.97);
+  EXPECT_GT(fraction_outside_head, 0.985);
 }
+
+INSTANTIATE_TEST_SUITE_P(ScanPreprocessing, PointCloudNormals, ::testing::Values(7, 4));
 
 TEST(ScanPreprocessing, WorkingMeshIsDecimatedAndStaysOnTheScan) {
   const TriangleMesh& scan = reference();

@@ -31,8 +31,13 @@
 //      all flipped when the mesh's signed volume (1/6 sum over faces of v0 . (v1 x v2)) is
 //      negative, i.e. the faces wind inward; point clouds without normals get
 //      estimateNormals (fitting/normal_estimation.h) oriented by a minimum spanning tree
-//      (fitting/normal_orientation.h, Hoppe et al. 1992), which turns each component's
-//      normals away from its centroid.
+//      (fitting/normal_orientation.h, Hoppe et al. 1992), then all flipped if their flux
+//      sum_i n_i . (p_i - c) is negative (c the centroid; by the divergence theorem the
+//      outward flux of a closed surface is 3 times its volume): the tree's seed is a tip
+//      (a fingertip, say) whose normal is unreliable, and on its own it turned every normal
+//      inward on 4 of 32 virtual scans of the default body (20k and 50k points, rest and
+//      random poses). About 2.5% of the points still disagree with the true normals, most
+//      of them inside the template's mouth cavity (an inner pocket).
 //   6. Working shape for the spectral stage: meshes decimated to working_vertices by
 //      OpenMesh quadric edge collapses (Garland and Heckbert 1997) that turn no face normal
 //      by more than 60 degrees; point clouds subsampled by farthest-point sampling
@@ -100,7 +105,8 @@ struct PreprocessSummary {
   ScaleMode scale_mode = ScaleMode::None;  // how the scale was chosen (Auto resolves to the mode used)
   std::string scale_reason;           // e.g. "unit millimetres (height 1742.1 -> 1.742 m)"
   double height = 0.0;                // largest principal extent after scaling, metres
-  std::string normals_source;         // "input", "faces", "faces (flipped)" or "estimated"
+  std::string normals_source;         // "input", "faces", "faces (flipped)", "estimated" or
+                                      // "estimated (flipped by the flux test)"
   int working_vertices = 0;
   int working_faces = 0;
   int working_refused_faces = 0;      // faces OpenMesh refused (non-manifold), not in the working mesh
