@@ -57,9 +57,12 @@ struct NonrigidOptions {
   NonrigidDataTerm scan_to_model;  // scan point to the closest point of the mesh, face normal
   NonrigidDataTerm model_to_scan;  // model vertex to the nearest scan point, scan normal
   double normal_threshold_degrees = 60.0;  // in (0, 180]; pairs whose normals differ more are dropped
-  double arap_weight = 1.0;       // >= 0
-  double laplacian_weight = 1.0;  // >= 0
-  double edge_weight = 0.1;       // >= 0
+  // Regulariser weights (>= 0), relative to the data weights. The defaults were chosen on
+  // simulated scans (2 mm noise) of a body whose start differs in shape (bench_nonrigid.cpp,
+  // nonrigid_refinement_test.cpp); softer values follow finer scan detail and more noise.
+  double arap_weight = 30.0;
+  double laplacian_weight = 30.0;
+  double edge_weight = 1.0;
   double stiffness_start = 16.0;  // >= 1: regulariser multiplier in round 0 (1 = no schedule)
   // Weight (>= 0, in units of the data weights) of a proximal term mean_i ||x_i - x_i^round||^2
   // pulling each vertex towards its position at the start of the round. It keeps the

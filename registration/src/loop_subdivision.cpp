@@ -1,0 +1,94 @@
+// Loop subdivision through OpenMesh's uniform Loop subdivider (see loop_subdivision.h).
+#include "humanfit/registration/loop_subdivision.h"
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
+#include <string>
+
+#include "humanfit/core/error.h"
+#include "humanfit/fitting/fit_correspondences.h"
+
+namespace humanfit {
+namespace {
+
+struct DoubleTraits : public OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+  typedef OpenMesh::Vec3d Normal;
+};
+using OpenMeshTriangles = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+
+void validateMesh(const TriangleMesh& mesh) {
+  const std::string where = "loopSubdivide: ";
+  if (mesh.numVertices() < 3) {
+    throw Error(where + "the mesh needs at least 3 vertices, it has " + std::to_string(mesh.numVertices()));
+  }
+  if (mesh.numFaces() < 1) throw Error(where + "the mesh has no faces");
+  for (int v = 0; v < mesh.numVertices(); ++v) {
+    if (!mesh.vertices.row(v).allFinite()) throw Error(where + "vertex " + std::to_string(v) + " is not finite");
+  }
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int index = mesh.faces(f, k);
+      if (index < 0 || index >= mesh.numVertices()) {
+        throw Error(where + "face " + std::to_string(f) + " has vertex index " + std::to_string(index) +
+                    " outside [0, " + std::to_string(mesh.numVertices()) + ")");
+      }
+    }
+    if (mesh.faces(f, 0) == mesh.faces(f, 1) || mesh.faces(f, 1) == mesh.faces(f, 2) ||
+        mesh.faces(f, 0) == mesh.faces(f, 2)) {
+      throw Error(where + "face " + std::to_string(f) + " repeats a corner");
+    }
+  }
+}
+
+}  // namespace
+
+TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels) {
+  if (levels < 0) throw Error("loopSubdivide: levels must be >= 0, got " + std::to_string(levels));
+  validateMesh(mesh);
+  TriangleMesh result;
+  if (levels == 0) {
+    result.vertices = mesh.vertices;
+    result.faces = mesh.faces;
+    result.normals = vertexNormals(result.vertices, result.faces);
+    return result;
+  }
+
+  OpenMeshTriangles om;
+  std::vector<OpenMeshTriangles::VertexHandle> handles(mesh.numVertices());
+  for (int v = 0; v < mesh.numVertices(); ++v) {
+    handles[v] = om.add_vertex(OpenMeshTriangles::Point(mesh.vertices(v, 0), mesh.vertices(v, 1), mesh.vertices(v, 2)));
+  }
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    const OpenMeshTriangles::FaceHandle face =
+        om.add_face(handles[mesh.faces(f, 0)], handles[mesh.faces(f, 1)], handles[mesh.faces(f, 2)]);
+    if (!face.is_valid()) {
+      throw Error("loopSubdivide: face " + std::to_string(f) +
+                  " makes the mesh non-manifold (an edge with more than two faces, a vertex joining "
+                  "separate fans, or an inconsistent orientation); Loop subdivision needs a manifold mesh");
+    }
+  }
+  if (static_cast<int>(om.n_vertices()) != mesh.numVertices()) {
+    throw Error("loopSubdivide: OpenMesh duplicated vertices while reading the mesh (non-manifold input)");
+  }
+
+  OpenMesh::Subdivider::Uniform::LoopT<OpenMeshTriangles, double> loop;
+  loop.attach(om);
+  loop(static_cast<size_t>(levels));
+  loop.detach();
+
+  result.vertices.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
+  for (const auto vertex : om.vertices()) {
+    const OpenMeshTriangles::Point& p = om.point(vertex);
+    result.vertices.row(vertex.idx()) << p[0], p[1], p[2];
+  }
+  result.faces.resize(static_cast<Eigen::Index>(om.n_faces()), 3);
+  for (const auto face : om.faces()) {
+    int k = 0;
+    for (const auto vertex : om.fv_range(face)) result.faces(face.idx(), k++) = vertex.idx();
+  }
+  result.normals = vertexNormals(result.vertices, result.faces);
+  return result;
+}
+
+}  // namespace humanfit
