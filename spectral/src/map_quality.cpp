@@ -19,20 +19,21 @@ std::string MapQuality::oneLine() const {
   return out.str();
 }
 
-MapQuality mapGeodesicError(const TriangleMesh& target, const Eigen::VectorXi& point_map,
-                            const Eigen::VectorXi& ground_truth) {
+namespace {
+
+MapQuality geodesicError(const EdgeGraph& graph, double target_area, const Eigen::VectorXi& point_map,
+                         const Eigen::VectorXi& ground_truth) {
   if (point_map.size() != ground_truth.size() || point_map.size() == 0) {
     throw Error("mapGeodesicError: the map has " + std::to_string(point_map.size()) + " entries, the ground truth " +
                 std::to_string(ground_truth.size()) + "; they must be equal and non-zero");
   }
   const int n = static_cast<int>(point_map.size());
-  const EdgeGraph graph(target);
   std::vector<double> errors(n);
   parallelFor(n, 256, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) errors[i] = graph.distance(point_map[i], ground_truth[i]);
   });
   MapQuality quality;
-  quality.target_area = surfaceArea(target);
+  quality.target_area = target_area;
   const double scale = 1.0 / std::sqrt(quality.target_area);
   double sum = 0;
   int exact = 0;
@@ -52,6 +53,22 @@ MapQuality mapGeodesicError(const TriangleMesh& target, const Eigen::VectorXi& p
   std::nth_element(errors.begin(), errors.begin() + n / 2, errors.end());
   quality.median_error = errors[n / 2];
   return quality;
+}
+
+}  // namespace
+
+MapQuality mapGeodesicError(const TriangleMesh& target, const Eigen::VectorXi& point_map,
+                            const Eigen::VectorXi& ground_truth) {
+  return geodesicError(EdgeGraph(target), surfaceArea(target), point_map, ground_truth);
+}
+
+MapQuality mapGeodesicError(SpectralShape& target, const Eigen::VectorXi& point_map,
+                            const Eigen::VectorXi& ground_truth) {
+  if (!target.isPointCloud()) return mapGeodesicError(target.mesh(), point_map, ground_truth);
+  TriangleMesh graph_mesh;
+  graph_mesh.vertices = target.mesh().vertices;
+  graph_mesh.faces = target.pointCloudOperators().triangles;
+  return geodesicError(EdgeGraph(graph_mesh), target.area(), point_map, ground_truth);
 }
 
 }  // namespace humanfit

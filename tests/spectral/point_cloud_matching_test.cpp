@@ -3,7 +3,8 @@
 // no normals (the point-cloud Laplacian estimates tangent planes by PCA). Landmarks and
 // options as in body_matching_test.cpp. Ground truth: template vertex i belongs at posed
 // vertex i; a mapped cloud point is scored by the posed-mesh vertex nearest to it, so the
-// error is the edge-graph geodesic on the posed mesh, normalised by sqrt(its area).
+// error is the edge-graph geodesic on the posed mesh, normalised by sqrt(its area). Also
+// scored on the cloud alone (mapGeodesicError on the point-cloud shape).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -129,6 +130,10 @@ TEST(PointCloudMatching, TemplateToPosedBodyPointCloud) {
   Eigen::VectorXi best(identity.size());
   for (int i = 0; i < best.size(); ++i) best[i] = nearest_vertex[best_points[i]];
   const MapQuality floor = mapGeodesicError(posed, best, identity);
+  // Scored on the cloud itself (edges of its local triangles), ground truth the cloud point
+  // whose rest-pose point is nearest each template vertex (as the landmarks).
+  const Eigen::VectorXi cloud_truth = rest_tree.nearestIndices(model().template_vertices);
+  const MapQuality on_cloud = mapGeodesicError(target, result.point_map, cloud_truth);
   // Left/right: lateral template vertices (|x| > 5 cm) mapped to a point on the same side at rest.
   int lateral = 0, same = 0;
   for (int i = 0; i < source_mesh.numVertices(); ++i) {
@@ -139,10 +144,11 @@ TEST(PointCloudMatching, TemplateToPosedBodyPointCloud) {
   }
   const double same_side = static_cast<double>(same) / lateral;
   std::printf("point cloud (3000 points, %d local triangles): ZoomOut 20->50 %s\n  scoring floor %s\n"
-              "  same side %.4f; %s\n",
+              "  on the cloud's local triangles %s\n  same side %.4f; %s\n",
               target.pointCloudOperators().summary.local_triangles, quality.oneLine().c_str(),
-              floor.oneLine().c_str(), same_side, result.oneLine().c_str());
+              floor.oneLine().c_str(), on_cloud.oneLine().c_str(), same_side, result.oneLine().c_str());
   EXPECT_LT(quality.mean_error, 0.07);
+  EXPECT_LT(on_cloud.mean_error, 0.07);
   EXPECT_GT(same_side, 0.97);
 }
 

@@ -1,15 +1,18 @@
 #pragma once
 // Geodesic distances by the heat method (Crane, Weischedel and Wardetzky 2013, "Geodesics in
-// Heat", ACM TOG 32(5); algorithm 1):
+// Heat", ACM Transactions on Graphics 32(5); their Algorithm 1 with the discretisation of
+// their section 3.2):
 //
 //   I.   heat flow for a short time t, one backward Euler step:  (M + t L) u = delta_sources
 //        (M lumped barycentric mass, L the PSD cotangent stiffness, t = time_factor h^2 with
-//        h the mean edge length; section 3.2.4 recommends t = h^2);
+//        h the mean edge length; the paper recommends t = h^2);
 //   II.  per triangle, the normalised negative gradient X = -grad u / |grad u|, where
-//        grad u = sum_i u_i (N x e_i) / (2 A) (e_i the edge opposite corner i, eq. 3);
+//        grad u = sum_i u_i (N x e_i) / (2 A) (e_i the edge opposite corner i, taken
+//        counter-clockwise about N);
 //   III. the Poisson problem L phi = b with the integrated divergence
-//        b_i = sum_f A_f X_f . grad psi_i (eq. 4, up to the sign convention of L), then phi
-//        shifted so that the smallest value at a source of each connected component is 0.
+//        b_i = sum_f A_f X_f . grad psi_i (the paper's cotangent divergence, with the sign of
+//        our PSD L), then phi shifted so that the smallest value at a source of each
+//        connected component is 0.
 //
 // The two sparse Cholesky factorisations (SimplicialLDLT of M + t L and of L + eps M, eps
 // tiny: L is singular by the constants of each component, b sums to zero on each
@@ -19,10 +22,10 @@
 // All of this runs on a weighted triangle soup: each triangle's contribution to M, L, the
 // gradient and the divergence is multiplied by its weight. A mesh is the soup of its faces
 // with weight 1. A point cloud is the soup of its local Delaunay triangles weighted 1/3 per
-// appearance (point_cloud_laplacian.h), i.e. the heat method on the "tufted" union of local
-// triangulations that Sharp and Crane 2020 (section 5.7) use for point clouds: gradients
-// live on those local triangles, so no per-point least-squares gradient is needed, and L,
-// grad and div stay the same finite-element discretisation (the method's consistency).
+// appearance (point_cloud_laplacian.h): the heat method runs on the same union of local
+// triangulations from which Sharp and Crane 2020 build their point-cloud Laplacian.
+// Gradients live on those local triangles, so no per-point least-squares gradient is
+// needed, and L, grad and div stay one finite-element discretisation (as on a mesh).
 //
 // Boundaries get the natural (Neumann) conditions only; Crane et al.'s average with a
 // Dirichlet solve is not done, so distances bend slightly near a boundary.

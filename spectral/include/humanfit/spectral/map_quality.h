@@ -9,6 +9,7 @@
 #include <string>
 
 #include "humanfit/core/mesh.h"
+#include "humanfit/spectral/spectral_shape.h"
 
 namespace humanfit {
 
@@ -28,6 +29,12 @@ struct MapQuality {
 // Throws humanfit::Error on mismatched sizes, indices out of range, or unreachable pairs
 // (the target has several components and a vertex went to the wrong one).
 MapQuality mapGeodesicError(const TriangleMesh& target, const Eigen::VectorXi& point_map,
+                            const Eigen::VectorXi& ground_truth);
+
+// The same on a target shape: a mesh shape as above; a point-cloud shape
+// (SpectralShape::fromPointCloud) through the edges of its local triangles
+// (point_cloud_laplacian.h), normalised by sqrt(target.area()). Throws as above.
+MapQuality mapGeodesicError(SpectralShape& target, const Eigen::VectorXi& point_map,
                             const Eigen::VectorXi& ground_truth);
 
 }  // namespace humanfit

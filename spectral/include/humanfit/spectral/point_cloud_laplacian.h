@@ -1,7 +1,7 @@
 #pragma once
 // A Laplacian and a lumped mass matrix for a point cloud without faces, following the
 // point-cloud construction of Sharp and Crane 2020, "A Laplacian for Nonmanifold Triangle
-// Meshes" (SGP 2020, section 5.7 "Point clouds"):
+// Meshes" (Computer Graphics Forum 39(5), SGP 2020; the point-cloud Laplacian):
 //
 //   1. for each point p_i, its k nearest neighbours (core/kd_tree.h);
 //   2. the neighbours are projected to the tangent plane at p_i (the given normal, else the
@@ -17,7 +17,8 @@
 //      this drops the sliver triangles of the convex hull (natural boundary);
 //   4. the union of all these local triangles, a non-manifold triangle soup in which a
 //      triangle appears up to three times (once per corner whose 1-ring contains it), each
-//      appearance weighted 1/3 (Sharp and Crane's "each triangle is counted thrice");
+//      appearance weighted 1/3 (in a consistent triangulation every triangle is in the
+//      1-rings of its three corners, so the weights then sum to 1);
 //   5. on that soup the usual cotangent stiffness (from the triangles' 3D edge lengths) and
 //      the barycentric lumped mass (a third of each triangle's area per corner).
 //
@@ -60,7 +61,7 @@ struct PointCloudOperators {
   SparseMatrix mass;              // #P by #P diagonal, positive (square metres)
   Triangles triangles;            // #T by 3 point indices, each distinct triangle once
   Eigen::VectorXd triangle_weights;  // #T, (appearances) / 3, in {1/3, 2/3, 1}
-  Eigen::MatrixXd normals;        // #P by 3 unit normals used for the tangent planes
+  Points normals;                 // #P by 3 unit normals used for the tangent planes
   PointCloudLaplacianSummary summary;
 };
 
@@ -77,6 +78,7 @@ PointCloudOperators pointCloudLaplacian(const PointCloud& cloud, const PointClou
 // The cotangent Laplacian and barycentric lumped mass of a weighted triangle soup: each
 // triangle's blocks multiplied by its weight (weights all 1 give cotangentLaplacian and
 // massMatrix(Barycentric)). Triangles below minimum_face_quality are skipped.
+// negative_weight_edges (optional) receives the number of edges whose summed weight is < 0.
 // Throws humanfit::Error on a size mismatch or an index out of range.
 SparseMatrix weightedCotangentLaplacian(const Points& vertices, const Triangles& triangles,
                                         const Eigen::VectorXd& weights, double minimum_face_quality,
