@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -90,6 +91,30 @@ std::vector<int> stridedVertices(int num_vertices, int max_count) {
   return vertices;
 }
 
+// The scan points (with their normals and confidences) one stage uses: all, or an evenly
+// strided subset of max_points of them.
+struct StagePoints {
+  Points points;
+  Points normals;
+  Eigen::VectorXd confidences;
+};
+
+StagePoints stagePoints(const FitInput& input, int max_points) {
+  const Eigen::Index count = input.points.rows();
+  if (max_points <= 0 || count <= max_points) return {input.points, input.normals, input.confidences};
+  StagePoints subset;
+  subset.points.resize(max_points, 3);
+  if (input.normals.rows() > 0) subset.normals.resize(max_points, 3);
+  if (input.confidences.size() > 0) subset.confidences.resize(max_points);
+  for (int n = 0; n < max_points; ++n) {
+    const Eigen::Index i = static_cast<Eigen::Index>(n) * count / max_points;
+    subset.points.row(n) = input.points.row(i);
+    if (input.normals.rows() > 0) subset.normals.row(n) = input.normals.row(i);
+    if (input.confidences.size() > 0) subset.confidences[n] = input.confidences[i];
+  }
+  return subset;
+}
+
 // Everything one round adds to a ceres::Problem.
 class RoundProblem {
  public:
@@ -132,6 +157,209 @@ class RoundProblem {
   std::vector<int> used_vertices_;
 };
 
+// What every run of the stages shares: the scan's k-d tree, the priors, the landmarks.
+struct FitSetup {
+  const BodyModel& model;
+  const FitOptions& options;
+  const FitInput& input;
+  KdTree scan_tree;
+  std::vector<int> model_to_scan_vertices;
+  GaussianPosePrior pose_prior;
+  Eigen::VectorXd joint_prior_weights;  // #J: pose prior weight per joint
+  JointLimits joint_limits;
+  double cos_threshold;
+  double model_to_scan_weight;
+  Points landmark_targets;
+  std::vector<Correspondence> landmark_pairs;
+
+  FitSetup(const BodyModel& model_in, const FitOptions& options_in, const FitInput& input_in)
+      : model(model_in),
+        options(options_in),
+        input(input_in),
+        scan_tree(input_in.points),
+        model_to_scan_vertices(stridedVertices(model_in.numVertices(), options_in.model_to_scan_max_vertices)),
+        pose_prior(defaultPosePrior(model_in)),
+        joint_prior_weights(Eigen::VectorXd::Constant(model_in.numJoints(), options_in.pose_prior_weight)),
+        joint_limits(defaultJointLimits(model_in)),
+        cos_threshold(std::cos(options_in.normal_threshold_degrees * M_PI / 180.0)),
+        model_to_scan_weight(options_in.partial ? 0.0 : options_in.model_to_scan.weight),
+        landmark_targets(input_in.landmarks.size(), 3) {
+    for (int k = 1; k < model.numJoints(); ++k) {
+      for (const std::string& prefix : options.stiff_joint_prefixes) {
+        if (model.joint_names[k].rfind(prefix, 0) == 0) joint_prior_weights[k] = options.stiff_joint_prior_weight;
+      }
+    }
+    if (options.outliers) model_to_scan_weight *= options.outliers_model_to_scan_factor;
+    for (const auto& [vertex, position] : input.landmarks) {
+      Correspondence pair;
+      pair.model_point.vertices[0] = vertex;
+      pair.scan_index = static_cast<int>(landmark_pairs.size());
+      landmark_targets.row(pair.scan_index) = position.transpose();
+      landmark_pairs.push_back(pair);
+    }
+  }
+};
+
+// Runs `stages` from `start`; appends one report per stage to *reports (if given) and
+// returns the fitted parameters.
+BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOptions>& stages,
+                         const BodyParameters& start, const ProgressCallback& progress,
+                         const std::string& progress_prefix, std::vector<FitStageReport>* reports) {
+  const BodyModel& model = setup.model;
+  const FitOptions& options = setup.options;
+  const FitInput& input = setup.input;
+  const KdTree& scan_tree = setup.scan_tree;
+  const std::vector<int>& model_to_scan_vertices = setup.model_to_scan_vertices;
+  const GaussianPosePrior& pose_prior = setup.pose_prior;
+  const Eigen::VectorXd& joint_prior_weights = setup.joint_prior_weights;
+  const JointLimits& joint_limits = setup.joint_limits;
+  const double cos_threshold = setup.cos_threshold;
+  const double model_to_scan_weight = setup.model_to_scan_weight;
+  const Points& landmark_targets = setup.landmark_targets;
+  const std::vector<Correspondence>& landmark_pairs = setup.landmark_pairs;
+
+  BodyParameterBlocks blocks = BodyParameterBlocks::fromParameters(model, start, options.num_shape);
+  BodyEvaluationCallback body(model, blocks);
+  body.evaluate(false);
+  TriangleMesh posed;
+  posed.vertices = body.vertices();
+  posed.faces = model.faces;
+  MeshClosestPoint model_surface(posed);
+
+  int total_rounds = 0;
+  for (const FitStageOptions& stage : stages) {
+    total_rounds += (stage.iterations + stage.refresh_every - 1) / stage.refresh_every;
+  }
+  int rounds_done = 0;
+  for (const FitStageOptions& stage : stages) {
+    const Clock::time_point stage_start = Clock::now();
+    FitStageReport report;
+    report.name = stage.name;
+    const StagePoints scan = stagePoints(input, stage.max_points);
+    const int num_rounds = (stage.iterations + stage.refresh_every - 1) / stage.refresh_every;
+    const int annealing_rounds = stage.prior_scale == stage.final_prior_scale ? 0 : std::max(1, num_rounds / 2);
+    int iterations_left = stage.iterations;
+    for (int round_index = 0; iterations_left > 0; ++round_index) {
+      const double prior_scale =
+          stage.prior_scale * std::pow(stage.final_prior_scale / stage.prior_scale,
+                                       annealing_rounds == 0 ? 0.0 : std::min(1.0, double(round_index) / annealing_rounds));
+      body.evaluate(false);
+      model_surface.update(body.vertices());
+      const std::vector<Correspondence> scan_pairs = scanToModelCorrespondences(
+          model_surface, body.vertices(), model.faces, scan.points, scan.normals, cos_threshold);
+      const std::vector<Correspondence> model_pairs =
+          model_to_scan_weight > 0.0
+              ? modelToScanCorrespondences(body.vertices(), model.faces, model_to_scan_vertices, scan_tree,
+                                           input.normals, cos_threshold)
+              : std::vector<Correspondence>();
+      RoundProblem round(body, blocks);
+      round.addPairs(scan_pairs, scan.points, options.scan_to_model, options.scan_to_model.weight,
+                     options.distance_scale, options.scan_to_model.point_to_plane, scan.confidences);
+      round.addPairs(model_pairs, input.points, options.model_to_scan, model_to_scan_weight, options.distance_scale,
+                     options.model_to_scan.point_to_plane && input.normals.rows() > 0, Eigen::VectorXd());
+      round.addPairs(landmark_pairs, landmark_targets, options.landmarks, options.landmarks.weight,
+                     options.distance_scale, false, Eigen::VectorXd());
+      ceres::Problem& problem = round.problem();
+      if (stage.fit_shape && options.num_shape > 0 && options.shape_prior_weight > 0.0) {
+        problem.AddResidualBlock(makeShapePriorCost(options.num_shape, prior_scale * options.shape_prior_weight), nullptr,
+                                 blocks.shape.data());
+      }
+      if (stage.fit_pose && joint_prior_weights.tail(model.numJoints() - 1).maxCoeff() > 0.0) {
+        std::vector<double*> joint_blocks;
+        for (int k = 0; k < model.numJoints(); ++k) joint_blocks.push_back(blocks.jointBlock(k));
+        problem.AddResidualBlock(makePosePriorCost(pose_prior, prior_scale * joint_prior_weights), nullptr,
+                                 joint_blocks);
+      }
+      if (stage.fit_pose && options.joint_limits_weight > 0.0) {
+        for (int k = 1; k < model.numJoints(); ++k) {
+          problem.AddResidualBlock(makeJointLimitCost(joint_limits, k, options.joint_limits_weight), nullptr,
+                                   blocks.jointBlock(k));
+        }
+      }
+      if (problem.NumResidualBlocks() == 0) throw Error("fit: no correspondences (every pair was rejected)");
+      std::vector<int>& used = round.usedVertices();
+      std::sort(used.begin(), used.end());
+      used.erase(std::unique(used.begin(), used.end()), used.end());
+      body.setJacobianVertices(used);
+      // Free blocks: the global rotation and translation always, the rest per stage.
+      for (int k = 1; k < model.numJoints(); ++k) {
+        if (!stage.fit_pose && problem.HasParameterBlock(blocks.jointBlock(k))) {
+          problem.SetParameterBlockConstant(blocks.jointBlock(k));
+        }
+      }
+      if (options.num_shape > 0 && !stage.fit_shape && problem.HasParameterBlock(blocks.shape.data())) {
+        problem.SetParameterBlockConstant(blocks.shape.data());
+      }
+      if (!options.fit_scale && problem.HasParameterBlock(&blocks.scale)) {
+        problem.SetParameterBlockConstant(&blocks.scale);
+      }
+
+      ceres::Solver::Options solver_options;
+      solver_options.max_num_iterations = std::min(stage.refresh_every, iterations_left);
+      solver_options.num_threads = options.num_threads;
+      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      ceres::Solver::Summary summary;
+      ceres::Solve(solver_options, &problem, &summary);
+      const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+      if (report.refreshes == 0) report.initial_cost = summary.initial_cost;
+      report.final_cost = summary.final_cost;
+      report.iterations += iterations;
+      report.refreshes += 1;
+      iterations_left -= std::max(1, solver_options.max_num_iterations);
+      ++rounds_done;
+      if (progress) progress(progress_prefix + stage.name, static_cast<double>(rounds_done) / total_rounds);
+      // Converged before the budget with these correspondences: the next round would
+      // only repeat them unless the body moved; stop the stage once nothing changes.
+      if (round_index >= annealing_rounds && iterations < solver_options.max_num_iterations &&
+          summary.initial_cost - summary.final_cost <=
+                                                                1e-6 * std::max(summary.initial_cost, 1e-12)) {
+        break;
+      }
+    }
+    report.seconds = secondsSince(stage_start);
+    if (reports) reports->push_back(report);
+  }
+
+  return blocks.toParameters();
+}
+
+// Mean of the smallest 90% of the values.
+double trimmedMean(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const size_t kept = std::max<size_t>(1, values.size() * 9 / 10);
+  std::nth_element(values.begin(), values.begin() + (kept - 1), values.end());
+  double sum = 0.0;
+  for (size_t i = 0; i < kept; ++i) sum += values[i];
+  return sum / static_cast<double>(kept);
+}
+
+// How far the body of `parameters` lies from the scan: 90% trimmed mean squared distance
+// scan point -> model surface over max_points scan points, plus (unless partial) model
+// vertex -> nearest scan point over the model-to-scan vertices. Metres squared.
+double distanceScore(const FitSetup& setup, const BodyParameters& parameters, int max_points) {
+  ForwardOptions no_blend_shapes;
+  no_blend_shapes.use_pose_blend_shapes = false;
+  TriangleMesh mesh;
+  mesh.vertices = evaluateBody(setup.model, parameters, no_blend_shapes).vertices;
+  mesh.faces = setup.model.faces;
+  const MeshClosestPoint surface(mesh);
+  std::vector<SurfacePoint> closest;
+  surface.closestAll(stagePoints(setup.input, max_points).points, closest);
+  std::vector<double> squared;
+  for (const SurfacePoint& point : closest) squared.push_back(point.squared_distance);
+  double score = trimmedMean(squared);
+  if (!setup.options.partial) {
+    Points queries(setup.model_to_scan_vertices.size(), 3);
+    for (size_t n = 0; n < setup.model_to_scan_vertices.size(); ++n) {
+      queries.row(n) = mesh.vertices.row(setup.model_to_scan_vertices[n]);
+    }
+    Eigen::VectorXd nearest_squared;
+    setup.scan_tree.nearestIndices(queries, &nearest_squared);
+    score += trimmedMean(std::vector<double>(nearest_squared.data(), nearest_squared.data() + nearest_squared.size()));
+  }
+  return score;
+}
+
 }  // namespace
 
 std::string FitResult::summary() const {
@@ -160,14 +388,22 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
   if (!(options_.distance_scale > 0.0)) throw Error("fit options: distance_scale must be positive");
   if (options_.stages.empty()) throw Error("fit options: no stages");
   for (const FitStageOptions& stage : options_.stages) {
-    if (stage.iterations < 1 || stage.refresh_every < 1) {
-      throw Error("fit options: stage '" + stage.name + "' needs iterations >= 1 and refresh_every >= 1");
+    if (stage.iterations < 1 || stage.refresh_every < 1 || stage.max_points < 0) {
+      throw Error("fit options: stage '" + stage.name +
+                  "' needs iterations >= 1, refresh_every >= 1 and max_points >= 0 (0: every point)");
+    }
+    for (double scale : {stage.prior_scale, stage.final_prior_scale}) {
+      if (!(scale > 0.0) || !std::isfinite(scale)) {
+        throw Error("fit options: stage '" + stage.name + "' needs finite prior_scale and final_prior_scale > 0, got " +
+                    std::to_string(scale));
+      }
     }
   }
   validateTerm(options_.scan_to_model, "scan_to_model");
   validateTerm(options_.model_to_scan, "model_to_scan");
   validateTerm(options_.landmarks, "landmarks");
-  for (double w : {options_.shape_prior_weight, options_.pose_prior_weight, options_.joint_limits_weight}) {
+  for (double w : {options_.shape_prior_weight, options_.pose_prior_weight, options_.stiff_joint_prior_weight,
+                   options_.joint_limits_weight}) {
     if (!(w >= 0.0) || !std::isfinite(w)) throw Error("fit options: prior weights must be finite values >= 0");
   }
 }
@@ -177,6 +413,7 @@ FitResult Fitter::fit(const FitInput& input, const ProgressCallback& progress) c
   FitResult result;
   const Clock::time_point alignment_start = Clock::now();
   BodyParameters start = input.initial ? *input.initial : BodyParameters::restPose(model_);
+  InitialAlignment alignment;
   if (!input.initial) {
     InitialAlignmentOptions alignment_options;
     alignment_options.num_rotations = options_.alignment_rotations;
@@ -184,131 +421,35 @@ FitResult Fitter::fit(const FitInput& input, const ProgressCallback& progress) c
     alignment_options.max_points = options_.alignment_points;
     alignment_options.fit_scale = options_.fit_scale;
     alignment_options.partial = options_.partial;
-    const InitialAlignment alignment = alignBodyToScan(model_, input.points, start, alignment_options);
+    alignment = alignBodyToScan(model_, input.points, start, alignment_options);
     if (!options_.fit_scale && (alignment.height_ratio > 3.0 || alignment.height_ratio < 1.0 / 3.0)) {
       throw Error("fit: the scan is " + std::to_string(alignment.height_ratio) +
                   " times as tall as the model; give the scan in metres or enable fit_scale");
     }
     start = alignment.parameters;
   }
-  result.alignment_seconds = secondsSince(alignment_start);
-
-  BodyParameterBlocks blocks = BodyParameterBlocks::fromParameters(model_, start, options_.num_shape);
-  BodyEvaluationCallback body(model_, blocks);
-  body.evaluate(false);
-  TriangleMesh posed;
-  posed.vertices = body.vertices();
-  posed.faces = model_.faces;
-  MeshClosestPoint model_surface(posed);
-  const KdTree scan_tree(input.points);
-  const std::vector<int> model_to_scan_vertices =
-      stridedVertices(model_.numVertices(), options_.model_to_scan_max_vertices);
-  const GaussianPosePrior pose_prior = defaultPosePrior(model_);
-  const JointLimits joint_limits = defaultJointLimits(model_);
-  const double cos_threshold = std::cos(options_.normal_threshold_degrees * M_PI / 180.0);
-  double model_to_scan_weight = options_.partial ? 0.0 : options_.model_to_scan.weight;
-  if (options_.outliers) model_to_scan_weight *= options_.outliers_model_to_scan_factor;
-  Points landmark_targets(input.landmarks.size(), 3);
-  std::vector<Correspondence> landmark_pairs;
-  for (const auto& [vertex, position] : input.landmarks) {
-    Correspondence pair;
-    pair.model_point.vertices[0] = vertex;
-    pair.scan_index = static_cast<int>(landmark_pairs.size());
-    landmark_targets.row(pair.scan_index) = position.transpose();
-    landmark_pairs.push_back(pair);
-  }
-
-  int total_rounds = 0;
-  for (const FitStageOptions& stage : options_.stages) {
-    total_rounds += (stage.iterations + stage.refresh_every - 1) / stage.refresh_every;
-  }
-  int rounds_done = 0;
-  for (const FitStageOptions& stage : options_.stages) {
-    const Clock::time_point stage_start = Clock::now();
-    FitStageReport report;
-    report.name = stage.name;
-    int iterations_left = stage.iterations;
-    while (iterations_left > 0) {
-      body.evaluate(false);
-      model_surface.update(body.vertices());
-      const std::vector<Correspondence> scan_pairs = scanToModelCorrespondences(
-          model_surface, body.vertices(), model_.faces, input.points, input.normals, cos_threshold);
-      const std::vector<Correspondence> model_pairs =
-          model_to_scan_weight > 0.0
-              ? modelToScanCorrespondences(body.vertices(), model_.faces, model_to_scan_vertices, scan_tree,
-                                           input.normals, cos_threshold)
-              : std::vector<Correspondence>();
-      RoundProblem round(body, blocks);
-      round.addPairs(scan_pairs, input.points, options_.scan_to_model, options_.scan_to_model.weight,
-                     options_.distance_scale, options_.scan_to_model.point_to_plane, input.confidences);
-      round.addPairs(model_pairs, input.points, options_.model_to_scan, model_to_scan_weight, options_.distance_scale,
-                     options_.model_to_scan.point_to_plane && input.normals.rows() > 0, Eigen::VectorXd());
-      round.addPairs(landmark_pairs, landmark_targets, options_.landmarks, options_.landmarks.weight,
-                     options_.distance_scale, false, Eigen::VectorXd());
-      ceres::Problem& problem = round.problem();
-      if (stage.fit_shape && options_.num_shape > 0 && options_.shape_prior_weight > 0.0) {
-        problem.AddResidualBlock(makeShapePriorCost(options_.num_shape, options_.shape_prior_weight), nullptr,
-                                 blocks.shape.data());
-      }
-      if (stage.fit_pose && options_.pose_prior_weight > 0.0) {
-        std::vector<double*> joint_blocks;
-        for (int k = 0; k < model_.numJoints(); ++k) joint_blocks.push_back(blocks.jointBlock(k));
-        problem.AddResidualBlock(makePosePriorCost(pose_prior, options_.pose_prior_weight), nullptr, joint_blocks);
-      }
-      if (stage.fit_pose && options_.joint_limits_weight > 0.0) {
-        for (int k = 1; k < model_.numJoints(); ++k) {
-          problem.AddResidualBlock(makeJointLimitCost(joint_limits, k, options_.joint_limits_weight), nullptr,
-                                   blocks.jointBlock(k));
-        }
-      }
-      if (problem.NumResidualBlocks() == 0) throw Error("fit: no correspondences (every pair was rejected)");
-      std::vector<int>& used = round.usedVertices();
-      std::sort(used.begin(), used.end());
-      used.erase(std::unique(used.begin(), used.end()), used.end());
-      body.setJacobianVertices(used);
-      // Free blocks: the global rotation and translation always, the rest per stage.
-      for (int k = 1; k < model_.numJoints(); ++k) {
-        if (!stage.fit_pose && problem.HasParameterBlock(blocks.jointBlock(k))) {
-          problem.SetParameterBlockConstant(blocks.jointBlock(k));
-        }
-      }
-      if (options_.num_shape > 0 && !stage.fit_shape && problem.HasParameterBlock(blocks.shape.data())) {
-        problem.SetParameterBlockConstant(blocks.shape.data());
-      }
-      if (!options_.fit_scale && problem.HasParameterBlock(&blocks.scale)) {
-        problem.SetParameterBlockConstant(&blocks.scale);
-      }
-
-      ceres::Solver::Options solver_options;
-      solver_options.max_num_iterations = std::min(stage.refresh_every, iterations_left);
-      solver_options.num_threads = options_.num_threads;
-      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-      ceres::Solver::Summary summary;
-      ceres::Solve(solver_options, &problem, &summary);
-      const int iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-      if (report.refreshes == 0) report.initial_cost = summary.initial_cost;
-      report.final_cost = summary.final_cost;
-      report.iterations += iterations;
-      report.refreshes += 1;
-      iterations_left -= std::max(1, solver_options.max_num_iterations);
-      ++rounds_done;
-      if (progress) progress("fitting: " + stage.name, static_cast<double>(rounds_done) / total_rounds);
-      // Converged before the budget with these correspondences: the next round would
-      // only repeat them unless the body moved; stop the stage once nothing changes.
-      if (iterations < solver_options.max_num_iterations && summary.initial_cost - summary.final_cost <=
-                                                                1e-6 * std::max(summary.initial_cost, 1e-12)) {
-        break;
+  const FitSetup setup(model_, options_, input);
+  if (!input.initial && options_.alignment_trial_points > 0 && std::isfinite(alignment.reversed_score)) {
+    const int points = options_.alignment_trial_points;
+    const std::vector<FitStageOptions> trial = {{"rigid", false, false, 6, 3, 1.0, 1.0, points},
+                                                {"pose", true, false, 10, 5, 30.0, 30.0, points}};
+    double best_score = std::numeric_limits<double>::infinity();
+    for (const BodyParameters& candidate : {alignment.parameters, alignment.reversed}) {
+      const double score = distanceScore(setup, runStages(setup, trial, candidate, {}, "", nullptr), points);
+      if (score < best_score) {
+        best_score = score;
+        start = candidate;
       }
     }
-    report.seconds = secondsSince(stage_start);
-    result.stages.push_back(report);
   }
+  result.alignment_seconds = secondsSince(alignment_start);
 
-  body.evaluate(false);
-  result.parameters = blocks.toParameters();
-  result.mesh.vertices = body.vertices();
+  result.parameters = runStages(setup, options_.stages, start, progress, "fitting: ", &result.stages);
+  ForwardOptions no_blend_shapes;
+  no_blend_shapes.use_pose_blend_shapes = false;  // as the fit evaluates the model
+  result.mesh.vertices = evaluateBody(model_, result.parameters, no_blend_shapes).vertices;
   result.mesh.faces = model_.faces;
-  model_surface.update(body.vertices());
+  MeshClosestPoint model_surface(result.mesh);
   std::vector<SurfacePoint> closest;
   model_surface.closestAll(input.points, closest);
   result.residual_distances.resize(input.points.rows());

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
@@ -75,6 +76,21 @@ double modelToScanScore(const Points& model_points, const KdTree& scan_tree, con
   return trimmedMean(squared);
 }
 
+// Composes the similarity with the start's root rotation, scale and translation (see
+// forward.h: the root rotates about the rest root joint J_0).
+BodyParameters composeWithStart(const Similarity& transform, const BodyParameters& start,
+                                const BodyState<double>& start_state) {
+  const Eigen::Vector3d root_joint = start_state.rest_joints.row(0).transpose();
+  const Eigen::Matrix3d start_root = axisAngleToRotation(start.pose.data());
+  const Eigen::AngleAxisd root(transform.rotation * start_root);
+  BodyParameters parameters = start;
+  parameters.pose.head<3>() = root.angle() * root.axis();
+  parameters.scale = transform.scale * start.scale;
+  parameters.translation = transform.scale * transform.rotation * start.translation + transform.translation +
+                           parameters.scale * (transform.rotation * root_joint - root_joint);
+  return parameters;
+}
+
 }  // namespace
 
 InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, const BodyParameters& start,
@@ -110,7 +126,8 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
   best.score = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d model_centroid = start_mesh.vertices.colwise().mean().transpose();
 
-  Similarity best_transform;
+  std::vector<Similarity> candidates;
+  std::vector<double> scores;
   for (double sign : {1.0, -1.0}) {
     const Eigen::Vector3d model_up = sign * up;
     for (int r = 0; r < options.num_rotations; ++r) {
@@ -128,24 +145,25 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
       Similarity scored = transform;
       double score = icpStep(model_surface, scan_subset, options.fit_scale, scored);
       if (!options.partial) score += modelToScanScore(model_subset, scan_tree, transform);
-      if (score < best.score) {
-        best.score = score;
-        best_transform = transform;
-      }
+      candidates.push_back(transform);
+      scores.push_back(score);
     }
   }
-
-  // Compose the similarity with the start's root rotation, scale and translation (see
-  // forward.h: the root rotates about the rest root joint J_0).
-  const Eigen::Vector3d root_joint = start_state.rest_joints.row(0).transpose();
-  const Eigen::Matrix3d start_root = axisAngleToRotation(start.pose.data());
-  const Eigen::AngleAxisd root(best_transform.rotation * start_root);
-  best.parameters = start;
-  best.parameters.pose.head<3>() = root.angle() * root.axis();
-  best.parameters.scale = best_transform.scale * start.scale;
-  best.parameters.translation = best_transform.scale * best_transform.rotation * start.translation +
-                                best_transform.translation +
-                                best.parameters.scale * (best_transform.rotation * root_joint - root_joint);
+  const size_t best_index = static_cast<size_t>(std::min_element(scores.begin(), scores.end()) - scores.begin());
+  // Facing (model +Z) of a candidate in the scan's frame.
+  const Eigen::Vector3d best_facing = candidates[best_index].rotation.col(2);
+  size_t reversed_index = best_index;
+  double reversed_score = std::numeric_limits<double>::infinity();
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    if (candidates[c].rotation.col(2).dot(best_facing) < 0.0 && scores[c] < reversed_score) {
+      reversed_score = scores[c];
+      reversed_index = c;
+    }
+  }
+  best.score = scores[best_index];
+  best.reversed_score = reversed_score;
+  best.parameters = composeWithStart(candidates[best_index], start, start_state);
+  best.reversed = composeWithStart(candidates[reversed_index], start, start_state);
   return best;
 }
 

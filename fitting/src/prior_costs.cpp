@@ -4,6 +4,9 @@
 #include <ceres/autodiff_cost_function.h>
 
 #include <cmath>
+#include <string>
+
+#include "humanfit/core/error.h"
 
 namespace humanfit {
 namespace {
@@ -30,7 +33,9 @@ class ShapePriorCost : public ceres::CostFunction {
 
 class PosePriorCost : public ceres::CostFunction {
  public:
-  PosePriorCost(const GaussianPosePrior& prior, double weight) : prior_(prior), root_weight_(std::sqrt(weight)) {
+  PosePriorCost(const GaussianPosePrior& prior, const Eigen::VectorXd& joint_weights)
+      : prior_(prior), root_weights_(prior.numPoseValues()) {
+    for (int k = 0; k < prior.numPoseValues() / 3; ++k) root_weights_.segment<3>(3 * k).setConstant(std::sqrt(joint_weights[k]));
     set_num_residuals(prior.numPoseValues());
     mutable_parameter_block_sizes()->assign(prior.numPoseValues() / 3, 3);
   }
@@ -39,20 +44,20 @@ class PosePriorCost : public ceres::CostFunction {
     Eigen::VectorXd pose(n);
     for (int k = 0; k < n / 3; ++k) pose.segment<3>(3 * k) = Eigen::Map<const Eigen::Vector3d>(parameters[k]);
     prior_.residuals(pose.data(), residuals);
-    Eigen::Map<Eigen::VectorXd>(residuals, n) *= root_weight_;
+    Eigen::Map<Eigen::VectorXd>(residuals, n).array() *= root_weights_.array();
     if (jacobians == nullptr) return true;
     const Eigen::MatrixXd& root_information = prior_.squareRootInformation();
     for (int k = 0; k < n / 3; ++k) {
       if (jacobians[k] == nullptr) continue;
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jacobians[k], n, 3) =
-          root_weight_ * root_information.middleCols<3>(3 * k);
+          root_weights_.asDiagonal() * root_information.middleCols<3>(3 * k);
     }
     return true;
   }
 
  private:
   const GaussianPosePrior& prior_;
-  double root_weight_;
+  Eigen::VectorXd root_weights_;  // 3#J: sqrt of the weight of each residual row's joint
 };
 
 // JointLimits::residuals is defined over the whole pose; this evaluates it with only
@@ -77,7 +82,16 @@ struct JointLimitResidual {
 ceres::CostFunction* makeShapePriorCost(int num_shape, double weight) { return new ShapePriorCost(num_shape, weight); }
 
 ceres::CostFunction* makePosePriorCost(const GaussianPosePrior& prior, double weight) {
-  return new PosePriorCost(prior, weight);
+  return new PosePriorCost(prior, Eigen::VectorXd::Constant(prior.numPoseValues() / 3, weight));
+}
+
+ceres::CostFunction* makePosePriorCost(const GaussianPosePrior& prior, const Eigen::VectorXd& joint_weights) {
+  if (joint_weights.size() != prior.numPoseValues() / 3 || !(joint_weights.array() >= 0.0).all() ||
+      !joint_weights.allFinite()) {
+    throw Error("pose prior cost: expected " + std::to_string(prior.numPoseValues() / 3) +
+                " finite joint weights >= 0, got " + std::to_string(joint_weights.size()));
+  }
+  return new PosePriorCost(prior, joint_weights);
 }
 
 ceres::CostFunction* makeJointLimitCost(const JointLimits& limits, int joint, double weight) {

@@ -18,7 +18,8 @@
 // Stages (each a Ceres solve, restarted with fresh correspondences every
 // refresh_every iterations): rigid (global rotation, translation, scale if fit_scale),
 // pose (+ every joint), pose+shape (+ betas). Without initial parameters the fit starts
-// from the model's rest pose after an initial alignment (initial_alignment.h).
+// from the model's rest pose after an initial alignment (initial_alignment.h) whose
+// front/back ambiguity is settled by two short trial fits (alignment_trial_points).
 //
 // Pose blend shapes are not used (the analytic Jacobians leave them out): the fitted mesh
 // is the model evaluated without them.
@@ -50,15 +51,30 @@ struct FitStageOptions {
   bool fit_shape = false;  // the betas
   int iterations = 10;     // Ceres iterations in total for the stage
   int refresh_every = 5;   // iterations between correspondence updates
+  // Multiply the pose and shape prior weights in this stage, annealed geometrically from
+  // prior_scale (first correspondence round) to final_prior_scale over the first half of
+  // the stage's rounds, then held: a stiff prior early keeps the pose out of local minima
+  // while the correspondences are poor, a weak one late lets the data decide (SMPLify,
+  // Bogo et al. 2016, anneals its prior weights the same way). The stage stops early on
+  // convergence only once the annealing is done.
+  double prior_scale = 1.0;
+  double final_prior_scale = 1.0;
+  // Scan points used in this stage: all when 0 or when the scan has at most this many,
+  // else an evenly strided subset (the early stages only need the coarse shape; the
+  // per-iteration cost is linear in the points used).
+  int max_points = 0;
 };
 
 struct FitOptions {
-  // The stages, in order. Default: rigid (12 iterations, refresh every 3),
-  // pose (30, refresh 5), pose+shape (30, refresh 5).
+  // The stages, in order. Default: rigid (12 iterations, refresh every 3, 2000 points),
+  // pose (20, refresh 5, prior x30, 5000 points), pose+shape (60, refresh 5, prior x10
+  // annealed to x1, every point). With constant priors (the earlier default) the test body
+  // ended either biased (a prior strong enough to avoid the local minima pulls every joint
+  // towards the mean: 12 mm) or in a local minimum of the head (a weak one: 18 mm).
   std::vector<FitStageOptions> stages = {
-      {"rigid", false, false, 12, 3},
-      {"pose", true, false, 30, 5},
-      {"pose+shape", true, true, 30, 5},
+      {"rigid", false, false, 12, 3, 1.0, 1.0, 2000},
+      {"pose", true, false, 20, 5, 30.0, 30.0, 5000},
+      {"pose+shape", true, true, 60, 5, 10.0, 1.0, 0},
   };
   // Number of betas fitted (at most the model's); the rest stay zero.
   int num_shape = 10;
@@ -79,8 +95,16 @@ struct FitOptions {
   double normal_threshold_degrees = 60.0;
   DataTermOptions landmarks = {10.0, "least-squares", 0.01, false};
 
-  double shape_prior_weight = 1e-3;
-  double pose_prior_weight = 3e-2;
+  double shape_prior_weight = 1e-4;
+  // The priors' weights (see the energy above; each stage scales them by its prior_scale).
+  // The data terms are means, so these are relative to one whole data term: 3e-2 (the
+  // earlier default) biased a fit started at the truth by 9 mm; 1e-3 by 2 mm.
+  double pose_prior_weight = 1e-3;
+  // Joints whose name starts with one of these prefixes (the fingers of the default rig)
+  // have their pose prior weighted by stiff_joint_prior_weight instead: scans resolve
+  // them poorly, so they are held near the prior mean (rest) rather than left free.
+  std::vector<std::string> stiff_joint_prefixes = {"thumb_", "index_", "middle_", "ring_", "pinky_"};
+  double stiff_joint_prior_weight = 3e-2;
   double joint_limits_weight = 1.0;
 
   // Partial scans (single views, cropped scans): no model-to-scan term.
@@ -95,6 +119,11 @@ struct FitOptions {
   int alignment_rotations = 8;
   int alignment_iterations = 4;
   int alignment_points = 1000;
+  // Then both the best candidate and the best one facing the other way are refined by a
+  // short trial fit (rigid 6 iterations, pose 10, on alignment_trial_points scan points)
+  // and the one whose trial ends closer to the scan (90% trimmed mean squared distance,
+  // both directions unless partial) is fitted. 0: no trials, the best candidate is fitted.
+  int alignment_trial_points = 1000;
 
   int num_threads = 2;  // Ceres threads
 };

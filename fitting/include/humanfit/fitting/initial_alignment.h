@@ -8,7 +8,10 @@
 // similarity transform, Umeyama 1991) on a subset of the scan, and scored by the 90%
 // trimmed mean squared distance scan -> model plus (unless partial) model -> scan. The
 // best candidate is returned as body parameters: root rotation, translation and scale
-// (the model posed and shaped as `start`).
+// (the model posed and shaped as `start`), together with the best candidate facing the
+// other way (facing directions more than 90 degrees apart): a rest-pose model scores a
+// scan of a posed body facing backwards almost as well as facing forwards (2 of 12
+// random bodies picked the backwards one), so the fitter tries both (fitter.h).
 
 #include <Eigen/Core>
 
@@ -29,6 +32,8 @@ struct InitialAlignmentOptions {
 struct InitialAlignment {
   BodyParameters parameters;  // start with the root rotation, translation, scale replaced
   double score = 0.0;         // trimmed mean squared distance of the best candidate, m^2
+  BodyParameters reversed;    // the best candidate facing away from `parameters` (the same
+  double reversed_score = 0.0;  // as parameters, with an infinite score, if none faces away)
   double height_ratio = 1.0;  // scan extent along the up axis / model extent along +Y
 };
 
