@@ -3,7 +3,11 @@
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
+#include <algorithm>
+#include <cstdint>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "humanfit/core/error.h"
 #include "humanfit/fitting/fit_correspondences.h"
@@ -41,19 +45,27 @@ void validateMesh(const TriangleMesh& mesh) {
   }
 }
 
-}  // namespace
-
-TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels) {
-  if (levels < 0) throw Error("loopSubdivide: levels must be >= 0, got " + std::to_string(levels));
-  validateMesh(mesh);
-  TriangleMesh result;
-  if (levels == 0) {
-    result.vertices = mesh.vertices;
-    result.faces = mesh.faces;
-    result.normals = vertexNormals(result.vertices, result.faces);
-    return result;
+// Every undirected edge in at most two faces, every directed edge in at most one (else
+// OpenMesh refuses the face, printing to stderr: checked here first, with a clear message).
+void requireManifoldEdges(const TriangleMesh& mesh) {
+  std::unordered_map<uint64_t, int> directed_uses;
+  std::unordered_map<uint64_t, int> undirected_uses;
+  auto key = [](int a, int b) { return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b); };
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.faces(f, k), b = mesh.faces(f, (k + 1) % 3);
+      if (++directed_uses[key(a, b)] > 1 || ++undirected_uses[key(std::min(a, b), std::max(a, b))] > 2) {
+        throw Error("loopSubdivide: face " + std::to_string(f) + " makes the mesh non-manifold (edge " +
+                    std::to_string(a) + "-" + std::to_string(b) +
+                    " has more than two faces or two faces of the same orientation); Loop subdivision needs an "
+                    "oriented manifold mesh");
+      }
+    }
   }
+}
 
+// One Loop step of a validated mesh.
+TriangleMesh subdivideOnce(const TriangleMesh& mesh) {
   OpenMeshTriangles om;
   std::vector<OpenMeshTriangles::VertexHandle> handles(mesh.numVertices());
   for (int v = 0; v < mesh.numVertices(); ++v) {
@@ -64,8 +76,8 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels) {
         om.add_face(handles[mesh.faces(f, 0)], handles[mesh.faces(f, 1)], handles[mesh.faces(f, 2)]);
     if (!face.is_valid()) {
       throw Error("loopSubdivide: face " + std::to_string(f) +
-                  " makes the mesh non-manifold (an edge with more than two faces, a vertex joining "
-                  "separate fans, or an inconsistent orientation); Loop subdivision needs a manifold mesh");
+                  " makes the mesh non-manifold (a vertex joining separate fans of faces); Loop subdivision "
+                  "needs a manifold mesh");
     }
   }
   if (static_cast<int>(om.n_vertices()) != mesh.numVertices()) {
@@ -74,9 +86,10 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels) {
 
   OpenMesh::Subdivider::Uniform::LoopT<OpenMeshTriangles, double> loop;
   loop.attach(om);
-  loop(static_cast<size_t>(levels));
+  loop(1);
   loop.detach();
 
+  TriangleMesh result;
   result.vertices.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
   for (const auto vertex : om.vertices()) {
     const OpenMeshTriangles::Point& p = om.point(vertex);
@@ -87,6 +100,22 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels) {
     int k = 0;
     for (const auto vertex : om.fv_range(face)) result.faces(face.idx(), k++) = vertex.idx();
   }
+  return result;
+}
+
+}  // namespace
+
+TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels) {
+  if (levels < 0) throw Error("loopSubdivide: levels must be >= 0, got " + std::to_string(levels));
+  validateMesh(mesh);
+  requireManifoldEdges(mesh);
+  TriangleMesh result;
+  // One level per call: OpenMesh 9's LoopT asked for 3 steps in one call put vertices of the
+  // unit icosahedron up to 1.4 away from three single steps, whereas single steps keep
+  // Loop's limit points exactly (loop_subdivision_test.cpp).
+  result.vertices = mesh.vertices;
+  result.faces = mesh.faces;
+  for (int level = 0; level < levels; ++level) result = subdivideOnce(result);
   result.normals = vertexNormals(result.vertices, result.faces);
   return result;
 }
