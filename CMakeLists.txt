@@ -51,16 +51,8 @@ set(HUMANFIT_DEFAULT_MODEL "${PROJECT_BINARY_DIR}/models/humanfit-default.npz")
 add_subdirectory(core)
 add_subdirectory(bodymodel)
 add_subdirectory(fitting)
-# spectral/ is added once it has sources (it is being written).
-file(GLOB _spectral_sources "${PROJECT_SOURCE_DIR}/spectral/src/*.cpp")
-if(_spectral_sources)
-  add_subdirectory(spectral)
-endif()
-# registration/ is added once it has sources (it is being written).
-file(GLOB _registration_sources "${PROJECT_SOURCE_DIR}/registration/src/*.cpp")
-if(_registration_sources)
-  add_subdirectory(registration)
-endif()
+add_subdirectory(spectral)
+add_subdirectory(registration)
 add_subdirectory(apps)
 
 if(HUMANFIT_BUILD_DEFAULT_MODEL)

@@ -11,5 +11,6 @@ void addSimulateCommand(CLI::App& app);
 void addFitCommand(CLI::App& app);
 void addSpectrumCommand(CLI::App& app);
 void addMatchCommand(CLI::App& app);
+void addRegisterCommand(CLI::App& app);
 
 }  // namespace humanfit::cli

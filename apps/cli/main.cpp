@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   humanfit::cli::addFitCommand(app);
   humanfit::cli::addSpectrumCommand(app);
   humanfit::cli::addMatchCommand(app);
+  humanfit::cli::addRegisterCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -112,7 +112,11 @@ ExtremityResult scanExtremities(const PreparedScan& prepared, const ExtremityOpt
 SpectralCorrespondences spectralStage(const RegistrationTemplate& model_template, const PreparedScan& prepared,
                                       const Extremities& scan_extremities,
                                       const SpectralInitialisationOptions& options, const ProgressCallback& progress) {
-  SpectralShape scan_shape(prepared.working);
+  // A mesh scan's working shape is a decimated mesh; a point cloud's a subsampled cloud.
+  SpectralShape scan_shape = prepared.working.numFaces() > 0
+                                 ? SpectralShape(prepared.working)
+                                 : SpectralShape::fromPointCloud(PointCloud{prepared.working.vertices,
+                                                                            prepared.working.normals, {}, {}});
   const Extremities& ordered = model_template.extremities();
   const ExtremityVertices template_landmarks = {ordered.head, ordered.hands[0], ordered.hands[1], ordered.feet[0],
                                                 ordered.feet[1]};

@@ -1,0 +1,172 @@
+// humanfit register: the registration pipeline (registration/registration.h) on one scan,
+// or on every scan of a manifest (registration/batch.h), writing the output folder of
+// registration_outputs.h per scan.
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include "commands.h"
+#include "fit_config.h"
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/bodymodel/pose_io.h"
+#include "humanfit/core/error.h"
+#include "humanfit/core/mesh_io.h"
+#include "humanfit/registration/batch.h"
+#include "humanfit/registration/registration.h"
+#include "humanfit/registration/registration_outputs.h"
+#include "progress_printer.h"
+#include "register_config.h"
+
+namespace humanfit::cli {
+namespace {
+
+struct RegisterArguments {
+  std::string scan;
+  std::string manifest;
+  std::string output_directory;
+  std::string model_path;
+  std::string landmarks_file;
+  std::string initial_file;
+  std::string config_file;
+  std::string initialisation = "spectral";
+  bool no_refine = false;
+  int subdivide = 0;
+  int threads = 2;
+  int jobs = 1;
+  std::string shard = "0/1";
+};
+
+// A scan file as the pipeline takes it: a mesh when the file has faces, else a point cloud
+// (its normals kept when present).
+TriangleMesh readScan(const std::string& path) {
+  if (fileHasFaces(path)) return readMesh(path);
+  const PointCloud cloud = readPointCloud(path);
+  TriangleMesh scan;
+  scan.vertices = cloud.points;
+  scan.normals = cloud.normals;
+  return scan;
+}
+
+RegistrationOptions registrationOptions(const RegisterArguments& arguments, const BodyModel& model) {
+  RegistrationOptions options;
+  if (!arguments.config_file.empty()) applyRegistrationConfig(readJsonFile(arguments.config_file), arguments.config_file, options);
+  options.initialisation = parseInitialisation(arguments.initialisation);
+  if (arguments.no_refine) options.refine = false;
+  if (arguments.subdivide > 0) options.subdivision_levels = arguments.subdivide;
+  options.num_threads = std::max(1, arguments.threads);
+  if (!arguments.landmarks_file.empty()) options.landmarks = readLandmarks(arguments.landmarks_file, model);
+  if (!arguments.initial_file.empty()) options.initial_fit = bodyParametersFromJson(model, readJsonFile(arguments.initial_file), arguments.initial_file);
+  return options;
+}
+
+void registerOne(const RegisterArguments& arguments, const RegistrationTemplate& model_template,
+                 const RegistrationOptions& options) {
+  const TriangleMesh scan = readScan(arguments.scan);
+  ProgressPrinter printer;
+  const RegistrationResult result = registerScan(model_template, scan, options, printer.callback());
+  writeRegistrationOutputs(arguments.output_directory, model_template, scan, arguments.scan, result);
+  std::cout << result.summary() << "wrote registered.ply, fitted.ply, params.json, correspondences.txt, error.ply and "
+            << "report.json to " << arguments.output_directory << "\n";
+}
+
+void registerManifest(const RegisterArguments& arguments, const RegistrationTemplate& model_template,
+                      const RegistrationOptions& options) {
+  const Shard shard = parseShard(arguments.shard);
+  const std::vector<BatchItem> items =
+      selectShard(readManifest(arguments.manifest, arguments.output_directory), shard);
+  BatchOptions batch;
+  batch.jobs = std::max(1, arguments.jobs);
+  const BatchJob job = [&](const BatchItem& item) {
+    const TriangleMesh scan = readScan(item.scan_path);
+    const RegistrationResult result = registerScan(model_template, scan, options);
+    writeRegistrationOutputs(item.output_dir, model_template, scan, item.scan_path, result);
+    std::ostringstream mean, p95;
+    mean << result.registered_distances.mean;
+    p95 << result.registered_distances.p95;
+    return BatchFields{{"mean_distance", mean.str()}, {"p95_distance", p95.str()}};
+  };
+  const CompletionCheck complete = [](const BatchItem& item) { return registrationOutputsComplete(item.output_dir); };
+  const BatchItemCallback report = [](const BatchItemResult& result, int done, int total) {
+    std::cerr << "[" << done << "/" << total << "] " << batchStatusName(result.status) << " " << result.item.scan_path;
+    if (result.status == BatchStatus::Failed) std::cerr << ": " << result.message;
+    std::cerr << "\n";
+  };
+  const BatchSummary summary = runBatch(items, job, complete, batch, report);
+  const std::string summary_path = batchSummaryPath(arguments.output_directory, shard);
+  writeBatchSummaryCsv(summary_path, summary);
+  std::cout << summary.registered << " registered, " << summary.skipped << " skipped (already complete), "
+            << summary.failed << " failed; summary in " << summary_path << "\n";
+  if (summary.failed > 0) {
+    throw Error(std::to_string(summary.failed) + " of " + std::to_string(items.size()) +
+                " scans failed; their messages are in " + summary_path);
+  }
+}
+
+void registerScans(const RegisterArguments& arguments) {
+  if (arguments.scan.empty() == arguments.manifest.empty()) {
+    throw Error("register: give either a SCAN or --manifest LIST.txt (not both, not neither)");
+  }
+  if (!arguments.manifest.empty() && (!arguments.landmarks_file.empty() || !arguments.initial_file.empty())) {
+    throw Error("register: --landmarks and --initial belong to one scan; they cannot be used with --manifest");
+  }
+  const std::string model_path = modelPathOrDefault(arguments.model_path);
+  const BodyModel model = loadBodyModel(model_path);
+  const RegistrationOptions options = registrationOptions(arguments, model);
+  const RegistrationTemplate model_template(model, options.spectral, options.extremities);
+  if (arguments.manifest.empty()) {
+    registerOne(arguments, model_template, options);
+  } else {
+    registerManifest(arguments, model_template, options);
+  }
+}
+
+}  // namespace
+
+void addRegisterCommand(CLI::App& app) {
+  auto arguments = std::make_shared<RegisterArguments>();
+  CLI::App* command = app.add_subcommand(
+      "register",
+      "Register a scan (mesh or point cloud, any orientation, metres/cm/mm/inches detected) to the body model: "
+      "preprocess, find head/hands/feet, spectral map with a left/right check, fit the model, refine non-rigidly. "
+      "Writes OUTDIR/registered.ply (model topology), fitted.ply, params.json, correspondences.txt (per scan "
+      "vertex: face, barycentric coordinates, distance), error.ply (scan coloured blue 0 -> red >= 1 cm) and "
+      "report.json (timings, error statistics per stage; written last). With --manifest, every scan of LIST.txt "
+      "(one path per line, # comments) into OUTDIR/<scan name>/, --jobs at once; complete folders are skipped, "
+      "so a rerun resumes; failures are listed in OUTDIR/summary.csv and make the exit status non-zero.");
+  command->footer(std::string("--config FILE.json: ") + kRegistrationConfigHelp);
+  command->add_option("SCAN", arguments->scan, "Scan: .ply, .obj, .off (mesh) or .ply/.xyz without faces (point cloud)")
+      ->check(CLI::ExistingFile);
+  command->add_option("-o,--output", arguments->output_directory, "Output folder (created if missing)")->required();
+  command->add_option("--model", arguments->model_path,
+                      "Body model .npz (default: the build's default model or $HUMANFIT_MODEL)");
+  command->add_option("--landmarks", arguments->landmarks_file,
+                      "Landmarks JSON {\"MODEL_VERTEX\": [x, y, z], ...} in the scan's coordinates: replaces the "
+                      "automatic landmarks and the spectral map")
+      ->check(CLI::ExistingFile);
+  command->add_option("--initial", arguments->initial_file,
+                      "Initial fit (a params.json, metres): skips landmarks, spectral map and correspondence fit")
+      ->check(CLI::ExistingFile);
+  command->add_option("--init", arguments->initialisation,
+                      "Initialisation: 'spectral' (FARM-style map) or 'alignment' (rigid search of the rest pose)")
+      ->capture_default_str();
+  command->add_flag("--no-refine", arguments->no_refine, "Stop after the model fit (registered.ply = fitted.ply)");
+  command->add_flag("--subdivide", arguments->subdivide,
+                    "Loop-subdivide the fitted mesh before refinement, for scans finer than the template "
+                    "(--subdivide=2: twice; registered.ply then has the subdivided topology)");
+  command->add_option("--config", arguments->config_file, "Option overrides as JSON (see below)")
+      ->check(CLI::ExistingFile);
+  command->add_option("--threads", arguments->threads, "Threads per registration")->capture_default_str();
+  command->add_option("--manifest", arguments->manifest, "Text file of scan paths, one per line (batch mode)")
+      ->check(CLI::ExistingFile);
+  command->add_option("--jobs", arguments->jobs, "Batch: scans registered at once")->capture_default_str();
+  command->add_option("--shard", arguments->shard,
+                      "Batch: I/N takes manifest entries I, I+N, I+2N, ... (0-based; e.g. Slurm's "
+                      "$SLURM_ARRAY_TASK_ID/N)")
+      ->capture_default_str();
+  command->callback([arguments] { registerScans(*arguments); });
+}
+
+}  // namespace humanfit::cli
