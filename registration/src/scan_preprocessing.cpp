@@ -339,6 +339,7 @@ std::string PreprocessSummary::oneLine() const {
           format("%.3f m", height) + ", normals " + normals_source + ", working " + std::to_string(working_vertices) +
           " vertices";
   if (is_mesh) line += " / " + std::to_string(working_faces) + " faces";
+  if (working_refused_faces > 0) line += " (" + std::to_string(working_refused_faces) + " non-manifold faces left out)";
   line += ", " + format("%.2f s", seconds);
   return line;
 }

@@ -2,6 +2,7 @@
 // Heckbert 1997, "Surface simplification using quadric error metrics") and farthest-point
 // sampling of a point cloud (Eldar, Lindenbaum, Porat and Zeevi 1997).
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
@@ -25,6 +26,21 @@ struct DoubleTraits : public OpenMesh::DefaultTraits {
 };
 using OpenMeshTriangles = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
+// OpenMesh reports each face it refuses ("PolyMeshT::add_face: complex edge") on its
+// global error stream; library code never prints, and the refusals are counted instead.
+class QuietOpenMeshErrors {
+ public:
+  QuietOpenMeshErrors() : was_enabled_(omerr().is_enabled()) { omerr().disable(); }
+  ~QuietOpenMeshErrors() {
+    if (was_enabled_) omerr().enable();
+  }
+  QuietOpenMeshErrors(const QuietOpenMeshErrors&) = delete;
+  QuietOpenMeshErrors& operator=(const QuietOpenMeshErrors&) = delete;
+
+ private:
+  bool was_enabled_;
+};
+
 }  // namespace
 
 DecimatedMesh decimateMesh(const TriangleMesh& input, int target_vertices, double max_normal_deviation_degrees) {
@@ -37,6 +53,7 @@ DecimatedMesh decimateMesh(const TriangleMesh& input, int target_vertices, doubl
     mesh.property(original_index, handles[v]) = v;
   }
   DecimatedMesh result;
+  const QuietOpenMeshErrors quiet;
   for (int f = 0; f < input.numFaces(); ++f) {
     const auto face = mesh.add_face(handles[input.faces(f, 0)], handles[input.faces(f, 1)], handles[input.faces(f, 2)]);
     if (!face.is_valid()) ++result.refused_faces;  // a non-manifold configuration

@@ -120,11 +120,13 @@ TEST(ScanPreprocessing, ImplausibleSizeFallsBackToAreaForMeshesAndHeightForCloud
 }
 
 TEST(ScanPreprocessing, MeshNormalsPointOutwardEvenWhenFacesWindInward) {
-  const PreparedScan outward = preprocessScan(reference(), reference());
+  PreprocessOptions options;
+  options.working_vertices = 100000;  // no decimation needed here
+  const PreparedScan outward = preprocessScan(reference(), reference(), options);
   EXPECT_EQ(outward.summary.normals_source, "faces");
   TriangleMesh inward = reference();
   inward.faces.col(1).swap(inward.faces.col(2));
-  const PreparedScan flipped = preprocessScan(inward, reference());
+  const PreparedScan flipped = preprocessScan(inward, reference(), options);
   EXPECT_EQ(flipped.summary.normals_source, "faces (flipped)");
   EXPECT_LT((flipped.mesh.normals - outward.mesh.normals).cwiseAbs().maxCoeff(), 1e-12);
   // The highest vertex (top of the head) has an upward normal, the lowest a downward one.
@@ -149,7 +151,9 @@ TEST(ScanPreprocessing, DuplicatesAreMergedAndFacesReindexed) {
       soup.faces(f, c) = 3 * f + c;
     }
   }
-  const PreparedScan prepared = preprocessScan(soup, reference());
+  PreprocessOptions mesh_options;
+  mesh_options.working_vertices = 100000;  // no decimation needed here
+  const PreparedScan prepared = preprocessScan(soup, reference(), mesh_options);
   std::printf("%s\n", prepared.summary.oneLine().c_str());
   EXPECT_EQ(prepared.summary.merged_duplicates, 3 * mesh.numFaces() - mesh.numVertices());
   EXPECT_EQ(prepared.mesh.numVertices(), mesh.numVertices());
@@ -195,7 +199,9 @@ TEST(ScanPreprocessing, TinyFloatingComponentsAreRemoved) {
   scan.faces.topRows(mesh.numFaces()) = mesh.faces;
   scan.faces.bottomRows(8) << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
   scan.faces.bottomRows(8).array() += n;
-  const PreparedScan prepared = preprocessScan(scan, reference());
+  PreprocessOptions mesh_options;
+  mesh_options.working_vertices = 100000;  // no decimation needed here
+  const PreparedScan prepared = preprocessScan(scan, reference(), mesh_options);
   EXPECT_EQ(prepared.summary.removed_components, 1);
   EXPECT_EQ(prepared.summary.removed_component_points, 6);
   EXPECT_EQ(prepared.mesh.numVertices(), n);
