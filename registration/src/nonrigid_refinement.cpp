@@ -164,15 +164,15 @@ void validateNonrigidOptions(const NonrigidOptions& options) {
 
 std::string NonrigidResult::summary() const {
   std::ostringstream out;
-  char line[256];
+  char line[512];
   for (size_t r = 0; r < rounds.size(); ++r) {
     const NonrigidRoundReport& round = rounds[r];
     std::snprintf(line, sizeof(line),
                   "round %zu: cost %.4g (data %.4g, regularisers %.4g x%.3g), scan-to-model %.3f mm, "
-                  "pairs %d scan->model %d model->scan, %.3f s\n",
+                  "pairs %d scan->model %d model->scan, %.3f s (correspondences %.3f, factor %.3f, iterations %.3f)\n",
                   r + 1, round.cost, round.data_cost, round.regularizer_cost, round.regularizer_scale,
                   1000.0 * round.mean_scan_to_model_distance, round.scan_to_model_pairs, round.model_to_scan_pairs,
-                  round.seconds);
+                  round.seconds, round.correspondence_seconds, round.factorization_seconds, round.iteration_seconds);
     out << line;
   }
   std::snprintf(line, sizeof(line), "non-rigid refinement: %zu rounds, final scan-to-model %.3f mm, %.3f s",
@@ -221,6 +221,7 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
   const bool need_scan_to_model = options.scan_to_model.weight > 0.0;
   const bool need_model_to_scan = options.model_to_scan.weight > 0.0;
   Points b(num_vertices, 3), arap_b, edge_b;
+  Eigen::SimplicialLLT<SparseMatrix> cholesky;
   for (int round = 0; round < options.rounds; ++round) {
     const Clock::time_point round_begin = Clock::now();
     NonrigidRoundReport report;
@@ -274,6 +275,9 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
     report.scan_to_model_pairs = static_cast<int>(scan_pairs.index.size());
     report.model_to_scan_pairs = static_cast<int>(model_pairs.index.size());
 
+    report.correspondence_seconds = secondsSince(round_begin);
+    const Clock::time_point factorization_begin = Clock::now();
+
     // The round's system matrix: data + regularisers + proximal term.
     std::vector<Eigen::Triplet<double>> triplets;
     triplets.reserve(9 * scan_pairs.index.size() + model_pairs.index.size());
@@ -292,13 +296,18 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
     data_matrix.setFromTriplets(triplets.begin(), triplets.end());
     const SparseMatrix system = data_matrix + (2.0 * arap_coefficient + edge_coefficient) * graph.laplacian +
                                 laplacian_coefficient * graph.umbrella_gram + proximal_coefficient * identity;
-    Eigen::SimplicialLLT<SparseMatrix> cholesky(system);
+    // The pattern is the same every round (the data couple only neighbours, which L holds),
+    // so the fill-reducing ordering and symbolic factorisation are computed once.
+    if (round == 0) cholesky.analyzePattern(system);
+    cholesky.factorize(system);
     if (cholesky.info() != Eigen::Success) {
       throw Error("non-rigid refinement: the system matrix of round " + std::to_string(round + 1) +
                   " is not positive definite (vertices the data and regularisers leave free); "
                   "raise proximal_weight (now " + number(options.proximal_weight) + ")");
     }
 
+    report.factorization_seconds = secondsSince(factorization_begin);
+    const Clock::time_point iterations_begin = Clock::now();
     const Points round_start = x;
     for (int iteration = 0; iteration < options.iterations_per_round; ++iteration) {
       // Local steps: plane projections, rotations, edge directions (all at the current x).
@@ -332,6 +341,7 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
       }
       x = solution;
     }
+    report.iteration_seconds = secondsSince(iterations_begin);
 
     // The energy reached, with this round's correspondences and the best rotations.
     report.data_cost = dataEnergy(scan_pairs, true, x, scan_to_model_loss, scan_to_model_scale) +

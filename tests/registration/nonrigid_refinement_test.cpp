@@ -134,6 +134,26 @@ TEST(NonrigidRefinement, RemeshedScanBringsTheMeshToTheTruth) {
   EXPECT_GT(unflippedFaceShare(s.start, result.mesh.vertices), 0.995);
 }
 
+// Four depth views (the body's sides seen obliquely, the top of the head and the soles
+// unseen), six holes and 1% outliers: the robust losses and normal test keep the outliers
+// out, the regularisers carry the mesh across the holes. Measured: 8.46 mm to 1.36 mm.
+TEST(NonrigidRefinement, DepthScanWithHolesAndOutliers) {
+  const Scenario& s = scenario();
+  VirtualScanOptions depth;
+  depth.mode = ScanMode::DepthViews;
+  depth.noise_mm = 2.0;
+  depth.include_normals = true;
+  depth.num_holes = 6;
+  depth.outlier_fraction = 0.01;
+  depth.seed = 13;
+  const PointCloud scan = virtualScanOfBody(defaultModel(), s.truth_parameters, depth).cloud;
+  const NonrigidResult result = refineNonrigid(s.start, scan);
+  const double error = meanVertexErrorMm(result.mesh.vertices, s.truth.vertices);
+  std::cout << scan.numPoints() << " depth points: refined " << error << " mm\n";
+  EXPECT_LT(error, 2.5);
+  EXPECT_GT(unflippedFaceShare(s.start, result.mesh.vertices), 0.995);
+}
+
 TEST(NonrigidRefinement, HugeRegularisersKeepTheStartShape) {
   const Scenario& s = scenario();
   NonrigidOptions options;

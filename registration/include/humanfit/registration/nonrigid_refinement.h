@@ -81,7 +81,10 @@ struct NonrigidRoundReport {
   int scan_to_model_pairs = 0;             // pairs kept after the normal test
   int model_to_scan_pairs = 0;
   double regularizer_scale = 1.0;          // the schedule's multiplier of the regulariser weights
-  double seconds = 0.0;                    // wall-clock seconds of the round
+  double seconds = 0.0;                    // wall-clock seconds of the round, of which
+  double correspondence_seconds = 0.0;     //   closest points, nearest neighbours, IRLS weights
+  double factorization_seconds = 0.0;      //   assembling and factoring the system matrix
+  double iteration_seconds = 0.0;          //   the local/global iterations
 };
 
 struct NonrigidResult {
