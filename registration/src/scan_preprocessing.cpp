@@ -151,11 +151,13 @@ void keepVertices(TriangleMesh& mesh, std::vector<int>& index_in_input, const st
   TriangleMesh kept;
   kept.vertices.resize(count, 3);
   if (mesh.hasNormals()) kept.normals.resize(count, 3);
+  if (mesh.hasColors()) kept.colors.resize(count, 3);
   std::vector<int> kept_index(count);
   for (int v = 0; v < mesh.numVertices(); ++v) {
     if (new_index[v] < 0) continue;
     kept.vertices.row(new_index[v]) = mesh.vertices.row(v);
     if (mesh.hasNormals()) kept.normals.row(new_index[v]) = mesh.normals.row(v);
+    if (mesh.hasColors()) kept.colors.row(new_index[v]) = mesh.colors.row(v);
     kept_index[new_index[v]] = index_in_input[v];
   }
   std::vector<Eigen::Vector3i> faces;
@@ -363,6 +365,7 @@ PreparedScan preprocessScan(const TriangleMesh& scan, const TriangleMesh& refere
   input.vertices = scan.vertices;
   input.faces = scan.faces;
   input.normals = scan.normals;
+  if (scan.hasColors() && scan.colors.rows() == scan.numVertices()) input.colors = scan.colors;
   WeldResult welded = weldDuplicateVertices(input, options.duplicate_distance / raw_scale.scale);
   summary.merged_duplicates = welded.merged_vertices;
   summary.dropped_faces = welded.dropped_faces;
@@ -370,7 +373,6 @@ PreparedScan preprocessScan(const TriangleMesh& scan, const TriangleMesh& refere
   for (int v = scan.numVertices() - 1; v >= 0; --v) index_in_input[welded.welded_index[v]] = v;  // first occurrence
   TriangleMesh& mesh = prepared.mesh;
   mesh = std::move(welded.mesh);
-  mesh.colors.resize(0, 3);
   if (is_mesh && mesh.numFaces() == 0) {
     throw Error("preprocessScan: every face of the scan collapsed when points closer than " +
                 format("%g m", options.duplicate_distance) + " were merged; lower duplicate_distance");

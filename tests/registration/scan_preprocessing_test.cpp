@@ -64,6 +64,7 @@ void expectConsistentIndexMaps(const TriangleMesh& scan, const PreparedScan& pre
     ASSERT_LT(source, scan.numVertices());
     distinct.insert(source);
     ASSERT_LT((prepared.mesh.vertices.row(v) - prepared.scale * scan.vertices.row(source)).norm(), 1e-12) << v;
+    if (scan.hasColors()) ASSERT_EQ(prepared.mesh.colors.row(v), scan.colors.row(source)) << v;
   }
   EXPECT_EQ(static_cast<int>(distinct.size()), prepared.mesh.numVertices());
   ASSERT_EQ(prepared.working_to_mesh.size(), prepared.working.numVertices());
@@ -199,6 +200,8 @@ TEST(ScanPreprocessing, TinyFloatingComponentsAreRemoved) {
   scan.faces.topRows(mesh.numFaces()) = mesh.faces;
   scan.faces.bottomRows(8) << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
   scan.faces.bottomRows(8).array() += n;
+  scan.colors.resize(n + 6, 3);
+  for (int v = 0; v < n + 6; ++v) scan.colors.row(v) << v % 256, (v / 256) % 256, 7;
   PreprocessOptions mesh_options;
   mesh_options.working_vertices = 100000;  // no decimation needed here
   const PreparedScan prepared = preprocessScan(scan, reference(), mesh_options);
@@ -207,6 +210,7 @@ TEST(ScanPreprocessing, TinyFloatingComponentsAreRemoved) {
   EXPECT_EQ(prepared.mesh.numVertices(), n);
   EXPECT_EQ(prepared.mesh.numFaces(), mesh.numFaces());
   EXPECT_LT(prepared.source_index.maxCoeff(), n);
+  ASSERT_EQ(prepared.mesh.colors.rows(), n);
   expectConsistentIndexMaps(scan, prepared);
 
   // A point cloud with a blob of 60 points 40 cm beside the body.

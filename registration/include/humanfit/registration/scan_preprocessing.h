@@ -116,7 +116,8 @@ struct PreprocessSummary {
 };
 
 struct PreparedScan {
-  TriangleMesh mesh;               // cleaned, scaled scan: vertices, faces (empty for point clouds), unit outward normals
+  TriangleMesh mesh;               // cleaned, scaled scan: vertices, faces (empty for point clouds), unit outward
+                                   // normals, and the scan's colours when it has one per point
   Eigen::VectorXi source_index;    // #mesh.vertices: index of each cleaned vertex in the input scan
   double scale = 1.0;              // mesh.vertices = scale * input vertices (rows source_index)
   TriangleMesh working;            // spectral-stage shape (decimated mesh, or subsample without faces), with normals
