@@ -25,6 +25,20 @@
 // legs); the hands are the two others nearest the head; the feet are the remaining two.
 // Hands and feet come unordered: which is left and which right is resolved later (for the
 // template by orderLeftRight, for a scan by the pipeline's symmetry check).
+//
+// Measured on the default body (randomPlausibleBody seeds 1-20, scanned as an 8000-vertex
+// RemeshedSurface and as a 20k-point SurfaceSamples cloud, 1 mm noise): 38 of 40 scans have
+// every extremity within 12 cm of its truth (head top; middle_03 and ball joints); the hand
+// tips lie 2-7 cm from middle_03, the toe tips 6-8 cm from the balls. The two failures are
+// the known limits of geodesic extremities:
+//   - a pocket: the template's mouth cavity reaches deeper from the centre than the top of
+//     the head when the head is tilted, so the head landmark lands inside the mouth, 16 cm
+//     from the head top (still labelled head);
+//   - topological glue: a hand resting on the hip joins the thigh in the neighbour graph of
+//     a point cloud, the elbow becomes the extremity and the labels go wrong.
+// Adding a farthest-from-the-centroid tie-break among near-maximal candidates was tried and
+// made it worse (feet moved to the heels: 17 of 40 failed).
+// Cost: about 0.03 s on a 6000-vertex working shape, 0.5-1 s on a 100k-point scan.
 
 #include <array>
 
