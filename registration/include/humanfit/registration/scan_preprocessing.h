@@ -44,6 +44,9 @@
 //      (Euclidean; Eldar et al. 1997), which spreads the samples evenly. Both keep a subset
 //      of the cleaned vertices, so working_to_mesh is exact. A scan with at most
 //      working_vertices vertices is used as it is.
+// Cost (one run each, CPU seconds, shared machine): a 100k-point cloud 2.7 s (normals and
+// their orientation about 60%, farthest-point sampling the rest); a 100k-vertex mesh 4.7-5.4 s,
+// almost all of it the OpenMesh decimation to 6000 vertices.
 // Faces must be consistently oriented for the area-weighted normals to mean anything;
 // non-manifold faces that OpenMesh refuses are left out of the working mesh (counted).
 
