@@ -1,0 +1,140 @@
+// End-to-end tests of `humanfit register`: one remeshed scan written in millimetres (the
+// unit is detected), its output folder checked file by file against the ground truth; a
+// batch whose manifest holds a corrupt file (the others register, the failure is reported,
+// a rerun skips what is complete); and bad arguments refused with a clear message.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_test_fixture.h"
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/mesh_io.h"
+#include "humanfit/fitting/random_body.h"
+#include "humanfit/fitting/virtual_scanner.h"
+#include "run_command.h"
+#include "test_support/file_contents.h"
+
+namespace humanfit {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const BodyModel& defaultModel() {
+  static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  return model;
+}
+
+std::string registerCommand(const std::string& arguments) {
+  return std::string("'") + HUMANFIT_TEST_CLI + "' register --model '" + HUMANFIT_TEST_DEFAULT_MODEL + "' " + arguments;
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream file(path);
+  return nlohmann::json::parse(file);
+}
+
+int countLines(const std::string& path) {
+  std::ifstream file(path);
+  int lines = 0;
+  for (std::string line; std::getline(file, line);) ++lines;
+  return lines;
+}
+
+using RegisterCliTest = CliTestFixture;
+
+TEST_F(RegisterCliTest, RegistersAMillimetreScanAndWritesEveryOutput) {
+  VirtualScanOptions options;
+  options.mode = ScanMode::RemeshedSurface;
+  options.remesh_vertices = 6000;
+  options.noise_mm = 1.0;
+  options.seed = 21;
+  const VirtualScan scan = virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 21), options);
+  TriangleMesh millimetres = scan.mesh();
+  millimetres.vertices *= 1000.0;
+  millimetres.normals.resize(0, 3);
+  writeMesh(millimetres, path("scan.ply"));
+
+  const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "'"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("wrote registered.ply"));
+  for (const char* name : {"registered.ply", "fitted.ply", "params.json", "correspondences.txt", "error.ply", "report.json"}) {
+    EXPECT_TRUE(fs::exists(path("out/") + name)) << name;
+  }
+  const nlohmann::json report = readJson(path("out/report.json"));
+  EXPECT_EQ(report["status"], "ok");
+  EXPECT_NEAR(report["scale"].get<double>(), 0.001, 1e-12);
+  // The registration, in the scan's millimetres, against the true body.
+  const TriangleMesh registered = readMesh(path("out/registered.ply"));
+  ASSERT_EQ(registered.numVertices(), defaultModel().numVertices());
+  const double error_mm = (registered.vertices - 1000.0 * scan.surface.vertices).rowwise().norm().mean();
+  std::printf("registered vertex error %.2f mm\n", error_mm);
+  EXPECT_LT(error_mm, 5.0);
+  // One correspondence per scan vertex after the two header lines, faces of the template.
+  EXPECT_EQ(countLines(path("out/correspondences.txt")), 2 + scan.numPoints());
+  std::ifstream correspondences(path("out/correspondences.txt"));
+  std::string line;
+  std::getline(correspondences, line);
+  std::getline(correspondences, line);
+  int vertex = -1, face = -1;
+  double b0 = 0, b1 = 0, b2 = 0, distance = -1;
+  correspondences >> vertex >> face >> b0 >> b1 >> b2 >> distance;
+  EXPECT_EQ(vertex, 0);
+  EXPECT_GE(face, 0);
+  EXPECT_LT(face, defaultModel().faces.rows());
+  EXPECT_NEAR(b0 + b1 + b2, 1.0, 1e-6);
+  EXPECT_LT(distance, 10.0);  // millimetres
+  EXPECT_EQ(readMesh(path("out/error.ply")).numVertices(), scan.numPoints());
+}
+
+TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes) {
+  for (int seed : {31, 32}) {
+    VirtualScanOptions options;
+    options.num_points = 4000;
+    options.noise_mm = 1.0;
+    options.seed = seed;
+    const VirtualScan scan = virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), seed), options);
+    writePointCloud(scan.cloud, path("body" + std::to_string(seed) + ".ply"));
+  }
+  writeText("broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
+  writeText("list.txt", "# two bodies and a broken file\nbody31.ply\nbroken.ply\n\nbody32.ply\n");
+  const std::string command =
+      registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") + "' --jobs 2 --threads 1 --no-refine");
+
+  const CommandResult first = run(command);
+  EXPECT_NE(first.exit_code, 0) << first.output;
+  EXPECT_THAT(first.output, HasSubstr("2 registered, 0 skipped (already complete), 1 failed"));
+  EXPECT_THAT(first.output, HasSubstr("1 of 3 scans failed"));
+  const std::string summary = testing::readFileBytes(path("batch/summary.csv"));
+  EXPECT_THAT(summary, HasSubstr("body31.ply"));
+  EXPECT_THAT(summary, HasSubstr("broken.ply"));
+  EXPECT_THAT(summary, HasSubstr("failed"));
+  EXPECT_THAT(summary, HasSubstr("broken.ply"));
+  EXPECT_TRUE(fs::exists(path("batch/body31/report.json")));
+  EXPECT_TRUE(fs::exists(path("batch/body32/registered.ply")));
+  EXPECT_FALSE(fs::exists(path("batch/broken/report.json")));
+
+  const CommandResult second = run(command);
+  EXPECT_NE(second.exit_code, 0);
+  EXPECT_THAT(second.output, HasSubstr("0 registered, 2 skipped (already complete), 1 failed"));
+}
+
+TEST_F(RegisterCliTest, RefusesBadArguments) {
+  const CommandResult neither = run(registerCommand("-o '" + path("out") + "'"));
+  EXPECT_NE(neither.exit_code, 0);
+  EXPECT_THAT(neither.output, HasSubstr("give either a SCAN or --manifest"));
+  writeText("scan.xyz", "0 0 0\n1 0 0\n0 1 0\n");
+  writeText("bad.json", "{\"refinement\": {\"stifness\": 2}}");
+  const CommandResult config = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" +
+                                                   path("bad.json") + "'"));
+  EXPECT_NE(config.exit_code, 0);
+  EXPECT_THAT(config.output, HasSubstr("unknown key 'stifness'"));
+  EXPECT_FALSE(fs::exists(path("out")));
+}
+
+}  // namespace
+}  // namespace humanfit
