@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "humanfit/core/closest_point.h"
@@ -181,11 +182,14 @@ std::string NonrigidResult::summary() const {
   return out.str();
 }
 
-NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan, const NonrigidOptions& options,
-                              const ProgressCallback& progress) {
-  const Clock::time_point begin = Clock::now();
-  validateNonrigidOptions(options);
-  validateInputs(start, scan);
+namespace {
+
+// The refinement against scan points with normals and, when scan_faces is not empty, the
+// scan's surface (model-to-scan pairs then go to its closest points, with the given
+// per-face unit normals scan_face_normals). Inputs are validated by the callers.
+NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const Triangles& scan_faces,
+                      const Points& scan_face_normals, const NonrigidOptions& options,
+                      const ProgressCallback& progress, Clock::time_point begin) {
   const std::string stage = "non-rigid refinement";
   if (progress) progress(stage, 0.0);
 
@@ -211,7 +215,16 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
   }();
   const Points laplacian_rest = graph.umbrella_gram * graph.rest;
 
-  const KdTree scan_tree(scan.points);
+  std::unique_ptr<KdTree> scan_tree;
+  std::unique_ptr<MeshClosestPoint> scan_surface;
+  if (scan_faces.rows() > 0) {
+    TriangleMesh scan_mesh;
+    scan_mesh.vertices = scan.points;
+    scan_mesh.faces = scan_faces;
+    scan_surface = std::make_unique<MeshClosestPoint>(scan_mesh);
+  } else {
+    scan_tree = std::make_unique<KdTree>(scan.points);
+  }
   MeshClosestPoint surface(start);
   Points x = start.vertices;
   std::vector<Eigen::Matrix3d> rotations(num_vertices, Eigen::Matrix3d::Identity());
@@ -259,15 +272,26 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
     }
     if (need_model_to_scan) {
       const Points normals = vertexNormals(x, faces);
-      const Eigen::VectorXi nearest = scan_tree.nearestIndices(x);
+      Eigen::VectorXi nearest;
+      std::vector<SurfacePoint> on_scan;
+      if (scan_surface) {
+        scan_surface->closestAll(x, on_scan);
+      } else {
+        nearest = scan_tree->nearestIndices(x);
+      }
       for (int i = 0; i < num_vertices; ++i) {
-        const int q = nearest[i];
-        const Eigen::Vector3d normal = scan_normals.row(q).transpose();
-        if (normals.row(i).dot(normal.transpose()) < cos_threshold || normals.row(i).squaredNorm() == 0.0) continue;
+        const Eigen::Vector3d point =
+            scan_surface ? on_scan[i].point : Eigen::Vector3d(scan.points.row(nearest[i]).transpose());
+        const Eigen::Vector3d normal = scan_surface ? Eigen::Vector3d(scan_face_normals.row(on_scan[i].face).transpose())
+                                                    : Eigen::Vector3d(scan_normals.row(nearest[i]).transpose());
+        if (normals.row(i).dot(normal.transpose()) < cos_threshold || normals.row(i).squaredNorm() == 0.0 ||
+            normal.squaredNorm() == 0.0) {
+          continue;
+        }
         model_pairs.index.push_back(i);
-        model_pairs.plane_point.push_back(scan.points.row(q).transpose());
+        model_pairs.plane_point.push_back(point);
         model_pairs.plane_normal.push_back(normal);
-        const double r = normal.dot(x.row(i).transpose() - scan.points.row(q).transpose());
+        const double r = normal.dot(x.row(i).transpose() - point);
         model_to_scan_loss.evaluateSquared(r * r, out);
         model_pairs.weight.push_back(model_to_scan_scale * out[1]);
       }
@@ -370,6 +394,60 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
   result.mesh.normals = vertexNormals(x, faces);
   result.seconds = secondsSince(begin);
   return result;
+}
+
+}  // namespace
+
+NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan, const NonrigidOptions& options,
+                              const ProgressCallback& progress) {
+  const Clock::time_point begin = Clock::now();
+  validateNonrigidOptions(options);
+  validateInputs(start, scan);
+  return refine(start, scan, Triangles(0, 3), Points(0, 3), options, progress, begin);
+}
+
+NonrigidResult refineNonrigid(const TriangleMesh& start, const TriangleMesh& scan_mesh, const NonrigidOptions& options,
+                              const ProgressCallback& progress) {
+  const Clock::time_point begin = Clock::now();
+  validateNonrigidOptions(options);
+  const std::string where = "non-rigid refinement: ";
+  if (scan_mesh.numFaces() < 1) throw Error(where + "the scan mesh has no faces (pass a PointCloud for a point scan)");
+  for (int f = 0; f < scan_mesh.numFaces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int index = scan_mesh.faces(f, k);
+      if (index < 0 || index >= scan_mesh.numVertices()) {
+        throw Error(where + "scan mesh face " + std::to_string(f) + " has vertex index " + std::to_string(index) +
+                    " outside [0, " + std::to_string(scan_mesh.numVertices()) + ")");
+      }
+    }
+  }
+  PointCloud scan;
+  scan.points = scan_mesh.vertices;
+  for (int i = 0; i < scan.numPoints(); ++i) {
+    if (!scan.points.row(i).allFinite()) throw Error(where + "scan point " + std::to_string(i) + " is not finite");
+  }
+  Points face_normals = faceNormals(scan_mesh.vertices, scan_mesh.faces);
+  if (scan_mesh.hasNormals()) {
+    scan.normals = scan_mesh.normals;
+    validateInputs(start, scan);
+    // Each face's normal turned to agree with its corners' vertex normals (out of the body).
+    for (int f = 0; f < scan_mesh.numFaces(); ++f) {
+      Eigen::RowVector3d corners = Eigen::RowVector3d::Zero();
+      for (int k = 0; k < 3; ++k) corners += scan.normals.row(scan_mesh.faces(f, k)).normalized();
+      if (face_normals.row(f).dot(corners) < 0.0) face_normals.row(f) *= -1.0;
+    }
+  } else {
+    scan.normals = vertexNormals(scan_mesh.vertices, scan_mesh.faces);
+    for (int i = 0; i < scan.numPoints(); ++i) {
+      if (scan.normals.row(i).squaredNorm() == 0.0) {
+        throw Error(where + "scan mesh vertex " + std::to_string(i) +
+                    " is in no face of non-zero area, so it has no normal; remove unreferenced vertices or give "
+                    "vertex normals");
+      }
+    }
+    validateInputs(start, scan);
+  }
+  return refine(start, scan, scan_mesh.faces, face_normals, options, progress, begin);
 }
 
 }  // namespace humanfit

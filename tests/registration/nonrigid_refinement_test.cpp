@@ -39,6 +39,7 @@ struct Scenario {
   TriangleMesh truth;  // A
   TriangleMesh start;  // A's pose, betas moved
   PointCloud remeshed_scan;  // RemeshedSurface, 8000 vertices, 2 mm noise, normals of the scan mesh
+  TriangleMesh remeshed_mesh;  // the same scan as a mesh, without normals
   PointCloud sampled_scan;   // SurfaceSamples, 2 mm noise, true normals
 };
 
@@ -67,6 +68,8 @@ const Scenario& scenario() {
     const VirtualScan remeshed = virtualScanOfBody(model, result.truth_parameters, remesh);
     result.remeshed_scan.points = remeshed.cloud.points;
     result.remeshed_scan.normals = vertexNormals(remeshed.cloud.points, remeshed.faces);
+    result.remeshed_mesh.vertices = remeshed.cloud.points;
+    result.remeshed_mesh.faces = remeshed.faces;
 
     VirtualScanOptions samples;
     samples.mode = ScanMode::SurfaceSamples;
@@ -152,6 +155,32 @@ TEST(NonrigidRefinement, DepthScanWithHolesAndOutliers) {
   std::cout << scan.numPoints() << " depth points: refined " << error << " mm\n";
   EXPECT_LT(error, 2.5);
   EXPECT_GT(unflippedFaceShare(s.start, result.mesh.vertices), 0.995);
+}
+
+// The remeshed scan as a mesh: model vertices pair with the closest points of its faces.
+// Measured: 8.46 mm to 1.30 mm (1.15 mm with its vertices only: the flat faces of the 2 mm
+// noise scan are no better targets than its vertices here).
+TEST(NonrigidRefinement, ScanMeshPairsModelVerticesWithItsSurface) {
+  const Scenario& s = scenario();
+  const NonrigidResult result = refineNonrigid(s.start, s.remeshed_mesh);
+  const double error = meanVertexErrorMm(result.mesh.vertices, s.truth.vertices);
+  std::cout << "scan mesh: refined " << error << " mm\n";
+  EXPECT_LT(error, 1.8);
+  EXPECT_GT(unflippedFaceShare(s.start, result.mesh.vertices), 0.995);
+  // Inward normals given with the mesh turn its faces inward: the normal test drops nearly
+  // every pair (the few left are in folds: mouth, ears, between fingers).
+  TriangleMesh inward = s.remeshed_mesh;
+  inward.normals = -vertexNormals(inward.vertices, inward.faces);
+  NonrigidOptions options;
+  options.rounds = 1;
+  options.iterations_per_round = 1;
+  const NonrigidResult none = refineNonrigid(s.start, inward, options);
+  const NonrigidResult outward = refineNonrigid(s.start, s.remeshed_mesh, options);
+  std::cout << "pairs with inward normals " << none.rounds[0].scan_to_model_pairs << " / "
+            << none.rounds[0].model_to_scan_pairs << ", outward " << outward.rounds[0].scan_to_model_pairs << " / "
+            << outward.rounds[0].model_to_scan_pairs << "\n";
+  EXPECT_LT(none.rounds[0].scan_to_model_pairs, 0.05 * outward.rounds[0].scan_to_model_pairs);
+  EXPECT_LT(none.rounds[0].model_to_scan_pairs, 0.1 * outward.rounds[0].model_to_scan_pairs);
 }
 
 TEST(NonrigidRefinement, HugeRegularisersKeepTheStartShape) {
@@ -276,6 +305,23 @@ TEST(NonrigidRefinement, RejectsInvalidInputs) {
   PointCloud nan_point = scan;
   nan_point.points(2, 2) = std::numeric_limits<double>::infinity();
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, nan_point); }), HasSubstr("scan point 2 is not finite"));
+}
+
+TEST(NonrigidRefinement, RejectsInvalidScanMeshes) {
+  const TriangleMesh mesh = tetrahedron();
+  TriangleMesh scan = tetrahedron();
+  scan.faces(1, 2) = 7;
+  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, scan); }),
+              HasSubstr("scan mesh face 1 has vertex index 7 outside [0, 4)"));
+  scan = tetrahedron();
+  scan.faces.resize(0, 3);
+  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, scan); }), HasSubstr("the scan mesh has no faces"));
+  scan = tetrahedron();
+  scan.vertices.conservativeResize(5, 3);
+  scan.vertices.row(4) << 2, 2, 2;
+  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, scan); }),
+              HasSubstr("scan mesh vertex 4 is in no face of non-zero area"));
+  EXPECT_LT((refineNonrigid(mesh, tetrahedron()).mesh.vertices - mesh.vertices).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(NonrigidRefinement, RejectsInvalidOptions) {

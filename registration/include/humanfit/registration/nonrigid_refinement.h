@@ -10,7 +10,8 @@
 //        + w_lap  mean_i    || d_i - mean_{j in N(i)} d_j ||^2               Laplacian of d
 //        + w_edge mean_(i,j) ( |x_i - x_j| - |p_i - p_j| )^2                 edge lengths
 // with
-//   q(i), n_q(i)  the scan point nearest to model vertex i and its (unit) normal;
+//   q(i), n_q(i)  the scan point nearest to model vertex i and its (unit) normal (for a scan
+//                 mesh: the closest point of its surface and that face's normal);
 //   f(s), b_s     the face of the current mesh closest to scan point s and the barycentric
 //                 coordinates of that closest point; n_f(s) the face's unit normal;
 //   R_i           per-vertex rotations (Sorkine and Alexa 2007, "As-rigid-as-possible
@@ -23,8 +24,8 @@
 // scan normal) differ by more than normal_threshold_degrees (normal-compatible chamfer).
 //
 // Minimisation (an ICP-style outer loop of `rounds` correspondence updates):
-//   each round  correspondences are found for the current mesh (k-d tree of the scan,
-//               MeshClosestPoint of the mesh), the robust losses are turned into fixed
+//   each round  correspondences are found for the current mesh (k-d tree of the scan or
+//               MeshClosestPoint of a scan mesh, MeshClosestPoint of the model mesh), the robust losses are turned into fixed
 //               IRLS weights rho'(r^2) at the current residuals, and the sparse system
 //               matrix of the now quadratic energy (data, ARAP and edge Laplacians,
 //               umbrella operator U^T U, a small proximal term) is Cholesky-factored once;
@@ -69,7 +70,9 @@ struct NonrigidOptions {
   // system positive definite when the data do not constrain every direction and damps
   // the first rounds; it vanishes at convergence. Must be > 0 if every other term is 0.
   double proximal_weight = 1e-3;
-  int num_threads = 2;            // >= 1: correspondence search and local steps
+  // >= 1: threads of the local steps (rotations, edge directions). The closest-point and
+  // nearest-neighbour queries run on core's parallelFor (all hardware threads).
+  int num_threads = 2;
 };
 
 // What one round did.
@@ -107,11 +110,25 @@ void validateNonrigidOptions(const NonrigidOptions& options);
 //             estimate and orient them first, fitting/normal_estimation.h); colours and
 //             scalars are ignored
 //   options   see NonrigidOptions
-//   progress  called once per round with stage "non-rigid refinement" and the fraction done
+//   progress  called with stage "non-rigid refinement" and fraction 0 before the first
+//             round, then (r + 1) / rounds after round r
+// Model-to-scan pairs go to the nearest scan point and its normal.
 // Returns the refined mesh and per-round reports.
 // Throws humanfit::Error on invalid options, an empty or non-finite mesh or scan, missing
-// or wrongly sized or non-finite scan normals, or face indices out of range.
+// or wrongly sized or non-finite or zero scan normals, or face indices out of range.
 NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
+                              const NonrigidOptions& options = {},
+                              const ProgressCallback& progress = {});
+
+// The same against a scan mesh (any connectivity, #F >= 1): model-to-scan pairs go to the
+// closest point of the scan's surface and take that face's normal (better than the nearest
+// vertex when the scan is coarser than the model). Scan-to-model pairs start at the scan's
+// vertices. Normals: the mesh's vertex normals when given (pointing out of the body; each
+// face normal is then turned to agree with its corners'), else area-weighted normals of the
+// faces, so the faces must then wind counter-clockwise seen from outside.
+// Throws as above, and on a scan face index out of range or (without normals) a vertex in
+// no face of non-zero area.
+NonrigidResult refineNonrigid(const TriangleMesh& start, const TriangleMesh& scan_mesh,
                               const NonrigidOptions& options = {},
                               const ProgressCallback& progress = {});
 
