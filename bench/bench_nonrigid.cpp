@@ -11,6 +11,12 @@
 // correspondences_s, factor_s, iterations_s, the wall seconds of those phases summed over
 // the rounds; start_error_mm and error_mm, mean vertex distances to the truth (level 0) or
 // to its surface (subdivided starts); flipped_faces_pct, faces turned by 90 degrees or more.
+//
+// Measured (shared 2-core machine, load about 3.6, Release):
+//   50k points, 13.4k vertices       2.3 s wall, 2.2 s CPU; 8.46 -> 1.45 mm, 0 faces flipped
+//   200k points, 13.4k vertices      4.3 s wall, 5.6 s CPU; 8.46 -> 1.69 mm
+//   200k points, Loop-subdivided 53.5k vertices  10.1 s wall, 11.9 s CPU; 2.99 -> 0.51 mm
+//   (to the true surface)
 #include <benchmark/benchmark.h>
 
 #include "bench_support.h"

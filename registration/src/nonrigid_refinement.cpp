@@ -7,6 +7,12 @@
 // local step projects the current y onto the plane (t = y - n n.(y - q)) and the global step
 // pulls y to t. Every term is then isotropic, the three coordinates share one #V by #V
 // matrix, and each local/global iteration lowers the (IRLS-weighted) energy.
+//
+// Why not Ceres: the same energy as a Ceres problem (positions and per-vertex angle-axis
+// rotations, autodiff, SPARSE_NORMAL_CHOLESKY with SuiteSparse, 2 threads) took 8.6 s CPU
+// (14 s wall on a shared machine) for ONE round of fixed correspondences (6 Levenberg-
+// Marquardt iterations) on the 13.4k-vertex default model and a 50k-point scan; this scheme
+// does all 8 rounds in 2.2 s CPU (bench_nonrigid).
 #include "humanfit/registration/nonrigid_refinement.h"
 
 #include <Eigen/SparseCholesky>
