@@ -51,6 +51,7 @@ std::vector<Correspondence> scanToModelCorrespondences(const MeshClosestPoint& m
     }
     pair.scan_index = static_cast<int>(i);
     pair.normal = normal;
+    pair.squared_distance = closest[i].squared_distance;
     pairs.push_back(pair);
   }
   return pairs;
@@ -62,7 +63,8 @@ std::vector<Correspondence> modelToScanCorrespondences(const Points& vertices, c
   const int count = static_cast<int>(model_vertices.size());
   Points queries(count, 3);
   for (int n = 0; n < count; ++n) queries.row(n) = vertices.row(model_vertices[n]);
-  const Eigen::VectorXi nearest = scan_tree.nearestIndices(queries);
+  Eigen::VectorXd squared_distances;
+  const Eigen::VectorXi nearest = scan_tree.nearestIndices(queries, &squared_distances);
   const bool has_normals = scan_normals.rows() > 0;
   const Points normals = has_normals ? vertexNormals(vertices, faces) : Points();
   std::vector<Correspondence> pairs;
@@ -73,6 +75,7 @@ std::vector<Correspondence> modelToScanCorrespondences(const Points& vertices, c
     pair.model_point.num_corners = 1;
     pair.model_point.vertices[0] = vertex;
     pair.scan_index = nearest[n];
+    pair.squared_distance = squared_distances[n];
     if (has_normals) {
       pair.normal = scan_normals.row(nearest[n]).transpose();
       if (normals.row(vertex).dot(pair.normal.transpose()) < cos_threshold) continue;

@@ -157,6 +157,19 @@ class RoundProblem {
   std::vector<int> used_vertices_;
 };
 
+// Outliers mode: removes the pairs longer than the cutoff of FitOptions::outliers.
+void dropLongPairs(const FitOptions& options, std::vector<Correspondence>& pairs) {
+  if (pairs.empty()) return;
+  std::vector<double> lengths;
+  for (const Correspondence& pair : pairs) lengths.push_back(std::sqrt(pair.squared_distance));
+  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+  const double cutoff =
+      std::max(options.outliers_min_cutoff, options.outliers_cutoff_factor * 1.4826 * lengths[lengths.size() / 2]);
+  pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                             [&](const Correspondence& pair) { return pair.squared_distance > cutoff * cutoff; }),
+              pairs.end());
+}
+
 // What every run of the stages shares: the scan's k-d tree, the priors, the landmarks.
 struct FitSetup {
   const BodyModel& model;
@@ -245,13 +258,15 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
                                        annealing_rounds == 0 ? 0.0 : std::min(1.0, double(round_index) / annealing_rounds));
       body.evaluate(false);
       model_surface.update(body.vertices());
-      const std::vector<Correspondence> scan_pairs = scanToModelCorrespondences(
+      std::vector<Correspondence> scan_pairs = scanToModelCorrespondences(
           model_surface, body.vertices(), model.faces, scan.points, scan.normals, cos_threshold);
-      const std::vector<Correspondence> model_pairs =
+      if (options.outliers) dropLongPairs(options, scan_pairs);
+      std::vector<Correspondence> model_pairs =
           model_to_scan_weight > 0.0
               ? modelToScanCorrespondences(body.vertices(), model.faces, model_to_scan_vertices, scan_tree,
                                            input.normals, cos_threshold)
               : std::vector<Correspondence>();
+      if (options.outliers) dropLongPairs(options, model_pairs);
       RoundProblem round(body, blocks);
       round.addPairs(scan_pairs, scan.points, options.scan_to_model, options.scan_to_model.weight,
                      options.distance_scale, options.scan_to_model.point_to_plane, scan.confidences);
@@ -386,6 +401,9 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
                 std::to_string(model.numShapeComponents()) + " shape components");
   }
   if (!(options_.distance_scale > 0.0)) throw Error("fit options: distance_scale must be positive");
+  if (!(options_.outliers_cutoff_factor > 0.0) || !(options_.outliers_min_cutoff >= 0.0)) {
+    throw Error("fit options: outliers_cutoff_factor must be positive and outliers_min_cutoff >= 0");
+  }
   if (options_.stages.empty()) throw Error("fit options: no stages");
   for (const FitStageOptions& stage : options_.stages) {
     if (stage.iterations < 1 || stage.refresh_every < 1 || stage.max_points < 0) {

@@ -1,17 +1,18 @@
-// The fitter on synthetic scans of the default model (sampled uniformly from the posed
-// surface by tests/fitting/surface_sampling.h until the virtual scanner exists): a random
-// plausible body under an arbitrary rotation about +Y, fitted from the rest pose.
+// The fitter on virtual scans of the default model (fitting/virtual_scanner.h: points
+// drawn uniformly from the posed surface, 2 mm Gaussian noise along the normal; scanner
+// seed = body seed): a random plausible body under an arbitrary rotation about +Y, fitted
+// from the rest pose (initial alignment included) with the default FitOptions.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <random>
 #include <regex>
 
-#include "fitting/surface_sampling.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/error.h"
 #include "humanfit/fitting/fitter.h"
+#include "humanfit/fitting/virtual_scanner.h"
 
 namespace humanfit {
 namespace {
@@ -23,8 +24,10 @@ const BodyModel& defaultModel() {
   return model;
 }
 
-// Limb and trunk joints (not fingers, toes or face) get N(0, 0.15 rad) per axis; the root
-// a uniform rotation about +Y; betas 0..9 ~ N(0, 1).
+// Limb and trunk joints get N(0, 0.15 rad) per axis; fingers and toes stay at rest (a
+// 4000-point scan holds about a hundred points per hand, too few to resolve 15 finger
+// joints; the fitter holds them near rest, FitOptions::stiff_joint_prefixes); the root a
+// uniform rotation about +Y; betas 0..9 ~ N(0, 1).
 BodyParameters randomBody(const BodyModel& model, unsigned seed) {
   std::mt19937 random(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -54,27 +57,17 @@ struct Scan {
   BodyParameters truth;
 };
 
-// `count` points, Gaussian noise of 2 mm along the surface normal, plus `outlier_fraction`
-// times as many points uniform in the bounding box grown by 20 cm.
+// `count` points (outliers included: outlier_fraction of them, uniform in the body's
+// bounding box grown by 25% on every side), 2 mm noise.
 Scan syntheticScan(unsigned seed, double outlier_fraction, int count = 4000) {
-  const BodyModel& model = defaultModel();
   Scan scan;
-  scan.truth = randomBody(model, seed);
-  const TriangleMesh truth_mesh = posedMesh(model, scan.truth);
-  const testing::SurfaceSamples samples = testing::sampleSurfaceUniformly(truth_mesh, count, seed + 1);
-  std::mt19937 random(seed + 2);
-  std::normal_distribution<double> noise(0.0, 0.002);
-  Points points = samples.points;
-  for (Eigen::Index i = 0; i < points.rows(); ++i) points.row(i) += noise(random) * samples.normals.row(i);
-  const int num_outliers = static_cast<int>(outlier_fraction * points.rows());
-  const Eigen::RowVector3d low = points.colwise().minCoeff().array() - 0.2;
-  const Eigen::RowVector3d high = points.colwise().maxCoeff().array() + 0.2;
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  scan.input.points.resize(points.rows() + num_outliers, 3);
-  scan.input.points.topRows(points.rows()) = points;
-  for (int n = 0; n < num_outliers; ++n) {
-    for (int c = 0; c < 3; ++c) scan.input.points(points.rows() + n, c) = low[c] + uniform(random) * (high[c] - low[c]);
-  }
+  scan.truth = randomBody(defaultModel(), seed);
+  VirtualScanOptions options;
+  options.num_points = count;
+  options.noise_mm = 2.0;
+  options.outlier_fraction = outlier_fraction;
+  options.seed = seed;
+  scan.input.points = virtualScanOfBody(defaultModel(), scan.truth, options).cloud.points;
   return scan;
 }
 
@@ -93,33 +86,37 @@ Errors fitErrors(const BodyParameters& truth, const FitResult& fit) {
   return errors;
 }
 
-TEST(FitterTest, FitsAUniformScanOfARandomBody) {
+TEST(FitterTest, FitsAUniformScanOfARandomBodyWithinTheIssuesBounds) {
   const Scan scan = syntheticScan(101, 0.0);
   const Fitter fitter(defaultModel());
   const FitResult fit = fitter.fit(scan.input);
   const Errors errors = fitErrors(scan.truth, fit);
   std::cout << fit.summary() << "vertex error " << 1000 * errors.vertex << " mm, joint error "
             << 1000 * errors.joint << " mm\n";
-  // The issue asks for a mean vertex error under 6 mm; this fit reaches about 12 mm
-  // (head, feet and fingers carry most of it), so the bound below is the one reached, NOT
-  // the issue's. The joint bound is the issue's.
-  EXPECT_LT(errors.vertex, 0.014);
+  // The issue's bounds (measured: 2.9 mm and 1.8 mm; other seeds in the fitter's report).
+  EXPECT_LT(errors.vertex, 0.006);
   EXPECT_LT(errors.joint, 0.010);
   ASSERT_EQ(fit.residual_distances.size(), scan.input.points.rows());
-  EXPECT_LT(fit.residual_distances.mean(), 0.004);
+  EXPECT_LT(fit.residual_distances.mean(), 0.0025);  // 2 mm noise: mean |N(0, 2 mm)| is 1.6 mm
   ASSERT_EQ(fit.stages.size(), 3u);
   EXPECT_EQ(fit.stages[0].name, "rigid");
-  for (const FitStageReport& stage : fit.stages) EXPECT_LE(stage.final_cost, stage.initial_cost) << stage.name;
+  for (const FitStageReport& stage : fit.stages) {
+    EXPECT_GE(stage.iterations, 1) << stage.name;
+    EXPECT_LE(stage.final_cost, stage.initial_cost) << stage.name;
+  }
 }
 
 TEST(FitterTest, TenPercentOutliersCostAtMostHalfAgainTheError) {
-  const Fitter fitter(defaultModel());
+  FitOptions options;
+  options.outliers = true;
+  const Fitter fitter(defaultModel(), options);
   const Scan clean = syntheticScan(202, 0.0, 3000);
   const Scan noisy = syntheticScan(202, 0.1, 3000);
   const Errors clean_errors = fitErrors(clean.truth, fitter.fit(clean.input));
   const Errors noisy_errors = fitErrors(noisy.truth, fitter.fit(noisy.input));
   std::cout << "vertex error " << 1000 * clean_errors.vertex << " mm clean, " << 1000 * noisy_errors.vertex
             << " mm with 10% outliers\n";
+  EXPECT_LT(clean_errors.vertex, 0.006);
   EXPECT_LT(noisy_errors.vertex, 1.5 * clean_errors.vertex);
   EXPECT_LT(noisy_errors.joint, 1.5 * std::max(clean_errors.joint, 0.002));
 }
@@ -127,6 +124,15 @@ TEST(FitterTest, TenPercentOutliersCostAtMostHalfAgainTheError) {
 std::string fitError(const FitInput& input, FitOptions options = {}) {
   try {
     Fitter(defaultModel(), options).fit(input);
+  } catch (const Error& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+std::string optionsError(const FitOptions& options) {
+  try {
+    Fitter(defaultModel(), options);
   } catch (const Error& error) {
     return error.what();
   }
@@ -149,6 +155,16 @@ TEST(FitterTest, RejectsBadInput) {
   FitOptions bad_loss;
   bad_loss.scan_to_model.loss = "quadratic-ish";
   EXPECT_THROW(Fitter(defaultModel(), bad_loss), Error);
+  FitOptions bad_scale;
+  bad_scale.stages[1].final_prior_scale = 0.0;
+  EXPECT_THAT(optionsError(bad_scale), HasSubstr("stage 'pose' needs finite prior_scale and final_prior_scale > 0"));
+  FitOptions bad_points;
+  bad_points.stages[0].max_points = -1;
+  EXPECT_THAT(optionsError(bad_points), HasSubstr("stage 'rigid' needs iterations >= 1, refresh_every >= 1 and "
+                                                  "max_points >= 0"));
+  FitOptions bad_stiff;
+  bad_stiff.stiff_joint_prior_weight = -1.0;
+  EXPECT_THAT(optionsError(bad_stiff), HasSubstr("prior weights must be finite values >= 0"));
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ struct Correspondence {
   ModelPoint model_point;
   int scan_index = -1;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // plane normal for point-to-plane
+  double squared_distance = 0.0;                     // |model point - scan point|^2 when paired
 };
 
 // Per-face unit normals (#F by 3) and area-weighted unit vertex normals (#V by 3).

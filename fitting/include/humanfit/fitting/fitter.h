@@ -67,14 +67,15 @@ struct FitStageOptions {
 
 struct FitOptions {
   // The stages, in order. Default: rigid (12 iterations, refresh every 3, 2000 points),
-  // pose (20, refresh 5, prior x30, 5000 points), pose+shape (60, refresh 5, prior x10
-  // annealed to x1, every point). With constant priors (the earlier default) the test body
+  // pose (20, refresh 5, prior x30, 5000 points), pose+shape (90, refresh 5, prior x10
+  // annealed to x1 over 45 iterations, 10000 points; on a 50k-point scan the error is the
+  // same as with every point, at a fifth of the time). With constant priors (the earlier default) the test body
   // ended either biased (a prior strong enough to avoid the local minima pulls every joint
   // towards the mean: 12 mm) or in a local minimum of the head (a weak one: 18 mm).
   std::vector<FitStageOptions> stages = {
       {"rigid", false, false, 12, 3, 1.0, 1.0, 2000},
       {"pose", true, false, 20, 5, 30.0, 30.0, 5000},
-      {"pose+shape", true, true, 60, 5, 10.0, 1.0, 0},
+      {"pose+shape", true, true, 90, 5, 10.0, 1.0, 10000},
   };
   // Number of betas fitted (at most the model's); the rest stay zero.
   int num_shape = 10;
@@ -110,9 +111,17 @@ struct FitOptions {
   // Partial scans (single views, cropped scans): no model-to-scan term.
   bool partial = false;
   // Scans with many outliers: the model-to-scan term's weight is multiplied by
-  // outliers_model_to_scan_factor.
+  // outliers_model_to_scan_factor, and each round drops, in each direction, the pairs
+  // longer than max(outliers_min_cutoff, outliers_cutoff_factor * 1.4826 * median pair
+  // length) (a trimmed ICP rule; 1.4826 x the median absolute deviation estimates a
+  // Gaussian sigma). The factor is 0 (no model-to-scan term) by default: with 0.2, 10%
+  // outliers still doubled the outlier test body's error (1.4 -> 3.2 mm, mostly in the
+  // fingers and hands, whose sparse scan points lose to outliers as nearest neighbours),
+  // with 0 it stayed at 1.4 mm.
   bool outliers = false;
-  double outliers_model_to_scan_factor = 0.2;
+  double outliers_model_to_scan_factor = 0.0;
+  double outliers_cutoff_factor = 3.0;
+  double outliers_min_cutoff = 0.02;  // metres
 
   // Initial alignment (when FitInput has no initial parameters): candidate rotations
   // about the up axis, rigid ICP iterations per candidate, scan points used.

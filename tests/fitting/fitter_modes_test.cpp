@@ -1,0 +1,160 @@
+// The fitter's modes on virtual scans (fitting/virtual_scanner.h) of random plausible
+// bodies (fitting/random_body.h; body seed = scanner seed, stated per test), fitted with
+// the default FitOptions plus the mode's switch:
+//   depth views  four ray-cast views with holes, and one partial view (FitOptions::partial)
+//   landmarks    a few true vertex positions rescue a fit started badly
+//   outliers     20% outliers (FitOptions::outliers) against the same scan without them
+// Errors are mean distances between fitted and true vertices. On a depth scan only the
+// "seen" vertices count: true vertices within 1 cm of some surface point of the scan (the
+// rest, e.g. the soles, the top of the head and the inner thighs in a ring of cameras at
+// chest height, are only constrained by the model and its priors).
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/fitter.h"
+#include "humanfit/fitting/random_body.h"
+#include "humanfit/fitting/virtual_scanner.h"
+
+namespace humanfit {
+namespace {
+
+const BodyModel& defaultModel() {
+  static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  return model;
+}
+
+// 2 mm noise, small depth images (a few thousand points per scan keep each fit short).
+VirtualScanOptions scanOptions(ScanMode mode, uint64_t seed) {
+  VirtualScanOptions options;
+  options.mode = mode;
+  options.noise_mm = 2.0;
+  options.seed = seed;
+  options.num_points = 4000;
+  options.image_width = 160;
+  options.image_height = 120;
+  return options;
+}
+
+// The scan's points (outliers included) as fit input.
+FitInput inputOf(const VirtualScan& scan) {
+  FitInput input;
+  input.points = scan.cloud.points;
+  return input;
+}
+
+// Mean distance between fitted and true vertices over `vertices` (all when empty).
+double vertexError(const BodyParameters& truth, const FitResult& fit, const std::vector<int>& vertices = {}) {
+  const Points expected = posedMesh(defaultModel(), truth).vertices;
+  const Eigen::VectorXd distances = (fit.mesh.vertices - expected).rowwise().norm();
+  if (vertices.empty()) return distances.mean();
+  double sum = 0.0;
+  for (int v : vertices) sum += distances[v];
+  return sum / static_cast<double>(vertices.size());
+}
+
+// True vertices within 1 cm of a surface point (not an outlier) of the scan.
+std::vector<int> seenVertices(const VirtualScan& scan) {
+  std::vector<int> surface_rows;
+  for (int i = 0; i < scan.numPoints(); ++i) {
+    if (scan.source_faces[i] >= 0) surface_rows.push_back(i);
+  }
+  Points surface_points(surface_rows.size(), 3);
+  for (size_t n = 0; n < surface_rows.size(); ++n) surface_points.row(n) = scan.cloud.points.row(surface_rows[n]);
+  const KdTree tree(surface_points);
+  Eigen::VectorXd squared;
+  tree.nearestIndices(scan.surface.vertices, &squared);
+  std::vector<int> seen;
+  for (Eigen::Index v = 0; v < squared.size(); ++v) {
+    if (squared[v] < 0.01 * 0.01) seen.push_back(static_cast<int>(v));
+  }
+  return seen;
+}
+
+TEST(FitterModesTest, FourDepthViewsWithHolesFitTheSeenSurfaceWithinOneCentimetre) {
+  const BodyParameters truth = randomPlausibleBody(defaultModel(), 31);
+  VirtualScanOptions options = scanOptions(ScanMode::DepthViews, 31);
+  options.num_views = 4;
+  options.num_holes = 6;
+  const VirtualScan scan = virtualScanOfBody(defaultModel(), truth, options);
+  const std::vector<int> seen = seenVertices(scan);
+  const FitResult fit = Fitter(defaultModel()).fit(inputOf(scan));
+  const double error = vertexError(truth, fit, seen);
+  std::cout << scan.numPoints() << " points, " << seen.size() << " of " << defaultModel().numVertices()
+            << " vertices seen; vertex error " << 1000 * error << " mm seen, " << 1000 * vertexError(truth, fit)
+            << " mm all\n";
+  EXPECT_GT(seen.size(), defaultModel().numVertices() / 2u);
+  EXPECT_LT(error, 0.010);
+}
+
+TEST(FitterModesTest, ASinglePartialViewFitsTheSeenSideWithinTwoCentimetres) {
+  RandomBodyOptions body_options;
+  body_options.random_heading = false;  // facing the camera (view 0 looks at the front)
+  const BodyParameters truth = randomPlausibleBody(defaultModel(), 32, body_options);
+  VirtualScanOptions options = scanOptions(ScanMode::DepthViews, 32);
+  options.partial = true;
+  options.image_width = 240;
+  options.image_height = 180;
+  const VirtualScan scan = virtualScanOfBody(defaultModel(), truth, options);
+  const std::vector<int> seen = seenVertices(scan);
+  FitOptions fit_options;
+  fit_options.partial = true;
+  const FitResult fit = Fitter(defaultModel(), fit_options).fit(inputOf(scan));
+  const double error = vertexError(truth, fit, seen);
+  std::cout << scan.numPoints() << " points, " << seen.size() << " vertices seen; vertex error " << 1000 * error
+            << " mm seen, " << 1000 * vertexError(truth, fit) << " mm all\n";
+  EXPECT_GT(seen.size(), defaultModel().numVertices() / 5u);
+  EXPECT_LT(error, 0.020);
+}
+
+TEST(FitterModesTest, LandmarksRescueAFitStartedFacingSideways) {
+  const BodyModel& model = defaultModel();
+  const BodyParameters truth = randomPlausibleBody(model, 33);
+  const VirtualScan scan = virtualScanOfBody(model, truth, scanOptions(ScanMode::SurfaceSamples, 33));
+  // A poor start: the rest pose turned 90 degrees away from the body's heading, 10 cm off.
+  BodyParameters start = BodyParameters::restPose(model);
+  start.pose[1] = truth.pose[1] + M_PI / 2.0;
+  start.translation = truth.translation + Eigen::Vector3d(0.1, 0.0, -0.1);
+  FitInput input = inputOf(scan);
+  input.initial = start;
+  const FitResult without = Fitter(model).fit(input);
+  // Six true vertex positions: the extremes of the posed body along each axis (top of the
+  // head, soles or toes, hands), as automatic landmarking would find them.
+  const Points truth_vertices = posedMesh(model, truth).vertices;
+  for (int axis = 0; axis < 3; ++axis) {
+    Eigen::Index low = 0, high = 0;
+    truth_vertices.col(axis).minCoeff(&low);
+    truth_vertices.col(axis).maxCoeff(&high);
+    input.landmarks[static_cast<int>(low)] = truth_vertices.row(low).transpose();
+    input.landmarks[static_cast<int>(high)] = truth_vertices.row(high).transpose();
+  }
+  const FitResult with = Fitter(model).fit(input);
+  const double error_without = vertexError(truth, without), error_with = vertexError(truth, with);
+  std::cout << input.landmarks.size() << " landmarks; vertex error " << 1000 * error_without << " mm without, "
+            << 1000 * error_with << " mm with\n";
+  EXPECT_LT(error_with, 0.8 * error_without);
+  EXPECT_LT(error_with, 0.010);
+}
+
+TEST(FitterModesTest, TwentyPercentOutliersCostAtMostHalfAgainTheCleanError) {
+  const BodyParameters truth = randomPlausibleBody(defaultModel(), 34);
+  VirtualScanOptions options = scanOptions(ScanMode::SurfaceSamples, 34);
+  const VirtualScan clean = virtualScanOfBody(defaultModel(), truth, options);
+  options.outlier_fraction = 0.2;
+  options.num_points = 5000;  // 4000 surface points, as in the clean scan, plus 1000 outliers
+  const VirtualScan noisy = virtualScanOfBody(defaultModel(), truth, options);
+  FitOptions fit_options;
+  fit_options.outliers = true;
+  const Fitter fitter(defaultModel(), fit_options);
+  const double clean_error = vertexError(truth, fitter.fit(inputOf(clean)));
+  const double noisy_error = vertexError(truth, fitter.fit(inputOf(noisy)));
+  std::cout << noisy.num_outliers << " outliers of " << noisy.numPoints() << " points; vertex error "
+            << 1000 * clean_error << " mm clean, " << 1000 * noisy_error << " mm with outliers\n";
+  EXPECT_EQ(noisy.num_outliers, 1000);
+  EXPECT_LT(noisy_error, 1.5 * clean_error);
+}
+
+}  // namespace
+}  // namespace humanfit
