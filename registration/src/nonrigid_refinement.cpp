@@ -241,6 +241,7 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
   const bool need_model_to_scan = options.model_to_scan.weight > 0.0;
   Points b(num_vertices, 3), arap_b, edge_b;
   Eigen::SimplicialLLT<SparseMatrix> cholesky;
+  Eigen::Index analysed_non_zeros = 0;
   for (int round = 0; round < options.rounds; ++round) {
     const Clock::time_point round_begin = Clock::now();
     NonrigidRoundReport report;
@@ -328,7 +329,11 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
                                 laplacian_coefficient * graph.umbrella_gram + proximal_coefficient * identity;
     // The pattern is the same every round (the data couple only neighbours, which L holds),
     // so the fill-reducing ordering and symbolic factorisation are computed once.
-    if (round == 0) cholesky.analyzePattern(system);
+    // (The non-zero count guards that assumption: a changed pattern is analysed afresh.)
+    if (round == 0 || system.nonZeros() != analysed_non_zeros) {
+      cholesky.analyzePattern(system);
+      analysed_non_zeros = system.nonZeros();
+    }
     cholesky.factorize(system);
     if (cholesky.info() != Eigen::Success) {
       throw Error("non-rigid refinement: the system matrix of round " + std::to_string(round + 1) +
