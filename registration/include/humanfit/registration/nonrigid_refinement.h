@@ -2,8 +2,9 @@
 // Non-rigid refinement (issue 6, step 5): the fitted model mesh deformed onto the scan by
 // free per-vertex positions x_i (offsets d_i = x_i - p_i from the start positions p_i).
 //
-// Energy (each sum is normalised by its number of terms, so the weights do not depend on
-// the mesh or scan resolution):
+// Energy (each sum is divided by its number of terms: #V, #P, half-edges, #V, edges, with
+// dropped data pairs counting as zero, so the weights do not depend on the mesh or scan
+// resolution; reported costs are this E, without the proximal term of NonrigidOptions):
 //   E(x) = w_m2s  mean_i    rho_m2s( n_q(i) . (x_i - q(i)) )                 model to scan
 //        + w_s2m  mean_s    rho_s2m( n_f(s) . (sum_k b_sk x_{f_k(s)} - s) )  scan to model
 //        + w_arap mean_(i,j) || (x_i - x_j) - R_i (p_i - p_j) ||^2           ARAP
@@ -25,9 +26,11 @@
 //
 // Minimisation (an ICP-style outer loop of `rounds` correspondence updates):
 //   each round  correspondences are found for the current mesh (k-d tree of the scan or
-//               MeshClosestPoint of a scan mesh, MeshClosestPoint of the model mesh), the robust losses are turned into fixed
-//               IRLS weights rho'(r^2) at the current residuals, and the sparse system
-//               matrix of the now quadratic energy (data, ARAP and edge Laplacians,
+//               MeshClosestPoint of a scan mesh; MeshClosestPoint of the model mesh), the
+//               robust losses are turned into fixed IRLS weights rho'(r^2) at the current
+//               residuals, and the sparse #V by #V system (shared by x, y and z; the
+//               point-to-plane terms enter through plane projections, see the .cpp)
+//               of the now quadratic energy (data, ARAP and edge Laplacians,
 //               umbrella operator U^T U, a small proximal term) is Cholesky-factored once;
 //   each iteration  (alternating local/global, Sorkine and Alexa 2007 section 3; for the
 //               edge term as in Liu et al. 2013, "Fast simulation of mass-spring
