@@ -247,11 +247,30 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
   input.normals = prepared.mesh.normals;
   input.initial = start_parameters;
   for (const auto& [vertex, position] : options.landmarks) input.landmarks[vertex] = prepared.scale * position;
-  result.fit = Fitter(model, chamfer).fit(input, stageProgress(progress, "chamfer fit"));
-  result.parameters = result.fit.parameters;
+  const Fitter chamfer_fitter(model, chamfer);
+  result.fit = chamfer_fitter.fit(input, stageProgress(progress, "chamfer fit"));
+  result.chosen_start = options.initial_fit            ? "initial fit"
+                        : !options.landmarks.empty()   ? "landmarks"
+                        : result.spectral              ? "spectral"
+                                                       : "alignment";
   std::ostringstream fit_detail;
-  fit_detail << std::fixed << std::setprecision(2) << "mean scan distance "
-             << 1000 * result.fit.residual_distances.mean() << " mm";
+  fit_detail << std::fixed << std::setprecision(2);
+  if (result.spectral && result.spectral->symmetry.whole_body_after < options.min_map_orientation) {
+    // A weak map: race it against the fitter's own alignment of the rest pose.
+    input.initial.reset();
+    result.alignment_fit = chamfer_fitter.fit(input, stageProgress(progress, "alignment fit"));
+    const double spectral_cost = result.fit.stages.back().final_cost;
+    const double alignment_cost = result.alignment_fit->stages.back().final_cost;
+    fit_detail << "weak map (orientation " << result.spectral->symmetry.whole_body_after
+               << "): final cost from the map " << spectral_cost << ", from the alignment " << alignment_cost << "; ";
+    if (alignment_cost < spectral_cost) {
+      std::swap(result.fit, *result.alignment_fit);
+      result.chosen_start = "alignment";
+    }
+  }
+  result.parameters = result.fit.parameters;
+  fit_detail << "start: " << result.chosen_start << "; mean scan distance " << 1000 * result.fit.residual_distances.mean()
+             << " mm";
   result.stages.push_back({"chamfer fit", secondsSince(stage_start), fit_detail.str()});
 
   TriangleMesh registered = result.fit.mesh;

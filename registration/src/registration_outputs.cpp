@@ -57,6 +57,7 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
                           {"iterations", stage.iterations}, {"seconds", stage.seconds}});
   }
   report["chamfer_fit_stages"] = fit_stages;
+  report["chosen_start"] = result.chosen_start;
   if (result.refinement) {
     json rounds = json::array();
     for (const NonrigidRoundReport& round : result.refinement->rounds) {

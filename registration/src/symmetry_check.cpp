@@ -158,11 +158,14 @@ SymmetryReport checkAndFixSymmetry(const OrientationTriples& triples, const Poin
   std::vector<double> before(kNumRegions);
   for (int r = 0; r < kNumRegions; ++r) before[r] = score(r);
 
-  if (report.whole_body_before < 0.5) {
+  // The midline maps onto itself under the left/right reflection, so a mirrored midline
+  // means the whole map is mirrored (a swapped pair of limbs leaves it intact).
+  if (before[kCentre] < 0.5) {
     swapThroughMirror(triples.mirror, triples.vertex_regions, std::vector<bool>(kNumRegions, true), template_to_scan);
     report.mirrored_whole_body = true;
-    report.fixes.push_back("whole body mirrored (orientation " + std::to_string(report.whole_body_before).substr(0, 4) +
-                           ")");
+    std::ostringstream fix;
+    fix << std::fixed << std::setprecision(2) << "whole body mirrored (centre orientation " << before[kCentre] << ")";
+    report.fixes.push_back(fix.str());
   }
   std::vector<std::string> actions(kNumRegions, "kept");
   for (int r : {kUpperLeft, kLowerLeft}) {

@@ -10,10 +10,13 @@
 #include <random>
 
 #include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/closest_point.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/fit_correspondences.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/registration.h"
+#include "humanfit/registration/symmetry_check.h"
 
 namespace humanfit {
 namespace {
@@ -73,6 +76,182 @@ TEST(RegistrationTest, RemeshedScanWithNoiseRegistersUnderFiveMillimetres) {
   std::printf("%sfitted %.2f mm, registered %.2f mm\n", result.summary().c_str(), 1000 * fitted, 1000 * registered);
   EXPECT_LT(registered, 0.005);
   EXPECT_LT(registered, fitted);
+}
+
+TEST(RegistrationTest, PointCloudScanRegistersUnderEightMillimetres) {
+  VirtualScanOptions options;
+  options.num_points = 10000;
+  options.noise_mm = 2.0;
+  options.seed = 12;
+  const SimulatedScan simulated = simulate(12, options);
+  const RegistrationResult result = registerScan(registrationTemplate(), simulated.scan);
+  const double registered = meanVertexError(result.registered, simulated.truth);
+  std::printf("%sregistered %.2f mm (fitted %.2f mm)\n", result.summary().c_str(), 1000 * registered,
+              1000 * meanVertexError(result.fitted, simulated.truth));
+  EXPECT_LT(registered, 0.008);
+}
+
+// "Seen" true vertices: within 1 cm of a scan point (the depth views miss the sides they
+// do not face and the holes).
+TEST(RegistrationTest, FourViewDepthScanWithHolesRegistersUnderOneCentimetreOnTheSeenSurface) {
+  VirtualScanOptions options;
+  options.mode = ScanMode::DepthViews;
+  options.num_views = 4;
+  options.image_width = 320;
+  options.image_height = 240;
+  options.num_holes = 4;
+  options.noise_mm = 2.0;
+  options.seed = 13;
+  const SimulatedScan simulated = simulate(13, options);
+  const RegistrationResult result = registerScan(registrationTemplate(), simulated.scan);
+  const KdTree scan_tree(simulated.scan.vertices);
+  double error = 0;
+  int seen = 0;
+  for (Eigen::Index v = 0; v < simulated.truth.rows(); ++v) {
+    const Eigen::Vector3d truth = simulated.truth.row(v).transpose();
+    if ((simulated.scan.vertices.row(scan_tree.nearest(truth)).transpose() - truth).norm() > 0.01) continue;
+    error += (result.registered.vertices.row(v).transpose() - truth).norm();
+    ++seen;
+  }
+  error /= seen;
+  std::printf("%s%d of %d vertices seen; registered %.2f mm on them\n", result.summary().c_str(), seen,
+              static_cast<int>(simulated.truth.rows()), 1000 * error);
+  EXPECT_GT(seen, simulated.truth.rows() / 2);
+  EXPECT_LT(error, 0.01);
+}
+
+// The rest-template position of each scan point according to the registration (closest
+// point on the registered mesh, same faces as the template) and according to the truth.
+struct ImpliedCorrespondences {
+  Points registered;  // #P by 3
+  Points truth;       // #P by 3
+};
+
+ImpliedCorrespondences impliedCorrespondences(const SimulatedScan& simulated, const RegistrationResult& result) {
+  const Points& rest = model().template_vertices;
+  const MeshClosestPoint closest(result.registered);
+  std::vector<SurfacePoint> hits;
+  closest.closestAll(simulated.scan.vertices, hits);
+  ImpliedCorrespondences implied;
+  implied.registered.resize(simulated.scan.vertices.rows(), 3);
+  implied.truth.resize(simulated.scan.vertices.rows(), 3);
+  for (Eigen::Index i = 0; i < simulated.scan.vertices.rows(); ++i) {
+    implied.registered.row(i).setZero();
+    implied.truth.row(i).setZero();
+    const int truth_face = simulated.source.source_faces[i];
+    for (int c = 0; c < 3; ++c) {
+      implied.registered.row(i) += hits[i].barycentric[c] * rest.row(model().faces(hits[i].face, c));
+      implied.truth.row(i) += simulated.source.source_barycentric(i, c) * rest.row(model().faces(truth_face, c));
+    }
+  }
+  return implied;
+}
+
+TEST(RegistrationTest, TwoPosesOfOneBodyImplyTheSameCorrespondences) {
+  VirtualScanOptions options_a = remeshedScan(14), options_b = remeshedScan(15);
+  const BodyParameters body_a = randomPlausibleBody(model(), 14);
+  BodyParameters body_b = randomPlausibleBody(model(), 15);
+  body_b.shape = body_a.shape;  // the same person in another pose
+  SimulatedScan a, b;
+  a.source = virtualScanOfBody(model(), body_a, options_a);
+  b.source = virtualScanOfBody(model(), body_b, options_b);
+  for (SimulatedScan* s : {&a, &b}) {
+    s->scan = s->source.mesh();
+    s->scan.normals.resize(0, 3);
+    s->truth = s->source.surface.vertices;
+  }
+  const ImpliedCorrespondences implied_a = impliedCorrespondences(a, registerScan(registrationTemplate(), a.scan));
+  const ImpliedCorrespondences implied_b = impliedCorrespondences(b, registerScan(registrationTemplate(), b.scan));
+  // For each template vertex, the scan point of A and of B whose true rest point is
+  // nearest to it: the template points the registrations matched them to should agree.
+  const KdTree truth_a(implied_a.truth), truth_b(implied_b.truth);
+  double disagreement = 0;
+  const Points& rest = model().template_vertices;
+  for (Eigen::Index v = 0; v < rest.rows(); ++v) {
+    const Eigen::Vector3d point = rest.row(v).transpose();
+    const int i = truth_a.nearest(point), j = truth_b.nearest(point);
+    disagreement += (implied_a.registered.row(i) - implied_b.registered.row(j)).norm();
+  }
+  disagreement /= rest.rows();
+  std::printf("mean distance between the template points matched to the same true point: %.2f mm\n",
+              1000 * disagreement);
+  EXPECT_LT(disagreement, 0.02);
+}
+
+// The symmetry check on a map with known truth: the template's own posed mesh (same
+// vertices, so the true map is the identity) with the arms' map swapped, and with the
+// whole map mirrored.
+TEST(SymmetryCheckTest, DetectsAndFixesSwappedArmsAndAMirroredBody) {
+  const OrientationTriples& triples = registrationTemplate().triples();
+  const TriangleMesh posed = posedMesh(model(), randomPlausibleBody(model(), 16));
+  const Points normals = vertexNormals(posed.vertices, posed.faces);
+  const int count = model().numVertices();
+  const auto fractionCorrect = [&](const Eigen::VectorXi& map) {
+    int correct = 0;
+    for (int v = 0; v < count; ++v) correct += map[v] == v;
+    return static_cast<double>(correct) / count;
+  };
+  const std::vector<std::string>& names = regionNames();
+  const int upper_left = static_cast<int>(std::find(names.begin(), names.end(), "upper left") - names.begin());
+  const int upper_right = static_cast<int>(std::find(names.begin(), names.end(), "upper right") - names.begin());
+
+  Eigen::VectorXi swapped_arms(count);
+  for (int v = 0; v < count; ++v) {
+    const int region = triples.vertex_regions[v];
+    swapped_arms[v] = region == upper_left || region == upper_right ? triples.mirror[v] : v;
+  }
+  const SymmetryReport arms = checkAndFixSymmetry(triples, posed.vertices, normals, swapped_arms);
+  std::printf("swapped arms: %s\n", arms.oneLine().c_str());
+  EXPECT_FALSE(arms.mirrored_whole_body);
+  EXPECT_THAT(arms.fixes, ::testing::Contains(::testing::HasSubstr("upper left and upper right swapped")));
+  EXPECT_GT(fractionCorrect(swapped_arms), 0.99);
+
+  Eigen::VectorXi mirrored(count);
+  for (int v = 0; v < count; ++v) mirrored[v] = triples.mirror[v];
+  const SymmetryReport whole = checkAndFixSymmetry(triples, posed.vertices, normals, mirrored);
+  std::printf("mirrored body: %s\n", whole.oneLine().c_str());
+  EXPECT_TRUE(whole.mirrored_whole_body);
+  EXPECT_LT(whole.whole_body_before, 0.1);
+  EXPECT_GT(whole.whole_body_after, 0.9);
+  EXPECT_GT(fractionCorrect(mirrored), 0.99);
+}
+
+// The spectral stage given the scan's hands and feet in the wrong order (left and right
+// swapped) still maps the template's left hand to the scan's left hand.
+TEST(SymmetryCheckTest, SpectralStageResolvesSwappedHandAndFootLabels) {
+  const SimulatedScan simulated = simulate(17, remeshedScan(17));
+  const PreparedScan prepared = preprocessScan(simulated.scan, registrationTemplate().mesh());
+  const ExtremityResult found = scanExtremities(prepared);
+  const RegistrationTemplate& shared = registrationTemplate();
+  const Extremities& ordered = shared.extremities();
+  const Points working_truth = [&] {
+    // The true body's vertex nearest each working vertex tells which side it is on.
+    Points truth(prepared.working.numVertices(), 3);
+    const KdTree tree(simulated.truth);
+    for (int w = 0; w < prepared.working.numVertices(); ++w) {
+      truth.row(w) = model().template_vertices.row(tree.nearest(prepared.working.vertices.row(w).transpose()));
+    }
+    return truth;
+  }();
+  for (bool swap : {false, true}) {
+    Extremities given = found.extremities;
+    if (swap) {
+      std::swap(given.hands[0], given.hands[1]);
+      std::swap(given.feet[0], given.feet[1]);
+    }
+    const SpectralCorrespondences map = spectralStage(shared, prepared, given);
+    // Template left hand (+x at rest) -> a scan vertex whose true rest position is at +x.
+    const KdTree mesh_to_working(prepared.working.vertices);
+    const auto restX = [&](int template_vertex) {
+      const int scan_vertex = map.template_to_scan[template_vertex];
+      return working_truth(mesh_to_working.nearest(prepared.mesh.vertices.row(scan_vertex).transpose()), 0);
+    };
+    std::printf("swap %d: %s\n", swap, map.oneLine().c_str());
+    EXPECT_GT(restX(ordered.hands[0]), 0.2);
+    EXPECT_LT(restX(ordered.hands[1]), -0.2);
+    EXPECT_GT(restX(ordered.feet[0]), 0.0);
+    EXPECT_LT(restX(ordered.feet[1]), 0.0);
+  }
 }
 
 }  // namespace

@@ -13,7 +13,8 @@
 // or replaced through RegistrationOptions: given landmarks replace steps 2-3 (the fit
 // starts from the similarity that best maps the landmark vertices onto their positions);
 // a given initial fit replaces steps 2-4's correspondence fit (the chamfer fit starts
-// there); Initialisation::Alignment skips steps 2-3 and lets the fitter align the rest
+// there); a weak spectral map (min_map_orientation) is raced against the alignment start;
+// Initialisation::Alignment skips steps 2-3 and lets the fitter align the rest
 // pose itself (initial_alignment.h); refine = false stops after step 4.
 //
 // Frames: every stage works on the preprocessed scan (metres, PreparedScan::scale times the
@@ -58,6 +59,10 @@ struct RegistrationOptions {
   int max_map_correspondences = 1500;
   // Step 4b: the chamfer fit (fitter.h defaults) from 4a's result.
   FitOptions chamfer_fit;
+  // A spectral map whose orientation score (symmetry_check.h) ends below this is weak
+  // (partial scans, holes): the chamfer fit is then also run from the fitter's own initial
+  // alignment, and the fit with the lower final cost is kept (the report says which).
+  double min_map_orientation = 0.75;
   // Step 5.
   bool refine = true;
   int subdivision_levels = 0;  // Loop subdivisions of the fitted mesh before refinement (0-2)
@@ -113,6 +118,8 @@ struct RegistrationResult {
   std::optional<ExtremityResult> scan_extremities;
   std::optional<SpectralCorrespondences> spectral;
   std::optional<FitResult> correspondence_fit;
+  std::optional<FitResult> alignment_fit;    // the chamfer fit from the alignment start, when it was tried
+  std::string chosen_start;                  // "spectral", "alignment", "landmarks" or "initial fit"
   FitResult fit;                             // the final model fit (chamfer)
   std::optional<NonrigidResult> refinement;  // absent with refine = false
   BodyParameters parameters;                 // of the fit, metres

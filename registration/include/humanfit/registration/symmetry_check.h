@@ -15,8 +15,10 @@
 //
 // Regions of the rest template: centre (|x| < 3 cm), and upper/lower (above/below the root
 // joint) left (+x) / right (-x). Fixes, in order:
-//   1. whole body score < 0.5: the map is composed with the template's mirror map
-//      (pi'(v) = pi(mirror(v))), which turns a mirrored map into a correct one;
+//   1. centre score < 0.5: the midline maps onto itself under the reflection, so a
+//      mirrored midline means a mirrored body (swapped limbs leave it intact); the map is
+//      composed with the template's mirror map (pi'(v) = pi(mirror(v))), which turns a
+//      mirrored map into a correct one;
 //   2. a mirror pair of regions (upper-left and upper-right, lower-left and lower-right)
 //      both below `reliable_score`: the pair is swapped the same way, and kept if both
 //      then score at least reliable_score;
