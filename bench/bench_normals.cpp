@@ -16,12 +16,8 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <string>
-
-#include <unistd.h>
 
 #include "../tests/fitting/synthetic_surfaces.h"
 #include "bench_support.h"
@@ -113,16 +109,13 @@ print(best[0], best[1])
 )";
 
 // Open3D's wall and CPU seconds on the cloud with num_threads OpenMP threads; false if
-// python3 or open3d is unavailable.
-bool timeOpen3d(const std::string& cloud_file, const std::string& script_file, int num_threads, double& wall,
-                double& cpu) {
-  const std::string command = "OMP_NUM_THREADS=" + std::to_string(num_threads) + " /usr/bin/python3 " + script_file +
-                              " " + cloud_file + " 2>/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return false;
-  const int parsed = std::fscanf(pipe, "%lf %lf", &wall, &cpu);
-  const int status = pclose(pipe);
-  return parsed == 2 && status == 0;
+// the script failed.
+bool timeOpen3d(const std::string& cloud_file, int num_threads, double& wall, double& cpu) {
+  std::string output;
+  if (!bench::runPython(kOpen3dScript, cloud_file, output, "OMP_NUM_THREADS=" + std::to_string(num_threads))) {
+    return false;
+  }
+  return std::sscanf(output.c_str(), "%lf %lf", &wall, &cpu) == 2;
 }
 
 // Our PCA (k = 16) on the cloud: best wall time of 2 runs and its CPU seconds.
@@ -139,21 +132,24 @@ void timeOurPca(int num_threads, double& wall, double& cpu) {
 }
 
 void compareWithOpen3d() {
-  const std::string stem = "/tmp/humanfit_bench_normals_" + std::to_string(getpid());
-  const std::string cloud_file = stem + ".f64", script_file = stem + ".py";
+  if (!bench::pythonCanImport("open3d")) {
+    std::printf("Open3D comparison skipped: %s cannot import open3d (apt-get install python3-open3d)\n",
+                bench::kPython);
+    std::fflush(stdout);
+    return;
+  }
+  const std::string cloud_file = bench::temporaryStem("bench_normals") + ".f64";
   {
     const Points& points = millionPointSphere().points;  // row-major: x y z per point
     std::ofstream cloud(cloud_file, std::ios::binary);
     cloud.write(reinterpret_cast<const char*>(points.data()), static_cast<std::streamsize>(points.size() * sizeof(double)));
-    std::ofstream script(script_file);
-    script << kOpen3dScript;
   }
   std::printf("Open3D comparison, 1M points, k = 16 (wall s / cpu s; ratio = Open3D wall / ours):\n");
   for (int num_threads : {1, 2}) {
     double open3d_wall = 0.0, open3d_cpu = 0.0;
-    if (!timeOpen3d(cloud_file, script_file, num_threads, open3d_wall, open3d_cpu)) {
-      std::printf("  Open3D unavailable (/usr/bin/python3 cannot import open3d); skipped\n");
-      break;
+    if (!timeOpen3d(cloud_file, num_threads, open3d_wall, open3d_cpu)) {
+      std::printf("  %d thread(s): the Open3D script failed (its error is above); skipped\n", num_threads);
+      continue;
     }
     double our_wall = 0.0, our_cpu = 0.0;
     timeOurPca(num_threads, our_wall, our_cpu);
@@ -162,26 +158,14 @@ void compareWithOpen3d() {
   }
   std::fflush(stdout);
   std::remove(cloud_file.c_str());
-  std::remove(script_file.c_str());
-}
-
-bool takeFlag(int& argc, char** argv, const char* flag) {
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], flag) == 0) {
-      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
-      --argc;
-      return true;
-    }
-  }
-  return false;
 }
 
 }  // namespace
 }  // namespace humanfit
 
 int main(int argc, char** argv) {
-  const bool skip_accuracy = humanfit::takeFlag(argc, argv, "--skip-accuracy");
-  const bool skip_open3d = humanfit::takeFlag(argc, argv, "--skip-open3d");
+  const bool skip_accuracy = humanfit::bench::takeFlag(argc, argv, "--skip-accuracy");
+  const bool skip_open3d = humanfit::bench::takeFlag(argc, argv, "--skip-open3d");
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   if (!skip_accuracy) humanfit::printAccuracyTable();

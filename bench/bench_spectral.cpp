@@ -4,18 +4,35 @@
 // body; the point-cloud Laplacian (build, and eigenpairs on a cloud of the template's size
 // and of 100k points) and heat-method geodesics (prefactorisation and one query) on the
 // 100k-vertex torus and a 100k-point cloud. Counters: cpu_s is the process CPU time of the
-// timed region (all threads). Run by hand: ./bench_spectral [--benchmark_filter=...]
-// (scipy is not compared here: python3-scipy is not installed on the build machines.)
+// timed region (all threads). Run by hand: ./bench_spectral [--skip-scipy] [--benchmark_filter=...]
+//
+// scipy comparison (optional, bench-only): when /usr/bin/python3 can import scipy (Debian
+// 12: `apt-get install python3-scipy`, not a project dependency), each mesh eigenpair case
+// (tori and template) also writes its L and M (CSC arrays, .npz) to a temporary file and
+// times scipy.sparse.linalg.eigsh(L, k, M, sigma, which='LM', ncv, tol) in the same run,
+// with our solver's sigma (EigenpairSummary::shift), k, subspace size and tolerance; the
+// timed region is the eigsh call, which includes its SuperLU factorisation of L - sigma M
+// as ours includes its LDLT. Counters scipy_s, scipy_cpu_s, ratio = scipy wall / our wall
+// (> 1: ours is faster) and eig_rel = max_i |ours_i - scipy_i| / max(|scipy_i|, 1e-6 scipy_k)
+// (the floor keeps the zero eigenvalue from dividing by round-off); a summary table follows
+// the benchmark output. Without scipy the program says so once and times ours only.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <memory>
 #include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/npz.h"
 #include "humanfit/spectral/eigenpairs.h"
 #include "humanfit/spectral/heat_geodesics.h"
 #include "humanfit/spectral/map_conversion.h"
@@ -88,32 +105,181 @@ PointCloud bodyCloud(int count) {
   return cloud;
 }
 
-void eigenpairs(benchmark::State& state, const SparseMatrix& laplacian, const SparseMatrix& mass) {
-  EigenpairOptions options;
-  options.count = static_cast<int>(state.range(0));
-  const double cpu_start = bench::processCpuSeconds();
-  for (auto _ : state) {
-    const Eigenbasis basis = laplacianEigenpairs(laplacian, mass, options);
-    benchmark::DoNotOptimize(basis.eigenvalues.data());
-  }
-  state.counters["cpu_s"] = (bench::processCpuSeconds() - cpu_start) / state.iterations();
-  state.counters["vertices"] = static_cast<double>(laplacian.rows());
+// --- scipy comparison --------------------------------------------------------------------
+
+bool scipy_enabled = false;  // set by main: not --skip-scipy and /usr/bin/python3 imports scipy
+
+// Reads L and M (CSC arrays) and the solver settings from the .npz in argv[1], times eigsh
+// (factorisation included) and prints "<wall s> <cpu s>" and then the k eigenvalues, ascending.
+const char* const kScipyScript = R"(import sys, time, numpy, scipy.sparse, scipy.sparse.linalg
+data = numpy.load(sys.argv[1])
+n = int(data['n'])
+def csc(name):
+    return scipy.sparse.csc_matrix((data[name + '_data'], data[name + '_indices'], data[name + '_indptr']), shape=(n, n))
+L, M = csc('L'), csc('M')
+wall, cpu = time.perf_counter(), time.process_time()
+values, vectors = scipy.sparse.linalg.eigsh(L, k=int(data['k']), M=M, sigma=float(data['sigma']), which='LM',
+                                            ncv=int(data['ncv']), tol=float(data['tol']))
+wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+print(wall, cpu)
+print(' '.join(repr(float(v)) for v in numpy.sort(values)))
+)";
+
+NpyArray scalarArray(NpyArray::Type type, double value) {
+  NpyArray array;
+  array.type = type;
+  array.numbers = {value};
+  return array;
 }
 
-void eigenpairs(benchmark::State& state, const TriangleMesh& mesh) {
-  eigenpairs(state, cotangentLaplacian(mesh), massMatrix(mesh));
+// `matrix` as the three CSC arrays <name>_data, <name>_indices, <name>_indptr of scipy.
+void addCscArrays(std::map<std::string, NpyArray>& arrays, const std::string& name, SparseMatrix matrix) {
+  matrix.makeCompressed();
+  const std::size_t nonzeros = static_cast<std::size_t>(matrix.nonZeros());
+  NpyArray& data = arrays[name + "_data"];
+  data.type = NpyArray::Type::Float64;
+  data.shape = {nonzeros};
+  data.numbers.assign(matrix.valuePtr(), matrix.valuePtr() + nonzeros);
+  NpyArray& indices = arrays[name + "_indices"];
+  indices.type = NpyArray::Type::Int32;
+  indices.shape = {nonzeros};
+  indices.numbers.assign(matrix.innerIndexPtr(), matrix.innerIndexPtr() + nonzeros);
+  NpyArray& indptr = arrays[name + "_indptr"];
+  indptr.type = NpyArray::Type::Int32;
+  indptr.shape = {static_cast<std::size_t>(matrix.outerSize()) + 1};
+  indptr.numbers.assign(matrix.outerIndexPtr(), matrix.outerIndexPtr() + matrix.outerSize() + 1);
+}
+
+struct ScipyResult {
+  bool ok = false;
+  double wall = 0, cpu = 0;
+  Eigen::VectorXd eigenvalues;
+};
+
+// scipy's eigsh on the same problem and settings as our laplacianEigenpairs call.
+ScipyResult timeScipy(const SparseMatrix& laplacian, const SparseMatrix& mass, const EigenpairOptions& options,
+                      double sigma) {
+  const int n = static_cast<int>(laplacian.rows()), k = options.count;
+  // Our solver's default Lanczos subspace (eigenpairs.cpp), as ARPACK's ncv.
+  const int subspace = std::min(std::max(std::max(2 * k + 1, k + 32), k + 2), n);
+  std::map<std::string, NpyArray> arrays;
+  addCscArrays(arrays, "L", laplacian);
+  addCscArrays(arrays, "M", mass);
+  arrays["n"] = scalarArray(NpyArray::Type::Int64, n);
+  arrays["k"] = scalarArray(NpyArray::Type::Int64, k);
+  arrays["ncv"] = scalarArray(NpyArray::Type::Int64, subspace);
+  arrays["sigma"] = scalarArray(NpyArray::Type::Float64, sigma);
+  arrays["tol"] = scalarArray(NpyArray::Type::Float64, options.tolerance);
+  const std::string file = bench::temporaryStem("bench_spectral") + ".npz";
+  writeNpz(file, arrays, /*compress=*/false);
+  ScipyResult result;
+  std::string output;
+  const bool ran = bench::runPython(kScipyScript, file, output);
+  std::remove(file.c_str());
+  if (!ran) return result;
+  std::istringstream lines(output);
+  std::vector<double> values;
+  lines >> result.wall >> result.cpu;
+  for (double value; lines >> value;) values.push_back(value);
+  if (!lines.eof() || static_cast<int>(values.size()) != k) return result;
+  result.eigenvalues = Eigen::Map<const Eigen::VectorXd>(values.data(), k);
+  result.ok = true;
+  return result;
+}
+
+// max_i |ours_i - scipy_i| / max(|scipy_i|, 1e-6 |scipy_k|), both ascending.
+double maxRelativeDifference(const Eigen::VectorXd& ours, const Eigen::VectorXd& scipy) {
+  const double floor = 1e-6 * std::abs(scipy[scipy.size() - 1]);
+  double worst = 0;
+  for (int i = 0; i < ours.size(); ++i) {
+    worst = std::max(worst, std::abs(ours[i] - scipy[i]) / std::max(std::abs(scipy[i]), floor));
+  }
+  return worst;
+}
+
+struct ComparisonRow {
+  std::string name;
+  int k = 0;
+  double our_wall = 0, our_cpu = 0;
+  ScipyResult scipy;
+  double relative_difference = 0;
+};
+std::vector<ComparisonRow> comparison_rows;
+
+void printComparisonTable() {
+  if (comparison_rows.empty()) return;
+  std::printf("\nscipy.sparse.linalg.eigsh comparison (wall s / cpu s; ratio = scipy wall / our wall, > 1: ours "
+              "faster; eig_rel = max relative eigenvalue difference)\n");
+  std::printf("%-16s %4s | %17s | %17s | %6s %6s | %8s\n", "case", "k", "ours wall / cpu", "scipy wall / cpu",
+              "ratio", "cpu r.", "eig_rel");
+  for (const ComparisonRow& row : comparison_rows) {
+    if (!row.scipy.ok) {
+      std::printf("%-16s %4d | %7.3f / %7.3f | the scipy script failed (its error is above)\n", row.name.c_str(),
+                  row.k, row.our_wall, row.our_cpu);
+      continue;
+    }
+    std::printf("%-16s %4d | %7.3f / %7.3f | %7.3f / %7.3f | %6.2f %6.2f | %8.1e\n", row.name.c_str(), row.k,
+                row.our_wall, row.our_cpu, row.scipy.wall, row.scipy.cpu, row.scipy.wall / row.our_wall,
+                row.scipy.cpu / row.our_cpu, row.relative_difference);
+  }
+  std::fflush(stdout);
+}
+
+// --- eigenpair benchmarks ---------------------------------------------------------------
+
+// Times our eigenpairs; with a non-empty `scipy_case` name (and scipy available) also
+// scipy's eigsh on the same L, M and settings, outside our timed region.
+void eigenpairs(benchmark::State& state, const SparseMatrix& laplacian, const SparseMatrix& mass,
+                const std::string& scipy_case = "") {
+  EigenpairOptions options;
+  options.count = static_cast<int>(state.range(0));
+  Eigenbasis basis;
+  double wall = 0;
+  const double cpu_start = bench::processCpuSeconds();
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    basis = laplacianEigenpairs(laplacian, mass, options);
+    benchmark::DoNotOptimize(basis.eigenvalues.data());
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  const double cpu = (bench::processCpuSeconds() - cpu_start) / state.iterations();
+  wall /= state.iterations();
+  state.counters["cpu_s"] = cpu;
+  state.counters["vertices"] = static_cast<double>(laplacian.rows());
+  if (scipy_case.empty() || !scipy_enabled) return;
+  ComparisonRow row;
+  row.name = scipy_case;
+  row.k = options.count;
+  row.our_wall = wall;
+  row.our_cpu = cpu;
+  row.scipy = timeScipy(laplacian, mass, options, basis.summary.shift);
+  if (row.scipy.ok) {
+    row.relative_difference = maxRelativeDifference(basis.eigenvalues, row.scipy.eigenvalues);
+    state.counters["scipy_s"] = row.scipy.wall;
+    state.counters["scipy_cpu_s"] = row.scipy.cpu;
+    state.counters["ratio"] = row.scipy.wall / wall;
+    state.counters["eig_rel"] = row.relative_difference;
+  }
+  comparison_rows.push_back(row);
+}
+
+void eigenpairs(benchmark::State& state, const TriangleMesh& mesh, const std::string& scipy_case) {
+  eigenpairs(state, cotangentLaplacian(mesh), massMatrix(mesh), scipy_case);
 }
 
 void BM_EigenpairsTorus(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
-  eigenpairs(state, torus(2 * n, n / 2 + n / 4));  // 1.5 n^2 vertices
+  const TriangleMesh mesh = torus(2 * n, n / 2 + n / 4);  // 1.5 n^2 vertices
+  eigenpairs(state, mesh, "torus " + std::to_string((mesh.numVertices() + 500) / 1000) + "k");
 }
 BENCHMARK(BM_EigenpairsTorus)
     ->ArgsProduct({{100, 200}, {68, 141, 258}})  // ~7k, 30k, 100k vertices
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
-void BM_EigenpairsTemplate(benchmark::State& state) { eigenpairs(state, templateMesh(bench::defaultModel())); }
+void BM_EigenpairsTemplate(benchmark::State& state) {
+  eigenpairs(state, templateMesh(bench::defaultModel()), "template");
+}
 BENCHMARK(BM_EigenpairsTemplate)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_ZoomOutTemplateToPosed(benchmark::State& state) {
@@ -193,4 +359,20 @@ BENCHMARK(BM_HeatGeodesics)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMil
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const bool skip_scipy = bench::takeFlag(argc, argv, "--skip-scipy");
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  if (!skip_scipy) {
+    scipy_enabled = bench::pythonCanImport("scipy.sparse.linalg");
+    if (!scipy_enabled) {
+      std::printf("scipy comparison skipped: %s cannot import scipy (apt-get install python3-scipy); our timings "
+                  "only\n", bench::kPython);
+      std::fflush(stdout);
+    }
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  printComparisonTable();
+  benchmark::Shutdown();
+  return 0;
+}
