@@ -15,6 +15,7 @@
 #include "humanfit/fitting/fit_correspondences.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "humanfit/registration/loop_subdivision.h"
 #include "humanfit/registration/registration.h"
 #include "humanfit/registration/symmetry_check.h"
 
@@ -89,6 +90,40 @@ TEST(RegistrationTest, PointCloudScanRegistersUnderEightMillimetres) {
   std::printf("%sregistered %.2f mm (fitted %.2f mm)\n", result.summary().c_str(), 1000 * registered,
               1000 * meanVertexError(result.fitted, simulated.truth));
   EXPECT_LT(registered, 0.008);
+}
+
+TEST(RegistrationTest, GivenLandmarksReplaceTheSpectralStage) {
+  const SimulatedScan simulated = simulate(18, remeshedScan(18));
+  RegistrationOptions options;
+  const Extremities& ordered = registrationTemplate().extremities();
+  for (int vertex : {ordered.head, ordered.hands[0], ordered.hands[1], ordered.feet[0], ordered.feet[1], 0, 5000, 9000}) {
+    options.landmarks[vertex] = simulated.truth.row(vertex).transpose();
+  }
+  const RegistrationResult result = registerScan(registrationTemplate(), simulated.scan, options);
+  const double registered = meanVertexError(result.registered, simulated.truth);
+  std::printf("%sregistered %.2f mm\n", result.summary().c_str(), 1000 * registered);
+  EXPECT_FALSE(result.spectral.has_value());
+  EXPECT_EQ(result.chosen_start, "landmarks");
+  EXPECT_LT(registered, 0.005);
+}
+
+TEST(RegistrationTest, SubdividedRefinementFollowsTheScanCloserThanTheTemplateCan) {
+  VirtualScanOptions options = remeshedScan(19);
+  options.remesh_vertices = 20000;
+  options.noise_mm = 0.5;
+  const SimulatedScan simulated = simulate(19, options, false);
+  // Both start from the true body: this is about the refinement, not the fit.
+  RegistrationOptions coarse;
+  coarse.refinement.rounds = 4;
+  coarse.initial_fit = simulated.source.parameters;
+  RegistrationOptions fine = coarse;
+  fine.subdivision_levels = 1;
+  const RegistrationResult without = registerScan(registrationTemplate(), simulated.scan, coarse);
+  const RegistrationResult with = registerScan(registrationTemplate(), simulated.scan, fine);
+  std::printf("scan to registered: %.3f mm on the template, %.3f mm subdivided\n",
+              1000 * without.registered_distances.mean, 1000 * with.registered_distances.mean);
+  EXPECT_EQ(with.registered.numVertices(), loopSubdivide(registrationTemplate().mesh()).numVertices());
+  EXPECT_LT(with.registered_distances.mean, without.registered_distances.mean);
 }
 
 // "Seen" true vertices: within 1 cm of a scan point (the depth views miss the sides they
