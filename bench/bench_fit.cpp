@@ -6,7 +6,9 @@
 // Each run is one fit ("Time" is its wall time). Counters (seconds, wall time of the last
 // run): alignment_s, one <stage>_s per stage of FitOptions, and cpu_s, the CPU seconds of
 // the whole process per run (all threads; on a shared machine it tells work from waiting);
-// vertex_error_mm, the mean distance between fitted and true vertices.
+// vertex_error_mm and joint_error_mm, the mean distances between fitted and true vertices
+// and joints. The last stage fits at most 10000 of the scan's points (FitOptions), so the
+// 200k-point run mostly times the closest-point queries of the alignment and the residuals.
 #include <benchmark/benchmark.h>
 
 
@@ -32,7 +34,7 @@ void benchmarkFit(benchmark::State& state) {
   FitOptions options;
   options.num_threads = 2;
   const Fitter fitter(model, options);
-  const Points expected = posedMesh(model, truth).vertices;
+  const BodyState<double> expected = evaluateBody(model, truth);
 
   FitResult fit;
   double cpu_seconds = 0.0;
@@ -45,7 +47,9 @@ void benchmarkFit(benchmark::State& state) {
   state.counters["alignment_s"] = fit.alignment_seconds;
   for (const FitStageReport& stage : fit.stages) state.counters[stage.name + "_s"] = stage.seconds;
   state.counters["cpu_s"] = cpu_seconds / static_cast<double>(state.iterations());
-  state.counters["vertex_error_mm"] = 1000.0 * (fit.mesh.vertices - expected).rowwise().norm().mean();
+  state.counters["vertex_error_mm"] = 1000.0 * (fit.mesh.vertices - expected.vertices).rowwise().norm().mean();
+  state.counters["joint_error_mm"] =
+      1000.0 * (evaluateBody(model, fit.parameters).posed_joints - expected.posed_joints).rowwise().norm().mean();
 }
 
 BENCHMARK(benchmarkFit)->Arg(50000)->Arg(200000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();

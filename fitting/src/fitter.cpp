@@ -323,11 +323,11 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
       iterations_left -= std::max(1, solver_options.max_num_iterations);
       ++rounds_done;
       if (progress) progress(progress_prefix + stage.name, static_cast<double>(rounds_done) / total_rounds);
-      // Converged before the budget with these correspondences: the next round would
-      // only repeat them unless the body moved; stop the stage once nothing changes.
+      // Converged before the budget with these correspondences and hardly better than
+      // the last ones: the next rounds would only repeat them; stop the stage.
       if (round_index >= annealing_rounds && iterations < solver_options.max_num_iterations &&
           summary.initial_cost - summary.final_cost <=
-                                                                1e-6 * std::max(summary.initial_cost, 1e-12)) {
+              1e-6 * std::max(summary.initial_cost, 1e-12)) {
         break;
       }
     }
