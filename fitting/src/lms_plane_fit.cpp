@@ -52,6 +52,25 @@ bool leastMedianPlane(const Eigen::Ref<const LocalPoints>& local, const std::vec
   return found;
 }
 
+// The starting noise scale of a region from the distances of the candidates to its LMS
+// plane: the 30% quantile of |r| over Phi^-1(0.65) = 0.3853, consistent for Gaussian noise
+// while the region holds at least 30% of the candidates (a face at a cube corner holds a
+// third). The LMS scale (the median) is inflated when the region holds about half.
+double lowQuantileScale(const Eigen::Ref<const LocalPoints>& local, const std::vector<int>& candidates,
+                        const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+  std::vector<double> distances(candidates.size());
+  for (std::size_t c = 0; c < candidates.size(); ++c) distances[c] = distanceToPlane(local, candidates[c], point, normal);
+  const std::size_t index = static_cast<std::size_t>(0.3 * (distances.size() - 1));
+  std::nth_element(distances.begin(), distances.begin() + index, distances.end());
+  return distances[index] / 0.3853;
+}
+
+// E[Z^2 | |Z| <= t] for a standard normal Z: 1 - 2 t phi(t) / (2 Phi(t) - 1).
+double truncatedVarianceFactor(double t) {
+  const double density = std::exp(-0.5 * t * t) / std::sqrt(2.0 * M_PI);
+  return std::max(1e-3, 1.0 - 2.0 * t * density / std::erf(t / std::sqrt(2.0)));
+}
+
 // 1.4826 MAD of the distances to a plane.
 double medianAbsoluteDeviationScaleOfPlane(const Eigen::Ref<const LocalPoints>& local, const PlaneFit& plane) {
   return medianAbsoluteDeviationScale((local.rowwise() - plane.centroid.transpose()) * plane.normal);
@@ -79,18 +98,21 @@ LmsPlaneFit fitLmsPlane(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dyna
   std::iota(remaining.begin(), remaining.end(), 0);
   std::vector<Region> regions;
   while (static_cast<int>(regions.size()) < options.max_regions && static_cast<int>(remaining.size()) >= minimum_region) {
-    Eigen::Vector3d point, normal;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
     double median = 0.0;
     if (!leastMedianPlane(local, remaining, options.num_samples, random, point, normal, median)) break;
-    const int m = static_cast<int>(remaining.size());
     Region region;
-    region.sigma = options.noise_scale > 0.0
-                       ? options.noise_scale
-                       : std::max(options.noise_floor, 1.4826 * (1.0 + 5.0 / std::max(1, m - 3)) * std::sqrt(median));
-    const double threshold = options.inlier_threshold * region.sigma;
+    region.sigma = options.noise_scale > 0.0 ? options.noise_scale
+                                             : std::max(options.noise_floor, lowQuantileScale(local, remaining, point, normal));
     // Forward search, grown in batches: every remaining point within the threshold of the
     // current fit joins, the region is refitted, until the membership no longer changes.
+    // The LMS scale is the median residual of the whole neighbourhood, inflated (about 2x
+    // at 0.5% noise on the cube) when the region holds little more than half of it; so
+    // after each refit the scale is re-estimated from the region's own residuals (the
+    // reweighted least-squares scale of Rousseeuw and Leroy 1987, section 5.1, corrected for
+    // the truncation at inlier_threshold sigma), which keeps a plane from growing across a crease.
     for (int step = 0; step < 10; ++step) {
+      const double threshold = options.inlier_threshold * region.sigma;
       std::vector<int> members;
       for (int j : remaining) {
         if (distanceToPlane(local, j, point, normal) <= threshold) members.push_back(j);
@@ -100,6 +122,13 @@ LmsPlaneFit fitLmsPlane(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dyna
       region.plane = fitMembers(local, weights, members);
       point = region.plane.centroid;
       normal = region.plane.normal;
+      if (options.noise_scale == 0.0 && members.size() > 3) {
+        double squares = 0.0;
+        for (int j : members) squares += std::pow(distanceToPlane(local, j, point, normal), 2);
+        region.sigma = std::max(options.noise_floor,
+                                std::sqrt(squares / (static_cast<double>(members.size() - 3) *
+                                                     truncatedVarianceFactor(options.inlier_threshold))));
+      }
     }
     if (static_cast<int>(region.members.size()) < minimum_region) break;
     std::vector<int> rest;

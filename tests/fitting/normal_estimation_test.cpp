@@ -255,9 +255,10 @@ TEST(NormalEstimationTest, LmsKeepsPointsNearCubeEdgesOnTheirOwnSide) {
               << ", robust " << edgeFailureFraction(cube, robust) << ", LMS " << lms_failures
               << "; mean error PCA " << mean(angleErrorsDegrees(cube, pca)) << ", robust "
               << mean(angleErrorsDegrees(cube, robust)) << ", LMS " << mean(angleErrorsDegrees(cube, lms)) << " deg\n";
-    // The target (a third of PCA's) holds at 0.1% noise; at 0.5% noise (the noise
-    // is 16% of the point spacing) LMS gets under a half.
-    EXPECT_LE(lms_failures, pca_failures / (noise < 0.002 ? 3.0 : 2.0));
+    // The target: at most a third of PCA's. Measured: 0.047 vs 0.915 (0.1% noise)
+    // and 0.255 vs 0.913 (0.5%: the noise is 16% of the point spacing); 0.058 and 0.403
+    // with the median (LMS) scale that let a region grow across the edge.
+    EXPECT_LE(lms_failures, pca_failures / 3.0);
   }
 }
 
@@ -267,6 +268,8 @@ TEST(NormalEstimationTest, LmsOnACleanSmoothSurfaceIsUnderOneDegree) {
   SyntheticScan sphere = testing::sampleSphere(4000);
   testing::addNoise(sphere, 0.001);
   const double lms = meanError(sphere, NormalMethod::Lms, 30);
+  // Measured 0.70 degrees (0.51 with the median scale: the regions' scale is now the noise,
+  // and the curvature over the neighbourhood, 7 sigma here, trims a region to its middle).
   std::cout << "sphere, noise 0.1%, k=30: LMS " << lms << " deg\n";
   EXPECT_LT(lms, 1.0);
 }

@@ -23,8 +23,11 @@ struct LmsPlaneOptions {
   // Forward search: a point joins the region while its distance to the region's plane is
   // at most inlier_threshold * sigma_noise.
   double inlier_threshold = 2.5;
-  // sigma_noise in the local units; 0 uses the robust LMS scale of each region
-  // (Rousseeuw and Leroy 1987: 1.4826 (1 + 5 / (n - 3)) sqrt(median r^2)).
+  // sigma_noise in the local units; 0 estimates it per region: first the 30% quantile of
+  // the distances to the LMS plane over 0.3853 (the LMS median scale of Rousseeuw and Leroy
+  // 1987 is about twice the noise near a crease, where a side holds only half of the
+  // points), then, after each refit of the forward search, the region's own RMS distance
+  // corrected for the truncation at inlier_threshold (Rousseeuw and Leroy 1987, 5.1).
   double noise_scale = 0.0;
   // Lower bound of the estimated sigma_noise (exact data).
   double noise_floor = 1e-12;
