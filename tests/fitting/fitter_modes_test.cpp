@@ -112,7 +112,9 @@ TEST(FitterModesTest, ASinglePartialViewFitsTheSeenSideWithinTwoCentimetres) {
 TEST(FitterModesTest, LandmarksRescueAFitStartedFacingSideways) {
   const BodyModel& model = defaultModel();
   const BodyParameters truth = randomPlausibleBody(model, 33);
-  const VirtualScan scan = virtualScanOfBody(model, truth, scanOptions(ScanMode::SurfaceSamples, 33));
+  VirtualScanOptions options = scanOptions(ScanMode::SurfaceSamples, 33);
+  options.num_points = 2500;  // two fits in this test
+  const VirtualScan scan = virtualScanOfBody(model, truth, options);
   // A poor start: the rest pose turned 90 degrees away from the body's heading, 10 cm off.
   BodyParameters start = BodyParameters::restPose(model);
   start.pose[1] = truth.pose[1] + M_PI / 2.0;
