@@ -8,7 +8,8 @@
 //     + w_m2s mean_j rho_m2s(d(model_j, scan)^2)      model vertex -> nearest scan point
 //     + w_lm  mean_l rho_lm(|v_l - landmark_l|^2)     model vertex -> 3D landmark
 //     + w_shape |b|^2                                 per-component Gaussian (betas ~ N(0, I))
-//     + w_pose (p - mu)^T Sigma^-1 (p - mu)           defaultPosePrior (root excluded)
+//     + sum_k w_k |L_k (p - mu)|^2                    defaultPosePrior (root excluded), per
+//                                                     joint: w_pose, or w_stiff for fingers
 //     + w_limits |outside(p)|^2                       defaultJointLimits, soft
 // Distances are point-to-plane (model face normal for scan-to-model, scan normal for
 // model-to-scan when the scan has normals) or point-to-point. Pairs whose normals (when the
@@ -17,7 +18,8 @@
 //
 // Stages (each a Ceres solve, restarted with fresh correspondences every
 // refresh_every iterations): rigid (global rotation, translation, scale if fit_scale),
-// pose (+ every joint), pose+shape (+ betas). Without initial parameters the fit starts
+// pose (+ every joint), pose+shape (+ betas); each stage scales the prior weights
+// (annealed from stiff to weak) and may use a subset of the scan points. Without initial parameters the fit starts
 // from the model's rest pose after an initial alignment (initial_alignment.h) whose
 // front/back ambiguity is settled by two short trial fits (alignment_trial_points).
 //
