@@ -19,9 +19,10 @@
 // Stages (each a Ceres solve, restarted with fresh correspondences every
 // refresh_every iterations): rigid (global rotation, translation, scale if fit_scale),
 // pose (+ every joint), pose+shape (+ betas); each stage scales the prior weights
-// (annealed from stiff to weak) and may use a subset of the scan points. Without initial parameters the fit starts
-// from the model's rest pose after an initial alignment (initial_alignment.h) whose
-// front/back ambiguity is settled by two short trial fits (alignment_trial_points).
+// (annealed from stiff to weak) and may use a subset of the scan points. Without initial
+// parameters the fit starts from the model's rest pose after an initial alignment
+// (initial_alignment.h) whose front/back ambiguity is settled by two short trial fits
+// (alignment_trial_points).
 //
 // Pose blend shapes are not used (the analytic Jacobians leave them out): the fitted mesh
 // is the model evaluated without them.
