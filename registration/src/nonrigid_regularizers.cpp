@@ -5,10 +5,9 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
-#include <exception>
 #include <functional>
-#include <mutex>
-#include <thread>
+
+#include "humanfit/core/parallel_for.h"
 
 namespace humanfit::nonrigid {
 
@@ -57,31 +56,7 @@ MeshGraph buildMeshGraph(const TriangleMesh& mesh) {
 }
 
 void runParallel(int num_threads, int count, const std::function<void(int, int)>& body) {
-  if (count <= 0) return;
-  const int threads_used = std::max(1, std::min(num_threads, count / 256));
-  if (threads_used == 1) {
-    body(0, count);
-    return;
-  }
-  std::exception_ptr first_error;
-  std::mutex mutex;
-  auto run = [&](int begin, int end) {
-    try {
-      body(begin, end);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!first_error) first_error = std::current_exception();
-    }
-  };
-  const int chunk = (count + threads_used - 1) / threads_used;
-  std::vector<std::thread> threads;
-  for (int t = 1; t < threads_used; ++t) {
-    const int begin = std::min(count, t * chunk), end = std::min(count, begin + chunk);
-    if (begin < end) threads.emplace_back(run, begin, end);
-  }
-  run(0, std::min(count, chunk));
-  for (std::thread& thread : threads) thread.join();
-  if (first_error) std::rethrow_exception(first_error);
+  parallelFor(count, 256, body, num_threads);
 }
 
 void fitRotations(const MeshGraph& graph, const Points& x, std::vector<Eigen::Matrix3d>& rotations, int num_threads) {

@@ -41,8 +41,7 @@ struct MeshGraph {
 // Builds the graph of `mesh` (faces with valid indices), rest shape = its vertices.
 MeshGraph buildMeshGraph(const TriangleMesh& mesh);
 
-// Runs body(begin, end) over [0, count) on up to num_threads threads (the calling one
-// included); rethrows the first exception after joining.
+// parallelFor (core/parallel_for.h) on up to num_threads threads, chunks of >= 256.
 void runParallel(int num_threads, int count, const std::function<void(int, int)>& body);
 
 // ARAP local step: the rotation of every vertex for positions x (#V by 3).

@@ -58,7 +58,11 @@ std::string initialisationName(Initialisation initialisation) {
 
 FitOptions RegistrationOptions::defaultCorrespondenceFit() {
   FitOptions options;
-  options.stages = {{"rigid", false, false, 8, 4}, {"pose", true, false, 20, 5}, {"pose+shape", true, true, 15, 5}};
+  // The map's correspondences carry this fit; 3000 scan points are plenty for the chamfer
+  // terms' supporting role (the chamfer fit that follows uses more).
+  options.stages = {{"rigid", false, false, 8, 4, 1.0, 1.0, 3000},
+                    {"pose", true, false, 20, 5, 1.0, 1.0, 3000},
+                    {"pose+shape", true, true, 15, 5, 1.0, 1.0, 3000}};
   options.landmarks = {1.0, "cauchy", 0.03, false};
   options.scan_to_model.weight = 0.3;
   options.model_to_scan.weight = 0.03;

@@ -11,14 +11,16 @@
 namespace humanfit {
 
 // Calls body(begin, end) on contiguous chunks covering [0, count), one chunk per thread,
-// on up to std::thread::hardware_concurrency() threads. Ranges shorter than
+// on up to std::thread::hardware_concurrency() threads (and at most max_threads when it is
+// positive). Ranges shorter than
 // 2 * min_chunk run on the calling thread. body must be safe to call concurrently on
 // disjoint ranges. The first exception thrown by any chunk is rethrown here after all
 // threads have joined.
 template <typename Body>
-void parallelFor(int count, int min_chunk, const Body& body) {
+void parallelFor(int count, int min_chunk, const Body& body, int max_threads = 0) {
   if (count <= 0) return;
-  const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (max_threads > 0) hardware = std::min(hardware, max_threads);
   const int num_threads = std::min(hardware, std::max(1, count / std::max(1, min_chunk)));
   if (num_threads <= 1) {
     body(0, count);

@@ -22,7 +22,9 @@
 namespace humanfit {
 
 struct SpectralInitialisationOptions {
-  // Basis sizes: descriptors from 50 eigenpairs, k0 = 20, ZoomOut to k1 = 60 in steps of 4.
+  // Basis sizes: descriptors from 50 eigenpairs, k0 = 20, ZoomOut to k1 = 50 in steps of 5
+  // (the map only starts the model fit: on a 100k-point cloud, 20 -> 60 in steps of 4
+  // cost 8 s more and gave the same fit).
   MatchOptions match = defaultMatchOptions();
   // A region whose orientation score stays below this is not used (symmetry_check.h).
   double reliable_score = 0.6;
@@ -31,8 +33,8 @@ struct SpectralInitialisationOptions {
     MatchOptions options;
     options.descriptor_basis_size = 50;
     options.initial_size = 20;
-    options.final_size = 60;
-    options.zoomout_step = 4;
+    options.final_size = 50;
+    options.zoomout_step = 5;
     return options;
   }
 };
