@@ -12,10 +12,13 @@ using nlohmann::json;
 const char* const kConfigHelp =
     "--config FILE.json overrides FitOptions fields (fitting/include/humanfit/fitting/fitter.h) by name; "
     "keys: num_shape, fit_scale, distance_scale, model_to_scan_max_vertices, normal_threshold_degrees, "
-    "shape_prior_weight, pose_prior_weight, joint_limits_weight, partial, outliers, "
-    "outliers_model_to_scan_factor, alignment_rotations, alignment_iterations, alignment_points, num_threads; "
+    "shape_prior_weight, pose_prior_weight, joint_limits_weight, stiff_joint_prior_weight, stiff_joint_prefixes (a list "
+    "of joint-name prefixes), partial, outliers, outliers_model_to_scan_factor, outliers_cutoff_factor, "
+    "outliers_min_cutoff, alignment_rotations, alignment_iterations, alignment_points, alignment_trial_points, "
+    "num_threads; "
     "scan_to_model, model_to_scan, landmarks: objects with weight, loss, loss_sigma, point_to_plane; "
-    "stages: a list of objects with name, fit_pose, fit_shape, iterations, refresh_every. "
+    "stages: a list of objects with name, fit_pose, fit_shape, iterations, refresh_every, prior_scale, "
+    "final_prior_scale, max_points. "
     "An unknown key is an error.";
 
 json readJsonFile(const std::string& path) {
@@ -56,7 +59,14 @@ std::vector<FitStageOptions> readStages(const json& list, const std::string& whe
       else if (key == "fit_shape") readField(value, field, stage.fit_shape);
       else if (key == "iterations") readField(value, field, stage.iterations);
       else if (key == "refresh_every") readField(value, field, stage.refresh_every);
-      else throw Error(at + ": unknown key '" + key + "' (valid: name, fit_pose, fit_shape, iterations, refresh_every)");
+      else if (key == "prior_scale") readField(value, field, stage.prior_scale);
+      else if (key == "final_prior_scale") readField(value, field, stage.final_prior_scale);
+      else if (key == "max_points") readField(value, field, stage.max_points);
+      else {
+        throw Error(at + ": unknown key '" + key +
+                    "' (valid: name, fit_pose, fit_shape, iterations, refresh_every, prior_scale, final_prior_scale, "
+                    "max_points)");
+      }
     }
     stages.push_back(stage);
   }
@@ -77,6 +87,11 @@ void applyFitConfig(const json& config, const std::string& where, FitOptions& op
     else if (key == "shape_prior_weight") readField(value, at, options.shape_prior_weight);
     else if (key == "pose_prior_weight") readField(value, at, options.pose_prior_weight);
     else if (key == "joint_limits_weight") readField(value, at, options.joint_limits_weight);
+    else if (key == "stiff_joint_prior_weight") readField(value, at, options.stiff_joint_prior_weight);
+    else if (key == "stiff_joint_prefixes") readField(value, at, options.stiff_joint_prefixes);
+    else if (key == "outliers_cutoff_factor") readField(value, at, options.outliers_cutoff_factor);
+    else if (key == "outliers_min_cutoff") readField(value, at, options.outliers_min_cutoff);
+    else if (key == "alignment_trial_points") readField(value, at, options.alignment_trial_points);
     else if (key == "partial") readField(value, at, options.partial);
     else if (key == "outliers") readField(value, at, options.outliers);
     else if (key == "outliers_model_to_scan_factor") readField(value, at, options.outliers_model_to_scan_factor);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "humanfit/bodymodel/body_model.h"
 #include "humanfit/core/error.h"
@@ -27,6 +28,16 @@ void applyFitConfig(const nlohmann::json& config, const std::string& where, FitO
 // Reads value (a JSON value at `where`) into `field`, or throws naming `where` and the type.
 template <typename T>
 void readField(const nlohmann::json& value, const std::string& where, T& field) {
+  if constexpr (std::is_same<T, std::vector<std::string>>::value) {
+    if (!value.is_array()) throw humanfit::Error(where + ": expected a list of strings, got " + value.dump());
+    T list;
+    for (const nlohmann::json& item : value) {
+      if (!item.is_string()) throw humanfit::Error(where + ": expected a list of strings, got " + value.dump());
+      list.push_back(item.get<std::string>());
+    }
+    field = list;
+    return;
+  } else {
   const bool ok = std::is_same<T, bool>::value ? value.is_boolean()
                   : std::is_same<T, std::string>::value ? value.is_string()
                   : std::is_integral<T>::value ? value.is_number_integer()
@@ -39,6 +50,7 @@ void readField(const nlohmann::json& value, const std::string& where, T& field) 
     throw humanfit::Error(where + ": expected " + expected + ", got " + value.dump());
   }
   field = value.get<T>();
+  }
 }
 
 // FitOptions with the fields a --config file names replaced.
