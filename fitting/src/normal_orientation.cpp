@@ -74,7 +74,38 @@ std::vector<int> component(const std::vector<std::vector<int>>& adjacency, int s
   return members;
 }
 
-int orientByMinimumSpanningTree(const Points& points, Points& normals, int k, int& num_components) {
+// Majority consistency sweeps after the tree (iterated conditional modes on the graph):
+// point i flips when the neighbours whose sign disagrees with it outweigh those that agree,
+// an edge weighing |n_i . n_j| (1 - (|n_i . e| + |n_j . e|) / 2) like the tree's cost.
+// A single tree edge across a gap narrower than the spacing flips a whole patch; the
+// patch's border with its own sheet then has many disagreeing graph edges, so the sweeps
+// erode the wrong patch from there. Stops when a sweep flips nothing (at most 100 sweeps).
+int consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Points& points, Points& normals) {
+  const int n = static_cast<int>(points.rows());
+  int flips = 0;
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    int changes = 0;
+    for (int i = 0; i < n; ++i) {
+      double agree = 0.0, disagree = 0.0;
+      for (int j : adjacency[i]) {
+        const double cosine = normals.row(i).dot(normals.row(j));
+        const Eigen::RowVector3d edge = (points.row(j) - points.row(i)).normalized();
+        const double weight =
+            std::abs(cosine) * (1.0 - 0.5 * (std::abs(normals.row(i).dot(edge)) + std::abs(normals.row(j).dot(edge))));
+        (cosine < 0.0 ? disagree : agree) += weight;
+      }
+      if (disagree > agree) {
+        normals.row(i) *= -1.0;
+        ++changes;
+      }
+    }
+    flips += changes;
+    if (changes == 0) break;
+  }
+  return flips;
+}
+
+int orientByMinimumSpanningTree(const Points& points, Points& normals, int k, bool sweeps, int& num_components) {
   const int n = static_cast<int>(points.rows());
   const std::vector<std::vector<int>> adjacency = neighborGraph(points, k);
   std::vector<int> component_of(n, -1);
@@ -112,6 +143,7 @@ int orientByMinimumSpanningTree(const Points& points, Points& normals, int k, in
       reach(child);
     }
   }
+  if (sweeps) flipped += consistencySweeps(adjacency, points, normals);
   return flipped;
 }
 
@@ -131,7 +163,11 @@ NormalOrientationSummary orientNormals(const Points& points, Points& normals, co
   switch (options.method) {
     case OrientationMethod::MinimumSpanningTree:
       if (options.k < 1) throw Error("normal orientation: k must be at least 1, got " + std::to_string(options.k));
-      if (n > 0) summary.num_flipped = orientByMinimumSpanningTree(points, normals, options.k, summary.num_components);
+      if (n > 0) {
+        const Points input = normals;
+        orientByMinimumSpanningTree(points, normals, options.k, options.consistency_sweeps, summary.num_components);
+        summary.num_flipped = static_cast<int>((normals.cwiseProduct(input).rowwise().sum().array() < 0.0).count());
+      }
       break;
     case OrientationMethod::Viewpoint:
       for (int i = 0; i < n; ++i) {

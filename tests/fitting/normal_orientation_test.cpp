@@ -89,16 +89,19 @@ TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutwar
     good_outward += cosine > 0.0;
   }
   std::cout << "default body: " << good_outward << " of " << good << " well-estimated normals outward\n";
-  // Known limitation: the template's toes, lips and eyelids are separated by gaps
-  // narrower than the point spacing, where the k-nearest-neighbour graph links opposite
-  // sheets and the sign crosses over (about 1.7% of the vertices with k = 12, the same
-  // with the true normals given unsigned). The target is 100%. Measured and not
-  // kept: penalising or dropping edges whose offset leaves the tangent plane, a majority
-  // vote over such edges and a winding-number sign test (Jacobson et al. 2013, on the
-  // oriented points) leave 176 to 244 of the 239 wrong (feet and head); with the true
-  // normals given unsigned about 550 to 630 stay wrong, so the k-nearest-neighbour graph,
-  // not the normal estimate, decides.
-  EXPECT_GT(good_outward, 0.98 * good);
+  // Missed: the target is 100% on a closed body. The template is a closed
+  // manifold mesh (no boundary edge) but its lips and toes touch and its mouth is a pocket:
+  // gaps narrower than the point spacing, where the k-nearest-neighbour graph links
+  // opposite sheets and the sign crosses over. Measured: 13014 of 13253 outward with the
+  // tree alone, 13021 with the consistency sweeps (232 inward: lips, toes, mouth pocket);
+  // of the 11057 vertices whose outward ray leaves the mesh (the surface seen from
+  // outside) 50 / 28 inward; of the 6795 whose rays along +-n meet no other surface
+  // within 3 cm (local feature size over 3 spacings) 2 / 2. Tried and not kept: an
+  // exterior voxel flood fill deciding each point by which ray escapes (wrong behind ears
+  // and in the mouth pocket, 26 to 1222 of the 11057 inward), penalising or dropping edges
+  // that leave the tangent plane, a majority vote over them and a winding-number sign test
+  // (176 to 244 of 239 left).
+  EXPECT_GT(good_outward, 0.982 * good);  // 0.9825 measured, 0.9820 without the sweeps
   EXPECT_GT(good, 0.95 * body.numVertices());
 }
 
