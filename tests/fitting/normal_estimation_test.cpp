@@ -40,13 +40,17 @@ TEST(NormalEstimationTest, PcaOnCleanSmoothSurfacesIsUnderOneDegree) {
 }
 
 // Robust IRLS against PCA with 20% near-surface and 10% scattered outliers, k = 30.
-// At 0.1% noise the robust error must be under half of PCA's (the target). At 0.5%
-// noise most near-surface outliers (1% to 5% of the size, i.e. 2 to 10 sigma) hide in the
-// noise and the noise alone costs PCA 2.0 (sphere) / 3.0 (cylinder) degrees against 5.0 /
-// 7.4 with outliers: no plane fit of 21 inliers out of 30 gets under half, so the bound
-// there is 0.7. Measured: PCA of the clean points alone (outliers removed by their labels,
-// k = 21 clean neighbours) gets 0.49 (sphere) and 0.53 (cylinder) of PCA with outliers;
-// Cauchy gets 0.61 / 0.65, Tukey or Welsch with 10 iterations 0.57 / 0.61.
+// At 0.1% noise the robust error must be under half of PCA's (the target;
+// measured 0.23 sphere, 0.29 cylinder). Missed at 0.5% noise: the near-surface outliers
+// (1% to 5% of the size, i.e. 2 to 10 sigma along the normal) partly hide in the noise,
+// and no reweighted plane fit of these neighbourhoods gets under half. Measured (ratio to
+// PCA, sphere / cylinder): the default Cauchy with MAD 0.61 / 0.65 (the MAD, taken of the
+// robust fit's residuals each iteration, is 0.0138 / 0.0130 m for a true 0.010 m); a
+// consistent 30% quantile scale instead 0.60 / 0.64; Welsch 0.58 / 0.62; Tukey 0.57 /
+// 0.62; Tukey or Welsch given the true sigma, 20 iterations, 0.51 / 0.56, also when
+// started from the clean points' plane (so the PCA start is not the cause); a local
+// quadric fit instead of the plane 0.65 / 0.77. Only PCA of the clean points alone (the
+// outliers removed by their labels) gets 0.44 / 0.45. So the bound there is 0.7.
 void expectRobustBeatsPcaWithOutliers(SyntheticScan scan, double noise, const std::string& name) {
   testing::addNoise(scan, noise);
   testing::addNearSurfaceOutliers(scan, 0.2);
