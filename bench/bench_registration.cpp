@@ -8,12 +8,13 @@
 // for depth scans over the "seen" true vertices (within 1 cm of a scan point).
 //
 // Run: bench_registration [--benchmark_filter=...]; HUMANFIT_BENCH_SCANS=N sets the scans
-// per kind (default 20). Each benchmark run registers the N scans once. Counters: mean_mm
+// per kind (default 20); HUMANFIT_BENCH_VERBOSE=1 prints each scan's error and stages. Each benchmark run registers the N scans once. Counters: mean_mm
 // (mean over scans of the mean vertex error), p95_mm (95th percentile over all vertices of
 // all scans), worst_scan_mm, seconds per scan (wall) in total and per stage.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 
@@ -85,6 +86,10 @@ void benchmarkRegistration(benchmark::State& state) {
         all_errors.push_back(error);
         sum += error;
         ++count;
+      }
+      if (std::getenv("HUMANFIT_BENCH_VERBOSE")) {
+        std::fprintf(stderr, "seed %d: %.2f mm, start %s\n%s", seed, 1000 * sum / count, result.chosen_start.c_str(),
+                     result.summary().c_str());
       }
       mean_sum += sum / count;
       worst = std::max(worst, sum / count);

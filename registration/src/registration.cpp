@@ -259,13 +259,14 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
                                                        : "alignment";
   std::ostringstream fit_detail;
   fit_detail << std::fixed << std::setprecision(2);
-  if (result.spectral && result.spectral->symmetry.whole_body_after < options.min_map_orientation) {
-    // A weak map: race it against the fitter's own alignment of the rest pose.
+  const bool weak_map = result.spectral && result.spectral->symmetry.whole_body_after < options.min_map_orientation;
+  if (result.spectral && (options.race_alignment || weak_map)) {
+    // Race the map's start against the fitter's own alignment of the rest pose.
     input.initial.reset();
     result.alignment_fit = chamfer_fitter.fit(input, stageProgress(progress, "alignment fit"));
     const double spectral_cost = result.fit.stages.back().final_cost;
     const double alignment_cost = result.alignment_fit->stages.back().final_cost;
-    fit_detail << "weak map (orientation " << result.spectral->symmetry.whole_body_after
+    fit_detail << (weak_map ? "weak map" : "map") << " (orientation " << result.spectral->symmetry.whole_body_after
                << "): final cost from the map " << spectral_cost << ", from the alignment " << alignment_cost << "; ";
     if (alignment_cost < spectral_cost) {
       std::swap(result.fit, *result.alignment_fit);

@@ -59,9 +59,14 @@ struct RegistrationOptions {
   int max_map_correspondences = 1500;
   // Step 4b: the chamfer fit (fitter.h defaults) from 4a's result.
   FitOptions chamfer_fit;
-  // A spectral map whose orientation score (symmetry_check.h) ends below this is weak
-  // (partial scans, holes): the chamfer fit is then also run from the fitter's own initial
-  // alignment, and the fit with the lower final cost is kept (the report says which).
+  // The chamfer fit from the spectral start is raced against one from the fitter's own
+  // initial alignment, and the fit with the lower final cost (the same energy) is kept; the
+  // report says which. A map can be wrong in ways the orientation test cannot see (a
+  // proper motion such as a half turn of the body: on 3 simulated clouds one such map
+  // fitted to 6.9 mm scan distance and 366 mm vertex error), so the race is on by default
+  // (about 4 s more at 50k points). With race_alignment off it still runs when the map is
+  // weak: its orientation score (symmetry_check.h) ends below min_map_orientation.
+  bool race_alignment = true;
   double min_map_orientation = 0.75;
   // Step 5.
   bool refine = true;
