@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/kd_tree.h"
 #include "humanfit/fitting/normal_orientation.h"
 #include "humanfit/spectral/weld_vertices.h"
 #include "scan_preprocessing_internal.h"
@@ -198,11 +199,33 @@ void removeSmallComponents(TriangleMesh& mesh, std::vector<int>& index_in_input,
   keepVertices(mesh, index_in_input, keep);
 }
 
+// Vertices whose normal has no direction (faces of zero area around them, or a zero normal
+// given) take the normal of the nearest vertex that has one, so every later stage gets unit
+// normals; they are counted in the summary.
+void borrowMissingNormals(TriangleMesh& mesh, PreprocessSummary& summary) {
+  std::vector<int> valid, missing;
+  for (int v = 0; v < mesh.numVertices(); ++v) {
+    const double length = mesh.normals.row(v).norm();
+    if (std::isfinite(length) && length > 1e-12) {
+      mesh.normals.row(v) /= length;
+      valid.push_back(v);
+    } else {
+      missing.push_back(v);
+    }
+  }
+  summary.borrowed_normals = static_cast<int>(missing.size());
+  if (missing.empty()) return;
+  if (valid.empty()) throw Error("preprocessScan: no vertex of the scan has a normal (every face has zero area)");
+  Points valid_points(static_cast<Eigen::Index>(valid.size()), 3);
+  for (std::size_t k = 0; k < valid.size(); ++k) valid_points.row(static_cast<Eigen::Index>(k)) = mesh.vertices.row(valid[k]);
+  const KdTree tree(valid_points);
+  for (int v : missing) mesh.normals.row(v) = mesh.normals.row(valid[tree.nearest(mesh.vertices.row(v).transpose())]);
+}
+
 void computeNormals(TriangleMesh& mesh, bool is_mesh, const PreprocessOptions& options, const ProgressCallback& progress,
                     PreprocessSummary& summary) {
   if (mesh.hasNormals()) {
-    mesh.normals.rowwise().normalize();
-    summary.normals_source = "input";
+    summary.normals_source = "input";  // normalised by borrowMissingNormals
     return;
   }
   if (is_mesh) {
@@ -338,7 +361,8 @@ std::string PreprocessSummary::oneLine() const {
   if (is_mesh) line += ", " + std::to_string(unreferenced_vertices) + " unreferenced vertices, " +
                        std::to_string(dropped_faces) + " collapsed faces";
   line += "), scale " + format("%.6g", scale) + " (" + scaleModeName(scale_mode) + ": " + scale_reason + "), height " +
-          format("%.3f m", height) + ", normals " + normals_source + ", working " + std::to_string(working_vertices) +
+          format("%.3f m", height) + ", normals " + normals_source +
+          (borrowed_normals > 0 ? " (" + std::to_string(borrowed_normals) + " borrowed from a neighbour)" : "") + ", working " + std::to_string(working_vertices) +
           " vertices";
   if (is_mesh) line += " / " + std::to_string(working_faces) + " faces";
   if (working_refused_faces > 0) line += " (" + std::to_string(working_refused_faces) + " non-manifold faces left out)";
@@ -395,6 +419,7 @@ PreparedScan preprocessScan(const TriangleMesh& scan, const TriangleMesh& refere
   if (progress) progress("preprocessing: cleaning", 1.0);
 
   computeNormals(mesh, is_mesh, options, progress, summary);
+  borrowMissingNormals(mesh, summary);
   if (progress) progress("preprocessing: working shape", 0.0);
   buildWorkingShape(prepared, is_mesh, options);
   if (progress) progress("preprocessing: working shape", 1.0);

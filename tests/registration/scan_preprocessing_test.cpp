@@ -1,6 +1,7 @@
 // preprocessScan on the default template and on virtual scans of the default body: unit
 // detection, duplicate merging, small-component removal, normals, the working shape, the
 // index maps and input validation.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -136,6 +137,26 @@ TEST(ScanPreprocessing, MeshNormalsPointOutwardEvenWhenFacesWindInward) {
   outward.mesh.vertices.col(1).minCoeff(&bottom);
   EXPECT_GT(outward.mesh.normals(top, 1), 0.7);
   EXPECT_LT(outward.mesh.normals(bottom, 1), -0.7);
+}
+
+// A vertex whose only face has no area has no normal of its own (the refinement refuses
+// such normals): it takes its nearest neighbour's, and the summary counts it.
+TEST(ScanPreprocessing, VerticesOfZeroAreaFacesBorrowANeighboursNormal) {
+  TriangleMesh scan = reference();
+  const int base = scan.numVertices();
+  const Eigen::RowVector3d anchor = scan.vertices.row(0);
+  scan.vertices.conservativeResize(base + 2, 3);
+  scan.vertices.row(base) = anchor + Eigen::RowVector3d(0.001, 0, 0);      // collinear with the anchor:
+  scan.vertices.row(base + 1) = anchor + Eigen::RowVector3d(0.002, 0, 0);  // the face has no area
+  scan.faces.conservativeResize(scan.numFaces() + 1, 3);
+  scan.faces.row(scan.numFaces() - 1) << 0, base, base + 1;
+  PreprocessOptions options;
+  options.working_vertices = 100000;
+  const PreparedScan prepared = preprocessScan(scan, reference(), options);
+  EXPECT_EQ(prepared.summary.borrowed_normals, 2);
+  EXPECT_THAT(prepared.summary.oneLine(), ::testing::HasSubstr("2 borrowed from a neighbour"));
+  const Eigen::VectorXd lengths = prepared.mesh.normals.rowwise().norm();
+  EXPECT_LT((lengths.array() - 1.0).abs().maxCoeff(), 1e-12);
 }
 
 TEST(ScanPreprocessing, DuplicatesAreMergedAndFacesReindexed) {

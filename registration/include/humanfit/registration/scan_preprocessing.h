@@ -110,6 +110,8 @@ struct PreprocessSummary {
   double height = 0.0;                // largest principal extent after scaling, metres
   std::string normals_source;         // "input", "faces", "faces (flipped)", "estimated" or
                                       // "estimated (flipped by the flux test)"
+  int borrowed_normals = 0;           // vertices without a normal of their own (faces of no area, zero input
+                                      // normals) that took the nearest vertex's
   int working_vertices = 0;
   int working_faces = 0;
   int working_refused_faces = 0;      // faces OpenMesh refused (non-manifold), not in the working mesh
