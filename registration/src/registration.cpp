@@ -189,7 +189,7 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
   RegistrationResult result;
 
   auto stage_start = Clock::now();
-  result.scan = preprocessScan(scan, model_template.mesh(), options.preprocess, stageProgress(progress, "preprocess"));
+  result.scan = preprocessScan(scan, model_template.mesh(), options.preprocess, progress);  // names its own stages
   std::string preprocess_detail = result.scan.summary.oneLine();
   if (preprocess_detail.rfind("preprocess: ", 0) == 0) preprocess_detail.erase(0, 12);
   result.stages.push_back({"preprocess", secondsSince(stage_start), preprocess_detail});
