@@ -1,6 +1,8 @@
 // The staged Ceres fit: alignment, then per stage rounds of (correspondences, solve).
 #include "humanfit/fitting/fitter.h"
 
+#include "trimmed_mean.h"
+
 #include <ceres/loss_function.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
@@ -336,16 +338,6 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
   }
 
   return blocks.toParameters();
-}
-
-// Mean of the smallest 90% of the values.
-double trimmedMean(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const size_t kept = std::max<size_t>(1, values.size() * 9 / 10);
-  std::nth_element(values.begin(), values.begin() + (kept - 1), values.end());
-  double sum = 0.0;
-  for (size_t i = 0; i < kept; ++i) sum += values[i];
-  return sum / static_cast<double>(kept);
 }
 
 // How far the body of `parameters` lies from the scan: 90% trimmed mean squared distance

@@ -1,6 +1,7 @@
 // Principal-axes candidates refined by short rigid ICP runs; see the header.
 #include "humanfit/fitting/initial_alignment.h"
 
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -9,9 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "humanfit/bodymodel/body_transform.h"
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "trimmed_mean.h"
 
 namespace humanfit {
 namespace {
@@ -28,16 +31,6 @@ Points stridedRows(const Points& points, int max_rows) {
   Points subset(max_rows, 3);
   for (int r = 0; r < max_rows; ++r) subset.row(r) = points.row(static_cast<Eigen::Index>(r) * count / max_rows);
   return subset;
-}
-
-// Mean of the smallest 90% of the values.
-double trimmedMean(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const size_t kept = std::max<size_t>(1, values.size() * 9 / 10);
-  std::nth_element(values.begin(), values.begin() + (kept - 1), values.end());
-  double sum = 0.0;
-  for (size_t i = 0; i < kept; ++i) sum += values[i];
-  return sum / static_cast<double>(kept);
 }
 
 // One ICP step: pairs (closest model point, scan point), then Umeyama. Returns the trimmed
@@ -74,21 +67,6 @@ double modelToScanScore(const Points& model_points, const KdTree& scan_tree, con
     scan_tree.nearest(moved, &squared[j]);
   }
   return trimmedMean(squared);
-}
-
-// Composes the similarity with the start's root rotation, scale and translation (see
-// forward.h: the root rotates about the rest root joint J_0).
-BodyParameters composeWithStart(const Similarity& transform, const BodyParameters& start,
-                                const BodyState<double>& start_state) {
-  const Eigen::Vector3d root_joint = start_state.rest_joints.row(0).transpose();
-  const Eigen::Matrix3d start_root = axisAngleToRotation(start.pose.data());
-  const Eigen::AngleAxisd root(transform.rotation * start_root);
-  BodyParameters parameters = start;
-  parameters.pose.head<3>() = root.angle() * root.axis();
-  parameters.scale = transform.scale * start.scale;
-  parameters.translation = transform.scale * transform.rotation * start.translation + transform.translation +
-                           parameters.scale * (transform.rotation * root_joint - root_joint);
-  return parameters;
 }
 
 }  // namespace
@@ -162,8 +140,10 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
   }
   best.score = scores[best_index];
   best.reversed_score = reversed_score;
-  best.parameters = composeWithStart(candidates[best_index], start, start_state);
-  best.reversed = composeWithStart(candidates[reversed_index], start, start_state);
+  best.parameters = transformBodyParameters(model, start, candidates[best_index].rotation, candidates[best_index].scale,
+                                            candidates[best_index].translation);
+  best.reversed = transformBodyParameters(model, start, candidates[reversed_index].rotation,
+                                          candidates[reversed_index].scale, candidates[reversed_index].translation);
   return best;
 }
 
