@@ -78,8 +78,7 @@ class Validator {
   }
 
   // Rows of a 3#V-row blend shape matrix, reported in vertices as the file stores them.
-  void checkBlendShapeRows(const Eigen::MatrixXd& directions, const std::string& name) const {
-    const Eigen::Index rows = directions.rows();
+  void checkBlendShapeRows(Eigen::Index rows, const std::string& name) const {
     const int num_vertices = model_.numVertices();
     if (rows == 3 * static_cast<Eigen::Index>(num_vertices)) return;
     if (rows % 3 == 0) {
@@ -91,14 +90,14 @@ class Validator {
   }
 
   void checkShapeDirections() const {
-    checkBlendShapeRows(model_.shape_directions, "shape directions (shapedirs)");
+    checkBlendShapeRows(model_.shape_directions.rows(), "shape directions (shapedirs)");
     checkFinite(model_.shape_directions, "shape directions (shapedirs)", "row", "component");
   }
 
   void checkPoseDirections() const {
-    const Eigen::MatrixXd& directions = model_.pose_directions;
+    const PoseDirections& directions = model_.pose_directions;
     if (directions.cols() == 0) return;  // no pose blend shapes
-    checkBlendShapeRows(directions, "pose directions (posedirs)");
+    checkBlendShapeRows(directions.rows(), "pose directions (posedirs)");
     const int num_joints = model_.numJoints();
     const Eigen::Index expected = 9 * static_cast<Eigen::Index>(num_joints - 1);
     if (directions.cols() != expected) {

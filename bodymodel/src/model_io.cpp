@@ -109,7 +109,7 @@ class ModelReader {
     model.parents = parents(kintree);
 
     if (const NpyArray* pose_array = optionalNumeric("posedirs", {kAny, 3, kAny}, "(V, 3, 9(J-1))")) {
-      model.pose_directions = blendShapes(*pose_array);
+      model.pose_directions = blendShapes(*pose_array).cast<float>();
     }
     if (model.pose_directions.cols() == 0) model.pose_directions.resize(3 * model.numVertices(), 0);
 
@@ -260,11 +260,12 @@ NpyArray makeArray(NpyArray::Type type, std::vector<std::size_t> shape) {
   return result;
 }
 
-// 3V by K -> (V, 3, K) C order.
-NpyArray blendShapeArray(const Eigen::MatrixXd& directions) {
+// 3V by K -> (V, 3, K) C order, of the given element type.
+template <typename Matrix>
+NpyArray blendShapeArray(const Matrix& directions, NpyArray::Type type) {
   const auto rows = static_cast<std::size_t>(directions.rows());
   const auto columns = static_cast<std::size_t>(directions.cols());
-  NpyArray result = makeArray(NpyArray::Type::Float64, {rows / 3, 3, columns});
+  NpyArray result = makeArray(type, {rows / 3, 3, columns});
   for (Eigen::Index row = 0; row < directions.rows(); ++row) {
     for (Eigen::Index column = 0; column < directions.cols(); ++column) {
       result.numbers.push_back(directions(row, column));
@@ -306,8 +307,10 @@ void saveBodyModel(const BodyModel& model, const std::string& path) {
   NpyArray& template_array = arrays["v_template"] = makeArray(NpyArray::Type::Float64, {num_vertices, 3});
   template_array.numbers.assign(model.template_vertices.data(),
                                 model.template_vertices.data() + model.template_vertices.size());
-  arrays["shapedirs"] = blendShapeArray(model.shape_directions);
-  if (model.hasPoseBlendShapes()) arrays["posedirs"] = blendShapeArray(model.pose_directions);
+  arrays["shapedirs"] = blendShapeArray(model.shape_directions, NpyArray::Type::Float64);
+  if (model.hasPoseBlendShapes()) {
+    arrays["posedirs"] = blendShapeArray(model.pose_directions, NpyArray::Type::Float32);
+  }
   arrays["J_regressor"] = denseArray(model.joint_regressor);
   arrays["weights"] = denseArray(model.skinning_weights);
 

@@ -88,6 +88,21 @@ void addLinearCombination(const Eigen::MatrixXd& directions, const T* coefficien
   }
 }
 
+// out[r] += sum_c P(r, c) features[c] for the single-precision row-major pose blend shapes,
+// summed in double. The double version is an explicitly vectorised kernel (forward.cpp).
+void addPoseBlendShapes(const PoseDirections& directions, const double* features, double* out);
+
+template <typename T>
+void addPoseBlendShapes(const PoseDirections& directions, const T* features, T* out) {
+  const Eigen::Index columns = directions.cols();
+  for (Eigen::Index r = 0; r < directions.rows(); ++r) {
+    const float* row = directions.data() + r * columns;
+    T sum(0);
+    for (Eigen::Index c = 0; c < columns; ++c) sum += static_cast<double>(row[c]) * features[c];
+    out[r] += sum;
+  }
+}
+
 }  // namespace forward_detail
 
 template <typename T>
@@ -161,8 +176,7 @@ void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T
         }
       }
     }
-    forward_detail::addLinearCombination(model.pose_directions, features.data(),
-                                         static_cast<int>(features.size()), pose_shaped.data());
+    forward_detail::addPoseBlendShapes(model.pose_directions, features.data(), pose_shaped.data());
   }
 
   // v_i = scale * (sum_k W_ik A_k) [V_p,i; 1] + translation, evaluated as
