@@ -17,9 +17,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <numeric>
 
 #include "bench_support.h"
-#include "humanfit/core/kd_tree.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/registration.h"
@@ -76,13 +76,13 @@ void benchmarkRegistration(benchmark::State& state) {
       TriangleMesh input = scan.mesh();
       input.normals.resize(0, 3);
       const RegistrationResult result = registerScan(shared, input);
-      const KdTree scan_tree(input.vertices);
+      std::vector<int> measured(model.numVertices());
+      std::iota(measured.begin(), measured.end(), 0);
+      if (kind == kDepth) measured = scan.seenSurfaceVertices();
       double sum = 0;
       int count = 0;
-      for (int v = 0; v < model.numVertices(); ++v) {
-        const Eigen::Vector3d truth = scan.surface.vertices.row(v).transpose();
-        if (kind == kDepth && (input.vertices.row(scan_tree.nearest(truth)).transpose() - truth).norm() > 0.01) continue;
-        const double error = (result.registered.vertices.row(v).transpose() - truth).norm();
+      for (int v : measured) {
+        const double error = (result.registered.vertices.row(v) - scan.surface.vertices.row(v)).norm();
         all_errors.push_back(error);
         sum += error;
         ++count;

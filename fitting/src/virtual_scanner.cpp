@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/kd_tree.h"
 #include "virtual_scanner_internal.h"
 
 namespace humanfit {
@@ -144,6 +145,24 @@ Eigen::Vector3d VirtualScan::sourcePoint(int i) const {
   }
   if (source_faces[i] < 0) throw Error("VirtualScan::sourcePoint: point " + std::to_string(i) + " is an outlier");
   return virtual_scanner::barycentricPoint(surface, source_faces[i], source_barycentric.row(i).transpose());
+}
+
+std::vector<int> VirtualScan::seenSurfaceVertices(double radius) const {
+  std::vector<int> surface_rows;
+  for (int i = 0; i < numPoints(); ++i) {
+    if (source_faces[i] >= 0) surface_rows.push_back(i);
+  }
+  std::vector<int> seen;
+  if (surface_rows.empty()) return seen;
+  Points surface_points(static_cast<Eigen::Index>(surface_rows.size()), 3);
+  for (std::size_t n = 0; n < surface_rows.size(); ++n) surface_points.row(n) = cloud.points.row(surface_rows[n]);
+  const KdTree tree(surface_points);
+  Eigen::VectorXd squared;
+  tree.nearestIndices(surface.vertices, &squared);
+  for (Eigen::Index v = 0; v < squared.size(); ++v) {
+    if (squared[v] < radius * radius) seen.push_back(static_cast<int>(v));
+  }
+  return seen;
 }
 
 VirtualScan virtualScanOfMesh(const TriangleMesh& surface, const VirtualScanOptions& options) {

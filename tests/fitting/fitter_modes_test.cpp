@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "humanfit/bodymodel/model_io.h"
-#include "humanfit/core/kd_tree.h"
 #include "humanfit/fitting/fitter.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
@@ -55,31 +54,13 @@ double vertexError(const BodyParameters& truth, const FitResult& fit, const std:
   return sum / static_cast<double>(vertices.size());
 }
 
-// True vertices within 1 cm of a surface point (not an outlier) of the scan.
-std::vector<int> seenVertices(const VirtualScan& scan) {
-  std::vector<int> surface_rows;
-  for (int i = 0; i < scan.numPoints(); ++i) {
-    if (scan.source_faces[i] >= 0) surface_rows.push_back(i);
-  }
-  Points surface_points(surface_rows.size(), 3);
-  for (size_t n = 0; n < surface_rows.size(); ++n) surface_points.row(n) = scan.cloud.points.row(surface_rows[n]);
-  const KdTree tree(surface_points);
-  Eigen::VectorXd squared;
-  tree.nearestIndices(scan.surface.vertices, &squared);
-  std::vector<int> seen;
-  for (Eigen::Index v = 0; v < squared.size(); ++v) {
-    if (squared[v] < 0.01 * 0.01) seen.push_back(static_cast<int>(v));
-  }
-  return seen;
-}
-
 TEST(FitterModesTest, FourDepthViewsWithHolesFitTheSeenSurfaceWithinOneCentimetre) {
   const BodyParameters truth = randomPlausibleBody(defaultModel(), 31);
   VirtualScanOptions options = scanOptions(ScanMode::DepthViews, 31);
   options.num_views = 4;
   options.num_holes = 6;
   const VirtualScan scan = virtualScanOfBody(defaultModel(), truth, options);
-  const std::vector<int> seen = seenVertices(scan);
+  const std::vector<int> seen = scan.seenSurfaceVertices();
   const FitResult fit = Fitter(defaultModel()).fit(inputOf(scan));
   const double error = vertexError(truth, fit, seen);
   std::cout << scan.numPoints() << " points, " << seen.size() << " of " << defaultModel().numVertices()
@@ -98,7 +79,7 @@ TEST(FitterModesTest, ASinglePartialViewFitsTheSeenSideWithinTwoCentimetres) {
   options.image_width = 240;
   options.image_height = 180;
   const VirtualScan scan = virtualScanOfBody(defaultModel(), truth, options);
-  const std::vector<int> seen = seenVertices(scan);
+  const std::vector<int> seen = scan.seenSurfaceVertices();
   FitOptions fit_options;
   fit_options.partial = true;
   const FitResult fit = Fitter(defaultModel(), fit_options).fit(inputOf(scan));

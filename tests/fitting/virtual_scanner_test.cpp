@@ -225,6 +225,32 @@ TEST_F(VirtualScannerTest, DepthViewsSeeTheNearestFrontFacingSurface) {
   EXPECT_EQ(front.numPoints(), per_view[0]);
 }
 
+// Seen vertices: a dense uniform scan sees (nearly) every vertex; a single front view with
+// outliers sees only vertices near its surface points, never because of an outlier, and a
+// vertex is seen exactly when some surface point lies within the radius.
+TEST_F(VirtualScannerTest, SeenSurfaceVerticesAreThoseNearAScanSurfacePoint) {
+  const VirtualScan dense = scan(surfaceOptions(200000));
+  EXPECT_GT(dense.seenSurfaceVertices().size(), 0.99 * model_->numVertices());
+
+  VirtualScanOptions options = depthOptions();
+  options.partial = true;
+  options.outlier_fraction = 0.2;
+  const VirtualScan front = scan(options);
+  const std::vector<int> seen = front.seenSurfaceVertices(0.01);
+  EXPECT_GT(seen.size(), model_->numVertices() / 10u);  // 160x120 pixels: 17% measured
+  EXPECT_LT(seen.size(), model_->numVertices() / 2u);
+  std::vector<bool> is_seen(model_->numVertices(), false);
+  for (int v : seen) is_seen[v] = true;
+  for (int v = 0; v < model_->numVertices(); v += 7) {
+    double nearest = 1e9;
+    for (int i = 0; i < front.numPoints(); ++i) {
+      if (front.source_faces[i] < 0) continue;  // outliers do not make a vertex seen
+      nearest = std::min(nearest, (front.cloud.points.row(i) - front.surface.vertices.row(v)).norm());
+    }
+    EXPECT_EQ(is_seen[v], nearest < 0.01) << "vertex " << v << " nearest surface point " << nearest;
+  }
+}
+
 TEST_F(VirtualScannerTest, DepthNoiseIsGaussianAlongTheRay) {
   VirtualScanOptions options = depthOptions();
   options.noise_mm = 3.0;

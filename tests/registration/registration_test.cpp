@@ -139,15 +139,10 @@ TEST(RegistrationTest, FourViewDepthScanWithHolesRegistersUnderOneCentimetreOnTh
   options.seed = 13;
   const SimulatedScan simulated = simulate(13, options);
   const RegistrationResult result = registerScan(registrationTemplate(), simulated.scan);
-  const KdTree scan_tree(simulated.scan.vertices);
+  const std::vector<int> seen_vertices = simulated.source.seenSurfaceVertices();
+  const int seen = static_cast<int>(seen_vertices.size());
   double error = 0;
-  int seen = 0;
-  for (Eigen::Index v = 0; v < simulated.truth.rows(); ++v) {
-    const Eigen::Vector3d truth = simulated.truth.row(v).transpose();
-    if ((simulated.scan.vertices.row(scan_tree.nearest(truth)).transpose() - truth).norm() > 0.01) continue;
-    error += (result.registered.vertices.row(v).transpose() - truth).norm();
-    ++seen;
-  }
+  for (int v : seen_vertices) error += (result.registered.vertices.row(v) - simulated.truth.row(v)).norm();
   error /= seen;
   std::printf("%s%d of %d vertices seen; registered %.2f mm on them\n", result.summary().c_str(), seen,
               static_cast<int>(simulated.truth.rows()), 1000 * error);

@@ -148,6 +148,10 @@ struct VirtualScan {
   // The noise-free surface point of scan point i (its source face's barycentric point);
   // throws humanfit::Error for an outlier or an index out of range.
   Eigen::Vector3d sourcePoint(int i) const;
+  // The "seen" surface: indices of the vertices of `surface` within `radius` metres of a
+  // scan point that is not an outlier (depth views miss the sides they do not face, the
+  // holes and the soles). What partial-scan accuracy is measured on.
+  std::vector<int> seenSurfaceVertices(double radius = 0.01) const;
 };
 
 // Scans a triangle mesh (vertices #V by 3, faces #F by 3, #F >= 1).

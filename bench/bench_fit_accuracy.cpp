@@ -1,0 +1,150 @@
+// The fitter's accuracy table: the scenarios of the fitter tests (tests/fitting/) over many
+// random plausible bodies (randomPlausibleBody seeds 1..N, scanner seed = body seed, 2 mm
+// noise), fitted from the rest pose (initial alignment included) on 2 threads:
+//   uniform   4000 uniform surface samples, default FitOptions
+//   outliers  the same scan plus 10% outliers, FitOptions::outliers; ratio_* compares each
+//             body's error with its own "uniform" error (the test's bound is 1.5)
+//   depth     four 160x120 depth views with 6 holes (error over the seen vertices)
+//   partial   one 240x180 front view, FitOptions::partial, body facing the camera (error
+//             over the seen vertices)
+// Error = mean distance between fitted and true vertices (joints: posed joints).
+//
+// Run: bench_fit_accuracy [--benchmark_filter=scenario:2] (0 uniform, 1 outliers, 2 depth,
+// 3 partial); HUMANFIT_BENCH_BODIES=N (default 20);
+// HUMANFIT_BENCH_VERBOSE=1 prints each body's errors. Counters: mean_mm and worst_mm
+// (over bodies, vertex error), joint_mean_mm, joint_worst_mm, s_per_fit; outliers also
+// ratio_mean and ratio_worst.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bench_support.h"
+#include "humanfit/fitting/fitter.h"
+#include "humanfit/fitting/random_body.h"
+#include "humanfit/fitting/virtual_scanner.h"
+
+namespace humanfit {
+namespace {
+
+enum Scenario { kUniform = 0, kOutliers = 1, kDepth = 2, kPartial = 3 };
+const char* const kScenarioNames[] = {"uniform", "outliers", "depth", "partial"};
+
+int bodyCount() {
+  const char* value = std::getenv("HUMANFIT_BENCH_BODIES");
+  return value ? std::max(1, std::atoi(value)) : 20;
+}
+
+struct Trial {
+  VirtualScanOptions scan;
+  FitOptions fit;
+  RandomBodyOptions body;
+};
+
+Trial trialOf(int scenario, int seed) {
+  Trial trial;
+  trial.scan.noise_mm = 2.0;
+  trial.scan.seed = static_cast<uint64_t>(seed);
+  trial.scan.num_points = 4000;
+  trial.fit.num_threads = 2;
+  if (scenario == kOutliers) {
+    trial.scan.outlier_fraction = 0.1;
+    trial.fit.outliers = true;
+  } else if (scenario == kDepth) {
+    trial.scan.mode = ScanMode::DepthViews;
+    trial.scan.num_views = 4;
+    trial.scan.num_holes = 6;
+    trial.scan.image_width = 160;
+    trial.scan.image_height = 120;
+  } else if (scenario == kPartial) {
+    trial.scan.mode = ScanMode::DepthViews;
+    trial.scan.partial = true;
+    trial.scan.image_width = 240;
+    trial.scan.image_height = 180;
+    trial.fit.partial = true;
+    trial.body.random_heading = false;  // view 0 looks at the front
+  }
+  return trial;
+}
+
+struct Errors {
+  double vertex = 0, joint = 0, seconds = 0;  // metres, metres, wall seconds of the fit
+};
+
+Errors fitOnce(int scenario, int seed) {
+  const BodyModel& model = bench::defaultModel();
+  const Trial trial = trialOf(scenario, seed);
+  const BodyParameters truth = randomPlausibleBody(model, static_cast<uint64_t>(seed), trial.body);
+  const VirtualScan scan = virtualScanOfBody(model, truth, trial.scan);
+  FitInput input;
+  input.points = scan.cloud.points;
+  const FitResult fit = Fitter(model, trial.fit).fit(input);
+  const BodyState<double> expected = evaluateBody(model, truth);
+  const Eigen::VectorXd distances = (fit.mesh.vertices - expected.vertices).rowwise().norm();
+  Errors errors;
+  if (scenario == kDepth || scenario == kPartial) {
+    const std::vector<int> seen = scan.seenSurfaceVertices();
+    for (int v : seen) errors.vertex += distances[v];
+    errors.vertex /= static_cast<double>(std::max<std::size_t>(1, seen.size()));
+  } else {
+    errors.vertex = distances.mean();
+  }
+  errors.joint = (evaluateBody(model, fit.parameters).posed_joints - expected.posed_joints).rowwise().norm().mean();
+  for (const FitStageReport& stage : fit.stages) errors.seconds += stage.seconds;
+  errors.seconds += fit.alignment_seconds;
+  return errors;
+}
+
+void benchmarkFitAccuracy(benchmark::State& state) {
+  const int scenario = static_cast<int>(state.range(0));
+  const int bodies = bodyCount();
+  const bool verbose = std::getenv("HUMANFIT_BENCH_VERBOSE") != nullptr;
+  for (auto _ : state) {
+    double vertex_sum = 0, vertex_worst = 0, joint_sum = 0, joint_worst = 0, seconds = 0;
+    double ratio_sum = 0, ratio_worst = 0;
+    for (int seed = 1; seed <= bodies; ++seed) {
+      const Errors errors = fitOnce(scenario, seed);
+      vertex_sum += errors.vertex;
+      vertex_worst = std::max(vertex_worst, errors.vertex);
+      joint_sum += errors.joint;
+      joint_worst = std::max(joint_worst, errors.joint);
+      seconds += errors.seconds;
+      double ratio = 0;
+      if (scenario == kOutliers) {
+        ratio = errors.vertex / fitOnce(kUniform, seed).vertex;
+        ratio_sum += ratio;
+        ratio_worst = std::max(ratio_worst, ratio);
+      }
+      if (verbose) {
+        std::fprintf(stderr, "%s seed %d: vertex %.2f mm, joint %.2f mm%s\n", kScenarioNames[scenario], seed,
+                     1000 * errors.vertex, 1000 * errors.joint,
+                     scenario == kOutliers ? (", ratio " + std::to_string(ratio)).c_str() : "");
+      }
+    }
+    state.counters["mean_mm"] = 1000 * vertex_sum / bodies;
+    state.counters["worst_mm"] = 1000 * vertex_worst;
+    state.counters["joint_mean_mm"] = 1000 * joint_sum / bodies;
+    state.counters["joint_worst_mm"] = 1000 * joint_worst;
+    state.counters["s_per_fit"] = seconds / bodies;
+    if (scenario == kOutliers) {
+      state.counters["ratio_mean"] = ratio_sum / bodies;
+      state.counters["ratio_worst"] = ratio_worst;
+    }
+  }
+  state.SetLabel(std::string(kScenarioNames[scenario]) + ", " + std::to_string(bodies) + " bodies");
+}
+
+BENCHMARK(benchmarkFitAccuracy)
+    ->ArgName("scenario")
+    ->DenseRange(kUniform, kPartial)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace humanfit
+
+BENCHMARK_MAIN();
