@@ -22,6 +22,7 @@
 #include "humanfit/fitting/correspondence_costs.h"
 #include "humanfit/fitting/fit_correspondences.h"
 #include "humanfit/fitting/initial_alignment.h"
+#include "humanfit/fitting/isolated_points.h"
 #include "humanfit/fitting/prior_costs.h"
 #include "humanfit/fitting/robust_loss.h"
 
@@ -101,20 +102,47 @@ struct StagePoints {
   Eigen::VectorXd confidences;
 };
 
+// The given rows of the input's points, normals and confidences.
+StagePoints selectRows(const FitInput& input, const std::vector<Eigen::Index>& rows) {
+  const auto count = static_cast<Eigen::Index>(rows.size());
+  StagePoints subset;
+  subset.points.resize(count, 3);
+  if (input.normals.rows() > 0) subset.normals.resize(count, 3);
+  if (input.confidences.size() > 0) subset.confidences.resize(count);
+  for (Eigen::Index n = 0; n < count; ++n) {
+    subset.points.row(n) = input.points.row(rows[n]);
+    if (input.normals.rows() > 0) subset.normals.row(n) = input.normals.row(rows[n]);
+    if (input.confidences.size() > 0) subset.confidences[n] = input.confidences[rows[n]];
+  }
+  return subset;
+}
+
 StagePoints stagePoints(const FitInput& input, int max_points) {
   const Eigen::Index count = input.points.rows();
   if (max_points <= 0 || count <= max_points) return {input.points, input.normals, input.confidences};
-  StagePoints subset;
-  subset.points.resize(max_points, 3);
-  if (input.normals.rows() > 0) subset.normals.resize(max_points, 3);
-  if (input.confidences.size() > 0) subset.confidences.resize(max_points);
-  for (int n = 0; n < max_points; ++n) {
-    const Eigen::Index i = static_cast<Eigen::Index>(n) * count / max_points;
-    subset.points.row(n) = input.points.row(i);
-    if (input.normals.rows() > 0) subset.normals.row(n) = input.normals.row(i);
-    if (input.confidences.size() > 0) subset.confidences[n] = input.confidences[i];
+  std::vector<Eigen::Index> rows(static_cast<std::size_t>(max_points));
+  for (int n = 0; n < max_points; ++n) rows[n] = static_cast<Eigen::Index>(n) * count / max_points;
+  return selectRows(input, rows);
+}
+
+// Outliers mode: `input` without its isolated points (FitOptions::outliers_isolation_k);
+// `removed` counts them.
+FitInput withoutIsolatedPoints(const FitInput& input, int k, double factor, int& removed) {
+  removed = 0;
+  if (k <= 0 || factor <= 0.0) return input;
+  const std::vector<char> isolated = isolatedPoints(input.points, k, factor);
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < input.points.rows(); ++i) {
+    if (!isolated[i]) kept.push_back(i);
   }
-  return subset;
+  removed = static_cast<int>(input.points.rows() - static_cast<Eigen::Index>(kept.size()));
+  if (removed == 0) return input;
+  StagePoints rows = selectRows(input, kept);
+  FitInput filtered = input;
+  filtered.points = std::move(rows.points);
+  filtered.normals = std::move(rows.normals);
+  filtered.confidences = std::move(rows.confidences);
+  return filtered;
 }
 
 // Everything one round adds to a ceres::Problem.
@@ -164,9 +192,7 @@ void dropLongPairs(const FitOptions& options, std::vector<Correspondence>& pairs
   if (pairs.empty()) return;
   std::vector<double> lengths;
   for (const Correspondence& pair : pairs) lengths.push_back(std::sqrt(pair.squared_distance));
-  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-  const double cutoff =
-      std::max(options.outliers_min_cutoff, options.outliers_cutoff_factor * 1.4826 * lengths[lengths.size() / 2]);
+  const double cutoff = robustLengthCutoff(lengths, options.outliers_cutoff_factor, options.outliers_min_cutoff);
   pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
                              [&](const Correspondence& pair) { return pair.squared_distance > cutoff * cutoff; }),
               pairs.end());
@@ -354,7 +380,8 @@ double distanceScore(const FitSetup& setup, const BodyParameters& parameters, in
   surface.closestAll(stagePoints(setup.input, max_points).points, closest);
   std::vector<double> squared;
   for (const SurfacePoint& point : closest) squared.push_back(point.squared_distance);
-  double score = trimmedMean(squared);
+  const double kept_fraction = setup.options.outliers ? 0.5 : 0.9;
+  double score = trimmedMean(squared, kept_fraction);
   if (!setup.options.partial) {
     Points queries(setup.model_to_scan_vertices.size(), 3);
     for (size_t n = 0; n < setup.model_to_scan_vertices.size(); ++n) {
@@ -362,7 +389,8 @@ double distanceScore(const FitSetup& setup, const BodyParameters& parameters, in
     }
     Eigen::VectorXd nearest_squared;
     setup.scan_tree.nearestIndices(queries, &nearest_squared);
-    score += trimmedMean(std::vector<double>(nearest_squared.data(), nearest_squared.data() + nearest_squared.size()));
+    score += trimmedMean(std::vector<double>(nearest_squared.data(), nearest_squared.data() + nearest_squared.size()),
+                         kept_fraction);
   }
   return score;
 }
@@ -372,6 +400,7 @@ double distanceScore(const FitSetup& setup, const BodyParameters& parameters, in
 std::string FitResult::summary() const {
   std::ostringstream out;
   out.precision(4);
+  if (isolated_points > 0) out << "isolated points set aside: " << isolated_points << "\n";
   out << "initial alignment: " << alignment_seconds << " s\n";
   for (const FitStageReport& stage : stages) {
     out << "stage " << stage.name << ": cost " << stage.initial_cost << " -> " << stage.final_cost << ", "
@@ -393,6 +422,9 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
                 std::to_string(model.numShapeComponents()) + " shape components");
   }
   if (!(options_.distance_scale > 0.0)) throw Error("fit options: distance_scale must be positive");
+  if (options_.outliers_isolation_k < 0 || !(options_.outliers_isolation_factor >= 0.0)) {
+    throw Error("fit options: outliers_isolation_k and outliers_isolation_factor must be >= 0 (0: keep every point)");
+  }
   if (!(options_.outliers_cutoff_factor > 0.0) || !(options_.outliers_min_cutoff >= 0.0)) {
     throw Error("fit options: outliers_cutoff_factor must be positive and outliers_min_cutoff >= 0");
   }
@@ -418,9 +450,13 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
   }
 }
 
-FitResult Fitter::fit(const FitInput& input, const ProgressCallback& progress) const {
-  validateInput(model_, input);
+FitResult Fitter::fit(const FitInput& scan_input, const ProgressCallback& progress) const {
+  validateInput(model_, scan_input);
   FitResult result;
+  const FitInput input = options_.outliers ? withoutIsolatedPoints(scan_input, options_.outliers_isolation_k,
+                                                                   options_.outliers_isolation_factor,
+                                                                   result.isolated_points)
+                                           : scan_input;
   const Clock::time_point alignment_start = Clock::now();
   BodyParameters start = input.initial ? *input.initial : BodyParameters::restPose(model_);
   InitialAlignment alignment;
@@ -431,6 +467,9 @@ FitResult Fitter::fit(const FitInput& input, const ProgressCallback& progress) c
     alignment_options.max_points = options_.alignment_points;
     alignment_options.fit_scale = options_.fit_scale;
     alignment_options.partial = options_.partial;
+    alignment_options.outliers = options_.outliers;
+    alignment_options.outliers_cutoff_factor = options_.outliers_cutoff_factor;
+    alignment_options.outliers_min_cutoff = options_.outliers_min_cutoff;
     alignment = alignBodyToScan(model_, input.points, start, alignment_options);
     if (!options_.fit_scale && (alignment.height_ratio > 3.0 || alignment.height_ratio < 1.0 / 3.0)) {
       throw Error("fit: the scan is " + std::to_string(alignment.height_ratio) +
@@ -461,9 +500,9 @@ FitResult Fitter::fit(const FitInput& input, const ProgressCallback& progress) c
   result.mesh.faces = model_.faces;
   MeshClosestPoint model_surface(result.mesh);
   std::vector<SurfacePoint> closest;
-  model_surface.closestAll(input.points, closest);
-  result.residual_distances.resize(input.points.rows());
-  for (Eigen::Index i = 0; i < input.points.rows(); ++i) {
+  model_surface.closestAll(scan_input.points, closest);
+  result.residual_distances.resize(scan_input.points.rows());
+  for (Eigen::Index i = 0; i < scan_input.points.rows(); ++i) {
     result.residual_distances[i] = std::sqrt(closest[i].squared_distance);
   }
   return result;

@@ -33,9 +33,11 @@ Points stridedRows(const Points& points, int max_rows) {
   return subset;
 }
 
-// One ICP step: pairs (closest model point, scan point), then Umeyama. Returns the trimmed
-// mean squared scan -> model distance before the step.
-double icpStep(const MeshClosestPoint& model_surface, const Points& scan, bool fit_scale, Similarity& transform) {
+// One ICP step: pairs (closest model point, scan point), then Umeyama on all of them or,
+// with `outliers`, on those within the robust cutoff. Returns the trimmed mean squared
+// scan -> model distance before the step.
+double icpStep(const MeshClosestPoint& model_surface, const Points& scan, const InitialAlignmentOptions& options,
+               Similarity& transform) {
   const int count = static_cast<int>(scan.rows());
   Points in_model_frame(count, 3);
   for (int i = 0; i < count; ++i) {
@@ -44,19 +46,31 @@ double icpStep(const MeshClosestPoint& model_surface, const Points& scan, bool f
   }
   std::vector<SurfacePoint> closest;
   model_surface.closestAll(in_model_frame, closest);
-  Eigen::Matrix3Xd source(3, count), target(3, count);
   std::vector<double> squared(count);
-  for (int i = 0; i < count; ++i) {
-    source.col(i) = closest[i].point;
-    target.col(i) = scan.row(i).transpose();
-    squared[i] = transform.scale * transform.scale * closest[i].squared_distance;
+  for (int i = 0; i < count; ++i) squared[i] = transform.scale * transform.scale * closest[i].squared_distance;
+  double cutoff_squared = std::numeric_limits<double>::infinity();
+  if (options.outliers) {
+    std::vector<double> lengths(count);
+    for (int i = 0; i < count; ++i) lengths[i] = std::sqrt(squared[i]);
+    const double cutoff = robustLengthCutoff(lengths, options.outliers_cutoff_factor, options.outliers_min_cutoff);
+    cutoff_squared = cutoff * cutoff;
   }
-  const Eigen::Matrix4d fitted = Eigen::umeyama(source, target, fit_scale);
+  Eigen::Matrix3Xd source(3, count), target(3, count);
+  int kept = 0;
+  for (int i = 0; i < count; ++i) {
+    if (squared[i] > cutoff_squared) continue;
+    source.col(kept) = closest[i].point;
+    target.col(kept) = scan.row(i).transpose();
+    ++kept;
+  }
+  const double score = trimmedMean(squared, options.outliers ? 0.5 : 0.9);
+  if (kept < 3) return score;
+  const Eigen::Matrix4d fitted = Eigen::umeyama(source.leftCols(kept), target.leftCols(kept), options.fit_scale);
   const Eigen::Matrix3d linear = fitted.topLeftCorner<3, 3>();
-  transform.scale = fit_scale ? std::cbrt(linear.determinant()) : 1.0;
+  transform.scale = options.fit_scale ? std::cbrt(linear.determinant()) : 1.0;
   transform.rotation = linear / transform.scale;
   transform.translation = fitted.topRightCorner<3, 1>();
-  return trimmedMean(squared);
+  return score;
 }
 
 double modelToScanScore(const Points& model_points, const KdTree& scan_tree, const Similarity& transform) {
@@ -118,10 +132,10 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
       transform.scale = options.fit_scale ? best.height_ratio : 1.0;
       transform.translation = scan_centroid.transpose() - transform.scale * transform.rotation * model_centroid;
       for (int iteration = 0; iteration < options.icp_iterations; ++iteration) {
-        icpStep(model_surface, scan_subset, options.fit_scale, transform);
+        icpStep(model_surface, scan_subset, options, transform);
       }
       Similarity scored = transform;
-      double score = icpStep(model_surface, scan_subset, options.fit_scale, scored);
+      double score = icpStep(model_surface, scan_subset, options, scored);
       if (!options.partial) score += modelToScanScore(model_subset, scan_tree, transform);
       candidates.push_back(transform);
       scores.push_back(score);

@@ -113,9 +113,14 @@ TEST(FitterTest, TenPercentOutliersCostAtMostHalfAgainTheError) {
   const Scan clean = syntheticScan(202, 0.0, 3000);
   const Scan noisy = syntheticScan(202, 0.1, 3000);
   const Errors clean_errors = fitErrors(clean.truth, fitter.fit(clean.input));
-  const Errors noisy_errors = fitErrors(noisy.truth, fitter.fit(noisy.input));
+  const FitResult noisy_fit = fitter.fit(noisy.input);
+  const Errors noisy_errors = fitErrors(noisy.truth, noisy_fit);
   std::cout << "vertex error " << 1000 * clean_errors.vertex << " mm clean, " << 1000 * noisy_errors.vertex
-            << " mm with 10% outliers\n";
+            << " mm with 10% outliers, " << noisy_fit.isolated_points << " isolated points set aside\n";
+  // 300 outliers among 3000 points: most are isolated, the rest lie close to the body.
+  EXPECT_GT(noisy_fit.isolated_points, 240);
+  EXPECT_LT(noisy_fit.isolated_points, 320);
+  EXPECT_EQ(noisy_fit.residual_distances.size(), noisy.input.points.rows());
   EXPECT_LT(clean_errors.vertex, 0.006);
   EXPECT_LT(noisy_errors.vertex, 1.5 * clean_errors.vertex);
   EXPECT_LT(noisy_errors.joint, 1.5 * std::max(clean_errors.joint, 0.002));

@@ -113,18 +113,30 @@ struct FitOptions {
 
   // Partial scans (single views, cropped scans): no model-to-scan term.
   bool partial = false;
-  // Scans with many outliers: the model-to-scan term's weight is multiplied by
-  // outliers_model_to_scan_factor, and each round drops, in each direction, the pairs
-  // longer than max(outliers_min_cutoff, outliers_cutoff_factor * 1.4826 * median pair
-  // length) (a trimmed ICP rule; 1.4826 x the median absolute deviation estimates a
-  // Gaussian sigma). The factor is 0 (no model-to-scan term) by default: with 0.2, 10%
-  // outliers still doubled the outlier test body's error (1.4 -> 3.2 mm, mostly in the
-  // fingers and hands, whose sparse scan points lose to outliers as nearest neighbours),
-  // with 0 it stayed at 1.4 mm.
+  // Scans with many outliers (FitOptions::outliers):
+  // 1. Before anything else (alignment included), isolated points are set aside: those
+  //    whose outliers_isolation_k-th nearest scan neighbour is farther than
+  //    outliers_isolation_factor times the median of that distance over the scan
+  //    (scattered outliers sit in space, an order of magnitude sparser than the surface;
+  //    PCL's statistical outlier removal works the same way). 0 for either keeps every
+  //    point. They still get residual distances; FitResult::isolated_points counts them.
+  // 2. The initial alignment runs a trimmed ICP (InitialAlignmentOptions::outliers) and
+  //    scores candidates by the closest half of the pairs.
+  // 3. Each round drops, in each direction, the pairs longer than max(outliers_min_cutoff,
+  //    outliers_cutoff_factor * 1.4826 * median pair length) (1.4826 x the median absolute
+  //    deviation estimates a Gaussian sigma); the model-to-scan weight is multiplied by
+  //    outliers_model_to_scan_factor.
+  // Measured over 20 random bodies with 10% scattered outliers (bench_fit_accuracy): without
+  // step 1, 2 alignments came out upside down (450 mm); with step 1, the model-to-scan term
+  // off (factor 0) and a 2 cm cutoff, limbs far from the start lost their pairs (up to
+  // 14 mm, 3.7x the clean error); with the defaults, 3.88 mm mean, 6.94 mm worst, at most
+  // 1.33x each body's clean error.
   bool outliers = false;
-  double outliers_model_to_scan_factor = 0.0;
+  int outliers_isolation_k = 8;
+  double outliers_isolation_factor = 3.0;
+  double outliers_model_to_scan_factor = 1.0;
   double outliers_cutoff_factor = 3.0;
-  double outliers_min_cutoff = 0.02;  // metres
+  double outliers_min_cutoff = 0.1;  // metres
 
   // Initial alignment (when FitInput has no initial parameters): candidate rotations
   // about the up axis, rigid ICP iterations per candidate, scan points used.
@@ -164,6 +176,7 @@ struct FitResult {
   Eigen::VectorXd residual_distances; // #P: distance of each scan point to the fitted mesh, metres
   std::vector<FitStageReport> stages;
   double alignment_seconds = 0.0;
+  int isolated_points = 0;            // outliers mode: scan points set aside as isolated
 
   // One line per stage plus the residual statistics.
   std::string summary() const;

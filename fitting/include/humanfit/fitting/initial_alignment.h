@@ -6,7 +6,8 @@
 // num_rotations directions about it. Each candidate is refined by a few rigid ICP
 // iterations (scan point -> closest point of the model surface, then the best rigid or
 // similarity transform, Umeyama 1991) on a subset of the scan, and scored by the 90%
-// trimmed mean squared distance scan -> model plus (unless partial) model -> scan. The
+// trimmed mean squared distance scan -> model plus (unless partial) model -> scan (see
+// `outliers` for scans with gross outliers). The
 // best candidate is returned as body parameters: root rotation, translation and scale
 // (the model posed and shaped as `start`), together with the best candidate facing the
 // other way (facing directions more than 90 degrees apart): a rest-pose model scores a
@@ -27,6 +28,14 @@ struct InitialAlignmentOptions {
   int max_points = 1500;   // scan points used (evenly strided subset)
   bool fit_scale = false;  // similarity (scale from the height, then refined) vs rigid
   bool partial = false;    // score by scan -> model only
+  // Scans with gross outliers: each ICP step fits only the pairs shorter than
+  // outliers_cutoff_factor robust standard deviations (1.4826 times the median length), at
+  // least outliers_min_cutoff metres (a trimmed ICP, cf. Chetverikov et al. 2002, as the
+  // fitter's outliers mode trims its pairs), and candidates are scored by the closest half
+  // of the pairs.
+  bool outliers = false;
+  double outliers_cutoff_factor = 3.0;
+  double outliers_min_cutoff = 0.1;
 };
 
 struct InitialAlignment {
