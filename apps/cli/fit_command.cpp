@@ -47,6 +47,7 @@ struct FitArguments {
   std::string landmarks_file;
   std::string config_file;
   bool partial = false;
+  bool outliers = false;
 };
 
 json reportJson(const FitArguments& arguments, const std::string& model_path, const FitResult& fit) {
@@ -54,6 +55,7 @@ json reportJson(const FitArguments& arguments, const std::string& model_path, co
   report["scan"] = arguments.scan;
   report["model"] = model_path;
   report["alignment_seconds"] = fit.alignment_seconds;
+  report["isolated_points"] = fit.isolated_points;
   report["stages"] = json::array();
   for (const FitStageReport& stage : fit.stages) {
     report["stages"].push_back({{"name", stage.name},
@@ -100,6 +102,7 @@ void fitScan(const FitArguments& arguments) {
   const PointCloud scan = readPointCloud(arguments.scan);
   FitOptions options = arguments.config_file.empty() ? FitOptions() : readFitConfig(arguments.config_file);
   if (arguments.partial) options.partial = true;
+  if (arguments.outliers) options.outliers = true;
   const std::string model_path = modelPathOrDefault(arguments.model_path);
   const BodyModel model = loadBodyModel(model_path);
   FitInput input;
@@ -145,6 +148,9 @@ void addFitCommand(CLI::App& app) {
                   "Landmarks JSON: {\"MODEL_VERTEX_INDEX\": [x, y, z], ...}, positions in the scan's frame (metres)")
       ->check(CLI::ExistingFile);
   fit->add_flag("--partial", arguments->partial, "Partial scan (single view, cropped): no model-to-scan term");
+  fit->add_flag("--outliers", arguments->outliers,
+                "Scan with gross outliers (scattered points): isolated points are set aside (counted as "
+                "isolated_points in report.json) and long pairs trimmed");
   fit->add_option("--config", arguments->config_file, "FitOptions overrides as JSON (see below)")
       ->check(CLI::ExistingFile);
   fit->callback([arguments] { fitScan(*arguments); });

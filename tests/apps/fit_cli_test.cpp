@@ -177,6 +177,28 @@ TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
   EXPECT_EQ(readJson(folder.file("out/params.json")).at("shape").size(), 4u);
 }
 
+TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  VirtualScanOptions options;
+  options.num_points = 3000;
+  options.noise_mm = 2.0;
+  options.outlier_fraction = 0.1;
+  options.seed = 11;
+  PointCloud cloud;
+  cloud.points = virtualScanOfBody(defaultModel(), simulatedScan().truth, options).cloud.points;
+  writePointCloud(cloud, folder.file("scan.ply"));
+  const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file("out"), "--outliers"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json report = readJson(folder.file("out/report.json"));
+  // 300 scattered outliers: most are isolated (the rest lie close to the body).
+  EXPECT_GT(report.at("isolated_points").get<int>(), 240);
+  EXPECT_LT(report.at("isolated_points").get<int>(), 320);
+  EXPECT_EQ(report.at("residuals").at("points").get<int>(), 3000);
+  const BodyParameters fitted = parametersFromJson(readJson(folder.file("out/params.json")));
+  const Points expected = evaluateBody(defaultModel(), simulatedScan().truth).vertices;
+  EXPECT_LT((posedMesh(defaultModel(), fitted).vertices - expected).rowwise().norm().mean(), kVertexBound);
+}
+
 // Runs `humanfit fit` on input that must be refused; returns its output after checking it
 // failed and left no output folder.
 std::string refusedFitOutput(const testing::TemporaryDirectory& folder, const std::string& scan,
