@@ -26,6 +26,7 @@ struct NormalsArguments {
   double sigma_noise = 0.0;
   std::vector<std::string> orient = {"mst"};
   bool denoise = false;
+  int consensus_passes = 0;
   int threads = 0;
 };
 
@@ -70,6 +71,7 @@ void estimateScanNormals(const NormalsArguments& arguments) {
   options.loss = parseLossType(arguments.loss);
   options.noise_scale = arguments.sigma_noise;
   options.denoise = arguments.denoise;
+  options.consensus_passes = arguments.consensus_passes;
   options.num_threads = arguments.threads;
   const NormalOrientationOptions orientation = orientationOptions(arguments.orient, cloud);
   NormalEstimationResult result;
@@ -123,6 +125,10 @@ void addNormalsCommand(CLI::App& app) {
       ->expected(1, 2)
       ->capture_default_str();
   normals->add_flag("--denoise", arguments->denoise, "Write the points projected onto their local MLS quadrics");
+  normals->add_option("--consensus-passes", arguments->consensus_passes,
+                      "Robust method: refit each point N more times without the neighbours the last pass put "
+                      "beyond 1.5 noise scales of their own plane (2 for scans with many near-surface outliers)")
+      ->check(CLI::Range(0, 10));
   normals->add_option("--threads", arguments->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   normals->callback([arguments] { estimateScanNormals(*arguments); });
 }

@@ -27,6 +27,9 @@ using LocalPoints = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 // Noise scales are floored at this fraction of sigma_loc, so that exact data (zero MAD)
 // does not divide by zero.
 constexpr double kNoiseFloor = 1e-6;
+// IRLS steps of a consensus pass (NormalEstimationOptions::consensus_passes): its
+// neighbourhoods are nearly outlier-free, so one step from the PCA start suffices.
+constexpr int kConsensusIterations = 1;
 // Candidate sigma_loc factors of adaptive_scales.
 constexpr double kAdaptiveFactors[] = {0.5, 0.7, 1.0};
 
@@ -96,6 +99,10 @@ void validate(const Points& points, const NormalEstimationOptions& options) {
   }
   if (!(options.noise_scale >= 0.0) || !std::isfinite(options.noise_scale)) {
     throw Error("normal estimation: noise_scale must be finite and >= 0, got " + std::to_string(options.noise_scale));
+  }
+  if (options.consensus_passes < 0 || !(options.consensus_threshold > 0.0)) {
+    throw Error("normal estimation: consensus_passes must be >= 0 and consensus_threshold positive, got " +
+                std::to_string(options.consensus_passes) + " and " + std::to_string(options.consensus_threshold));
   }
   if (options.robust_iterations < 0) {
     throw Error("normal estimation: robust_iterations must be >= 0, got " + std::to_string(options.robust_iterations));
@@ -263,6 +270,13 @@ NormalEstimationResult estimateNormals(const Points& points, const NormalEstimat
 #ifdef _OPENMP
   const int num_threads = options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
 #endif
+  // Consensus passes (NormalEstimationOptions::consensus_passes): each point's distance to
+  // its own fitted plane in noise scales, from the last pass, and from it the flags of the
+  // points kept as neighbours (by position in the spatial order).
+  std::vector<double> residual_in_sigmas(n, 0.0);
+  std::vector<char> flagged_inliers;
+  NormalEstimationOptions consensus_options = options;
+  consensus_options.robust_iterations = std::min(options.robust_iterations, kConsensusIterations);
   // The fit of the point at `position` of the spatial order (called directly: no
   // std::function in the loop), with the calling thread's buffers.
   const auto estimateAt = [&](int position, Workspace& workspace) {
@@ -285,15 +299,27 @@ NormalEstimationResult estimateNormals(const Points& points, const NormalEstimat
       sigma_loc = use_k_nearest ? std::sqrt(squared_distances.back()) : options.radius;
       if (!(sigma_loc > 0.0)) sigma_loc = 1.0;  // all neighbours coincide: any scale gives the same weights
     }
+    if (!flagged_inliers.empty()) {  // consensus pass: drop the neighbours flagged as outliers
+      int kept = 0;
+      for (int index : indices) kept += flagged_inliers[index];
+      if (kept >= 3) {
+        indices.erase(std::remove_if(indices.begin(), indices.end(), [&](int index) { return !flagged_inliers[index]; }),
+                      indices.end());
+      }
+    }
     const int count = static_cast<int>(indices.size());
     LocalPoints& local = workspace.local;
     local.resize(count, 3);
     for (int j = 0; j < count; ++j) local.row(j) = ordered.row(indices[j]) - query.transpose();
     // The sampler's seed depends on the point only, so results do not depend on threads.
     if (options.method == NormalMethod::Lms) workspace.random.seed(options.seed * 2654435761u + static_cast<unsigned>(i));
-    const PointFit fit = fitPoint(workspace, sigma_loc, options);
+    const PointFit fit = fitPoint(workspace, sigma_loc, flagged_inliers.empty() ? options : consensus_options);
     const double own_residual = fit.plane.centroid.dot(fit.plane.normal);  // the origin's distance, signed
     result.normals.row(i) = fit.plane.normal.transpose();
+    residual_in_sigmas[i] = std::abs(own_residual) / fit.sigma_noise;
+    // A consensus pass only refines the normal: the confidence, noise scale, inlier flag
+    // and projection describe the point's whole neighbourhood, as the first pass saw it.
+    if (!flagged_inliers.empty()) return;
     result.confidence[i] = fit.plane.planarity();
     result.noise_scale[i] = fit.sigma_noise;
     result.inlier[i] = std::abs(own_residual) <= options.inlier_threshold * fit.sigma_noise;
@@ -303,37 +329,49 @@ NormalEstimationResult estimateNormals(const Points& points, const NormalEstimat
     neighbor_count[i] = count;
   };
 
-  // Chunks of the spatial order are claimed by the threads one after the other, in one
-  // parallel region for the whole cloud (no barrier per block, where the threads that
-  // finish first would spin on a loaded machine); the calling thread (OpenMP thread 0)
-  // reports progress between its chunks.
-  constexpr int kChunk = 256;
-  std::atomic<int> next_chunk{0};
-  std::atomic<int> num_done{0};
+  const auto runPass = [&](const std::string& stage) {
+    // Chunks of the spatial order are claimed by the threads one after the other, in one
+    // parallel region for the whole cloud (no barrier per block, where the threads that
+    // finish first would spin on a loaded machine); the calling thread (OpenMP thread 0)
+    // reports progress between its chunks.
+    constexpr int kChunk = 256;
+    std::atomic<int> next_chunk{0};
+    std::atomic<int> num_done{0};
 #ifdef _OPENMP
 #pragma omp parallel num_threads(num_threads)
 #endif
-  {
-    Workspace workspace;
+    {
+      Workspace workspace;
 #ifdef _OPENMP
-    const bool calling_thread = omp_get_thread_num() == 0;
+      const bool calling_thread = omp_get_thread_num() == 0;
 #else
-    const bool calling_thread = true;
+      const bool calling_thread = true;
 #endif
-    int last_reported = 0;
-    for (;;) {
-      const long long begin = static_cast<long long>(kChunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
-      if (begin >= n) break;
-      const int end = static_cast<int>(std::min<long long>(n, begin + kChunk));
-      for (int position = static_cast<int>(begin); position < end; ++position) estimateAt(position, workspace);
-      const int done = num_done.fetch_add(end - static_cast<int>(begin)) + end - static_cast<int>(begin);
-      if (progress && calling_thread && done < n && done - last_reported >= n / 100) {
-        progress("estimating normals", static_cast<double>(done) / n);
-        last_reported = done;
+      int last_reported = 0;
+      for (;;) {
+        const long long begin = static_cast<long long>(kChunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
+        if (begin >= n) break;
+        const int end = static_cast<int>(std::min<long long>(n, begin + kChunk));
+        for (int position = static_cast<int>(begin); position < end; ++position) estimateAt(position, workspace);
+        const int done = num_done.fetch_add(end - static_cast<int>(begin)) + end - static_cast<int>(begin);
+        if (progress && calling_thread && done < n && done - last_reported >= n / 100) {
+          progress(stage, static_cast<double>(done) / n);
+          last_reported = done;
+        }
       }
     }
+    if (progress) progress(stage, 1.0);
+  };
+  runPass("estimating normals");
+  if (options.method == NormalMethod::Robust) {
+    for (int pass = 0; pass < options.consensus_passes; ++pass) {
+      flagged_inliers.resize(n);
+      for (int position = 0; position < n; ++position) {
+        flagged_inliers[position] = residual_in_sigmas[order[position]] <= options.consensus_threshold;
+      }
+      runPass("estimating normals without flagged outliers");
+    }
   }
-  if (progress) progress("estimating normals", 1.0);
 
   NormalEstimationSummary& summary = result.summary;
   summary.num_points = n;

@@ -39,27 +39,30 @@ TEST(NormalEstimationTest, PcaOnCleanSmoothSurfacesIsUnderOneDegree) {
   EXPECT_LT(cylinder_error, 1.0);
 }
 
-// Robust IRLS against PCA with 20% near-surface and 10% scattered outliers, k = 30.
-// At 0.1% noise the robust error must be under half of PCA's (the target;
-// measured 0.23 sphere, 0.29 cylinder). Missed at 0.5% noise: the near-surface outliers
-// (1% to 5% of the size, i.e. 2 to 10 sigma along the normal) partly hide in the noise,
-// and no reweighted plane fit of these neighbourhoods gets under half. Measured (ratio to
-// PCA, sphere / cylinder): the default Cauchy with MAD 0.61 / 0.65 (the MAD, taken of the
-// robust fit's residuals each iteration, is 0.0138 / 0.0130 m for a true 0.010 m); a
-// consistent 30% quantile scale instead 0.60 / 0.64; Welsch 0.58 / 0.62; Tukey 0.57 /
-// 0.62; Tukey or Welsch given the true sigma, 20 iterations, 0.51 / 0.56, also when
-// started from the clean points' plane (so the PCA start is not the cause); a local
-// quadric fit instead of the plane 0.65 / 0.77. Only PCA of the clean points alone (the
-// outliers removed by their labels) gets 0.44 / 0.45. So the bound there is 0.7.
+// Robust IRLS against PCA with 20% near-surface and 10% scattered outliers, k = 30: under
+// half of PCA's error at both noise levels (the target), plain at 0.1% noise and
+// with two consensus passes (NormalEstimationOptions::consensus_passes) at both. At 0.5% noise the
+// near-surface outliers (1% to 5% of the size, i.e. 2 to 10 sigma along the normal) partly
+// hide in the noise: plain IRLS (consensus_passes 0) measured 0.61 sphere / 0.65 cylinder,
+// and no reweighting of a single neighbourhood got under half (Welsch, Tukey, quantile
+// scales, a quadric instead of the plane: 0.51 to 0.77). Two consensus passes measured
+// 0.46 / 0.49 there (0.21 / 0.25 at 0.1% noise); PCA of the clean points alone,
+// the outliers removed by their labels, gets 0.44 / 0.45.
 void expectRobustBeatsPcaWithOutliers(SyntheticScan scan, double noise, const std::string& name) {
   testing::addNoise(scan, noise);
   testing::addNearSurfaceOutliers(scan, 0.2);
   testing::addScatteredOutliers(scan, 0.1);
   const double pca = meanError(scan, NormalMethod::Pca, 30);
   const double robust = meanError(scan, NormalMethod::Robust, 30);
+  NormalEstimationOptions consensus = methodOptions(NormalMethod::Robust, 30);
+  consensus.consensus_passes = 2;
+  const double robust_consensus = mean(angleErrorsDegrees(scan, estimateNormals(scan.points, consensus).normals));
   std::cout << name << ", noise " << noise * 100 << "%, 20%+10% outliers, k=30: PCA " << pca << " deg, robust " << robust
-            << " deg (ratio " << robust / pca << ")\n";
-  EXPECT_LT(robust, (noise < 0.002 ? 0.5 : 0.7) * pca) << name;
+            << " deg (ratio " << robust / pca << "), with 2 consensus passes " << robust_consensus << " deg (ratio "
+            << robust_consensus / pca << ")\n";
+  if (noise < 0.002) EXPECT_LT(robust, 0.5 * pca) << name;
+  EXPECT_LT(robust, 0.7 * pca) << name;
+  EXPECT_LT(robust_consensus, 0.5 * pca) << name;
 }
 
 TEST(NormalEstimationTest, RobustHalvesThePcaErrorWithNearSurfaceOutliersOnASphere) {
@@ -216,6 +219,9 @@ TEST(NormalEstimationTest, InvalidInputsAreReported) {
   options.radius = -1.0;
   EXPECT_THAT(errorOf(testing::sampleSphere(100).points, options), HasSubstr("radius"));
   EXPECT_THAT(errorOf(Points::Zero(2, 3), options), HasSubstr("radius"));
+  options = {};
+  options.consensus_threshold = 0.0;
+  EXPECT_THAT(errorOf(testing::sampleSphere(100).points, options), HasSubstr("consensus_threshold positive"));
   EXPECT_EQ(parseNormalMethod("LMS"), NormalMethod::Lms);
   try {
     parseNormalMethod("svd");

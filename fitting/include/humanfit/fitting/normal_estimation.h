@@ -58,6 +58,20 @@ struct NormalEstimationOptions {
   // Robust method: move the reference point to its projection on the fitted plane at each
   // iteration (the MLS fixed point) instead of keeping it at the input point.
   bool recenter = false;
+  // Robust method: consensus passes. Each refits every point (one IRLS step from the PCA
+  // start) without the neighbours whose distance to their own plane of the previous pass
+  // exceeded consensus_threshold * sigma_noise (all are kept when fewer than 3 would
+  // remain). A near-surface outlier that one neighbourhood's reweighting cannot tell from
+  // noise is judged by its own neighbourhood as well. 0 passes: plain IRLS. Measured
+  // (20% near-surface + 10% scattered outliers, 0.5% noise, k = 30, ratio to PCA): plain
+  // 0.61 sphere / 0.65 cylinder, 2 passes at 1.5 sigma 0.46 / 0.49 (PCA of the clean points
+  // alone: 0.44 / 0.45); each pass costs about 0.6 times a PCA estimate. The passes only
+  // refine the normals: confidence, noise_scale, inlier and denoised come from the first.
+  // Off by default: on clean data with small neighbourhoods the trimming costs accuracy (a
+  // clean sphere at 0.1% noise, k = 16: 1.4% of the normals beyond 3 degrees, none without).
+  // Use 2 for scans with many near-surface outliers.
+  int consensus_passes = 0;
+  double consensus_threshold = 1.5;
   // Pick sigma_loc per point among {0.5, 0.7, 1} x the default by the best local goodness
   // of fit (smallest lambda0 / lambda1 of the final fit: noise favours large, curvature
   // small neighbourhoods). Costs three fits per point.
