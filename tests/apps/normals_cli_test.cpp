@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -80,6 +81,41 @@ TEST_F(NormalsCliTest, KeepUsesTheInputNormalsSigns) {
   result = run(cli() + path("sphere.xyz") + " -o " + path("kept2.ply") + " --orient keep");
   EXPECT_NE(result.exit_code, 0);
   EXPECT_THAT(result.output, HasSubstr("the input has no normals"));
+}
+
+// --consensus-passes on a sphere with 0.5% noise, 20% near-surface and 10% scattered
+// outliers (k = 30): the clean points' normals come out closer to the truth than plain
+// IRLS's (library measurement on this kind of data: 0.46 vs 0.61 of PCA's error).
+TEST_F(NormalsCliTest, ConsensusPassesImproveNormalsAmongNearSurfaceOutliers) {
+  testing::SyntheticScan scan = testing::sampleSphere(4000);
+  testing::addNoise(scan, 0.005);
+  testing::addNearSurfaceOutliers(scan, 0.2);
+  testing::addScatteredOutliers(scan, 0.1);
+  PointCloud cloud;
+  cloud.points = scan.points;
+  writePointCloud(cloud, path("outliers.xyz"));
+  const auto meanCleanErrorDegrees = [&](const std::string& extra) {
+    const CommandResult result = run(cli() + path("outliers.xyz") + " -o " + path("n.ply") + " --k 30" + extra);
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+    const PointCloud written = readPointCloud(path("n.ply"));
+    double sum = 0;
+    int count = 0;
+    for (Eigen::Index i = 0; i < written.normals.rows(); ++i) {
+      if (!scan.clean[i]) continue;
+      const double cosine = std::min(1.0, std::abs(written.normals.row(i).dot(scan.true_normals.row(i))));
+      sum += std::acos(cosine) * 180.0 / M_PI;
+      ++count;
+    }
+    return sum / count;
+  };
+  const double plain = meanCleanErrorDegrees("");
+  const double consensus = meanCleanErrorDegrees(" --consensus-passes 2");
+  std::cout << "clean points' mean normal error: plain " << plain << " deg, 2 consensus passes " << consensus << " deg\n";
+  EXPECT_LT(consensus, 0.85 * plain);
+  const CommandResult refused = run(cli() + path("outliers.xyz") + " -o " + path("x.ply") + " --consensus-passes 11");
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_THAT(refused.output, HasSubstr("--consensus-passes"));
+  EXPECT_FALSE(fs::exists(path("x.ply")));
 }
 
 TEST_F(NormalsCliTest, BadInputsFailWithClearMessagesAndWriteNothing) {
