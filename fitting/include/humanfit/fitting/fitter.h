@@ -126,11 +126,11 @@ struct FitOptions {
   //    outliers_cutoff_factor * 1.4826 * median pair length) (1.4826 x the median absolute
   //    deviation estimates a Gaussian sigma); the model-to-scan weight is multiplied by
   //    outliers_model_to_scan_factor.
-  // Measured over 20 random bodies with 10% scattered outliers (bench_fit_accuracy): without
-  // step 1, 2 alignments came out upside down (450 mm); with step 1, the model-to-scan term
-  // off (factor 0) and a 2 cm cutoff, limbs far from the start lost their pairs (up to
-  // 14 mm, 3.7x the clean error); with the defaults, 3.88 mm mean, 6.94 mm worst, at most
-  // 1.33x each body's clean error.
+  // Measured over 20 random bodies with 10% scattered outliers (bench_fit_accuracy): with
+  // step 3 alone (model-to-scan term off, 2 cm cutoff: the earlier mode) 2 alignments came
+  // out upside down (450 mm); adding steps 1 and 2 fixed them, but with that cutoff limbs
+  // far from the start lost their pairs (up to 14 mm, 3.7x the clean error); with the
+  // defaults, 3.88 mm mean, 6.94 mm worst, at most 1.33x each body's clean error.
   bool outliers = false;
   int outliers_isolation_k = 8;
   double outliers_isolation_factor = 3.0;
