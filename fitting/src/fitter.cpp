@@ -380,7 +380,7 @@ double distanceScore(const FitSetup& setup, const BodyParameters& parameters, in
   surface.closestAll(stagePoints(setup.input, max_points).points, closest);
   std::vector<double> squared;
   for (const SurfacePoint& point : closest) squared.push_back(point.squared_distance);
-  const double kept_fraction = setup.options.outliers ? 0.5 : 0.9;
+  const double kept_fraction = scoreKeptFraction(setup.options.outliers);
   double score = trimmedMean(squared, kept_fraction);
   if (!setup.options.partial) {
     Points queries(setup.model_to_scan_vertices.size(), 3);
@@ -453,10 +453,12 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
 FitResult Fitter::fit(const FitInput& scan_input, const ProgressCallback& progress) const {
   validateInput(model_, scan_input);
   FitResult result;
-  const FitInput input = options_.outliers ? withoutIsolatedPoints(scan_input, options_.outliers_isolation_k,
-                                                                   options_.outliers_isolation_factor,
-                                                                   result.isolated_points)
-                                           : scan_input;
+  FitInput filtered;  // outliers mode: the scan without its isolated points
+  if (options_.outliers) {
+    filtered = withoutIsolatedPoints(scan_input, options_.outliers_isolation_k, options_.outliers_isolation_factor,
+                                     result.isolated_points);
+  }
+  const FitInput& input = options_.outliers ? filtered : scan_input;
   const Clock::time_point alignment_start = Clock::now();
   BodyParameters start = input.initial ? *input.initial : BodyParameters::restPose(model_);
   InitialAlignment alignment;

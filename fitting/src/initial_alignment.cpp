@@ -1,7 +1,6 @@
 // Principal-axes candidates refined by short rigid ICP runs; see the header.
 #include "humanfit/fitting/initial_alignment.h"
 
-
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -63,7 +62,7 @@ double icpStep(const MeshClosestPoint& model_surface, const Points& scan, const 
     target.col(kept) = scan.row(i).transpose();
     ++kept;
   }
-  const double score = trimmedMean(squared, options.outliers ? 0.5 : 0.9);
+  const double score = trimmedMean(squared, scoreKeptFraction(options.outliers));
   if (kept < 3) return score;
   const Eigen::Matrix4d fitted = Eigen::umeyama(source.leftCols(kept), target.leftCols(kept), options.fit_scale);
   const Eigen::Matrix3d linear = fitted.topLeftCorner<3, 3>();

@@ -6,6 +6,7 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "trimmed_mean.h"
 
 namespace humanfit {
 
@@ -22,9 +23,7 @@ std::vector<char> isolatedPoints(const Points& points, int k, double factor) {
   tree.kNearestAll(points, k + 1, &squared);  // each point finds itself first
   std::vector<double> reach(static_cast<std::size_t>(count));
   for (Eigen::Index i = 0; i < count; ++i) reach[i] = std::sqrt(squared(i, k));
-  std::vector<double> sorted = reach;
-  std::nth_element(sorted.begin(), sorted.begin() + count / 2, sorted.end());
-  const double limit = factor * sorted[count / 2];
+  const double limit = factor * upperMedian(reach);
   for (Eigen::Index i = 0; i < count; ++i) isolated[i] = reach[i] > limit;
   return isolated;
 }

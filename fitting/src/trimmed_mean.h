@@ -3,12 +3,23 @@
 // the worst pairs (scan parts the model does not explain, outliers).
 #include <algorithm>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace humanfit {
 
-// Mean of the smallest `kept_fraction` of the values (0 for none). 0.9 for clean scans; the
-// outliers mode keeps half (a scan with up to 20% outliers still scores by body points).
+// The element of rank size/2 (the median for an odd count, the upper middle otherwise);
+// the values must not be empty.
+inline double upperMedian(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+// The share of pairs a fit score keeps (trimmedMean's kept_fraction): 0.9 for clean scans;
+// the outliers mode keeps half, so a scan with up to 20% outliers still scores by body points.
+inline double scoreKeptFraction(bool outliers) { return outliers ? 0.5 : 0.9; }
+
+// Mean of the smallest `kept_fraction` of the values (0 for none).
 inline double trimmedMean(std::vector<double> values, double kept_fraction = 0.9) {
   if (values.empty()) return 0.0;
   const size_t kept = std::max<size_t>(1, static_cast<size_t>(static_cast<double>(values.size()) * kept_fraction));
@@ -22,8 +33,7 @@ inline double trimmedMean(std::vector<double> values, double kept_fraction = 0.9
 // median absolute length), at least `min_cutoff` (infinity for no lengths).
 inline double robustLengthCutoff(std::vector<double> lengths, double factor, double min_cutoff) {
   if (lengths.empty()) return std::numeric_limits<double>::infinity();
-  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-  return std::max(min_cutoff, factor * 1.4826 * lengths[lengths.size() / 2]);
+  return std::max(min_cutoff, factor * 1.4826 * upperMedian(std::move(lengths)));
 }
 
 }  // namespace humanfit
