@@ -19,7 +19,7 @@ inline BodyModel smplSizedModel(unsigned seed = 1) {
   for (int k = 0; k < num_joints; ++k) model.joint_names.push_back("joint_" + std::to_string(k));
   model.template_vertices = Points::NullaryExpr(num_vertices, 3, [&] { return uniform(random); });
   model.shape_directions = Eigen::MatrixXd::NullaryExpr(3 * num_vertices, num_shape, [&] { return 0.01 * uniform(random); });
-  model.pose_directions = PoseDirections::NullaryExpr(3 * num_vertices, 9 * (num_joints - 1), [&] { return static_cast<float>(0.001 * uniform(random)); });
+  model.pose_directions = PoseDirections(Eigen::MatrixXf::NullaryExpr(3 * num_vertices, 9 * (num_joints - 1), [&] { return static_cast<float>(0.001 * uniform(random)); }));
   std::vector<Eigen::Triplet<double>> weights, regressor;
   for (int i = 0; i < num_vertices; ++i) {  // 4 bones per vertex, as SMPL's weights mostly have
     const int first = pick_joint(random);

@@ -2,41 +2,21 @@
 
 #include <string>
 
+#include "vector_clones.h"
+
 namespace humanfit {
 
 namespace forward_detail {
 
-// The pose blend shapes dominate the forward pass: 3#V x 9(#J-1) products (4.3 million for
-// SMPL), memory-bound. Each row is a dot product summed in 8 independent partial sums, which
-// the compiler turns into SIMD without reordering anything (no -ffast-math needed); the
-// x86-64-v3 clone (AVX2 + FMA) is picked at load time on CPUs that have it, so the binary
-// stays portable. The result is deterministic for a given CPU.
-#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
-#define HUMANFIT_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define HUMANFIT_VECTOR_CLONES
-#endif
-
 HUMANFIT_VECTOR_CLONES
-static void dotRowsAdd(const float* matrix, Eigen::Index rows, Eigen::Index columns, const double* x,
-                       double* out) {
-  constexpr int kLanes = 8;
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    const float* row = matrix + r * columns;
-    double partial[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
-    Eigen::Index c = 0;
-    for (; c + kLanes <= columns; c += kLanes) {
-      for (int lane = 0; lane < kLanes; ++lane) partial[lane] += static_cast<double>(row[c + lane]) * x[c + lane];
-    }
-    double sum = ((partial[0] + partial[4]) + (partial[1] + partial[5])) +
-                 ((partial[2] + partial[6]) + (partial[3] + partial[7]));
-    for (; c < columns; ++c) sum += static_cast<double>(row[c]) * x[c];
-    out[r] += sum;
-  }
+void addLinearCombination(const Eigen::MatrixXd& directions, const double* coefficients, int count, double* out) {
+  addLinearCombination<double>(directions, coefficients, count, out);
 }
 
-void addPoseBlendShapes(const PoseDirections& directions, const double* features, double* out) {
-  dotRowsAdd(directions.data(), directions.rows(), directions.cols(), features, out);
+HUMANFIT_VECTOR_CLONES
+void skinVertices(const SparseMatrixRowMajor& weights, const double* displacements, const double* rest,
+                  const double& scale, const double* translation, double* out) {
+  skinVertices<double>(weights, displacements, rest, scale, translation, out);
 }
 
 }  // namespace forward_detail

@@ -109,7 +109,7 @@ class ModelReader {
     model.parents = parents(kintree);
 
     if (const NpyArray* pose_array = optionalNumeric("posedirs", {kAny, 3, kAny}, "(V, 3, 9(J-1))")) {
-      model.pose_directions = blendShapes(*pose_array).cast<float>();
+      model.pose_directions = PoseDirections(blendShapes(*pose_array));
     }
     if (model.pose_directions.cols() == 0) model.pose_directions.resize(3 * model.numVertices(), 0);
 

@@ -25,7 +25,7 @@ BodyModel smallRandomModel(unsigned seed) {
   for (int k = 0; k < num_joints; ++k) model.joint_names.push_back("joint" + std::to_string(k));
   model.template_vertices = Points::NullaryExpr(num_vertices, 3, [&] { return uniform(random); });
   model.shape_directions = Eigen::MatrixXd::NullaryExpr(3 * num_vertices, num_shape, [&] { return 0.1 * uniform(random); });
-  model.pose_directions = PoseDirections::NullaryExpr(3 * num_vertices, 9 * (num_joints - 1), [&] { return static_cast<float>(0.05 * uniform(random)); });
+  model.pose_directions = PoseDirections(Eigen::MatrixXf::NullaryExpr(3 * num_vertices, 9 * (num_joints - 1), [&] { return static_cast<float>(0.05 * uniform(random)); }));
   Eigen::MatrixXd weights = Eigen::MatrixXd::NullaryExpr(num_vertices, num_joints, [&] { return uniform(random) > 0.2 ? 0.0 : 1.0 + uniform(random); });
   for (int i = 0; i < num_vertices; ++i) {
     weights(i, i % num_joints) += 1.0;

@@ -13,17 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "humanfit/bodymodel/pose_directions.h"
 #include "humanfit/core/mesh.h"
 
 namespace humanfit {
 
 using SparseMatrixRowMajor = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-// Pose blend shapes are held in single precision, row-major: the 3#V x 9(#J-1) matrix is
-// by far the largest array of a model (34 MB in double for SMPL) and the forward pass
-// streams all of it, so halving it halves the dominant cost. SMPL-family files mostly
-// ship it as float32 anyway; a float64 file is rounded to 7 significant digits (well
-// under a nanometre for centimetre-sized correctives). The products are summed in double.
-using PoseDirections = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct BodyModel {
   // T: #V by 3 rest vertices at zero shape and zero pose, metres.
@@ -35,7 +30,7 @@ struct BodyModel {
   Eigen::MatrixXd shape_directions;
   // P: 3#V by 9(#J-1), or 3#V by 0 when the model has no pose blend shapes. Column
   // 9*(k-1) + 3*r + c multiplies entry (r, c) of (R_k - I) for joint k >= 1. Row 3*i+c
-  // is coordinate c of vertex i. Single precision (see PoseDirections).
+  // is coordinate c of vertex i. Single precision, tiled (pose_directions.h).
   PoseDirections pose_directions;
   // W: #V by #J skinning weights, non-negative, each row sums to 1.
   SparseMatrixRowMajor skinning_weights;

@@ -8,7 +8,7 @@
 // world-aligned frames; pose zero is the template's own rest pose.
 
 #include <Eigen/Core>
-#include <type_traits>
+#include <algorithm>
 #include <vector>
 
 #include "humanfit/bodymodel/body_model.h"
@@ -71,37 +71,47 @@ TriangleMesh posedMesh(const BodyModel& model, const BodyParameters& parameters,
 
 namespace forward_detail {
 
-// out = base + D x, for a 3#V by n matrix D (column-major) and n coefficients x.
+// The two per-vertex loops of the forward pass, generic over the scalar. For double they
+// are also compiled, from this same code, with SIMD instruction sets picked at load time
+// (forward.cpp); the non-template overloads below are those.
+
+// out += D x for a 3#V by n matrix D (column-major) and n = count coefficients x.
 template <typename T>
-void addLinearCombination(const Eigen::MatrixXd& directions, const T* coefficients, int count,
-                          T* out) {
+void addLinearCombination(const Eigen::MatrixXd& directions, const T* coefficients, int count, T* out) {
   const Eigen::Index rows = directions.rows();
-  if constexpr (std::is_same_v<T, double>) {
-    Eigen::Map<Eigen::VectorXd>(out, rows).noalias() +=
-        directions.leftCols(count) * Eigen::Map<const Eigen::VectorXd>(coefficients, count);
-  } else {
-    for (int k = 0; k < count; ++k) {
-      const double* column = directions.col(k).data();
-      const T& c = coefficients[k];
-      for (Eigen::Index r = 0; r < rows; ++r) out[r] += column[r] * c;
+  for (int k = 0; k < count; ++k) {
+    const double* column = directions.col(k).data();
+    const T& c = coefficients[k];
+    for (Eigen::Index r = 0; r < rows; ++r) out[r] += column[r] * c;
+  }
+}
+void addLinearCombination(const Eigen::MatrixXd& directions, const double* coefficients, int count, double* out);
+
+// Linear blend skinning: out_i = scale * (V_p,i + sum_k W_ik D_k [V_p,i; 1]) + translation,
+// with D_k = A_k - [I | 0] (row-major 3x4, 12 values per joint). Equal to
+// scale * sum_k W_ik A_k [V_p,i; 1] + translation since the weights sum to one, and exact
+// in the rest pose (D_k = 0). rest and out are #V x 3 row-major.
+template <typename T>
+void skinVertices(const SparseMatrixRowMajor& weights, const T* displacements, const T* rest, const T& scale,
+                  const T* translation, T* out) {
+  for (Eigen::Index i = 0; i < weights.rows(); ++i) {
+    T blended[12];
+    std::fill(blended, blended + 12, T(0));
+    for (SparseMatrixRowMajor::InnerIterator it(weights, i); it; ++it) {
+      const T* displacement = displacements + 12 * it.col();
+      const double weight = it.value();
+      for (int e = 0; e < 12; ++e) blended[e] += weight * displacement[e];
+    }
+    const T* point = rest + 3 * i;
+    for (int r = 0; r < 3; ++r) {
+      const T* row = blended + 4 * r;
+      const T skinned = point[r] + (row[0] * point[0] + row[1] * point[1] + row[2] * point[2]) + row[3];
+      out[3 * i + r] = scale * skinned + translation[r];
     }
   }
 }
-
-// out[r] += sum_c P(r, c) features[c] for the single-precision row-major pose blend shapes,
-// summed in double. The double version is an explicitly vectorised kernel (forward.cpp).
-void addPoseBlendShapes(const PoseDirections& directions, const double* features, double* out);
-
-template <typename T>
-void addPoseBlendShapes(const PoseDirections& directions, const T* features, T* out) {
-  const Eigen::Index columns = directions.cols();
-  for (Eigen::Index r = 0; r < directions.rows(); ++r) {
-    const float* row = directions.data() + r * columns;
-    T sum(0);
-    for (Eigen::Index c = 0; c < columns; ++c) sum += static_cast<double>(row[c]) * features[c];
-    out[r] += sum;
-  }
-}
+void skinVertices(const SparseMatrixRowMajor& weights, const double* displacements, const double* rest,
+                  const double& scale, const double* translation, double* out);
 
 }  // namespace forward_detail
 
@@ -176,27 +186,21 @@ void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T
         }
       }
     }
-    forward_detail::addPoseBlendShapes(model.pose_directions, features.data(), pose_shaped.data());
+    model.pose_directions.addProductTo(features.data(), pose_shaped.data());
   }
 
-  // v_i = scale * (sum_k W_ik A_k) [V_p,i; 1] + translation, evaluated as
-  // V_p,i + sum_k W_ik (A_k - [I | 0]) [V_p,i; 1] (equal since the weights sum to one),
-  // which keeps the rest pose exact.
-  std::vector<RigidTransformOf<T>> displacements(num_joints);
+  // v_i = scale * sum_k W_ik A_k [V_p,i; 1] + translation (see skinVertices).
+  std::vector<T> displacements(12 * static_cast<std::size_t>(num_joints));  // row-major 3x4 each
   for (int k = 0; k < num_joints; ++k) {
-    displacements[k] = state.skinning_transforms[k];
-    displacements[k].template leftCols<3>() -= Eigen::Matrix<T, 3, 3>::Identity();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) {
+        displacements[12 * k + 4 * r + c] = state.skinning_transforms[k](r, c) - T(r == c ? 1 : 0);
+      }
+    }
   }
   state.vertices.resize(num_vertices, 3);
-  for (int i = 0; i < num_vertices; ++i) {
-    RigidTransformOf<T> blended = RigidTransformOf<T>::Zero();
-    for (SparseMatrixRowMajor::InnerIterator it(model.skinning_weights, i); it; ++it) {
-      blended += it.value() * displacements[it.col()];
-    }
-    const Eigen::Matrix<T, 3, 1> rest = pose_shaped.row(i).transpose();
-    const Eigen::Matrix<T, 3, 1> skinned = rest + blended.template leftCols<3>() * rest + blended.col(3);
-    state.vertices.row(i) = (scale * skinned + global_translation).transpose();
-  }
+  forward_detail::skinVertices(model.skinning_weights, displacements.data(), pose_shaped.data(), scale, translation,
+                               state.vertices.data());
 }
 
 }  // namespace humanfit
