@@ -1,16 +1,18 @@
 // Speed of the spectral stage: k smallest Laplace-Beltrami eigenpairs (Spectra shift-invert
-// on a SimplicialLDLT) on closed torus meshes of about 7k, 30k and 100k vertices and on the
-// default body template, and a ZoomOut from 20 to 100 between the template and a posed
-// body; the point-cloud Laplacian (build, and eigenpairs on a cloud of the template's size
-// and of 100k points) and heat-method geodesics (prefactorisation and one query) on the
-// 100k-vertex torus and a 100k-point cloud. Counters: cpu_s is the process CPU time of the
-// timed region (all threads). Run by hand: ./bench_spectral [--skip-scipy] [--benchmark_filter=...]
+// on a SimplicialLDLT; from k = 63 on in spectrum slices of 50 pairs, EigenpairOptions) on
+// closed torus meshes of about 7k, 30k and 100k vertices and on the default body template,
+// and a ZoomOut from 20 to 100 between the template and a posed body; the point-cloud
+// Laplacian (build, and eigenpairs on a cloud of the template's size and of 100k points)
+// and heat-method geodesics (prefactorisation and one query) on the 100k-vertex torus and
+// a 100k-point cloud. Counters: cpu_s is the process CPU time of the timed region (all
+// threads). Run by hand: ./bench_spectral [--skip-scipy] [--benchmark_filter=...]
 //
 // scipy comparison (optional, bench-only): when /usr/bin/python3 can import scipy (Debian
 // 12: `apt-get install python3-scipy`, not a project dependency), each mesh eigenpair case
 // (tori and template) also writes its L and M (CSC arrays, .npz) to a temporary file and
-// times scipy.sparse.linalg.eigsh(L, k, M, sigma, which='LM', ncv, tol) in the same run,
-// with our solver's sigma (EigenpairSummary::shift), k, subspace size and tolerance; the
+// times scipy.sparse.linalg.eigsh(L, k, M, sigma, which='LM', ncv, tol) in the same run:
+// one call for all k pairs, with our first run's sigma (EigenpairSummary::shift), k, the
+// subspace size our solver would use for k pairs in one run, and our tolerance; the
 // timed region is the eigsh call, which includes its SuperLU factorisation of L - sigma M
 // as ours includes its LDLT. Counters scipy_s, scipy_cpu_s, ratio = scipy wall / our wall
 // (> 1: ours is faster) and eig_rel = max_i |ours_i - scipy_i| / max(|scipy_i|, 1e-6 scipy_k)
@@ -160,7 +162,8 @@ struct ScipyResult {
 ScipyResult timeScipy(const SparseMatrix& laplacian, const SparseMatrix& mass, const EigenpairOptions& options,
                       double sigma) {
   const int n = static_cast<int>(laplacian.rows()), k = options.count;
-  // Our solver's default Lanczos subspace (eigenpairs.cpp), as ARPACK's ncv.
+  // The subspace our solver would use for all k pairs in one run (eigenpairs.cpp), as
+  // ARPACK's ncv.
   const int subspace = std::min(std::max(std::max(2 * k + 1, k + 32), k + 2), n);
   std::map<std::string, NpyArray> arrays;
   addCscArrays(arrays, "L", laplacian);

@@ -86,6 +86,37 @@ TEST(LaplacianEigenpairs, SignsAreDeterministic) {
   }
 }
 
+TEST(LaplacianEigenpairs, SpectrumSlicesGiveTheSamePairsAsOneRun) {
+  // The sphere's eigenvalues come in multiplicities 2l + 1, so slice seams fall next to
+  // (or inside) clusters: none may be split, dropped or counted twice.
+  const TriangleMesh sphere = test::icosphere(4);  // 2562 vertices
+  const SparseMatrix laplacian = cotangentLaplacian(sphere);
+  const SparseMatrix mass = massMatrix(sphere, MassType::Voronoi);
+  EigenpairOptions options;
+  options.count = 120;
+  options.slice_size = 0;
+  const Eigenbasis single = laplacianEigenpairs(laplacian, mass, options);
+  EXPECT_EQ(single.summary.slices, 1);
+  for (const int slice_size : {25, 40}) {
+    options.slice_size = slice_size;
+    const Eigenbasis sliced = laplacianEigenpairs(laplacian, mass, options);
+    ASSERT_EQ(sliced.size(), 120);
+    EXPECT_GE(sliced.summary.slices, 120 / slice_size) << "slice size " << slice_size;
+    expectAccurateBasis(sliced, laplacian, mass);
+    double worst = 0;
+    for (int i = 1; i < 120; ++i) {
+      worst = std::max(worst, std::abs(sliced.eigenvalues[i] - single.eigenvalues[i]) / single.eigenvalues[i]);
+    }
+    EXPECT_LT(worst, 1e-9) << "slice size " << slice_size;
+    // The same subspace: the sliced basis spans each single-run eigenvector (the last
+    // cluster may be cut differently by the count, so stop before it: l = 10 starts at 100).
+    const Eigen::MatrixXd projection = sliced.eigenvectors.transpose() * (mass * single.eigenvectors.leftCols(100));
+    EXPECT_LT((projection.colwise().squaredNorm().array() - 1.0).abs().maxCoeff(), 1e-8);
+    std::printf("slice size %d: %d runs, %.3f s (one run %.3f s), max eigenvalue difference %.2g\n", slice_size,
+                sliced.summary.slices, sliced.summary.seconds, single.summary.seconds, worst);
+  }
+}
+
 TEST(LaplacianEigenpairs, RefusesUnreferencedVertexWithItsIndex) {
   TriangleMesh mesh = test::rectangle(1.0, 1.0, 4, 4);
   mesh.vertices.conservativeResize(mesh.numVertices() + 1, 3);

@@ -1,10 +1,13 @@
 #pragma once
 // The k smallest eigenpairs of the generalised problem L phi = lambda M phi (L the
 // positive semi-definite Laplacian, M the mass matrix), by Spectra's Lanczos solver in
-// shift-invert mode. The operator (L - sigma M)^-1 uses a sparse Cholesky (SimplicialLDLT)
-// factorisation, with sigma slightly below zero so that L - sigma M is positive definite
-// even though L has a zero eigenvalue per connected component. (Spectra's stock
-// SymShiftInvert uses SparseLU, markedly slower.)
+// shift-invert mode. The operator (L - sigma M)^-1 uses a sparse LDL^T (SimplicialLDLT)
+// factorisation. The first run's sigma is slightly below zero, so that L - sigma M is
+// positive definite even though L has a zero eigenvalue per connected component; for
+// larger k further runs take later slices of the spectrum at shifts inside it
+// (EigenpairOptions::slice_size), where L - sigma M is indefinite and the signs of D
+// count the eigenvalues below sigma. (Spectra's stock SymShiftInvert uses SparseLU,
+// markedly slower.)
 
 #include <Eigen/Core>
 #include <string>
@@ -19,7 +22,16 @@ struct EigenpairOptions {
   // Shift sigma = -relative_shift * (mean of L_ii / M_ii). Small enough not to disturb
   // the solver's conditioning, large enough to keep L - sigma M definite.
   double relative_shift = 1e-5;
-  // Lanczos subspace size; 0 chooses max(2 count + 1, count + 32), capped at #V.
+  // Spectrum slicing: more than 1.25 slice_size pairs are computed by consecutive
+  // shift-invert runs of about slice_size pairs each, every run at its own shift, with the
+  // spectrum index of each pair taken from the inertia of that shift's factorisation.
+  // Faster from about a hundred pairs on (the Lanczos basis, and its #V x subspace^2
+  // reorthogonalisation, stay small): on a 30k-vertex torus 100 pairs took 4.0-4.5 s in
+  // slices of 50 against 5.0-7.0 s in one run, 200 pairs 9.4-10.7 s against 16.5-22 s.
+  // 0: always one run.
+  int slice_size = 50;
+  // Lanczos subspace size of each run; 0 chooses max(2 k + 1, k + 32) for a run of k
+  // pairs, capped at #V.
   int subspace_size = 0;
   // Restart limit and relative tolerance of Spectra's compute().
   int max_iterations = 1000;
@@ -29,8 +41,9 @@ struct EigenpairOptions {
 struct EigenpairSummary {
   int count = 0;
   int iterations = 0;             // Lanczos restarts
-  int operator_applications = 0;  // solves with the factorisation
-  double shift = 0;               // sigma used
+  int operator_applications = 0;  // solves with the factorisations
+  int slices = 0;                 // shift-invert runs (see EigenpairOptions::slice_size)
+  double shift = 0;               // sigma of the first run
   double max_orthonormality_error = 0;  // max |Phi^T M Phi - I|
   double max_relative_residual = 0;     // max_i |L phi_i - lambda_i M phi_i|_2 / (|L|_1 |phi_i|_2)
   double seconds = 0;
