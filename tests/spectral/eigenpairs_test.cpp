@@ -117,6 +117,24 @@ TEST(LaplacianEigenpairs, SpectrumSlicesGiveTheSamePairsAsOneRun) {
   }
 }
 
+TEST(LaplacianEigenpairs, ThreeHundredPairsInSlicesMatchOneRun) {
+  // The upper count, in slices of the default size, against one run: the same
+  // eigenvalues, and an accurate M-orthonormal basis.
+  const TriangleMesh mesh = test::rectangle(1.0, 0.7, 80, 56);  // 4617 vertices
+  const SparseMatrix laplacian = cotangentLaplacian(mesh);
+  const SparseMatrix mass = massMatrix(mesh, MassType::Voronoi);
+  EigenpairOptions options;
+  options.count = 300;
+  const Eigenbasis sliced = laplacianEigenpairs(laplacian, mass, options);
+  EXPECT_GE(sliced.summary.slices, 6);
+  expectAccurateBasis(sliced, laplacian, mass);
+  options.slice_size = 0;
+  const Eigenbasis single = laplacianEigenpairs(laplacian, mass, options);
+  EXPECT_LT(((sliced.eigenvalues - single.eigenvalues).array().abs() / single.eigenvalues.array().max(1e-9)).tail(299).maxCoeff(), 1e-9);
+  std::printf("300 pairs, 4617 vertices: %d slices %.2f s, one run %.2f s\n", sliced.summary.slices,
+              sliced.summary.seconds, single.summary.seconds);
+}
+
 TEST(LaplacianEigenpairs, RefusesUnreferencedVertexWithItsIndex) {
   TriangleMesh mesh = test::rectangle(1.0, 1.0, 4, 4);
   mesh.vertices.conservativeResize(mesh.numVertices() + 1, 3);
