@@ -1,8 +1,39 @@
 #include "humanfit/bodymodel/pose_directions.h"
 
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include "vector_clones.h"
 
 namespace humanfit {
+
+namespace pose_directions_detail {
+
+constexpr std::size_t kHugePage = std::size_t(2) << 20;
+
+// The alignment of a block of `count` floats (the same in allocate and deallocate).
+static std::align_val_t alignmentFor(std::size_t count) {
+  return std::align_val_t(count * sizeof(float) >= kHugePage ? kHugePage : 64);
+}
+
+void* allocateFloats(std::size_t count) {
+  const std::align_val_t alignment = alignmentFor(count);
+  void* pointer = ::operator new(count * sizeof(float), alignment);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (static_cast<std::size_t>(alignment) == kHugePage) {
+    // A hint: without transparent huge pages the call fails and nothing changes.
+    madvise(pointer, (count * sizeof(float)) / kHugePage * kHugePage, MADV_HUGEPAGE);
+  }
+#endif
+  return pointer;
+}
+
+void deallocateFloats(void* pointer, std::size_t count) { ::operator delete(pointer, alignmentFor(count)); }
+
+}  // namespace pose_directions_detail
 
 void PoseDirections::resize(Eigen::Index rows, Eigen::Index columns) {
   rows_ = rows;
