@@ -1,5 +1,7 @@
 #include "humanfit/spectral/eigenpairs.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
@@ -107,6 +109,17 @@ struct ShiftedRun {
   int operations = 0;
 };
 
+// Sorts eigenpairs by ascending eigenvalue (stable: equal values keep their order).
+void sortByEigenvalue(Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
+  std::vector<int> order(values.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return values[a] < values[b]; });
+  const Eigen::VectorXd sorted_values = values(order);
+  const Eigen::MatrixXd sorted_vectors = vectors(Eigen::all, order);
+  values = sorted_values;
+  vectors = sorted_vectors;
+}
+
 ShiftedRun nearestEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, double sigma, int count,
                              const EigenpairOptions& options) {
   const int n = static_cast<int>(mass.rows());
@@ -133,18 +146,10 @@ ShiftedRun nearestEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, doub
                 "max_iterations, a looser tolerance, or clean the mesh (tiny disconnected pieces create "
                 "many near-zero eigenvalues)");
   }
-  const Eigen::VectorXd values = solver.eigenvalues();
-  const Eigen::MatrixXd vectors = solver.eigenvectors();
-  std::vector<int> order(values.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return values[a] < values[b]; });
   ShiftedRun run;
-  run.values.resize(count);
-  run.vectors.resize(n, count);
-  for (int i = 0; i < count; ++i) {
-    run.values[i] = values[order[i]];
-    run.vectors.col(i) = vectors.col(order[i]);
-  }
+  run.values = solver.eigenvalues();
+  run.vectors = solver.eigenvectors();
+  sortByEigenvalue(run.values, run.vectors);
   run.below_shift = op.eigenvaluesBelowShift();
   run.iterations = static_cast<int>(solver.num_iterations());
   run.operations = static_cast<int>(solver.num_operations());
@@ -185,16 +190,17 @@ Eigen::Index eigenvaluesBelow(LdltShiftInvert& op, double sigma) {
 // Eigenvalue clusters make N a staircase, so: a first guess from Weyl's law for surfaces
 // (N(lambda) grows linearly; from the highest eigenvalue found, values.back()), then
 // bisection on the exact count (a factorisation each, cheap beside a Lanczos run) until
-// N lands in [seam - 1 + wanted / 4, seam - 1 + wanted / 2 - margin]. Returns the best
+// N lands in [seam - 1 + wanted / 4, seam - 1 + (wanted - margin) / 2]. Returns the best
 // shift seen; the caller checks the run it gives.
 double shiftAfterSeam(LdltShiftInvert& op, const std::vector<double>& values,
                       int seam, int wanted, int margin) {
-  const double band_low = seam - 1 + 0.25 * wanted, band_high = seam - 1 + 0.5 * wanted - margin;
+  const double band_high = seam - 1 + 0.5 * wanted - 0.5 * margin;
+  const double band_low = std::min(seam - 1 + 0.25 * wanted, band_high - 1.0);
   const double known_index = static_cast<double>(values.size()) - 0.5, known_value = values.back();
   double low = values[seam - 1], high = -1.0;  // high < 0: no upper bracket yet
   double sigma = known_value * (0.5 * (band_low + band_high) + 0.5) / known_index;
   double best = values[seam - 1] * (1.0 + 1e-6);  // always safe: centres the run on the seam
-  for (int step = 0; step < 8; ++step) {
+  for (int step = 0; step < 5; ++step) {
     const double below = static_cast<double>(eigenvaluesBelow(op, sigma));
     if (below >= band_low && below <= band_high) return sigma;
     if (below > band_high) {
@@ -237,6 +243,25 @@ bool verifiedNumbering(LdltShiftInvert& op, const std::vector<double>& found, co
   return eigenvaluesBelow(op, top_gap) == from + top;
 }
 
+// Rayleigh-Ritz on pairs [first, end) (both sides of a seam): the pairs of two runs for
+// nearly equal eigenvalues are accurate but not quite M-orthogonal to each other (about
+// the residual over the gap), so their span is M-orthonormalised (Cholesky of the Gram
+// matrix) and L is diagonalised on it; the Ritz pairs replace them, sorted.
+void rayleighRitz(const SparseMatrix& laplacian, const SparseMatrix& mass, int first, int end, Eigen::VectorXd& values,
+                  Eigen::MatrixXd& vectors) {
+  const int size = end - first;
+  if (size < 2) return;
+  const Eigen::MatrixXd block = vectors.middleCols(first, size);
+  const Eigen::MatrixXd gram = block.transpose() * (mass * block);
+  const Eigen::LLT<Eigen::MatrixXd> cholesky(gram);
+  if (cholesky.info() != Eigen::Success) return;  // dependent vectors: leave them as they are
+  const Eigen::MatrixXd basis = cholesky.matrixU().solve<Eigen::OnTheRight>(block);  // block R^-1
+  const Eigen::MatrixXd projected = basis.transpose() * (laplacian * basis);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ritz(0.5 * (projected + projected.transpose()));
+  values.segment(first, size) = ritz.eigenvalues();
+  vectors.middleCols(first, size) = basis * ritz.eigenvectors();
+}
+
 // Spectrum slicing: eigenpairs 0..count-1 from consecutive shift-invert runs of about
 // slice_size pairs each. The Lanczos reorthogonalisation costs #V x subspace^2 per restart
 // and the basis is #V x subspace doubles (96 MB for 30k vertices and 200 pairs), so two
@@ -246,15 +271,17 @@ bool verifiedNumbering(LdltShiftInvert& op, const std::vector<double>& found, co
 // (shiftAfterSeam); the inertia of its factorisation says which spectrum index each of its
 // pairs has, so none is missed or counted twice, and the overlap with the pairs found and
 // counts verify that numbering (verifiedNumbering). A run that fails the check is repeated once
-// with more pairs; then this throws.
+// with more pairs, centred on the seam; then this throws. Finally a Rayleigh-Ritz step on
+// the pairs around each seam (rayleighRitz) makes the vectors of nearly equal eigenvalues
+// that came from two runs M-orthogonal.
 struct Sliced {
   Eigen::VectorXd values;
   Eigen::MatrixXd vectors;
   int iterations = 0, operations = 0, slices = 0;
 };
 
-Sliced slicedEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, double first_shift,
-                        const EigenpairOptions& options) {
+Sliced slicedEigenpairs(LdltShiftInvert& op, const SparseMatrix& laplacian, const SparseMatrix& mass,
+                        double first_shift, const EigenpairOptions& options) {
   const int n = static_cast<int>(mass.rows());
   const int count = options.count;
   const int slice = options.slice_size;
@@ -270,14 +297,16 @@ Sliced slicedEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, double fi
   count_run(first);
   for (int i = 0; i < slice; ++i) values.push_back(first.values[i]), vectors.push_back(first.vectors.col(i));
   int previous_seam = 0;
+  std::vector<int> seams;
   while (static_cast<int>(values.size()) < count) {
-    const int found = static_cast<int>(values.size());
     const int seam = sliceSeam(values, previous_seam + 1);
     const int margin = std::max(3, slice / 8);
     const int lowest = std::max(0, seam - 1 - margin);  // spectrum indices wanted
-    const int highest = std::min(n - 2, std::min(count, seam + slice) + margin);
+    // The last slice takes up to 1.5 slice_size pairs rather than leave a small one.
+    const int span = count - seam <= slice + slice / 2 ? count - seam : slice;
+    const int highest = std::min(n - 2, seam + span + margin);
     int wanted = highest - lowest + 1;
-    const double sigma = shiftAfterSeam(op, values, seam, wanted, margin);
+    double sigma = shiftAfterSeam(op, values, seam, wanted, margin);
     ShiftedRun run;
     int from = 0, taken_end = 0;
     for (int attempt = 0;; ++attempt) {
@@ -299,6 +328,9 @@ Sliced slicedEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, double fi
                     std::to_string(from) + " to " + std::to_string(from + wanted - 1) +
                     "); set EigenpairOptions::slice_size = 0 to compute all pairs in one run");
       }
+      // Again, centred just above the pair below the seam (exactly on it, L - sigma M
+      // would be singular) and with more pairs, so that the run surely reaches below it.
+      sigma = values[seam - 1] * (1.0 + 1e-6);
       wanted = std::min(wanted + 2 * margin, n - 2);
     }
     values.resize(seam);
@@ -308,11 +340,23 @@ Sliced slicedEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, double fi
       vectors.push_back(run.vectors.col(index - from));
     }
     previous_seam = seam;
+    seams.push_back(seam);
   }
   values.resize(count);
   result.values = Eigen::Map<const Eigen::VectorXd>(values.data(), count);
   result.vectors.resize(n, count);
   for (int i = 0; i < count; ++i) result.vectors.col(i) = vectors[i];
+  const int window = std::max(3, slice / 8);
+  for (const int seam : seams) {
+    // Around each seam, widened to whole clusters (pairs of one cluster may come from both runs).
+    int first_index = std::max(0, seam - window), end = std::min(count, seam + window);
+    const Eigen::VectorXd& v = result.values;
+    while (first_index > 0 && v[first_index] - v[first_index - 1] < kDistinctGap * std::abs(v[first_index])) --first_index;
+    while (end < count && v[end] - v[end - 1] < kDistinctGap * std::abs(v[end])) ++end;
+    rayleighRitz(laplacian, mass, first_index, end, result.values, result.vectors);
+  }
+  // Ritz values can trade places with equal neighbours outside their window.
+  sortByEigenvalue(result.values, result.vectors);
   return result;
 }
 
@@ -348,7 +392,7 @@ Eigenbasis laplacianEigenpairs(const SparseMatrix& laplacian, const SparseMatrix
   LdltShiftInvert op(laplacian, mass);
   Sliced solved;
   if (options.slice_size > 0 && count > options.slice_size + options.slice_size / 4) {
-    solved = slicedEigenpairs(op, mass, sigma, options);
+    solved = slicedEigenpairs(op, laplacian, mass, sigma, options);
   } else {
     ShiftedRun run = nearestEigenpairs(op, mass, sigma, count, options);
     solved.values = std::move(run.values);
