@@ -75,8 +75,9 @@ double l1Norm(const SparseMatrix& matrix) {
 
 std::string EigenpairSummary::oneLine() const {
   std::ostringstream out;
-  out << count << " eigenpairs in " << seconds << " s (" << iterations << " restarts, " << operator_applications
-      << " solves, sigma " << shift << "), M-orthonormality error " << max_orthonormality_error
+  out << count << " eigenpairs in " << seconds << " s (" << slices << (slices == 1 ? " run, " : " runs, ") << iterations
+      << " restarts, " << operator_applications << " solves, first sigma " << shift << "), M-orthonormality error "
+      << max_orthonormality_error
       << ", max relative residual " << max_relative_residual;
   return out.str();
 }
