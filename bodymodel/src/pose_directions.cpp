@@ -50,28 +50,15 @@ Eigen::MatrixXf PoseDirections::toMatrix() const {
 }
 
 // The forward pass's dominant cost: 3#V x 9(#J-1) products (4.3 million for SMPL),
-// memory-bound. The lane loop has no dependence between iterations, so the compiler turns
-// it into SIMD (float loads widened to double, one multiply-add per lane) without
-// reordering any row's sum (no -ffast-math needed).
+// memory-bound. The generic product's lane loop has no dependence between iterations, so
+// the compiler turns it into SIMD (float loads widened to double, one multiply-add per
+// lane) without reordering any row's sum (no -ffast-math needed); this clone compiles it
+// with the widest instruction set the CPU has.
 HUMANFIT_VECTOR_CLONES
-static void addTiledProduct(const float* values, Eigen::Index rows, Eigen::Index columns, const double* x,
-                            double* out) {
-  constexpr Eigen::Index kTile = PoseDirections::kTileRows;
-  for (Eigen::Index first = 0; first < rows; first += kTile) {
-    const float* block = values + first * columns;
-    double sums[kTile] = {};
-    for (Eigen::Index c = 0; c < columns; ++c) {
-      const double factor = x[c];
-      const float* column = block + c * kTile;
-      for (Eigen::Index lane = 0; lane < kTile; ++lane) sums[lane] += static_cast<double>(column[lane]) * factor;
-    }
-    const Eigen::Index count = std::min(kTile, rows - first);
-    for (Eigen::Index lane = 0; lane < count; ++lane) out[first + lane] += sums[lane];
-  }
+static void addTiledProduct(const PoseDirections& directions, const double* x, double* out) {
+  directions.addProductTo<double>(x, out);
 }
 
-void PoseDirections::addProductTo(const double* x, double* out) const {
-  addTiledProduct(values_.data(), rows_, columns_, x, out);
-}
+void PoseDirections::addProductTo(const double* x, double* out) const { addTiledProduct(*this, x, out); }
 
 }  // namespace humanfit

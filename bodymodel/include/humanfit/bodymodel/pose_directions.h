@@ -69,8 +69,9 @@ class PoseDirections {
   }
   bool operator!=(const PoseDirections& other) const { return !(*this == other); }
 
-  // out[r] += sum_c P(r, c) x[c] for every row r, summed in double. The double version is
-  // an explicitly vectorised kernel (pose_directions.cpp); the generic one serves Jets.
+  // out[r] += sum_c P(r, c) x[c] for every row r, summed in double. The generic version
+  // serves Jets; the double overload runs the same code compiled for SIMD instruction sets
+  // picked at load time (pose_directions.cpp).
   void addProductTo(const double* x, double* out) const;
   template <typename T>
   void addProductTo(const T* x, T* out) const;
