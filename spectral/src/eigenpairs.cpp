@@ -77,8 +77,7 @@ std::string EigenpairSummary::oneLine() const {
   std::ostringstream out;
   out << count << " eigenpairs in " << seconds << " s (" << slices << (slices == 1 ? " run, " : " runs, ") << iterations
       << " restarts, " << operator_applications << " solves, first sigma " << shift << "), M-orthonormality error "
-      << max_orthonormality_error
-      << ", max relative residual " << max_relative_residual;
+      << max_orthonormality_error << ", max relative residual " << max_relative_residual;
   return out.str();
 }
 
@@ -162,6 +161,9 @@ ShiftedRun nearestEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, doub
 // about the residual over the gap).
 constexpr double kDistinctGap = 1e-3;
 
+// Whether consecutive eigenvalues below <= above are distinct in that sense.
+bool distinct(double below, double above) { return above - below >= kDistinctGap * std::abs(above); }
+
 // Where one slice hands over to the next: scanning down from the highest eigenvalue found,
 // the first index s (>= lowest) with lambda_s - lambda_(s-1) >= kDistinctGap lambda_s, else the
 // widest relative gap seen. Pairs from s up then all come from the next run, so no
@@ -229,7 +231,7 @@ bool verifiedNumbering(LdltShiftInvert& op, const std::vector<double>& found, co
   for (int index = std::max(from, 0); index < seam; ++index) {
     const double expected = found[index], value = run.values[index - from];
     if (std::abs(value - expected) > 1e-7 * std::max(std::abs(expected), 1e-6 * std::abs(found.back()))) return false;
-    if (index > from && found[index] - found[index - 1] >= kDistinctGap * std::abs(found[index])) overlap_has_gap = true;
+    if (index > from && distinct(found[index - 1], found[index])) overlap_has_gap = true;
   }
   if (!overlap_has_gap) {
     const double seam_gap = 0.5 * (found[seam - 1] + found[seam]);
@@ -238,7 +240,7 @@ bool verifiedNumbering(LdltShiftInvert& op, const std::vector<double>& found, co
   }
   if (!last_slice) return true;
   int top = taken_end - 1 - from;
-  while (top > seam - from && run.values[top] - run.values[top - 1] < kDistinctGap * std::abs(run.values[top])) --top;
+  while (top > seam - from && !distinct(run.values[top - 1], run.values[top])) --top;
   if (top <= seam - from) return true;  // one cluster from the seam up: the seam's check suffices
   const double top_gap = 0.5 * (run.values[top - 1] + run.values[top]);
   return eigenvaluesBelow(op, top_gap) == from + top;
@@ -352,8 +354,8 @@ Sliced slicedEigenpairs(LdltShiftInvert& op, const SparseMatrix& laplacian, cons
     // Around each seam, widened to whole clusters (pairs of one cluster may come from both runs).
     int first_index = std::max(0, seam - window), end = std::min(count, seam + window);
     const Eigen::VectorXd& v = result.values;
-    while (first_index > 0 && v[first_index] - v[first_index - 1] < kDistinctGap * std::abs(v[first_index])) --first_index;
-    while (end < count && v[end] - v[end - 1] < kDistinctGap * std::abs(v[end])) ++end;
+    while (first_index > 0 && !distinct(v[first_index - 1], v[first_index])) --first_index;
+    while (end < count && !distinct(v[end - 1], v[end])) ++end;
     rayleighRitz(laplacian, mass, first_index, end, result.values, result.vectors);
   }
   // Ritz values can trade places with equal neighbours outside their window.
