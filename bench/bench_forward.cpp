@@ -6,6 +6,8 @@
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
+#include <vector>
+
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "bench_support.h"
@@ -69,9 +71,22 @@ void forwardWithJetJacobian(benchmark::State& state, ModelSource source) {
   state.counters["parameters"] = total;
 }
 
+// The pose blend product P f alone (17 MB of float32 read once): the part of the forward
+// pass bound by memory bandwidth rather than arithmetic.
+void poseBlendProduct(benchmark::State& state) {
+  const BodyModel& model = smplSizedModel();
+  const std::vector<double> features(model.pose_directions.cols(), 0.01);
+  std::vector<double> out(model.pose_directions.rows(), 0.0);
+  for (auto _ : state) {
+    model.pose_directions.addProductTo(features.data(), out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
 BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_with_pose_blend, &smplSizedModel, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_no_pose_blend, &smplSizedModel, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithoutDerivatives, Default_model, &humanfit::bench::defaultModel, true)->Unit(benchmark::kMillisecond);
+BENCHMARK(poseBlendProduct)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithJetJacobian, Smpl_sized, &smplSizedModel)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithJetJacobian, Default_model, &humanfit::bench::defaultModel)->Unit(benchmark::kMillisecond);
 

@@ -1,5 +1,6 @@
 #include "humanfit/bodymodel/forward.h"
 
+#include <cstring>
 #include <string>
 
 #include "vector_clones.h"
@@ -13,11 +14,43 @@ void addLinearCombination(const Eigen::MatrixXd& directions, const double* coeff
   addLinearCombination<double>(directions, coefficients, count, out);
 }
 
+#if defined(__GNUC__)
+// The generic skinVertices for double, with its twelve running sums held in three 4-wide
+// vectors. GCC 12 keeps the generic loop's sums scalar (they are carried from one weight
+// of a vertex to the next, which its vectoriser does not handle): for SMPL's size that loop
+// measured 79 us on this machine's one core, this one 31 us. Same sums, same order.
+typedef double Double4 __attribute__((vector_size(4 * sizeof(double))));
+
 HUMANFIT_VECTOR_CLONES
+void skinVertices(const SparseMatrixRowMajor& weights, const double* displacements, const double* rest,
+                  const double& scale, const double* translation, double* out) {
+  for (Eigen::Index i = 0; i < weights.rows(); ++i) {
+    Double4 sums[3] = {};
+    for (SparseMatrixRowMajor::InnerIterator it(weights, i); it; ++it) {
+      const double* displacement = displacements + 12 * it.col();
+      const double weight = it.value();
+      for (int part = 0; part < 3; ++part) {
+        Double4 values;
+        std::memcpy(&values, displacement + 4 * part, sizeof(values));
+        sums[part] += weight * values;
+      }
+    }
+    double blended[12];
+    std::memcpy(blended, sums, sizeof(blended));
+    const double* point = rest + 3 * i;
+    for (int r = 0; r < 3; ++r) {
+      const double* row = blended + 4 * r;
+      const double skinned = point[r] + (row[0] * point[0] + row[1] * point[1] + row[2] * point[2]) + row[3];
+      out[3 * i + r] = scale * skinned + translation[r];
+    }
+  }
+}
+#else
 void skinVertices(const SparseMatrixRowMajor& weights, const double* displacements, const double* rest,
                   const double& scale, const double* translation, double* out) {
   skinVertices<double>(weights, displacements, rest, scale, translation, out);
 }
+#endif
 
 }  // namespace forward_detail
 

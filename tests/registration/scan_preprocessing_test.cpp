@@ -65,7 +65,9 @@ void expectConsistentIndexMaps(const TriangleMesh& scan, const PreparedScan& pre
     ASSERT_LT(source, scan.numVertices());
     distinct.insert(source);
     ASSERT_LT((prepared.mesh.vertices.row(v) - prepared.scale * scan.vertices.row(source)).norm(), 1e-12) << v;
-    if (scan.hasColors()) ASSERT_EQ(prepared.mesh.colors.row(v), scan.colors.row(source)) << v;
+    if (scan.hasColors()) {
+      ASSERT_EQ(prepared.mesh.colors.row(v), scan.colors.row(source)) << v;
+    }
   }
   EXPECT_EQ(static_cast<int>(distinct.size()), prepared.mesh.numVertices());
   ASSERT_EQ(prepared.working_to_mesh.size(), prepared.working.numVertices());
