@@ -162,9 +162,8 @@ struct ScipyResult {
 ScipyResult timeScipy(const SparseMatrix& laplacian, const SparseMatrix& mass, const EigenpairOptions& options,
                       double sigma) {
   const int n = static_cast<int>(laplacian.rows()), k = options.count;
-  // The subspace our solver would use for all k pairs in one run (eigenpairs.cpp), as
-  // ARPACK's ncv.
-  const int subspace = std::min(std::max(std::max(2 * k + 1, k + 32), k + 2), n);
+  // The subspace our solver would use for all k pairs in one run, as ARPACK's ncv.
+  const int subspace = lanczosSubspaceSize(options.subspace_size, k, n);
   std::map<std::string, NpyArray> arrays;
   addCscArrays(arrays, "L", laplacian);
   addCscArrays(arrays, "M", mass);

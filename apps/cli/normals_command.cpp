@@ -73,7 +73,12 @@ void estimateScanNormals(const NormalsArguments& arguments) {
   options.denoise = arguments.denoise;
   options.consensus_passes = arguments.consensus_passes;
   options.num_threads = arguments.threads;
-  const NormalOrientationOptions orientation = orientationOptions(arguments.orient, cloud);
+  NormalOrientationOptions orientation = orientationOptions(arguments.orient, cloud);
+  if (orientation.method == OrientationMethod::MinimumSpanningTree && fileHasFaces(arguments.input)) {
+    // A mesh's own edges join only what its surface joins, where the nearest neighbours
+    // would also join parts that touch (lips, toes, fingers).
+    orientation.faces = readMesh(arguments.input).faces;
+  }
   NormalEstimationResult result;
   {
     ProgressPrinter progress;
@@ -120,8 +125,9 @@ void addNormalsCommand(CLI::App& app) {
                       "Noise standard deviation in metres (default: estimated per point, 1.4826 MAD)")
       ->check(CLI::PositiveNumber);
   normals->add_option("--orient", arguments->orient,
-                      "mst (propagate along a minimum spanning tree, outward), viewpoint X,Y,Z (face the "
-                      "viewpoint) or keep (the input normals' signs)")
+                      "mst (propagate along a minimum spanning tree, outward: over the mesh's edges for a mesh "
+                      "input, else the nearest neighbours), viewpoint X,Y,Z (face the viewpoint) or keep (the "
+                      "input normals' signs)")
       ->expected(1, 2)
       ->capture_default_str();
   normals->add_flag("--denoise", arguments->denoise, "Write the points projected onto their local MLS quadrics");

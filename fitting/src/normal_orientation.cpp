@@ -1,5 +1,6 @@
 #include "humanfit/fitting/normal_orientation.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <queue>
@@ -27,6 +28,14 @@ int faceDirection(Points& normals, int i, const Eigen::Vector3d& direction) {
   return 0;
 }
 
+// Sorts each adjacency list and drops repeated neighbours.
+void sortedUnique(std::vector<std::vector<int>>& adjacency) {
+  for (std::vector<int>& list : adjacency) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+}
+
 // Symmetric k-nearest-neighbour adjacency (self excluded).
 std::vector<std::vector<int>> neighborGraph(const Points& points, int k) {
   const int n = static_cast<int>(points.rows());
@@ -41,10 +50,28 @@ std::vector<std::vector<int>> neighborGraph(const Points& points, int k) {
       adjacency[j].push_back(i);
     }
   }
-  for (std::vector<int>& list : adjacency) {
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
+  sortedUnique(adjacency);
+  return adjacency;
+}
+
+// The edges of a triangle mesh on the points (degenerate repeated corners skipped).
+std::vector<std::vector<int>> meshGraph(Eigen::Index num_points, const Triangles& faces) {
+  std::vector<std::vector<int>> adjacency(num_points);
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    for (int corner = 0; corner < 3; ++corner) {
+      const int a = faces(f, corner), b = faces(f, (corner + 1) % 3);
+      for (const int vertex : {a, b}) {
+        if (vertex < 0 || vertex >= num_points) {
+          throw Error("normal orientation: face " + std::to_string(f) + " names vertex " + std::to_string(vertex) +
+                      " but there are " + std::to_string(num_points) + " points");
+        }
+      }
+      if (a == b) continue;
+      adjacency[a].push_back(b);
+      adjacency[b].push_back(a);
+    }
   }
+  sortedUnique(adjacency);
   return adjacency;
 }
 
@@ -105,9 +132,11 @@ int consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Poin
   return flips;
 }
 
-int orientByMinimumSpanningTree(const Points& points, Points& normals, int k, bool sweeps, int& num_components) {
+int orientByMinimumSpanningTree(const Points& points, Points& normals, const NormalOrientationOptions& options,
+                                int& num_components) {
   const int n = static_cast<int>(points.rows());
-  const std::vector<std::vector<int>> adjacency = neighborGraph(points, k);
+  const std::vector<std::vector<int>> adjacency =
+      options.faces.rows() > 0 ? meshGraph(n, options.faces) : neighborGraph(points, options.k);
   std::vector<int> component_of(n, -1);
   std::vector<char> in_tree(n, 0);
   int flipped = 0;
@@ -143,7 +172,7 @@ int orientByMinimumSpanningTree(const Points& points, Points& normals, int k, bo
       reach(child);
     }
   }
-  if (sweeps) flipped += consistencySweeps(adjacency, points, normals);
+  if (options.consistency_sweeps) flipped += consistencySweeps(adjacency, points, normals);
   return flipped;
 }
 
@@ -151,8 +180,8 @@ int orientByMinimumSpanningTree(const Points& points, Points& normals, int k, bo
 
 std::string NormalOrientationSummary::oneLine() const {
   char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "oriented normals: %d flipped, %d connected components", num_flipped,
-                num_components);
+  std::snprintf(buffer, sizeof buffer, "oriented normals: %d flipped, %d connected components%s", num_flipped,
+                num_components, mesh_edges ? " (over the mesh's edges)" : "");
   return buffer;
 }
 
@@ -165,7 +194,8 @@ NormalOrientationSummary orientNormals(const Points& points, Points& normals, co
       if (options.k < 1) throw Error("normal orientation: k must be at least 1, got " + std::to_string(options.k));
       if (n > 0) {
         const Points input = normals;
-        orientByMinimumSpanningTree(points, normals, options.k, options.consistency_sweeps, summary.num_components);
+        orientByMinimumSpanningTree(points, normals, options, summary.num_components);
+        summary.mesh_edges = options.faces.rows() > 0;
         summary.num_flipped = static_cast<int>((normals.cwiseProduct(input).rowwise().sum().array() < 0.0).count());
       }
       break;

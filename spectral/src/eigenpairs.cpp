@@ -123,8 +123,7 @@ void sortByEigenvalue(Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
 ShiftedRun nearestEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, double sigma, int count,
                              const EigenpairOptions& options) {
   const int n = static_cast<int>(mass.rows());
-  int subspace = options.subspace_size > 0 ? options.subspace_size : std::max(2 * count + 1, count + 32);
-  subspace = std::min(std::max(subspace, count + 2), n);
+  const int subspace = lanczosSubspaceSize(options.subspace_size, count, n);
   if (subspace <= count) {
     throw Error("laplacianEigenpairs: " + std::to_string(count) + " eigenpairs of a " + std::to_string(n) +
                 "-vertex shape leave no room for the Lanczos subspace; ask for fewer than " +
@@ -425,6 +424,11 @@ Eigenbasis laplacianEigenpairs(const SparseMatrix& laplacian, const SparseMatrix
   basis.summary.max_relative_residual = maxRelativeResidual(basis.eigenvalues, basis.eigenvectors, laplacian, mass);
   basis.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return basis;
+}
+
+int lanczosSubspaceSize(int requested, int count, int num_vertices) {
+  const int subspace = requested > 0 ? requested : std::max(2 * count + 1, count + 32);
+  return std::min(std::max(subspace, count + 2), num_vertices);
 }
 
 }  // namespace humanfit

@@ -3,11 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "fitting/synthetic_surfaces.h"
+#include "humanfit/bodymodel/forward.h"
+#include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/mesh_io.h"
 #include "cli_test_fixture.h"
 #include "run_command.h"
@@ -116,6 +119,36 @@ TEST_F(NormalsCliTest, ConsensusPassesImproveNormalsAmongNearSurfaceOutliers) {
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_THAT(refused.output, HasSubstr("--consensus-passes"));
   EXPECT_FALSE(fs::exists(path("x.ply")));
+}
+
+// A mesh input is oriented over its own edges: on the default body, whose lips and toes
+// touch, the nearest-neighbour graph leaves 232 of the well-estimated normals inward
+// (normal_orientation_test), the mesh's edges 20 (behind the ears).
+TEST_F(NormalsCliTest, MeshInputIsOrientedOverItsEdges) {
+  const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  const TriangleMesh body = posedMesh(model, BodyParameters::restPose(model));
+  writeMesh(body, path("body.ply"));
+  const CommandResult result = run(cli() + path("body.ply") + " -o " + path("body_normals.ply") + " --method pca --k 16");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("(over the mesh's edges)"));
+  const PointCloud written = readPointCloud(path("body_normals.ply"));
+  ASSERT_EQ(written.numPoints(), body.numVertices());
+  Points truth = Points::Zero(body.numVertices(), 3);  // area-weighted, outward
+  for (int f = 0; f < body.numFaces(); ++f) {
+    const Eigen::Vector3d a = body.vertices.row(body.faces(f, 0)), b = body.vertices.row(body.faces(f, 1)),
+                          c = body.vertices.row(body.faces(f, 2));
+    for (int corner = 0; corner < 3; ++corner) truth.row(body.faces(f, corner)) += (b - a).cross(c - a).transpose();
+  }
+  truth.rowwise().normalize();
+  int good = 0, inward = 0;
+  for (int i = 0; i < body.numVertices(); ++i) {
+    const double cosine = written.normals.row(i).dot(truth.row(i));
+    if (std::abs(cosine) < 0.5) continue;
+    ++good;
+    inward += cosine < 0.0;
+  }
+  EXPECT_GT(good, 0.95 * body.numVertices());
+  EXPECT_LE(inward, 25);
 }
 
 TEST_F(NormalsCliTest, BadInputsFailWithClearMessagesAndWriteNothing) {

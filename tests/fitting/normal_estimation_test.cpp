@@ -60,7 +60,9 @@ void expectRobustBeatsPcaWithOutliers(SyntheticScan scan, double noise, const st
   std::cout << name << ", noise " << noise * 100 << "%, 20%+10% outliers, k=30: PCA " << pca << " deg, robust " << robust
             << " deg (ratio " << robust / pca << "), with 2 consensus passes " << robust_consensus << " deg (ratio "
             << robust_consensus / pca << ")\n";
-  if (noise < 0.002) EXPECT_LT(robust, 0.5 * pca) << name;
+  if (noise < 0.002) {
+    EXPECT_LT(robust, 0.5 * pca) << name;
+  }
   EXPECT_LT(robust, 0.7 * pca) << name;
   EXPECT_LT(robust_consensus, 0.5 * pca) << name;
 }

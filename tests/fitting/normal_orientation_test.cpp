@@ -37,6 +37,19 @@ Points vertexNormals(const TriangleMesh& mesh) {
   return normals;
 }
 
+// How many normals lie within 60 degrees of the reference line (the others are wrong lines,
+// whose sign means nothing), and how many of those point the reference's way.
+std::pair<int, int> wellEstimatedAndOutward(const Points& normals, const Points& reference) {
+  int good = 0, outward = 0;
+  for (Eigen::Index i = 0; i < normals.rows(); ++i) {
+    const double cosine = normals.row(i).dot(reference.row(i));
+    if (std::abs(cosine) < 0.5) continue;
+    ++good;
+    outward += cosine > 0.0;
+  }
+  return {good, outward};
+}
+
 TEST(NormalOrientationTest, MinimumSpanningTreeOrientsANoisySphereOutward) {
   testing::SyntheticScan sphere = testing::sampleSphere(5000, Eigen::Vector3d(3.0, -1.0, 2.0));
   testing::addNoise(sphere, 0.005);
@@ -68,26 +81,33 @@ TEST(NormalOrientationTest, OneTreePerConnectedComponent) {
   EXPECT_EQ(fractionAgreeing(normals, truth), 1.0);
 }
 
-TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutward) {
+// The default model's rest-pose body, its outward vertex normals and PCA normals (k = 16)
+// of its vertices: where those are good, they must end up outward.
+struct BodyWithPcaNormals {
+  TriangleMesh body;
+  Points truth;
+  Points normals;
+};
+
+BodyWithPcaNormals defaultBodyWithPcaNormals() {
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-  const TriangleMesh body = posedMesh(model, BodyParameters::restPose(model));
-  const Points truth = vertexNormals(body);
-  // Estimated normals (PCA): where they are good, they must end up outward.
+  BodyWithPcaNormals result;
+  result.body = posedMesh(model, BodyParameters::restPose(model));
+  result.truth = vertexNormals(result.body);
   NormalEstimationOptions options;
   options.method = NormalMethod::Pca;
   options.k = 16;
-  NormalEstimationResult estimated = estimateNormals(body.vertices, options);
+  result.normals = estimateNormals(result.body.vertices, options).normals;
+  return result;
+}
+
+TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutward) {
+  auto [body, truth, normals] = defaultBodyWithPcaNormals();
   const double error = testing::mean(testing::angleErrorsDegrees(
-      testing::SyntheticScan{body.vertices, truth, std::vector<char>(body.numVertices(), 1), 1.7}, estimated.normals));
+      testing::SyntheticScan{body.vertices, truth, std::vector<char>(body.numVertices(), 1), 1.7}, normals));
   std::cout << "default body (" << body.numVertices() << " vertices), PCA k=16 mean error " << error << " deg\n";
-  orientNormals(body.vertices, estimated.normals);
-  int good = 0, good_outward = 0;
-  for (int i = 0; i < body.numVertices(); ++i) {
-    const double cosine = estimated.normals.row(i).dot(truth.row(i));
-    if (std::abs(cosine) < 0.5) continue;  // a wrong line, whose sign means nothing
-    ++good;
-    good_outward += cosine > 0.0;
-  }
+  orientNormals(body.vertices, normals);
+  const auto [good, good_outward] = wellEstimatedAndOutward(normals, truth);
   std::cout << "default body: " << good_outward << " of " << good << " well-estimated normals outward\n";
   // Missed: the target is 100% on a closed body. The template is a closed
   // manifold mesh (no boundary edge) but its lips and toes touch and its mouth is a pocket:
@@ -99,10 +119,38 @@ TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutwar
   // within 3 cm (local feature size over 3 spacings) 2 / 2. Tried and not kept: an
   // exterior voxel flood fill deciding each point by which ray escapes (wrong behind ears
   // and in the mouth pocket, 26 to 1222 of the 11057 inward), penalising or dropping edges
-  // that leave the tangent plane, a majority vote over them and a winding-number sign test
-  // (176 to 244 of 239 left).
+  // that leave the tangent plane, a majority vote over them, a winding-number sign test
+  // (176 to 244 of 239 left), and rooting the tree at the 170 points where a plane
+  // supports the convex hull (13017 before the sweeps, 13021 after). Of the 232 inward,
+  // 196 have a point of the opposite-facing sheet among their 12 nearest neighbours (the
+  // sides of touching toes, the lips, behind the ears, the eyelids); the other 36 are
+  // mostly the lining of the mouth pocket, reached only across the touching lips. Over the
+  // mesh's own edges (the next test) 20 remain.
   EXPECT_GT(good_outward, 0.982 * good);  // 0.9825 measured, 0.9820 without the sweeps
   EXPECT_GT(good, 0.95 * body.numVertices());
+}
+
+TEST(NormalOrientationTest, MeshEdgesCarryTheSignAcrossTouchingParts) {
+  auto [body, truth, normals] = defaultBodyWithPcaNormals();
+  NormalOrientationOptions options;
+  options.faces = body.faces;
+  const NormalOrientationSummary summary = orientNormals(body.vertices, normals, options);
+  EXPECT_EQ(summary.num_components, 1);
+  const auto [good, good_outward] = wellEstimatedAndOutward(normals, truth);
+  std::cout << "default body, mesh edges: " << good_outward << " of " << good << " well-estimated normals outward\n";
+  // Measured 13233 of 13253: the toes and lips that the k-nearest-neighbour graph crosses
+  // are right; 20 behind the ears stay inward, reached only through vertices whose PCA
+  // normal (its neighbours span the ear and the head) is a wrong line.
+  EXPECT_GE(good_outward, good - 25);
+
+  options.faces.resize(1, 3);
+  options.faces << 0, 1, body.numVertices();
+  try {
+    orientNormals(body.vertices, normals, options);
+    FAIL();
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr("face 0 names vertex 13380 but there are 13380 points"));
+  }
 }
 
 TEST(NormalOrientationTest, ViewpointSensorsAndKeep) {

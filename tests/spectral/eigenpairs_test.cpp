@@ -174,6 +174,14 @@ TEST(LaplacianEigenpairs, RejectsBadCounts) {
   EXPECT_THROW(laplacianEigenpairs(cotangentLaplacian(mesh), massMatrix(mesh), options), Error);
 }
 
+TEST(LaplacianEigenpairs, LanczosSubspaceSizeDefaultsRaisesAndCaps) {
+  EXPECT_EQ(lanczosSubspaceSize(0, 10, 1000), 42);    // count + 32
+  EXPECT_EQ(lanczosSubspaceSize(0, 100, 1000), 201);  // 2 count + 1
+  EXPECT_EQ(lanczosSubspaceSize(5, 10, 1000), 12);    // at least count + 2
+  EXPECT_EQ(lanczosSubspaceSize(60, 10, 1000), 60);   // as requested
+  EXPECT_EQ(lanczosSubspaceSize(0, 10, 30), 30);      // at most #V
+}
+
 TEST(SpectralShape, CachesTheBasisAndServesSmallerCounts) {
   SpectralShape shape(test::icosphere(3));
   const Eigenbasis twenty = shape.eigenbasis(20);

@@ -34,6 +34,10 @@ struct NormalOrientationOptions {
   // MinimumSpanningTree: neighbours per point in the graph (more joins more components
   // but risks edges across thin gaps).
   int k = 12;
+  // MinimumSpanningTree: the triangles of a mesh whose vertices are the points; when
+  // given, the graph is the mesh's edges instead of the k nearest neighbours, so signs
+  // travel along the surface and never across a gap between parts that touch (lips, toes).
+  Triangles faces;
   // MinimumSpanningTree: the consistency sweeps after the tree.
   bool consistency_sweeps = true;
   // Viewpoint: the viewpoint in metres.
@@ -48,6 +52,7 @@ struct NormalOrientationOptions {
 struct NormalOrientationSummary {
   int num_flipped = 0;     // normals whose sign changed
   int num_components = 0;  // spanning trees (MinimumSpanningTree), else 0
+  bool mesh_edges = false;  // MinimumSpanningTree over NormalOrientationOptions::faces
   std::string oneLine() const;
 };
 

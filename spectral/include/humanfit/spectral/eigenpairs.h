@@ -75,4 +75,9 @@ double orthonormalityError(const Eigen::MatrixXd& eigenvectors, const SparseMatr
 double maxRelativeResidual(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
                            const SparseMatrix& laplacian, const SparseMatrix& mass);
 
+// The Lanczos subspace size of one shift-invert run for count pairs of a #V-vertex shape:
+// requested (EigenpairOptions::subspace_size, 0 for the default max(2 count + 1,
+// count + 32)), raised to count + 2 and capped at #V.
+int lanczosSubspaceSize(int requested, int count, int num_vertices);
+
 }  // namespace humanfit
