@@ -1,5 +1,6 @@
 #include "humanfit/fitting/normal_orientation.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdio>
 #include <functional>
@@ -107,9 +108,8 @@ std::vector<int> component(const std::vector<std::vector<int>>& adjacency, int s
 // A single tree edge across a gap narrower than the spacing flips a whole patch; the
 // patch's border with its own sheet then has many disagreeing graph edges, so the sweeps
 // erode the wrong patch from there. Stops when a sweep flips nothing (at most 100 sweeps).
-int consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Points& points, Points& normals) {
+void consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Points& points, Points& normals) {
   const int n = static_cast<int>(points.rows());
-  int flips = 0;
   for (int sweep = 0; sweep < 100; ++sweep) {
     int changes = 0;
     for (int i = 0; i < n; ++i) {
@@ -126,20 +126,17 @@ int consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Poin
         ++changes;
       }
     }
-    flips += changes;
     if (changes == 0) break;
   }
-  return flips;
 }
 
-int orientByMinimumSpanningTree(const Points& points, Points& normals, const NormalOrientationOptions& options,
-                                int& num_components) {
+// Makes the signs of normals consistent along a minimum spanning tree of the graph, one
+// tree per connected component, each seeded outward at its point farthest from its centroid.
+void orientAlongTree(const Points& points, Points& normals, const std::vector<std::vector<int>>& adjacency,
+                     bool sweeps, int& num_components) {
   const int n = static_cast<int>(points.rows());
-  const std::vector<std::vector<int>> adjacency =
-      options.faces.rows() > 0 ? meshGraph(n, options.faces) : neighborGraph(points, options.k);
   std::vector<int> component_of(n, -1);
   std::vector<char> in_tree(n, 0);
-  int flipped = 0;
   num_components = 0;
   using Candidate = std::pair<double, std::pair<int, int>>;  // cost, (tree point, new point)
   for (int start = 0; start < n; ++start) {
@@ -154,7 +151,7 @@ int orientByMinimumSpanningTree(const Points& points, Points& normals, const Nor
       const double distance = (points.row(i).transpose() - centroid).squaredNorm();
       if (distance > farthest) farthest = distance, seed = i;
     }
-    flipped += faceDirection(normals, seed, points.row(seed).transpose() - centroid);
+    faceDirection(normals, seed, points.row(seed).transpose() - centroid);
     // Prim's algorithm; each point, when reached, takes the sign of its tree parent.
     std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> queue;
     auto reach = [&](int i) {
@@ -168,12 +165,77 @@ int orientByMinimumSpanningTree(const Points& points, Points& normals, const Nor
       const auto [parent, child] = queue.top().second;
       queue.pop();
       if (in_tree[child]) continue;
-      flipped += faceDirection(normals, child, normals.row(parent).transpose());
+      faceDirection(normals, child, normals.row(parent).transpose());
       reach(child);
     }
   }
-  if (options.consistency_sweeps) flipped += consistencySweeps(adjacency, points, normals);
-  return flipped;
+  if (sweeps) consistencySweeps(adjacency, points, normals);
+}
+
+// The faces with their winding made consistent across every edge that two faces share
+// (breadth first from each face not yet reached: a neighbour is turned over when it runs
+// the shared edge the same way). Edges of one face or of three and more are not crossed.
+Triangles consistentlyWound(const Triangles& faces) {
+  struct HalfEdge {
+    std::pair<int, int> edge;  // (smaller, larger) vertex
+    int face;
+    bool ascending;  // the face runs the edge from the smaller vertex to the larger
+  };
+  std::vector<HalfEdge> half_edges;
+  half_edges.reserve(3 * faces.rows());
+  for (int f = 0; f < static_cast<int>(faces.rows()); ++f) {
+    for (int corner = 0; corner < 3; ++corner) {
+      const int a = faces(f, corner), b = faces(f, (corner + 1) % 3);
+      if (a != b) half_edges.push_back({{std::min(a, b), std::max(a, b)}, f, a < b});
+    }
+  }
+  std::sort(half_edges.begin(), half_edges.end(),
+            [](const HalfEdge& x, const HalfEdge& y) { return x.edge < y.edge; });
+  std::vector<std::vector<std::pair<int, bool>>> across(faces.rows());  // (neighbour, same direction)
+  for (std::size_t h = 0; h + 1 < half_edges.size(); ++h) {
+    const HalfEdge& x = half_edges[h];
+    const HalfEdge& y = half_edges[h + 1];
+    const bool shared_by_two = x.edge == y.edge && (h == 0 || half_edges[h - 1].edge != x.edge) &&
+                               (h + 2 == half_edges.size() || half_edges[h + 2].edge != x.edge);
+    if (!shared_by_two || x.face == y.face) continue;
+    across[x.face].push_back({y.face, x.ascending == y.ascending});
+    across[y.face].push_back({x.face, x.ascending == y.ascending});
+  }
+  std::vector<signed char> turned(faces.rows(), -1);  // -1: not reached
+  for (int start = 0; start < static_cast<int>(faces.rows()); ++start) {
+    if (turned[start] >= 0) continue;
+    turned[start] = 0;
+    std::vector<int> queue = {start};
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int f = queue[head];
+      for (const auto& [g, same_direction] : across[f]) {
+        if (turned[g] >= 0) continue;
+        turned[g] = static_cast<signed char>(turned[f] != same_direction);
+        queue.push_back(g);
+      }
+    }
+  }
+  Triangles wound = faces;
+  for (Eigen::Index f = 0; f < wound.rows(); ++f) {
+    if (turned[f]) std::swap(wound(f, 1), wound(f, 2));
+  }
+  return wound;
+}
+
+// Area-weighted vertex normals of consistently wound faces, unit length (zero for a vertex
+// in no face of positive area).
+Points meshVertexNormals(const Points& points, const Triangles& faces) {
+  Points normals = Points::Zero(points.rows(), 3);
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const Eigen::Vector3d a = points.row(faces(f, 0)), b = points.row(faces(f, 1)), c = points.row(faces(f, 2));
+    const Eigen::RowVector3d area_normal = (b - a).cross(c - a).transpose();
+    for (int corner = 0; corner < 3; ++corner) normals.row(faces(f, corner)) += area_normal;
+  }
+  for (Eigen::Index i = 0; i < normals.rows(); ++i) {
+    const double length = normals.row(i).norm();
+    if (length > 0) normals.row(i) /= length;
+  }
+  return normals;
 }
 
 }  // namespace
@@ -194,8 +256,20 @@ NormalOrientationSummary orientNormals(const Points& points, Points& normals, co
       if (options.k < 1) throw Error("normal orientation: k must be at least 1, got " + std::to_string(options.k));
       if (n > 0) {
         const Points input = normals;
-        orientByMinimumSpanningTree(points, normals, options, summary.num_components);
-        summary.mesh_edges = options.faces.rows() > 0;
+        if (options.faces.rows() > 0) {
+          // Over a mesh, the tree orients the mesh's own vertex normals (of its faces wound
+          // consistently), which are right wherever the faces are (an estimated normal is a
+          // wrong line where its neighbourhood spans two parts, as behind the ears, and there
+          // passes on a random sign); each normal then takes its vertex's side.
+          const std::vector<std::vector<int>> adjacency = meshGraph(n, options.faces);
+          Points guides = meshVertexNormals(points, consistentlyWound(options.faces));
+          orientAlongTree(points, guides, adjacency, options.consistency_sweeps, summary.num_components);
+          for (Eigen::Index i = 0; i < n; ++i) faceDirection(normals, static_cast<int>(i), guides.row(i).transpose());
+          summary.mesh_edges = true;
+        } else {
+          orientAlongTree(points, normals, neighborGraph(points, options.k), options.consistency_sweeps,
+                          summary.num_components);
+        }
         summary.num_flipped = static_cast<int>((normals.cwiseProduct(input).rowwise().sum().array() < 0.0).count());
       }
       break;

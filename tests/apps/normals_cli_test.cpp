@@ -123,7 +123,7 @@ TEST_F(NormalsCliTest, ConsensusPassesImproveNormalsAmongNearSurfaceOutliers) {
 
 // A mesh input is oriented over its own edges: on the default body, whose lips and toes
 // touch, the nearest-neighbour graph leaves 232 of the well-estimated normals inward
-// (normal_orientation_test), the mesh's edges 20 (behind the ears).
+// (normal_orientation_test), the mesh's edges none.
 TEST_F(NormalsCliTest, MeshInputIsOrientedOverItsEdges) {
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   const TriangleMesh body = posedMesh(model, BodyParameters::restPose(model));
@@ -148,7 +148,7 @@ TEST_F(NormalsCliTest, MeshInputIsOrientedOverItsEdges) {
     inward += cosine < 0.0;
   }
   EXPECT_GT(good, 0.95 * body.numVertices());
-  EXPECT_LE(inward, 25);
+  EXPECT_EQ(inward, 0);
 }
 
 TEST_F(NormalsCliTest, BadInputsFailWithClearMessagesAndWriteNothing) {

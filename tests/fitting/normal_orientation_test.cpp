@@ -125,24 +125,35 @@ TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutwar
   // 196 have a point of the opposite-facing sheet among their 12 nearest neighbours (the
   // sides of touching toes, the lips, behind the ears, the eyelids); the other 36 are
   // mostly the lining of the mouth pocket, reached only across the touching lips. Over the
-  // mesh's own edges (the next test) 20 remain.
+  // mesh's own edges (the next test) none remain.
   EXPECT_GT(good_outward, 0.982 * good);  // 0.9825 measured, 0.9820 without the sweeps
   EXPECT_GT(good, 0.95 * body.numVertices());
 }
 
-TEST(NormalOrientationTest, MeshEdgesCarryTheSignAcrossTouchingParts) {
-  auto [body, truth, normals] = defaultBodyWithPcaNormals();
+// Over the mesh's edges the tree orients the normal lines of the mesh's vertices and each
+// estimated normal takes its vertex's side: signs follow the surface, never crossing
+// between parts that touch, and the faces' winding does not matter.
+TEST(NormalOrientationTest, MeshEdgesOrientTheClosedDefaultBodyOutward) {
+  const auto [body, truth, estimated] = defaultBodyWithPcaNormals();
   NormalOrientationOptions options;
   options.faces = body.faces;
-  const NormalOrientationSummary summary = orientNormals(body.vertices, normals, options);
-  EXPECT_EQ(summary.num_components, 1);
-  const auto [good, good_outward] = wellEstimatedAndOutward(normals, truth);
-  std::cout << "default body, mesh edges: " << good_outward << " of " << good << " well-estimated normals outward\n";
-  // Measured 13233 of 13253: the toes and lips that the k-nearest-neighbour graph crosses
-  // are right; 20 behind the ears stay inward, reached only through vertices whose PCA
-  // normal (its neighbours span the ear and the head) is a wrong line.
-  EXPECT_GE(good_outward, good - 25);
+  Triangles patchwork = body.faces;  // the left half (x > 0) wound the other way
+  for (Eigen::Index f = 0; f < patchwork.rows(); ++f) {
+    if (body.vertices(patchwork(f, 0), 0) > 0.0) std::swap(patchwork(f, 1), patchwork(f, 2));
+  }
+  for (const Triangles& faces : {body.faces, patchwork}) {
+    Points normals = estimated;
+    options.faces = faces;
+    const NormalOrientationSummary summary = orientNormals(body.vertices, normals, options);
+    EXPECT_EQ(summary.num_components, 1);
+    EXPECT_TRUE(summary.mesh_edges);
+    const auto [good, good_outward] = wellEstimatedAndOutward(normals, truth);
+    std::cout << "default body, mesh edges: " << good_outward << " of " << good << " well-estimated normals outward\n";
+    EXPECT_EQ(good_outward, good);
+    EXPECT_GT(good, 0.95 * body.numVertices());
+  }
 
+  Points normals = estimated;
   options.faces.resize(1, 3);
   options.faces << 0, 1, body.numVertices();
   try {

@@ -34,9 +34,11 @@ struct NormalOrientationOptions {
   // MinimumSpanningTree: neighbours per point in the graph (more joins more components
   // but risks edges across thin gaps).
   int k = 12;
-  // MinimumSpanningTree: the triangles of a mesh whose vertices are the points; when
-  // given, the graph is the mesh's edges instead of the k nearest neighbours, so signs
-  // travel along the surface and never across a gap between parts that touch (lips, toes).
+  // MinimumSpanningTree: the triangles of a mesh whose vertices are the points. When
+  // given, the tree runs over the mesh's edges instead of the k nearest neighbours and
+  // orients the mesh's vertex normals (the faces' winding made consistent first); each
+  // normal then takes its vertex's side. Signs travel along the surface, never across a
+  // gap between parts that touch (lips, toes), nor through normals that are wrong lines.
   Triangles faces;
   // MinimumSpanningTree: the consistency sweeps after the tree.
   bool consistency_sweeps = true;
