@@ -1,6 +1,7 @@
 // Normal estimation: throughput (points per second) of PCA and robust IRLS on a
 // 1-million-point cloud, and an accuracy table (mean and 90th-percentile angle error) of
-// PCA, robust and LMS under the noise and outlier levels of the tests.
+// PCA, robust and LMS under the noise and outlier levels of the tests; and the time to
+// orient the default body's normals over its nearest neighbours or its mesh edges.
 //
 // Run: bench_normals [--skip-accuracy] [--skip-open3d] [--benchmark_filter=...]
 // The accuracy table is printed first, then the Google Benchmark timings: wall time per
@@ -21,7 +22,9 @@
 
 #include "../tests/fitting/synthetic_surfaces.h"
 #include "bench_support.h"
+#include "humanfit/bodymodel/forward.h"
 #include "humanfit/fitting/normal_estimation.h"
+#include "humanfit/fitting/normal_orientation.h"
 
 namespace humanfit {
 namespace {
@@ -60,6 +63,22 @@ void BM_PcaNormals(benchmark::State& state) { benchmarkNormals(state, NormalMeth
 void BM_RobustNormals(benchmark::State& state) { benchmarkNormals(state, NormalMethod::Robust); }
 BENCHMARK(BM_PcaNormals)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RobustNormals)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Orientation of the default body's PCA normals (k = 16): over the 12-nearest-neighbour
+// graph (argument 0) or over the mesh's own edges (argument 1).
+void BM_OrientBodyNormals(benchmark::State& state) {
+  const BodyModel& model = bench::defaultModel();
+  const TriangleMesh body = posedMesh(model, BodyParameters::restPose(model));
+  const Points estimated = estimateNormals(body.vertices, benchOptions(NormalMethod::Pca, 1)).normals;
+  NormalOrientationOptions options;
+  if (state.range(0) == 1) options.faces = body.faces;
+  for (auto _ : state) {
+    Points normals = estimated;
+    benchmark::DoNotOptimize(orientNormals(body.vertices, normals, options).num_flipped);
+  }
+  state.SetItemsProcessed(state.iterations() * body.vertices.rows());
+}
+BENCHMARK(BM_OrientBodyNormals)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void printAccuracyTable() {
   std::printf("accuracy (degrees, clean surface points; k = 30; outliers: 20%% near-surface + 10%% scattered)\n");

@@ -1,6 +1,5 @@
 #include "humanfit/fitting/normal_orientation.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdio>
 #include <functional>
@@ -9,6 +8,7 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/fit_correspondences.h"
 
 namespace humanfit {
 namespace {
@@ -172,10 +172,61 @@ void orientAlongTree(const Points& points, Points& normals, const std::vector<st
   if (sweeps) consistencySweeps(adjacency, points, normals);
 }
 
-// The faces with their winding made consistent across every edge that two faces share
-// (breadth first from each face not yet reached: a neighbour is turned over when it runs
-// the shared edge the same way). Edges of one face or of three and more are not crossed.
-Triangles consistentlyWound(const Triangles& faces) {
+}  // namespace
+
+std::string NormalOrientationSummary::oneLine() const {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "oriented normals: %d flipped, %d connected components%s", num_flipped,
+                num_components, mesh_edges ? " (over the mesh's edges)" : "");
+  return buffer;
+}
+
+NormalOrientationSummary orientNormals(const Points& points, Points& normals, const NormalOrientationOptions& options) {
+  const Eigen::Index n = points.rows();
+  requireRows(normals, n, "the normals matrix");
+  NormalOrientationSummary summary;
+  switch (options.method) {
+    case OrientationMethod::MinimumSpanningTree:
+      if (options.k < 1) throw Error("normal orientation: k must be at least 1, got " + std::to_string(options.k));
+      if (n > 0) {
+        const Points input = normals;
+        if (options.faces.rows() > 0) {
+          // Over a mesh, the tree orients the mesh's own vertex normals (of its faces wound
+          // consistently), which are right wherever the faces are (an estimated normal is a
+          // wrong line where its neighbourhood spans two parts, as behind the ears, and there
+          // passes on a random sign); each normal then takes its vertex's side.
+          const std::vector<std::vector<int>> adjacency = meshGraph(n, options.faces);
+          Points guides = vertexNormals(points, consistentlyWoundFaces(options.faces));
+          orientAlongTree(points, guides, adjacency, options.consistency_sweeps, summary.num_components);
+          for (Eigen::Index i = 0; i < n; ++i) faceDirection(normals, static_cast<int>(i), guides.row(i).transpose());
+          summary.mesh_edges = true;
+        } else {
+          orientAlongTree(points, normals, neighborGraph(points, options.k), options.consistency_sweeps,
+                          summary.num_components);
+        }
+        summary.num_flipped = static_cast<int>((normals.cwiseProduct(input).rowwise().sum().array() < 0.0).count());
+      }
+      break;
+    case OrientationMethod::Viewpoint:
+      for (int i = 0; i < n; ++i) {
+        summary.num_flipped += faceDirection(normals, i, options.viewpoint - points.row(i).transpose());
+      }
+      break;
+    case OrientationMethod::SensorPositions:
+      requireRows(options.sensor_positions, n, "the sensor positions matrix");
+      for (int i = 0; i < n; ++i) {
+        summary.num_flipped += faceDirection(normals, i, (options.sensor_positions.row(i) - points.row(i)).transpose());
+      }
+      break;
+    case OrientationMethod::Keep:
+      requireRows(options.reference_normals, n, "the reference normals matrix");
+      for (int i = 0; i < n; ++i) summary.num_flipped += faceDirection(normals, i, options.reference_normals.row(i).transpose());
+      break;
+  }
+  return summary;
+}
+
+Triangles consistentlyWoundFaces(const Triangles& faces) {
   struct HalfEdge {
     std::pair<int, int> edge;  // (smaller, larger) vertex
     int face;
@@ -220,76 +271,6 @@ Triangles consistentlyWound(const Triangles& faces) {
     if (turned[f]) std::swap(wound(f, 1), wound(f, 2));
   }
   return wound;
-}
-
-// Area-weighted vertex normals of consistently wound faces, unit length (zero for a vertex
-// in no face of positive area).
-Points meshVertexNormals(const Points& points, const Triangles& faces) {
-  Points normals = Points::Zero(points.rows(), 3);
-  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
-    const Eigen::Vector3d a = points.row(faces(f, 0)), b = points.row(faces(f, 1)), c = points.row(faces(f, 2));
-    const Eigen::RowVector3d area_normal = (b - a).cross(c - a).transpose();
-    for (int corner = 0; corner < 3; ++corner) normals.row(faces(f, corner)) += area_normal;
-  }
-  for (Eigen::Index i = 0; i < normals.rows(); ++i) {
-    const double length = normals.row(i).norm();
-    if (length > 0) normals.row(i) /= length;
-  }
-  return normals;
-}
-
-}  // namespace
-
-std::string NormalOrientationSummary::oneLine() const {
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "oriented normals: %d flipped, %d connected components%s", num_flipped,
-                num_components, mesh_edges ? " (over the mesh's edges)" : "");
-  return buffer;
-}
-
-NormalOrientationSummary orientNormals(const Points& points, Points& normals, const NormalOrientationOptions& options) {
-  const Eigen::Index n = points.rows();
-  requireRows(normals, n, "the normals matrix");
-  NormalOrientationSummary summary;
-  switch (options.method) {
-    case OrientationMethod::MinimumSpanningTree:
-      if (options.k < 1) throw Error("normal orientation: k must be at least 1, got " + std::to_string(options.k));
-      if (n > 0) {
-        const Points input = normals;
-        if (options.faces.rows() > 0) {
-          // Over a mesh, the tree orients the mesh's own vertex normals (of its faces wound
-          // consistently), which are right wherever the faces are (an estimated normal is a
-          // wrong line where its neighbourhood spans two parts, as behind the ears, and there
-          // passes on a random sign); each normal then takes its vertex's side.
-          const std::vector<std::vector<int>> adjacency = meshGraph(n, options.faces);
-          Points guides = meshVertexNormals(points, consistentlyWound(options.faces));
-          orientAlongTree(points, guides, adjacency, options.consistency_sweeps, summary.num_components);
-          for (Eigen::Index i = 0; i < n; ++i) faceDirection(normals, static_cast<int>(i), guides.row(i).transpose());
-          summary.mesh_edges = true;
-        } else {
-          orientAlongTree(points, normals, neighborGraph(points, options.k), options.consistency_sweeps,
-                          summary.num_components);
-        }
-        summary.num_flipped = static_cast<int>((normals.cwiseProduct(input).rowwise().sum().array() < 0.0).count());
-      }
-      break;
-    case OrientationMethod::Viewpoint:
-      for (int i = 0; i < n; ++i) {
-        summary.num_flipped += faceDirection(normals, i, options.viewpoint - points.row(i).transpose());
-      }
-      break;
-    case OrientationMethod::SensorPositions:
-      requireRows(options.sensor_positions, n, "the sensor positions matrix");
-      for (int i = 0; i < n; ++i) {
-        summary.num_flipped += faceDirection(normals, i, (options.sensor_positions.row(i) - points.row(i)).transpose());
-      }
-      break;
-    case OrientationMethod::Keep:
-      requireRows(options.reference_normals, n, "the reference normals matrix");
-      for (int i = 0; i < n; ++i) summary.num_flipped += faceDirection(normals, i, options.reference_normals.row(i).transpose());
-      break;
-  }
-  return summary;
 }
 
 }  // namespace humanfit

@@ -94,31 +94,14 @@ Components cloudComponents(const Points& points, double spacing_factor, int neig
   return labelSets(sets, used);
 }
 
-Points areaWeightedVertexNormals(const TriangleMesh& mesh) {
-  Points normals = Points::Zero(mesh.numVertices(), 3);
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(f, 0));
-    const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(f, 1));
-    const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(f, 2));
-    // |(b - a) x (c - a)| is twice the face's area: the sum weights faces by area.
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
-    for (int k = 0; k < 3; ++k) normals.row(mesh.faces(f, k)) += cross.transpose();
-  }
-  for (int v = 0; v < normals.rows(); ++v) {
-    const double length = normals.row(v).norm();
-    if (length > 0) normals.row(v) /= length;
-  }
-  return normals;
-}
-
-double signedVolume(const TriangleMesh& mesh) {
-  if (mesh.numVertices() == 0) return 0.0;
-  const Eigen::RowVector3d centroid = mesh.vertices.colwise().mean();
+double signedVolume(const Points& vertices, const Triangles& faces) {
+  if (vertices.rows() == 0) return 0.0;
+  const Eigen::RowVector3d centroid = vertices.colwise().mean();
   double volume = 0.0;
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    const Eigen::Vector3d a = (mesh.vertices.row(mesh.faces(f, 0)) - centroid).transpose();
-    const Eigen::Vector3d b = (mesh.vertices.row(mesh.faces(f, 1)) - centroid).transpose();
-    const Eigen::Vector3d c = (mesh.vertices.row(mesh.faces(f, 2)) - centroid).transpose();
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const Eigen::Vector3d a = (vertices.row(faces(f, 0)) - centroid).transpose();
+    const Eigen::Vector3d b = (vertices.row(faces(f, 1)) - centroid).transpose();
+    const Eigen::Vector3d c = (vertices.row(faces(f, 2)) - centroid).transpose();
     volume += a.dot(b.cross(c));
   }
   return volume / 6.0;

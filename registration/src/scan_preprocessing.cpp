@@ -15,6 +15,7 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/fit_correspondences.h"
 #include "humanfit/fitting/normal_orientation.h"
 #include "humanfit/spectral/weld_vertices.h"
 #include "scan_preprocessing_internal.h"
@@ -229,11 +230,18 @@ void computeNormals(TriangleMesh& mesh, bool is_mesh, const PreprocessOptions& o
     return;
   }
   if (is_mesh) {
-    mesh.normals = preprocessing::areaWeightedVertexNormals(mesh);
+    // The faces wound consistently first (a scan's mesh may hold patches wound the other
+    // way, whose vertex normals would point inward or cancel), then outward by the sign of
+    // the enclosed volume.
+    const Triangles wound = consistentlyWoundFaces(mesh.faces);
+    const Eigen::Index rewound = (wound.array() != mesh.faces.array()).rowwise().any().count();
+    mesh.normals = vertexNormals(mesh.vertices, wound);
+    const bool flipped = preprocessing::signedVolume(mesh.vertices, wound) < 0;
+    if (flipped) mesh.normals = -mesh.normals;
     summary.normals_source = "faces";
-    if (preprocessing::signedVolume(mesh) < 0) {
-      mesh.normals = -mesh.normals;
-      summary.normals_source = "faces (flipped)";
+    if (rewound > 0 || flipped) {
+      summary.normals_source += " (" + (rewound > 0 ? std::to_string(rewound) + " rewound" : std::string()) +
+                                (rewound > 0 && flipped ? ", " : "") + (flipped ? "flipped" : "") + ")";
     }
     return;
   }

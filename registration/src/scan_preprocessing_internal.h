@@ -24,13 +24,9 @@ Components meshComponents(const Triangles& faces, int num_vertices);
 // closer than spacing_factor times the median nearest-neighbour distance.
 Components cloudComponents(const Points& points, double spacing_factor, int neighbors);
 
-// Area-weighted vertex normals (sum of the incident faces' cross products, normalised;
-// zero for a vertex whose faces all have zero area).
-Points areaWeightedVertexNormals(const TriangleMesh& mesh);
-
 // Signed volume 1/6 sum_f v0 . (v1 x v2) (positive when the faces wind outward; computed
 // about the centroid, so an open scan's missing caps matter less).
-double signedVolume(const TriangleMesh& mesh);
+double signedVolume(const Points& vertices, const Triangles& faces);
 
 struct DecimatedMesh {
   TriangleMesh mesh;            // vertices and faces only

@@ -139,6 +139,16 @@ TEST(ScanPreprocessing, MeshNormalsPointOutwardEvenWhenFacesWindInward) {
   outward.mesh.vertices.col(1).minCoeff(&bottom);
   EXPECT_GT(outward.mesh.normals(top, 1), 0.7);
   EXPECT_LT(outward.mesh.normals(bottom, 1), -0.7);
+
+  // Faces wound the other way on one side (x > 0) are rewound first: the same normals.
+  // (Which side is rewound depends on the first face's; the other is then flipped.)
+  TriangleMesh patchwork = reference();
+  for (int f = 0; f < patchwork.numFaces(); ++f) {
+    if (patchwork.vertices(patchwork.faces(f, 0), 0) > 0.0) std::swap(patchwork.faces(f, 1), patchwork.faces(f, 2));
+  }
+  const PreparedScan rewound = preprocessScan(patchwork, reference(), options);
+  EXPECT_THAT(rewound.summary.normals_source, ::testing::MatchesRegex("faces \\([0-9]+ rewound(, flipped)?\\)"));
+  EXPECT_LT((rewound.mesh.normals - outward.mesh.normals).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 // A vertex whose only face has no area has no normal of its own (the refinement refuses

@@ -68,4 +68,10 @@ struct NormalOrientationSummary {
 NormalOrientationSummary orientNormals(const Points& points, Points& normals,
                                        const NormalOrientationOptions& options = {});
 
+// The faces with their winding made consistent across every edge that two faces share,
+// breadth first from each face not yet reached: a neighbour is turned over (two corners
+// swapped) when it runs the shared edge the same way. Edges of one face, or of three and
+// more, are not crossed. Each connected patch keeps the winding of its first face.
+Triangles consistentlyWoundFaces(const Triangles& faces);
+
 }  // namespace humanfit

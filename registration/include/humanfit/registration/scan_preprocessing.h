@@ -108,7 +108,8 @@ struct PreprocessSummary {
   ScaleMode scale_mode = ScaleMode::None;  // how the scale was chosen (Auto resolves to the mode used)
   std::string scale_reason;           // e.g. "unit millimetres (height 1742.1 -> 1.742 m)"
   double height = 0.0;                // largest principal extent after scaling, metres
-  std::string normals_source;         // "input", "faces", "faces (flipped)", "estimated" or
+  std::string normals_source;         // "input", "faces", "faces (flipped)", "faces (N rewound)",
+                                      // "faces (N rewound, flipped)", "estimated" or
                                       // "estimated (flipped by the flux test)"
   int borrowed_normals = 0;           // vertices without a normal of their own (faces of no area, zero input
                                       // normals) that took the nearest vertex's
