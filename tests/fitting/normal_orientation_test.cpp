@@ -164,6 +164,24 @@ TEST(NormalOrientationTest, MeshEdgesOrientTheClosedDefaultBodyOutward) {
   }
 }
 
+TEST(NormalOrientationTest, ConsistentWindingTurnsNeighboursThatRunAnEdgeTheSameWay) {
+  // Two triangles on edge 1-2, the second running it the same way as the first.
+  Triangles faces(2, 3);
+  faces << 0, 1, 2,  //
+      1, 2, 3;
+  Triangles wound = consistentlyWoundFaces(faces);
+  EXPECT_EQ(wound.row(0), faces.row(0));
+  EXPECT_EQ(wound.row(1), (Eigen::RowVector3i() << 1, 3, 2).finished());
+  // Already consistent: unchanged.
+  EXPECT_TRUE(consistentlyWoundFaces(wound) == wound);
+  // An edge of three faces (1-2 here) is not crossed: the third face keeps its winding.
+  Triangles fan(3, 3);
+  fan << 0, 1, 2,  //
+      1, 2, 3,     //
+      1, 2, 4;
+  EXPECT_TRUE(consistentlyWoundFaces(fan) == fan);
+}
+
 TEST(NormalOrientationTest, ViewpointSensorsAndKeep) {
   const testing::SyntheticScan sphere = testing::sampleSphere(500);
   // Toward the centre (a viewpoint inside): every normal points inward.
