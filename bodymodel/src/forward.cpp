@@ -37,12 +37,7 @@ void skinVertices(const SparseMatrixRowMajor& weights, const double* displacemen
     }
     double blended[12];
     std::memcpy(blended, sums, sizeof(blended));
-    const double* point = rest + 3 * i;
-    for (int r = 0; r < 3; ++r) {
-      const double* row = blended + 4 * r;
-      const double skinned = point[r] + (row[0] * point[0] + row[1] * point[1] + row[2] * point[2]) + row[3];
-      out[3 * i + r] = scale * skinned + translation[r];
-    }
+    skinPoint(blended, rest + 3 * i, scale, translation, out + 3 * i);
   }
 }
 #else

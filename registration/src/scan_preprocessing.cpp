@@ -238,11 +238,9 @@ void computeNormals(TriangleMesh& mesh, bool is_mesh, const PreprocessOptions& o
     mesh.normals = vertexNormals(mesh.vertices, wound);
     const bool flipped = preprocessing::signedVolume(mesh.vertices, wound) < 0;
     if (flipped) mesh.normals = -mesh.normals;
-    summary.normals_source = "faces";
-    if (rewound > 0 || flipped) {
-      summary.normals_source += " (" + (rewound > 0 ? std::to_string(rewound) + " rewound" : std::string()) +
-                                (rewound > 0 && flipped ? ", " : "") + (flipped ? "flipped" : "") + ")";
-    }
+    std::string details = rewound > 0 ? std::to_string(rewound) + " rewound" : "";
+    if (flipped) details += details.empty() ? "flipped" : ", flipped";
+    summary.normals_source = details.empty() ? "faces" : "faces (" + details + ")";
     return;
   }
   ProgressCallback forward;

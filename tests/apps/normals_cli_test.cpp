@@ -3,7 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -133,13 +132,7 @@ TEST_F(NormalsCliTest, MeshInputIsOrientedOverItsEdges) {
   EXPECT_THAT(result.output, HasSubstr("(over the mesh's edges)"));
   const PointCloud written = readPointCloud(path("body_normals.ply"));
   ASSERT_EQ(written.numPoints(), body.numVertices());
-  Points truth = Points::Zero(body.numVertices(), 3);  // area-weighted, outward
-  for (int f = 0; f < body.numFaces(); ++f) {
-    const Eigen::Vector3d a = body.vertices.row(body.faces(f, 0)), b = body.vertices.row(body.faces(f, 1)),
-                          c = body.vertices.row(body.faces(f, 2));
-    for (int corner = 0; corner < 3; ++corner) truth.row(body.faces(f, corner)) += (b - a).cross(c - a).transpose();
-  }
-  truth.rowwise().normalize();
+  const Points truth = testing::referenceVertexNormals(body);
   int good = 0, inward = 0;
   for (int i = 0; i < body.numVertices(); ++i) {
     const double cosine = written.normals.row(i).dot(truth.row(i));

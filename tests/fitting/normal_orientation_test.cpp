@@ -24,19 +24,6 @@ double fractionAgreeing(const Points& normals, const Points& reference) {
   return (normals.cwiseProduct(reference).rowwise().sum().array() > 0.0).cast<double>().mean();
 }
 
-// Area-weighted vertex normals of a mesh (outward for a consistently wound closed mesh).
-Points vertexNormals(const TriangleMesh& mesh) {
-  Points normals = Points::Zero(mesh.numVertices(), 3);
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    const Eigen::RowVector3d a = mesh.vertices.row(mesh.faces(f, 0)), b = mesh.vertices.row(mesh.faces(f, 1)),
-                             c = mesh.vertices.row(mesh.faces(f, 2));
-    const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
-    for (int corner = 0; corner < 3; ++corner) normals.row(mesh.faces(f, corner)) += area_normal;
-  }
-  normals.rowwise().normalize();
-  return normals;
-}
-
 // How many normals lie within 60 degrees of the reference line (the others are wrong lines,
 // whose sign means nothing), and how many of those point the reference's way.
 std::pair<int, int> wellEstimatedAndOutward(const Points& normals, const Points& reference) {
@@ -93,7 +80,7 @@ BodyWithPcaNormals defaultBodyWithPcaNormals() {
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   BodyWithPcaNormals result;
   result.body = posedMesh(model, BodyParameters::restPose(model));
-  result.truth = vertexNormals(result.body);
+  result.truth = testing::referenceVertexNormals(result.body);
   NormalEstimationOptions options;
   options.method = NormalMethod::Pca;
   options.k = 16;

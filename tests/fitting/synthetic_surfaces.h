@@ -1,7 +1,8 @@
 #pragma once
 // Synthetic scans with known normals for the normal-estimation tests and benchmark:
 // sphere, open cylinder and cube samples, Gaussian noise, near-surface outliers and
-// scattered outliers, and angle errors against the true normals.
+// scattered outliers, and angle errors against the true normals; reference vertex normals
+// of a mesh.
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -19,6 +20,20 @@ struct SyntheticScan {
   std::vector<char> clean;  // #P 1 for surface samples (noise only), 0 for outliers
   double size = 1.0;    // largest bounding-box extent of the surface
 };
+
+// Area-weighted vertex normals of a mesh (outward for a consistently wound closed mesh),
+// written here independently of the library's, as a reference.
+inline Points referenceVertexNormals(const TriangleMesh& mesh) {
+  Points normals = Points::Zero(mesh.numVertices(), 3);
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    const Eigen::RowVector3d a = mesh.vertices.row(mesh.faces(f, 0)), b = mesh.vertices.row(mesh.faces(f, 1)),
+                             c = mesh.vertices.row(mesh.faces(f, 2));
+    const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
+    for (int corner = 0; corner < 3; ++corner) normals.row(mesh.faces(f, corner)) += area_normal;
+  }
+  normals.rowwise().normalize();
+  return normals;
+}
 
 // n points on the unit sphere (Fibonacci spiral: even spacing), centred at centre.
 inline SyntheticScan sampleSphere(int n, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {

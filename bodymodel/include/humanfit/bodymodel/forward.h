@@ -100,6 +100,17 @@ void addLinearCombination(const Eigen::MatrixXd& directions, const double* coeff
 // with D_k = A_k - [I | 0] (row-major 3x4, 12 values per joint). Equal to
 // scale * sum_k W_ik A_k [V_p,i; 1] + translation since the weights sum to one, and exact
 // in the rest pose (D_k = 0). rest and out are #V x 3 row-major.
+// One vertex of skinVertices: out = scale * (point + B [point; 1]) + translation for its
+// blended displacement B = sum_k W_ik D_k (row-major 3x4).
+template <typename T>
+void skinPoint(const T* blended, const T* point, const T& scale, const T* translation, T* out) {
+  for (int r = 0; r < 3; ++r) {
+    const T* row = blended + 4 * r;
+    const T skinned = point[r] + (row[0] * point[0] + row[1] * point[1] + row[2] * point[2]) + row[3];
+    out[r] = scale * skinned + translation[r];
+  }
+}
+
 template <typename T>
 void skinVertices(const SparseMatrixRowMajor& weights, const T* displacements, const T* rest, const T& scale,
                   const T* translation, T* out) {
@@ -111,12 +122,7 @@ void skinVertices(const SparseMatrixRowMajor& weights, const T* displacements, c
       const double weight = it.value();
       for (int e = 0; e < 12; ++e) blended[e] += weight * displacement[e];
     }
-    const T* point = rest + 3 * i;
-    for (int r = 0; r < 3; ++r) {
-      const T* row = blended + 4 * r;
-      const T skinned = point[r] + (row[0] * point[0] + row[1] * point[1] + row[2] * point[2]) + row[3];
-      out[3 * i + r] = scale * skinned + translation[r];
-    }
+    skinPoint(blended, rest + 3 * i, scale, translation, out + 3 * i);
   }
 }
 void skinVertices(const SparseMatrixRowMajor& weights, const double* displacements, const double* rest,
