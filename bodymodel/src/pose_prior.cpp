@@ -123,14 +123,14 @@ JointLimits::JointLimits(std::vector<Eigen::Matrix3d> frames, Eigen::VectorXd lo
   }
 }
 
-bool JointLimits::contains(const Eigen::VectorXd& pose) const {
+bool JointLimits::contains(const Eigen::VectorXd& pose, double tolerance) const {
   if (pose.size() != numPoseValues()) {
     throw Error("joint limits: pose has " + std::to_string(pose.size()) + " values, expected " +
                 std::to_string(numPoseValues()));
   }
   Eigen::VectorXd outside(pose.size());
   residuals(pose.data(), outside.data());
-  return outside.isZero(0.0);
+  return outside.cwiseAbs().maxCoeff() <= tolerance;
 }
 
 }  // namespace humanfit

@@ -101,6 +101,13 @@ TEST(JointLimits, ResidualIsDistanceOutsideTheBoxInTheJointFrame) {
   EXPECT_FALSE(limits.contains(pose));
   pose.tail<3>() << 0.1, 1.0, 0.0;
   EXPECT_TRUE(limits.contains(pose));
+  // contains() forgives rounding (1e-12 rad by default), not a real excess. Along the
+  // frame's second axis the first pose value is measured; its upper bound is 0.2.
+  pose.tail<3>() << 0.2 + 1e-13, 1.0, 0.0;
+  EXPECT_TRUE(limits.contains(pose));
+  EXPECT_FALSE(limits.contains(pose, 0.0));
+  pose.tail<3>() << 0.2 + 1e-9, 1.0, 0.0;
+  EXPECT_FALSE(limits.contains(pose));
 }
 
 TEST(JointLimits, RefusesInvertedBoundsAndBadFrames) {

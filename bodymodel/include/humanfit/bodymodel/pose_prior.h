@@ -70,8 +70,11 @@ class JointLimits {
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
 
-  // True if every joint's pose lies inside its box.
-  bool contains(const Eigen::VectorXd& pose) const;
+  // True if every joint's pose lies inside its box, to within `tolerance` radians. The
+  // default absorbs rounding: a pose clamped to the box along the frame's axes and turned
+  // back into pose coordinates (frame * clamped) can land an ulp or so outside, by an
+  // amount that depends on the CPU's math library.
+  bool contains(const Eigen::VectorXd& pose, double tolerance = 1e-12) const;
 
   // residuals (3#J): for each joint and axis, how far F_k^T p_k lies outside [lower, upper]
   // (zero inside). Continuous, piecewise linear.
