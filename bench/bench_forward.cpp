@@ -83,10 +83,29 @@ void poseBlendProduct(benchmark::State& state) {
   }
 }
 
+// The same product with the array in main memory, not in cache: between iterations (not
+// timed) a 64 MB buffer is read, more than the last-level cache holds. A fitting loop,
+// which touches the scan and its search trees between forward passes, sees this case.
+void poseBlendProductFromMemory(benchmark::State& state) {
+  const BodyModel& model = smplSizedModel();
+  const std::vector<double> features(model.pose_directions.cols(), 0.01);
+  std::vector<double> out(model.pose_directions.rows(), 0.0);
+  const Eigen::VectorXf other = Eigen::VectorXf::Ones(16 << 20);
+  for (auto _ : state) {
+    state.PauseTiming();
+    const float sum = other.sum();
+    benchmark::DoNotOptimize(sum);
+    state.ResumeTiming();
+    model.pose_directions.addProductTo(features.data(), out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
 BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_with_pose_blend, &smplSizedModel, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_no_pose_blend, &smplSizedModel, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithoutDerivatives, Default_model, &humanfit::bench::defaultModel, true)->Unit(benchmark::kMillisecond);
 BENCHMARK(poseBlendProduct)->Unit(benchmark::kMillisecond);
+BENCHMARK(poseBlendProductFromMemory)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithJetJacobian, Smpl_sized, &smplSizedModel)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithJetJacobian, Default_model, &humanfit::bench::defaultModel)->Unit(benchmark::kMillisecond);
 

@@ -2,6 +2,10 @@
 
 #include <new>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -59,6 +63,60 @@ static void addTiledProduct(const PoseDirections& directions, const double* x, d
   directions.addProductTo<double>(x, out);
 }
 
-void PoseDirections::addProductTo(const double* x, double* out) const { addTiledProduct(*this, x, out); }
+#if defined(__x86_64__) && defined(__GNUC__)
+// The same sums for CPUs with AVX2 and FMA but not AVX-512, written out: each group of
+// four floats is widened by one load-and-convert (the compiled AVX2 clone loads eight and
+// splits them, twice the instructions), and the stream is prefetched kPrefetchAhead floats
+// (8 kB) ahead. For SMPL's size on a Zen 3 machine's one core, with the array in cache,
+// the AVX2 clone measured 1.4-1.8 ms, a plain read of the same 17 MB 0.6-0.9 ms, and this
+// kernel 0.4-0.6 ms: the hardware prefetcher alone does not keep the stream busy while
+// the core converts and multiplies. (On an AVX-512 machine the compiled x86-64-v4 clone
+// already ran at the memory's pace, and is kept.)
+static constexpr std::size_t kPrefetchAhead = 2048;
+
+__attribute__((target("avx2,fma"))) static void addTiledProductAvx2(const float* values, Eigen::Index tiles,
+                                                                   Eigen::Index columns, Eigen::Index rows,
+                                                                   const double* x, double* out) {
+  constexpr int kGroups = PoseDirections::kTileRows / 4;
+  const std::size_t size = static_cast<std::size_t>(tiles * columns) * PoseDirections::kTileRows;
+  std::size_t offset = 0;
+  for (Eigen::Index tile = 0; tile < tiles; ++tile) {
+    __m256d sums[kGroups];
+    for (__m256d& sum : sums) sum = _mm256_setzero_pd();
+    for (Eigen::Index c = 0; c < columns; ++c, offset += PoseDirections::kTileRows) {
+      if (offset + kPrefetchAhead + 16 < size) {
+        _mm_prefetch(reinterpret_cast<const char*>(values + offset + kPrefetchAhead), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(values + offset + kPrefetchAhead + 16), _MM_HINT_T0);
+      }
+      const __m256d coefficient = _mm256_broadcast_sd(x + c);
+      for (int group = 0; group < kGroups; ++group) {
+        const __m256d entries = _mm256_cvtps_pd(_mm_load_ps(values + offset + 4 * group));
+        sums[group] = _mm256_fmadd_pd(entries, coefficient, sums[group]);
+      }
+    }
+    double tile_sums[PoseDirections::kTileRows];
+    for (int group = 0; group < kGroups; ++group) _mm256_storeu_pd(tile_sums + 4 * group, sums[group]);
+    const Eigen::Index first = tile * PoseDirections::kTileRows;
+    const Eigen::Index count = std::min(PoseDirections::kTileRows, rows - first);
+    for (Eigen::Index lane = 0; lane < count; ++lane) out[first + lane] += tile_sums[lane];
+  }
+}
+
+static bool useAvx2Kernel() {
+  static const bool use = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                          !__builtin_cpu_supports("avx512f");
+  return use;
+}
+#endif
+
+void PoseDirections::addProductTo(const double* x, double* out) const {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (useAvx2Kernel()) {
+    addTiledProductAvx2(values_.data(), numTiles(), columns_, rows_, x, out);
+    return;
+  }
+#endif
+  addTiledProduct(*this, x, out);
+}
 
 }  // namespace humanfit
