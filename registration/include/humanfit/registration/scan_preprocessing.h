@@ -27,9 +27,11 @@
 //      by more than component_spacing_factor (a mesh's vertices without its faces: dense
 //      hands and face) falls apart; give such a scan its faces, or raise the factor.
 //   5. Normals: kept from the scan when it has them (normalised); meshes without normals
-//      get area-weighted vertex normals of their faces (sum of the faces' cross products),
-//      all flipped when the mesh's signed volume (1/6 sum over faces of v0 . (v1 x v2)) is
-//      negative, i.e. the faces wind inward; point clouds without normals get
+//      have their faces wound consistently first (consistentlyWoundFaces, across edges
+//      shared by two faces; the summary counts the faces turned), then get area-weighted
+//      vertex normals of those faces (sum of the faces' cross products), all flipped when
+//      the mesh's signed volume (1/6 sum over faces of v0 . (v1 x v2)) is negative, i.e.
+//      the faces wind inward; point clouds without normals get
 //      estimateNormals (fitting/normal_estimation.h) oriented by a minimum spanning tree
 //      (fitting/normal_orientation.h, Hoppe et al. 1992), then all flipped if their flux
 //      sum_i n_i . (p_i - c) is negative (c the centroid; by the divergence theorem the
@@ -47,8 +49,7 @@
 // Cost (one run each, CPU seconds, shared machine): a 100k-point cloud 2.7 s (normals and
 // their orientation about 60%, farthest-point sampling the rest); a 100k-vertex mesh 4.7-5.4 s,
 // almost all of it the OpenMesh decimation to 6000 vertices.
-// Faces must be consistently oriented for the area-weighted normals to mean anything;
-// non-manifold faces that OpenMesh refuses are left out of the working mesh (counted).
+// Non-manifold faces that OpenMesh refuses are left out of the working mesh (counted).
 
 #include <Eigen/Core>
 #include <string>
