@@ -62,7 +62,8 @@ NormalOrientationOptions orientationOptions(const std::vector<std::string>& orie
 }
 
 void estimateScanNormals(const NormalsArguments& arguments) {
-  PointCloud cloud = readPointCloud(arguments.input);
+  Triangles faces;
+  PointCloud cloud = readPointCloud(arguments.input, faces);
   if (cloud.numPoints() == 0) throw Error(arguments.input + ": no points");
   NormalEstimationOptions options;
   options.method = parseNormalMethod(arguments.method);
@@ -74,10 +75,10 @@ void estimateScanNormals(const NormalsArguments& arguments) {
   options.consensus_passes = arguments.consensus_passes;
   options.num_threads = arguments.threads;
   NormalOrientationOptions orientation = orientationOptions(arguments.orient, cloud);
-  if (orientation.method == OrientationMethod::MinimumSpanningTree && fileHasFaces(arguments.input)) {
+  if (orientation.method == OrientationMethod::MinimumSpanningTree && faces.rows() > 0) {
     // A mesh's own edges join only what its surface joins, where the nearest neighbours
     // would also join parts that touch (lips, toes, fingers).
-    orientation.faces = readMesh(arguments.input).faces;
+    orientation.faces = std::move(faces);
   }
   NormalEstimationResult result;
   {

@@ -139,7 +139,14 @@ TriangleMesh readMesh(const std::string& path) {
 }
 
 PointCloud readPointCloud(const std::string& path) {
-  return readMeshFile(path, formatOf(path, ".ply .xyz .obj .off", "read a point cloud from")).vertices;
+  Triangles faces;
+  return readPointCloud(path, faces);
+}
+
+PointCloud readPointCloud(const std::string& path, Triangles& faces) {
+  MeshFileData data = readMeshFile(path, formatOf(path, ".ply .xyz .obj .off", "read a point cloud from"));
+  faces = std::move(data.faces);
+  return std::move(data.vertices);
 }
 
 bool fileHasFaces(const std::string& path) {

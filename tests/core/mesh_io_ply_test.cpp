@@ -62,6 +62,11 @@ TEST_P(PlyRoundTrip, MeshKeepsVerticesFacesNormalsAndColours) {
   EXPECT_EQ(read.faces, mesh.faces);
   EXPECT_EQ(read.colors, mesh.colors);
   EXPECT_TRUE(fileHasFaces(path));
+  // Read as a point cloud that also hands back the faces: the same vertices and faces.
+  Triangles faces;
+  const PointCloud cloud = readPointCloud(path, faces);
+  EXPECT_EQ(cloud.points, read.vertices);
+  EXPECT_EQ(faces, mesh.faces);
 }
 
 TEST_P(PlyRoundTrip, PointCloudKeepsScalars) {
@@ -95,6 +100,9 @@ TEST_P(PlyRoundTrip, PointCloudKeepsScalars) {
   }
   EXPECT_FALSE(fileHasFaces(path));
   EXPECT_THAT(errorMessage([&] { readMesh(path); }), HasSubstr("has no faces; read it as a point cloud"));
+  Triangles faces = Triangles::Constant(2, 3, 7);  // replaced, not appended to
+  EXPECT_EQ(readPointCloud(path, faces).points, read.points);
+  EXPECT_EQ(faces.rows(), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEncodings, PlyRoundTrip,

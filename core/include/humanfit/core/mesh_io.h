@@ -74,6 +74,9 @@ TriangleMesh readMesh(const std::string& path);
 // colours and (PLY) scalar properties when present; faces are validated like readMesh does
 // but not returned.
 PointCloud readPointCloud(const std::string& path);
+// The same, reading the file once, and also returns its faces (triangulated) in `faces`:
+// none for .xyz or a file that has no faces.
+PointCloud readPointCloud(const std::string& path, Triangles& faces);
 
 // True when the file (.ply, .obj, .off; .xyz never) declares at least one face, so a program
 // can choose between readMesh and readPointCloud. Reads only the PLY/OFF header; scans the
