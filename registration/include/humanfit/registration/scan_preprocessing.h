@@ -50,9 +50,10 @@
 // their orientation about 60%, farthest-point sampling the rest); a 100k-vertex mesh 4.7-5.4 s,
 // almost all of it the OpenMesh decimation to 6000 vertices (a 200k-vertex mesh 17.5 s on a
 // Zen 3 VM, where a profile put a third of it in OpenMesh 9's is_collapse_ok, including
-// the malloc and memcmp it calls on every candidate collapse; its multiple-choice
-// decimater, which tests fewer candidates, draws them with the process-wide rand(), so
-// concurrent registrations would not be reproducible).
+// the malloc and memcmp it calls on every candidate collapse. OpenMesh's mixed decimater,
+// 80% of the collapses by random multiple choice, took that preprocessing from 19.1 to
+// 12.0 s with the same registration error, but it draws with the process-wide rand(), so
+// concurrent registrations would not be reproducible: not used).
 // Non-manifold faces that OpenMesh refuses are left out of the working mesh (counted).
 
 #include <Eigen/Core>
