@@ -130,7 +130,7 @@ bool JointLimits::contains(const Eigen::VectorXd& pose, double tolerance) const 
   }
   Eigen::VectorXd outside(pose.size());
   residuals(pose.data(), outside.data());
-  return outside.cwiseAbs().maxCoeff() <= tolerance;
+  return (outside.array().abs() <= tolerance).all();
 }
 
 }  // namespace humanfit
