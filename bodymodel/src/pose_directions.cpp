@@ -73,6 +73,7 @@ static void addTiledProduct(const PoseDirections& directions, const double* x, d
 // the core converts and multiplies. (On an AVX-512 machine the compiled x86-64-v4 clone
 // already ran at the memory's pace, and is kept.)
 static constexpr std::size_t kPrefetchAhead = 2048;
+static constexpr std::size_t kFloatsPerCacheLine = 16;  // a tile column (32 floats) spans two
 
 __attribute__((target("avx2,fma"))) static void addTiledProductAvx2(const float* values, Eigen::Index tiles,
                                                                    Eigen::Index columns, Eigen::Index rows,
@@ -84,9 +85,10 @@ __attribute__((target("avx2,fma"))) static void addTiledProductAvx2(const float*
     __m256d sums[kGroups];
     for (__m256d& sum : sums) sum = _mm256_setzero_pd();
     for (Eigen::Index c = 0; c < columns; ++c, offset += PoseDirections::kTileRows) {
-      if (offset + kPrefetchAhead + 16 < size) {
-        _mm_prefetch(reinterpret_cast<const char*>(values + offset + kPrefetchAhead), _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char*>(values + offset + kPrefetchAhead + 16), _MM_HINT_T0);
+      if (offset + kPrefetchAhead + kFloatsPerCacheLine < size) {
+        const float* ahead = values + offset + kPrefetchAhead;
+        _mm_prefetch(reinterpret_cast<const char*>(ahead), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(ahead + kFloatsPerCacheLine), _MM_HINT_T0);
       }
       const __m256d coefficient = _mm256_broadcast_sd(x + c);
       for (int group = 0; group < kGroups; ++group) {
