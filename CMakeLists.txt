@@ -14,14 +14,30 @@ option(HUMANFIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HUMANFIT_BUILD_EXAMPLES "Build the examples" ON)
 option(HUMANFIT_BUILD_DEFAULT_MODEL "Build the default body model from the MakeHuman assets" ON)
 
-# Where the CC0 MakeHuman assets are read from: the environment variable
-# HUMANFIT_ASSETS wins over the default ../shared/assets/makehuman next to the source tree.
-if(DEFINED ENV{HUMANFIT_ASSETS} AND NOT "$ENV{HUMANFIT_ASSETS}" STREQUAL "")
-  set(_humanfit_assets_default "$ENV{HUMANFIT_ASSETS}")
+# Where the CC0 MakeHuman assets are read from, in order: the CMake option HUMANFIT_ASSETS;
+# the environment variable HUMANFIT_ASSETS; ../shared/assets/makehuman next to the source
+# tree; the folder scripts/fetch-assets.sh fetches into by default. The search runs at every
+# configure, so assets fetched after a failed configure are found by the next one.
+set(HUMANFIT_ASSETS "" CACHE PATH "Folder of the MakeHuman assets (3dobjs/, rigs/, targets/, ...); empty: searched for")
+if(DEFINED ENV{XDG_DATA_HOME} AND NOT "$ENV{XDG_DATA_HOME}" STREQUAL "")
+  set(_humanfit_fetched_assets "$ENV{XDG_DATA_HOME}/humanfit/makehuman")
 else()
-  get_filename_component(_humanfit_assets_default "${PROJECT_SOURCE_DIR}/../shared/assets/makehuman" ABSOLUTE)
+  set(_humanfit_fetched_assets "$ENV{HOME}/.local/share/humanfit/makehuman")
 endif()
-set(HUMANFIT_ASSETS "${_humanfit_assets_default}" CACHE PATH "Folder of the MakeHuman assets (3dobjs/, rigs/, targets/, ...)")
+get_filename_component(_humanfit_shared_assets "${PROJECT_SOURCE_DIR}/../shared/assets/makehuman" ABSOLUTE)
+if(NOT HUMANFIT_ASSETS STREQUAL "")
+  set(_humanfit_assets "${HUMANFIT_ASSETS}")
+elseif(DEFINED ENV{HUMANFIT_ASSETS} AND NOT "$ENV{HUMANFIT_ASSETS}" STREQUAL "")
+  set(_humanfit_assets "$ENV{HUMANFIT_ASSETS}")
+elseif(NOT EXISTS "${_humanfit_shared_assets}/3dobjs/base.obj"
+       AND EXISTS "${_humanfit_fetched_assets}/3dobjs/base.obj")
+  set(_humanfit_assets "${_humanfit_fetched_assets}")
+else()
+  set(_humanfit_assets "${_humanfit_shared_assets}")
+endif()
+# The folder in use, for the rest of the build (a normal variable shadowing the option).
+set(HUMANFIT_ASSETS "${_humanfit_assets}")
+message(STATUS "MakeHuman assets: ${HUMANFIT_ASSETS}")
 
 if(NOT MSVC)
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -59,9 +75,13 @@ if(HUMANFIT_BUILD_DEFAULT_MODEL)
   if(NOT EXISTS "${HUMANFIT_ASSETS}/3dobjs/base.obj")
     message(FATAL_ERROR
       "MakeHuman assets not found at '${HUMANFIT_ASSETS}' (no 3dobjs/base.obj there).\n"
-      "Point the build at them with -DHUMANFIT_ASSETS=/path/to/makehuman or the environment "
-      "variable HUMANFIT_ASSETS, or configure with -DHUMANFIT_BUILD_DEFAULT_MODEL=OFF. "
-      "README.md says where these CC0 assets come from.")
+      "Looked, in order, at -DHUMANFIT_ASSETS / the environment variable HUMANFIT_ASSETS, "
+      "'${_humanfit_shared_assets}' and '${_humanfit_fetched_assets}'.\n"
+      "Fetch these CC0 assets (needs git and internet) with\n"
+      "    bash scripts/fetch-assets.sh\n"
+      "then configure again; or point the build at a copy with -DHUMANFIT_ASSETS=/path/to/makehuman "
+      "or the environment variable HUMANFIT_ASSETS; or configure with "
+      "-DHUMANFIT_BUILD_DEFAULT_MODEL=OFF. README.md says where the assets come from.")
   endif()
   add_custom_command(
     OUTPUT "${HUMANFIT_DEFAULT_MODEL}"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds humanfit (Release) and runs the whole test suite.
+# Installs the dependencies, fetches the body assets if the build would not find them, builds humanfit (Release) and runs the whole test suite.
 # Usage: bash scripts/test.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -7,6 +7,10 @@ build_dir="${1:-build}"
 jobs="$(nproc 2>/dev/null || echo 2)"
 
 bash scripts/install-deps.sh
+# A build folder configured with -DHUMANFIT_ASSETS=... already knows where the assets are.
+if ! grep -q '^HUMANFIT_ASSETS:PATH=.' "$build_dir/CMakeCache.txt" 2>/dev/null; then
+  bash scripts/fetch-assets.sh --if-missing
+fi
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build_dir" -j "$jobs"
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"

@@ -50,3 +50,7 @@ endif()
 add_test(NAME smpl_pkl_to_npz_script
   COMMAND ${HUMANFIT_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_smpl_pkl_to_npz.py"
           "${PROJECT_SOURCE_DIR}/scripts/smpl_pkl_to_npz.py")
+
+# The asset fetch script, against a git repository made by the test (no network needed).
+add_test(NAME fetch_assets_script
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fetch_assets.sh" "${PROJECT_SOURCE_DIR}")
