@@ -1,5 +1,7 @@
 #include "humanfit/bodymodel/pose_prior.h"
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <string>
@@ -131,6 +133,31 @@ bool JointLimits::contains(const Eigen::VectorXd& pose, double tolerance) const 
   Eigen::VectorXd outside(pose.size());
   residuals(pose.data(), outside.data());
   return (outside.array().abs() <= tolerance).all();
+}
+
+Eigen::Vector3d JointLimits::clampJoint(const Eigen::Vector3d& rotation, int joint) const {
+  const Eigen::Matrix3d& frame = frames_.at(joint);
+  const Eigen::Vector3d along = frame.transpose() * rotation;
+  return frame * along.cwiseMax(lower_.segment<3>(3 * joint)).cwiseMin(upper_.segment<3>(3 * joint));
+}
+
+Eigen::VectorXd JointLimits::clamp(const Eigen::VectorXd& pose) const {
+  if (pose.size() != numPoseValues()) {
+    throw Error("joint limits: pose has " + std::to_string(pose.size()) + " values, expected " +
+                std::to_string(numPoseValues()));
+  }
+  Eigen::VectorXd clamped(pose.size());
+  for (int k = 0; k < static_cast<int>(frames_.size()); ++k) {
+    clamped.segment<3>(3 * k) = clampJoint(pose.segment<3>(3 * k), k);
+  }
+  return clamped;
+}
+
+double JointLimits::excess(const Eigen::Vector3d& rotation, int joint) const {
+  const Eigen::Vector3d along = frames_.at(joint).transpose() * rotation;
+  const Eigen::Vector3d below = lower_.segment<3>(3 * joint) - along;
+  const Eigen::Vector3d above = along - upper_.segment<3>(3 * joint);
+  return std::max(0.0, std::max(below.maxCoeff(), above.maxCoeff()));
 }
 
 }  // namespace humanfit

@@ -37,10 +37,7 @@ BodyParameters randomPlausibleBody(const BodyModel& model, uint64_t seed, const 
       const double l = information(3 * k + c, 3 * k + c);
       rotation[c] = prior.mean()[3 * k + c] + (l > 0.0 ? options.pose_scale / l : 0.0) * normal(random);
     }
-    const Eigen::Matrix3d& frame = limits.frames()[k];
-    const Eigen::Vector3d along = frame.transpose() * rotation;
-    const Eigen::Vector3d clamped = along.cwiseMax(limits.lower().segment<3>(3 * k)).cwiseMin(limits.upper().segment<3>(3 * k));
-    parameters.pose.segment<3>(3 * k) = frame * clamped;
+    parameters.pose.segment<3>(3 * k) = limits.clampJoint(rotation, k);
   }
   if (options.random_heading) {
     std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);

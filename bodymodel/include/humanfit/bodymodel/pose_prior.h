@@ -76,6 +76,15 @@ class JointLimits {
   // amount that depends on the CPU's math library.
   bool contains(const Eigen::VectorXd& pose, double tolerance = 1e-12) const;
 
+  // Joint `joint`'s axis-angle vector clamped into its box along the frame's axes:
+  // F_k clamp(F_k^T p_k, lower_k, upper_k).
+  Eigen::Vector3d clampJoint(const Eigen::Vector3d& rotation, int joint) const;
+  // The whole pose (3#J values) with every joint clamped.
+  Eigen::VectorXd clamp(const Eigen::VectorXd& pose) const;
+  // How far joint `joint`'s vector lies outside its box: the largest distance outside
+  // along any of the frame's axes, radians (0 inside).
+  double excess(const Eigen::Vector3d& rotation, int joint) const;
+
   // residuals (3#J): for each joint and axis, how far F_k^T p_k lies outside [lower, upper]
   // (zero inside). Continuous, piecewise linear.
   template <typename T>
