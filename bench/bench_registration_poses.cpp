@@ -1,0 +1,220 @@
+// Registration accuracy over the pose-diverse corpus (fitting/pose_corpus.h): people
+// arms overhead, squatting, sitting, kneeling, crouching, twisting, on one leg, lying down,
+// reaching, in a T-pose and jumping, rather than bench_registration's modest random angles
+// about the A-pose. wideRandomPoses(model, N, seed) gives N poses of each of the 11
+// families, capturedPoses() appends poses supplied by other code (retargeted motion
+// capture), and corpusCases gives each pose a random shape (betas ~ N(0, 1), clipped to
+// +-2.5) and heading, with the scan kind cycled over remesh, cloud and depth:
+//   remesh  a mesh of another connectivity with as many vertices as the scan size
+//   cloud   uniform surface samples (a point cloud without faces)
+//   depth   four depth views with 4 holes, image resolution chosen for about that many
+//           points, cameras where a rig for the standing person would be (scanCorpusCase)
+// all with 2 mm noise. Each case is registered once with registerScan (default options,
+// 2 threads). Error = distance between registered and true vertices, over all vertices, or
+// for depth scans over the "seen" true vertices (within 1 cm of a scan point); "no fingers"
+// leaves out the vertices skinned mostly to a finger or thumb joint (fingerVertices, 20% of
+// the default model's vertices). A case is catastrophic when its 95th percentile error
+// (all measured vertices) is over 5 cm; a case whose registration throws counts as
+// catastrophic and is left out of the error figures.
+//
+// Run: bench_registration_poses [--benchmark_filter=...]; HUMANFIT_BENCH_POSES_PER_FAMILY=N
+// (default 6: 66 cases), HUMANFIT_BENCH_SEED (default 1: the poses' and the cases' seed),
+// HUMANFIT_BENCH_POINTS (default 20000); HUMANFIT_BENCH_ONLY=TEXT registers only the cases
+// whose name contains TEXT (the others keep their shapes, headings and scans);
+// HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages. Prints one line per case as it finishes, then a table per family
+// and the total: cases, mean (over cases of the case's mean vertex error) and p95 (over all
+// measured vertices of the cases) with and without fingers, worst case mean, catastrophic
+// cases, seconds per case (wall, registration only). Counters: the same totals.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "bench_support.h"
+#include "humanfit/fitting/pose_corpus.h"
+#include "humanfit/fitting/virtual_scanner.h"
+#include "humanfit/registration/registration.h"
+
+namespace humanfit {
+namespace {
+
+int environmentInt(const char* name, int fallback, int minimum) {
+  const char* value = std::getenv(name);
+  return value ? std::max(minimum, std::atoi(value)) : fallback;
+}
+
+const RegistrationTemplate& sharedTemplate() {
+  static const RegistrationTemplate shared(bench::defaultModel());
+  return shared;
+}
+
+// Poses supplied by other code, appended to the wide random poses (family "mocap", names
+// such as "bvh/sit01" or "cmu/131_03@f480"; root entries without heading): filled by the
+// BVH retargeting.
+std::vector<CorpusPose> capturedPoses() { return {}; }
+
+double percentile95(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(0.95 * (values.size() - 1))];
+}
+
+double mean(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : std::accumulate(values.begin(), values.end(), 0.0) / values.size();
+}
+
+struct CaseResult {
+  std::string name, family, kind, start;
+  int scan_points = 0;
+  bool failed = false;
+  std::vector<double> errors, errors_without_fingers;  // metres, per measured vertex
+  double mean_all = 0, p95_all = 0, mean_no_fingers = 0, p95_no_fingers = 0, seconds = 0;
+  bool catastrophic() const { return failed || p95_all > 0.05; }
+};
+
+// Cases pooled: mean over cases of the case means, p95 over all their vertices.
+struct Summary {
+  int cases = 0, failed = 0, catastrophic = 0;
+  double mean_all = 0, p95_all = 0, mean_no_fingers = 0, p95_no_fingers = 0, worst_mean = 0, seconds = 0;
+};
+
+Summary summarise(const std::vector<const CaseResult*>& results) {
+  Summary summary;
+  std::vector<double> all, no_fingers, means, means_no_fingers;
+  for (const CaseResult* r : results) {
+    ++summary.cases;
+    summary.failed += r->failed;
+    summary.catastrophic += r->catastrophic();
+    summary.seconds += r->seconds;
+    if (r->failed) continue;
+    all.insert(all.end(), r->errors.begin(), r->errors.end());
+    no_fingers.insert(no_fingers.end(), r->errors_without_fingers.begin(), r->errors_without_fingers.end());
+    means.push_back(r->mean_all);
+    means_no_fingers.push_back(r->mean_no_fingers);
+    summary.worst_mean = std::max(summary.worst_mean, r->mean_all);
+  }
+  summary.mean_all = mean(means);
+  summary.mean_no_fingers = mean(means_no_fingers);
+  summary.p95_all = percentile95(all);
+  summary.p95_no_fingers = percentile95(no_fingers);
+  if (summary.cases > 0) summary.seconds /= summary.cases;
+  return summary;
+}
+
+void printSummaryRow(const std::string& label, const Summary& s) {
+  std::printf("%-16s %5d %8.2f %8.2f %8.2f %8.2f %8.2f %6d %6d %7.1f\n", label.c_str(), s.cases, 1000 * s.mean_all,
+              1000 * s.p95_all, 1000 * s.mean_no_fingers, 1000 * s.p95_no_fingers, 1000 * s.worst_mean, s.catastrophic,
+              s.failed, s.seconds);
+}
+
+CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options, const std::vector<bool>& fingers,
+                        bool verbose) {
+  const BodyModel& model = bench::defaultModel();
+  CaseResult result;
+  result.name = c.name;
+  result.family = c.family;
+  result.kind = corpusScanKindName(c.kind);
+  try {
+    const VirtualScan scan = scanCorpusCase(model, c, options);
+    result.scan_points = scan.numPoints();
+    TriangleMesh input = scan.mesh();
+    input.normals.resize(0, 3);
+    std::vector<int> measured(model.numVertices());
+    std::iota(measured.begin(), measured.end(), 0);
+    if (c.kind == CorpusScanKind::Depth) measured = scan.seenSurfaceVertices();
+    const RegistrationResult registration = registerScan(sharedTemplate(), input);
+    result.seconds = registration.seconds;
+    result.start = registration.chosen_start;
+    for (int v : measured) {
+      const double error = (registration.registered.vertices.row(v) - scan.surface.vertices.row(v)).norm();
+      result.errors.push_back(error);
+      if (!fingers[v]) result.errors_without_fingers.push_back(error);
+    }
+    if (verbose) std::fprintf(stderr, "%s:\n%s", c.name.c_str(), registration.summary().c_str());
+  } catch (const std::exception& error) {
+    result.failed = true;
+    result.start = std::string("error: ") + error.what();
+  }
+  result.mean_all = mean(result.errors);
+  result.p95_all = percentile95(result.errors);
+  result.mean_no_fingers = mean(result.errors_without_fingers);
+  result.p95_no_fingers = percentile95(result.errors_without_fingers);
+  return result;
+}
+
+void benchmarkRegistrationPoses(benchmark::State& state) {
+  const BodyModel& model = bench::defaultModel();
+  const int per_family = environmentInt("HUMANFIT_BENCH_POSES_PER_FAMILY", 6, 0);
+  CorpusOptions options;
+  options.seed = static_cast<uint64_t>(environmentInt("HUMANFIT_BENCH_SEED", 1, 0));
+  options.scan_points = environmentInt("HUMANFIT_BENCH_POINTS", 20000, 100);
+  const bool verbose = std::getenv("HUMANFIT_BENCH_VERBOSE") != nullptr;
+  std::vector<CorpusPose> poses = wideRandomPoses(model, per_family, options.seed);
+  const std::vector<CorpusPose> captured = capturedPoses();
+  poses.insert(poses.end(), captured.begin(), captured.end());
+  std::vector<CorpusCase> cases = corpusCases(model, poses, options);
+  if (const char* only = std::getenv("HUMANFIT_BENCH_ONLY")) {
+    cases.erase(std::remove_if(cases.begin(), cases.end(),
+                               [&](const CorpusCase& c) { return c.name.find(only) == std::string::npos; }),
+                cases.end());
+  }
+  const std::vector<bool> fingers = fingerVertices(model);
+  sharedTemplate();  // built before the first case's clock starts
+
+  for (auto _ : state) {
+    std::printf("\n%zu cases (%d per family + %zu captured), seed %llu, %d scan points, %.1f mm noise; errors in mm\n",
+                cases.size(), per_family, captured.size(), static_cast<unsigned long long>(options.seed),
+                options.scan_points, options.noise_mm);
+    std::printf("%-22s %-7s %6s %8s %8s %8s %8s %7s  %s\n", "case", "kind", "points", "mean", "p95", "mean_nf",
+                "p95_nf", "seconds", "start");
+    std::fflush(stdout);
+    std::vector<CaseResult> results;
+    for (const CorpusCase& c : cases) {
+      results.push_back(registerCase(c, options, fingers, verbose));
+      const CaseResult& r = results.back();
+      std::printf("%-22s %-7s %6d %8.2f %8.2f %8.2f %8.2f %7.1f  %s%s\n", r.name.c_str(), r.kind.c_str(), r.scan_points,
+                  1000 * r.mean_all, 1000 * r.p95_all, 1000 * r.mean_no_fingers, 1000 * r.p95_no_fingers, r.seconds,
+                  r.start.c_str(), r.catastrophic() ? "  CATASTROPHIC" : "");
+      std::fflush(stdout);
+    }
+
+    // Families in order of first appearance, then the total.
+    std::vector<std::string> families;
+    std::map<std::string, std::vector<const CaseResult*>> by_family;
+    std::vector<const CaseResult*> everything;
+    for (const CaseResult& r : results) {
+      if (by_family.find(r.family) == by_family.end()) families.push_back(r.family);
+      by_family[r.family].push_back(&r);
+      everything.push_back(&r);
+    }
+    std::printf("\n%-16s %5s %8s %8s %8s %8s %8s %6s %6s %7s\n", "family", "cases", "mean", "p95", "mean_nf", "p95_nf",
+                "worst", "catas", "failed", "s/case");
+    for (const std::string& family : families) printSummaryRow(family, summarise(by_family[family]));
+    const Summary total = summarise(everything);
+    printSummaryRow("total", total);
+    std::printf("(catastrophic: 95th percentile over 50 mm or registration failed; _nf: without finger vertices)\n\n");
+    std::fflush(stdout);
+
+    state.counters["cases"] = total.cases;
+    state.counters["mean_mm"] = 1000 * total.mean_all;
+    state.counters["p95_mm"] = 1000 * total.p95_all;
+    state.counters["mean_nf_mm"] = 1000 * total.mean_no_fingers;
+    state.counters["p95_nf_mm"] = 1000 * total.p95_no_fingers;
+    state.counters["worst_case_mm"] = 1000 * total.worst_mean;
+    state.counters["catastrophic"] = total.catastrophic;
+    state.counters["s_per_case"] = total.seconds;
+  }
+  state.SetLabel(std::to_string(cases.size()) + " cases, " + std::to_string(options.scan_points) + " points");
+}
+
+BENCHMARK(benchmarkRegistrationPoses)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
+}  // namespace humanfit
+
+BENCHMARK_MAIN();
