@@ -1,9 +1,13 @@
-// `humanfit model info|pose|build-makehuman`: inspect, pose and build body models.
+// `humanfit model info|pose|retarget|build-makehuman`: inspect, pose, retarget motion onto
+// and build body models.
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
+#include "bvh_body.h"
 #include "commands.h"
+#include "humanfit/bodymodel/bvh.h"
+#include "humanfit/core/atomic_file.h"
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/makehuman_model.h"
 #include "humanfit/bodymodel/model_io.h"
@@ -49,12 +53,14 @@ struct PoseArguments {
   std::vector<double> translation;
   double scale = 1.0;
   bool no_pose_blend_shapes = false;
+  BvhBodyArguments bvh;
 };
 
 void writePosedBody(const PoseArguments& arguments) {
   const std::string path = modelPathOrDefault(arguments.model_path);
   const BodyModel model = loadBodyModel(path);
   BodyParameters parameters = BodyParameters::restPose(model);
+  if (!arguments.bvh.bvh.empty()) parameters = bodyFromBvh(model, arguments.bvh, std::cout);
   if (!arguments.shape.empty()) parameters.shape = parseShapeList(model, arguments.shape);
   if (!arguments.pose_file.empty()) parameters.pose = readPoseJson(model, arguments.pose_file);
   if (!arguments.translation.empty()) {
@@ -67,6 +73,48 @@ void writePosedBody(const PoseArguments& arguments) {
   writeMesh(posedMesh(model, parameters, options), arguments.output);
   std::cout << "wrote " << arguments.output << " (" << model.numVertices() << " vertices, "
             << model.numFaces() << " faces)\n";
+}
+
+struct RetargetArguments {
+  std::string bvh;
+  std::string model_path;
+  std::string joint_map;
+  std::string output;
+  int every = 1;
+};
+
+// One line per retargeted frame: the params.json layout plus "frame", "time" (seconds),
+// "mean_joint_error_mm", "max_joint_error_mm" and "clamped" (joint: radians over the limit).
+void retargetMotion(const RetargetArguments& arguments) {
+  const BodyModel model = loadBodyModel(modelPathOrDefault(arguments.model_path));
+  const BvhMotion motion = readBvh(arguments.bvh);
+  if (motion.numFrames() == 0) throw Error(arguments.bvh + ": has no frames");
+  const BvhRetargeter retargeter(model, motion, skeletonMapFor(model, motion, arguments.bvh, arguments.joint_map));
+  double total = 0, worst = 0;
+  int frames = 0, clamped_frames = 0;
+  writeFileAtomically(arguments.output, [&](std::ostream& out) {
+    for (int f = 0; f < motion.numFrames(); f += arguments.every) {
+      const RetargetedFrame frame = retargeter.retarget(f);
+      nlohmann::json line = bodyParametersToJson(model, frame.parameters);
+      line["frame"] = f;
+      line["time"] = f * motion.frame_time;
+      line["mean_joint_error_mm"] = 1000.0 * frame.meanJointError();
+      line["max_joint_error_mm"] = 1000.0 * frame.maxJointError();
+      nlohmann::json clamped = nlohmann::json::object();
+      for (const auto& [joint, excess] : frame.clamped_joints) clamped[joint] = excess;
+      line["clamped"] = clamped;
+      out << line.dump() << "\n";
+      total += frame.meanJointError();
+      worst = std::max(worst, frame.maxJointError());
+      clamped_frames += frame.clamped_joints.empty() ? 0 : 1;
+      ++frames;
+    }
+  });
+  std::cout << "retargeted " << frames << " of " << motion.numFrames() << " frames with the " << retargeter.map().name
+            << " map: joints to the BVH's mean " << std::fixed << std::setprecision(1) << 1000.0 * total / frames
+            << " mm, largest " << 1000.0 * worst << " mm; " << clamped_frames
+            << " frames bent past the joint limits (clamped)\n"
+            << "wrote " << arguments.output << "\n";
 }
 
 struct BuildArguments {
@@ -101,7 +149,7 @@ void buildMakeHuman(const BuildArguments& arguments) {
 }  // namespace
 
 void addModelCommand(CLI::App& app) {
-  CLI::App* model = app.add_subcommand("model", "Inspect, pose and build body models");
+  CLI::App* model = app.add_subcommand("model", "Inspect, pose, retarget motion capture onto and build body models");
   model->require_subcommand(1);
   const std::string model_help =
       "Body model .npz (SMPL-family layout); default: the model the build made from the "
@@ -128,8 +176,26 @@ void addModelCommand(CLI::App& app) {
   pose->add_option("--scale", pose_arguments->scale, "Global scale (default 1)")->check(CLI::PositiveNumber);
   pose->add_flag("--no-pose-blend-shapes", pose_arguments->no_pose_blend_shapes,
                  "Do not apply the model's pose blend shapes");
+  CLI::Option* bvh = addBvhBodyOptions(*pose, pose_arguments->bvh);
+  bvh->excludes(pose->get_option("--pose"));
   pose->add_option("-o,--output", pose_arguments->output, "Output mesh (.ply, .obj or .off)")->required();
   pose->callback([pose_arguments] { writePosedBody(*pose_arguments); });
+
+  auto retarget_arguments = std::make_shared<RetargetArguments>();
+  CLI::App* retarget = model->add_subcommand(
+      "retarget",
+      "Retarget a BVH motion onto the model and write one body per line (JSON Lines, the params.json layout "
+      "plus frame, time, joint errors to the BVH's skeleton in mm, and the joints clamped to the limits)");
+  retarget->add_option("BVH", retarget_arguments->bvh, "BVH motion-capture file")->required()->check(CLI::ExistingFile);
+  retarget->add_option("--model", retarget_arguments->model_path, model_help);
+  retarget->add_option("--joint-map", retarget_arguments->joint_map,
+                       "JSON skeleton map for skeletons other than MakeHuman's default, CMU's and the model's own")
+      ->check(CLI::ExistingFile);
+  retarget->add_option("--every", retarget_arguments->every, "Keep every K-th frame, from frame 0")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  retarget->add_option("-o,--output", retarget_arguments->output, "Output poses (.jsonl)")->required();
+  retarget->callback([retarget_arguments] { retargetMotion(*retarget_arguments); });
 
   auto build_arguments = std::make_shared<BuildArguments>();
   CLI::App* build = model->add_subcommand(

@@ -11,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "bvh_body.h"
 #include "commands.h"
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
@@ -34,6 +35,7 @@ struct SimulateArguments {
   int views = 0;
   int remesh = 0;
   std::vector<int> resolution;
+  BvhBodyArguments bvh;
   // Which of the optional choices were given.
   bool has_random_pose = false;
   bool has_views = false;
@@ -61,6 +63,10 @@ nlohmann::json truthJson(const BodyModel& model, const std::string& model_path, 
   truth.update(bodyParametersToJson(model, scan.parameters));
   if (arguments.has_random_pose) truth["random_pose_seed"] = arguments.random_pose_seed;
   if (!arguments.pose_file.empty()) truth["pose_file"] = arguments.pose_file;
+  if (!arguments.bvh.bvh.empty()) {
+    truth["bvh_file"] = arguments.bvh.bvh;
+    truth["bvh_frame"] = arguments.bvh.frame;
+  }
   truth["seed"] = o.seed;
   truth["options"] = {{"mode", scanModeName(o.mode)},
                       {"num_points", o.num_points},
@@ -128,6 +134,7 @@ void simulate(SimulateArguments arguments) {
   const BodyModel model = loadBodyModel(model_path);
   BodyParameters parameters = BodyParameters::restPose(model);
   if (arguments.has_random_pose) parameters = randomPlausibleBody(model, arguments.random_pose_seed);
+  if (!arguments.bvh.bvh.empty()) parameters = bodyFromBvh(model, arguments.bvh, std::cout);
   if (!arguments.shape.empty()) parameters.shape = parseShapeList(model, arguments.shape);
   if (!arguments.pose_file.empty()) parameters.pose = readPoseJson(model, arguments.pose_file);
 
@@ -180,6 +187,7 @@ void addSimulateCommand(CLI::App& app) {
                    "default pose prior's spread within the joint limits, random heading about +Y (--shape overrides "
                    "the betas)")
       ->excludes(pose);
+  addBvhBodyOptions(*simulate_command, arguments->bvh)->excludes(pose)->excludes(random_pose);
   simulate_command->add_option("-o,--output", arguments->output, "Output scan (.ply; .xyz, .obj, .off also work)")
       ->required();
   auto* points = simulate_command->add_option("--points", options.num_points, "Surface samples (outliers included)")
