@@ -17,8 +17,12 @@
 // (all measured vertices) is over 5 cm; a case whose registration throws counts as
 // catastrophic and is left out of the error figures.
 //
+// Then the motion-capture poses (capturedPoses): MakeHuman's 15 poses and frames of the
+// three CMU takes, read from the assets the build used.
+//
 // Run: bench_registration_poses [--benchmark_filter=...]; HUMANFIT_BENCH_POSES_PER_FAMILY=N
-// (default 6: 66 cases), HUMANFIT_BENCH_SEED (default 1: the poses' and the cases' seed),
+// (default 6: 66 cases), HUMANFIT_BENCH_CMU_FRAMES=N per CMU take (default 5: with the 15
+// MakeHuman poses, 96 cases in all), HUMANFIT_BENCH_SEED (default 1: the poses' and the cases' seed),
 // HUMANFIT_BENCH_POINTS (default 20000); HUMANFIT_BENCH_ONLY=TEXT registers only the cases
 // whose name contains TEXT (the others keep their shapes, headings and scans);
 // HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages. Prints one line per case as it finishes, then a table per family
@@ -53,10 +57,13 @@ const RegistrationTemplate& sharedTemplate() {
   return shared;
 }
 
-// Poses supplied by other code, appended to the wide random poses (family "mocap", names
-// such as "bvh/sit01" or "cmu/131_03@f480"; root entries without heading): filled by the
-// BVH retargeting.
-std::vector<CorpusPose> capturedPoses() { return {}; }
+// MakeHuman's 15 poses and HUMANFIT_BENCH_CMU_FRAMES (default 5) frames of each CMU take,
+// retargeted (capturedPoses, pose_corpus.h), from the assets the build read.
+std::vector<CorpusPose> motionCapturePoses(const BodyModel& model, uint64_t seed) {
+  const std::string assets = HUMANFIT_BENCH_ASSETS;
+  return capturedPoses(model, assets + "/poses/bvh", assets + "/../mocap/cmu",
+                       environmentInt("HUMANFIT_BENCH_CMU_FRAMES", 5, 0), seed);
+}
 
 double percentile95(std::vector<double> values) {
   if (values.empty()) return 0.0;
@@ -155,7 +162,7 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
   options.scan_points = environmentInt("HUMANFIT_BENCH_POINTS", 20000, 100);
   const bool verbose = std::getenv("HUMANFIT_BENCH_VERBOSE") != nullptr;
   std::vector<CorpusPose> poses = wideRandomPoses(model, per_family, options.seed);
-  const std::vector<CorpusPose> captured = capturedPoses();
+  const std::vector<CorpusPose> captured = motionCapturePoses(model, options.seed);
   poses.insert(poses.end(), captured.begin(), captured.end());
   std::vector<CorpusCase> cases = corpusCases(model, poses, options);
   if (const char* only = std::getenv("HUMANFIT_BENCH_ONLY")) {

@@ -5,6 +5,8 @@
 // Nothing is registered here.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -380,6 +382,39 @@ TEST(PoseCorpusTest, FingerVerticesAreTheHandsSmallShare) {
   EXPECT_GT(count, 0.15 * model.numVertices());
   EXPECT_LT(count, 0.25 * model.numVertices());
   EXPECT_EQ(left, right);
+}
+
+TEST(PoseCorpusTest, CapturedPosesAreMakeHumansAndCmuFramesWithoutHeading) {
+  const std::string assets = HUMANFIT_TEST_ASSETS;
+  if (!std::filesystem::exists(assets + "/poses/bvh") || !std::filesystem::exists(assets + "/../mocap/cmu")) {
+    GTEST_SKIP() << "no motion capture beside " << assets;
+  }
+  const BodyModel& model = defaultModel();
+  const std::vector<CorpusPose> poses = capturedPoses(model, assets + "/poses/bvh", assets + "/../mocap/cmu", 2, 7);
+  ASSERT_EQ(poses.size(), 15u + 3u * 2u);
+  EXPECT_EQ(poses.front().name, "bvh/fight01");
+  EXPECT_EQ(poses.front().family, "makehuman");
+  EXPECT_EQ(poses[15].family, "cmu");
+  EXPECT_EQ(poses[15].name.rfind("cmu/131_01@f", 0), 0u) << poses[15].name;
+  // The second frame of a take comes from its second half (994 frames in 131_01).
+  EXPECT_GE(std::stoi(poses[16].name.substr(poses[16].name.find("@f") + 2)), 497);
+  const JointLimits limits = defaultJointLimits(model);
+  for (const CorpusPose& pose : poses) {
+    EXPECT_TRUE(limits.contains(pose.pose)) << pose.name;
+    // No heading: the body's forward axis, on the floor, points along +Z.
+    const Eigen::Vector3d forward = axisAngleToRotation(pose.pose.data()) * Eigen::Vector3d::UnitZ();
+    EXPECT_NEAR(std::atan2(forward.x(), forward.z()), 0.0, 1e-9) << pose.name;
+  }
+  // Deterministic for a seed; another seed draws other CMU frames, the same MakeHuman poses.
+  const std::vector<CorpusPose> again = capturedPoses(model, assets + "/poses/bvh", assets + "/../mocap/cmu", 2, 7);
+  const std::vector<CorpusPose> other = capturedPoses(model, assets + "/poses/bvh", assets + "/../mocap/cmu", 2, 8);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(poses[i].name, again[i].name);
+    EXPECT_TRUE(poses[i].pose == again[i].pose);
+  }
+  EXPECT_EQ(poses[3].name, other[3].name);
+  EXPECT_NE(poses[15].name, other[15].name);
+  EXPECT_TRUE(capturedPoses(model, assets + "/nowhere", "", 2, 7).empty());
 }
 
 }  // namespace

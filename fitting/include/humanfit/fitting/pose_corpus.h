@@ -84,6 +84,17 @@ const std::vector<std::string>& corpusPoseFamilies();
 // Throws humanfit::Error for per_family < 0 or a model without the default joint names.
 std::vector<CorpusPose> wideRandomPoses(const BodyModel& model, int per_family, uint64_t seed);
 
+// Poses of motion capture, retargeted onto `model` (bodymodel/retarget.h, built-in maps):
+// every .bvh file of `makehuman_poses` (MakeHuman's 15 single-frame poses; family
+// "makehuman", names "bvh/<file stem>") and `frames_per_take` frames of every .bvh file of
+// `cmu_takes` (family "cmu", names "cmu/<stem>@f<frame>"; one frame drawn uniformly from
+// each of frames_per_take equal parts of the take, from `seed`). Files are taken in name
+// order. The root keeps the capture's tilt but not its heading (the rotation about +Y that
+// turns the body's forward axis is removed; corpusCases adds its own). A folder that does
+// not exist gives no poses; a file that cannot be read or retargeted throws its Error.
+std::vector<CorpusPose> capturedPoses(const BodyModel& model, const std::string& makehuman_poses,
+                                      const std::string& cmu_takes, int frames_per_take, uint64_t seed);
+
 enum class CorpusScanKind { Remesh, Cloud, Depth };
 std::string corpusScanKindName(CorpusScanKind kind);  // "remesh", "cloud", "depth"
 
