@@ -11,7 +11,8 @@
 //
 // Run: bench_fit_accuracy [--benchmark_filter=scenario:2] (0 uniform, 1 outliers, 2 depth,
 // 3 partial); HUMANFIT_BENCH_BODIES=N (default 20);
-// HUMANFIT_BENCH_VERBOSE=1 prints each body's errors. Counters: mean_mm and worst_mm
+// HUMANFIT_BENCH_VERBOSE=1 prints each body's errors; HUMANFIT_BENCH_POSE_PRIOR=FILE.json fits
+// with that pose prior (humanfit model pose-prior) instead of the hand-set default. Counters: mean_mm and worst_mm
 // (over bodies, vertex error), joint_mean_mm, joint_worst_mm, s_per_fit; outliers also
 // ratio_mean and ratio_worst.
 #include <benchmark/benchmark.h>
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,17 @@ int bodyCount() {
   return value ? std::max(1, std::atoi(value)) : 20;
 }
 
+// HUMANFIT_BENCH_POSE_PRIOR=FILE.json: the fits use that prior (humanfit model pose-prior)
+// instead of the hand-set default.
+std::shared_ptr<const GaussianPosePrior> posePriorFromEnvironment() {
+  static const std::shared_ptr<const GaussianPosePrior> prior = []() -> std::shared_ptr<const GaussianPosePrior> {
+    const char* path = std::getenv("HUMANFIT_BENCH_POSE_PRIOR");
+    if (!path) return nullptr;
+    return std::make_shared<GaussianPosePrior>(readPosePriorJson(bench::defaultModel(), path));
+  }();
+  return prior;
+}
+
 struct Trial {
   VirtualScanOptions scan;
   FitOptions fit;
@@ -50,6 +63,7 @@ Trial trialOf(int scenario, int seed) {
   trial.scan.seed = static_cast<uint64_t>(seed);
   trial.scan.num_points = 4000;
   trial.fit.num_threads = 2;
+  trial.fit.pose_prior = posePriorFromEnvironment();
   if (scenario == kOutliers) {
     trial.scan.outlier_fraction = 0.1;
     trial.fit.outliers = true;

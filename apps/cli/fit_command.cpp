@@ -25,6 +25,7 @@
 #include "commands.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
+#include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/atomic_file.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
@@ -46,6 +47,7 @@ struct FitArguments {
   std::string model_path;
   std::string landmarks_file;
   std::string config_file;
+  std::string pose_prior_file;
   bool partial = false;
   bool outliers = false;
 };
@@ -105,6 +107,9 @@ void fitScan(const FitArguments& arguments) {
   if (arguments.outliers) options.outliers = true;
   const std::string model_path = modelPathOrDefault(arguments.model_path);
   const BodyModel model = loadBodyModel(model_path);
+  if (!arguments.pose_prior_file.empty()) {
+    options.pose_prior = std::make_shared<GaussianPosePrior>(readPosePriorJson(model, arguments.pose_prior_file));
+  }
   FitInput input;
   input.points = scan.points;
   input.normals = scan.normals;
@@ -151,6 +156,9 @@ void addFitCommand(CLI::App& app) {
   fit->add_flag("--outliers", arguments->outliers,
                 "Scan with gross outliers (scattered points): isolated points are set aside (counted as "
                 "isolated_points in report.json) and long pairs trimmed");
+  fit->add_option("--pose-prior", arguments->pose_prior_file,
+                  "Pose prior JSON (humanfit model pose-prior) instead of the hand-set default")
+      ->check(CLI::ExistingFile);
   fit->add_option("--config", arguments->config_file, "FitOptions overrides as JSON (see below)")
       ->check(CLI::ExistingFile);
   fit->callback([arguments] { fitScan(*arguments); });

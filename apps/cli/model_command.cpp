@@ -12,6 +12,7 @@
 #include "humanfit/bodymodel/makehuman_model.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
+#include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
 #include "progress_printer.h"
@@ -117,6 +118,38 @@ void retargetMotion(const RetargetArguments& arguments) {
             << "wrote " << arguments.output << "\n";
 }
 
+struct PosePriorArguments {
+  std::vector<std::string> bvh_files;
+  std::string model_path;
+  std::string joint_map;
+  std::string output;
+  int every = 1;
+  double minimum_standard_deviation = 0.05;
+};
+
+// A diagonal Gaussian pose prior from the retargeted frames of BVH files.
+void estimatePosePriorFromBvh(const PosePriorArguments& arguments) {
+  const BodyModel model = loadBodyModel(modelPathOrDefault(arguments.model_path));
+  std::vector<Eigen::VectorXd> poses;
+  for (const std::string& path : arguments.bvh_files) {
+    const BvhMotion motion = readBvh(path);
+    const BvhRetargeter retargeter(model, motion, skeletonMapFor(model, motion, path, arguments.joint_map));
+    for (int f = 0; f < motion.numFrames(); f += arguments.every) poses.push_back(retargeter.retarget(f).parameters.pose);
+  }
+  const GaussianPosePrior prior = estimatePosePrior(poses, arguments.minimum_standard_deviation);
+  writePosePriorJson(model, prior, arguments.output);
+  // The estimated spread against the hand-set default's, over the non-root values.
+  const GaussianPosePrior hand_set = defaultPosePrior(model);
+  const Eigen::Index n = prior.numPoseValues() - 3;
+  const Eigen::ArrayXd estimated = prior.squareRootInformation().diagonal().tail(n).array().inverse();
+  const Eigen::ArrayXd default_spread = hand_set.squareRootInformation().diagonal().tail(n).array().inverse();
+  std::cout << "estimated from " << poses.size() << " retargeted frames of " << arguments.bvh_files.size()
+            << " file(s): standard deviation " << std::fixed << std::setprecision(3) << estimated.mean()
+            << " rad on average (hand-set default " << default_spread.mean() << "), mean "
+            << prior.mean().tail(n).cwiseAbs().mean() << " rad from rest on average\n"
+            << "wrote " << arguments.output << " (use it with --pose-prior in fit and register)\n";
+}
+
 struct BuildArguments {
   std::string assets;
   std::string output;
@@ -196,6 +229,23 @@ void addModelCommand(CLI::App& app) {
       ->capture_default_str();
   retarget->add_option("-o,--output", retarget_arguments->output, "Output poses (.jsonl)")->required();
   retarget->callback([retarget_arguments] { retargetMotion(*retarget_arguments); });
+
+  auto prior_arguments = std::make_shared<PosePriorArguments>();
+  CLI::App* prior = model->add_subcommand(
+      "pose-prior",
+      "Estimate a diagonal Gaussian pose prior from BVH motion capture retargeted onto the model (per pose "
+      "value: mean and standard deviation over the frames), for fit and register --pose-prior");
+  prior->add_option("BVH", prior_arguments->bvh_files, "BVH files")->required()->check(CLI::ExistingFile);
+  prior->add_option("--model", prior_arguments->model_path, model_help);
+  prior->add_option("--joint-map", prior_arguments->joint_map, "JSON skeleton map (see model retarget)")
+      ->check(CLI::ExistingFile);
+  prior->add_option("--every", prior_arguments->every, "Use every K-th frame")->check(CLI::PositiveNumber)->capture_default_str();
+  prior->add_option("--min-std", prior_arguments->minimum_standard_deviation,
+                    "Smallest standard deviation (radians), for values the frames hardly move")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  prior->add_option("-o,--output", prior_arguments->output, "Output prior (.json)")->required();
+  prior->callback([prior_arguments] { estimatePosePriorFromBvh(*prior_arguments); });
 
   auto build_arguments = std::make_shared<BuildArguments>();
   CLI::App* build = model->add_subcommand(

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "humanfit/bodymodel/pose_prior.h"
 #include "fit_config.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
@@ -31,6 +32,7 @@ struct RegisterArguments {
   std::string landmarks_file;
   std::string initial_file;
   std::string config_file;
+  std::string pose_prior_file;
   std::string initialisation = "spectral";
   bool no_refine = false;
   int subdivide = 0;
@@ -58,6 +60,11 @@ RegistrationOptions registrationOptions(const RegisterArguments& arguments, cons
   if (arguments.subdivide > 0) options.subdivision_levels = arguments.subdivide;
   options.num_threads = std::max(1, arguments.threads);
   if (!arguments.landmarks_file.empty()) options.landmarks = readLandmarks(arguments.landmarks_file, model);
+  if (!arguments.pose_prior_file.empty()) {
+    const auto prior = std::make_shared<GaussianPosePrior>(readPosePriorJson(model, arguments.pose_prior_file));
+    options.correspondence_fit.pose_prior = prior;
+    options.chamfer_fit.pose_prior = prior;
+  }
   if (!arguments.initial_file.empty()) options.initial_fit = bodyParametersFromJson(model, readJsonFile(arguments.initial_file), arguments.initial_file);
   return options;
 }
@@ -156,6 +163,9 @@ void addRegisterCommand(CLI::App& app) {
   command->add_flag("--subdivide", arguments->subdivide,
                     "Loop-subdivide the fitted mesh before refinement, for scans finer than the template "
                     "(--subdivide=2: twice; registered.ply then has the subdivided topology)");
+  command->add_option("--pose-prior", arguments->pose_prior_file,
+                      "Pose prior JSON (humanfit model pose-prior) for the model fits instead of the hand-set default")
+      ->check(CLI::ExistingFile);
   command->add_option("--config", arguments->config_file, "Option overrides as JSON (see below)")
       ->check(CLI::ExistingFile);
   command->add_option("--threads", arguments->threads, "Threads per registration")->capture_default_str();

@@ -219,7 +219,7 @@ struct FitSetup {
         input(input_in),
         scan_tree(input_in.points),
         model_to_scan_vertices(stridedVertices(model_in.numVertices(), options_in.model_to_scan_max_vertices)),
-        pose_prior(defaultPosePrior(model_in)),
+        pose_prior(options_in.pose_prior ? *options_in.pose_prior : defaultPosePrior(model_in)),
         joint_prior_weights(Eigen::VectorXd::Constant(model_in.numJoints(), options_in.pose_prior_weight)),
         joint_limits(defaultJointLimits(model_in)),
         cos_threshold(std::cos(options_in.normal_threshold_degrees * M_PI / 180.0)),
@@ -422,6 +422,10 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
                 std::to_string(model.numShapeComponents()) + " shape components");
   }
   if (!(options_.distance_scale > 0.0)) throw Error("fit options: distance_scale must be positive");
+  if (options_.pose_prior && options_.pose_prior->numPoseValues() != 3 * model.numJoints()) {
+    throw Error("fit options: the pose prior has " + std::to_string(options_.pose_prior->numPoseValues()) +
+                " values but the model's pose has " + std::to_string(3 * model.numJoints()));
+  }
   if (options_.outliers_isolation_k < 0 || !(options_.outliers_isolation_factor >= 0.0)) {
     throw Error("fit options: outliers_isolation_k and outliers_isolation_factor must be >= 0 (0: keep every point)");
   }

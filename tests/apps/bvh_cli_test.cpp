@@ -131,5 +131,27 @@ TEST_F(BvhCliTest, BadFramesMapsAndFilesAreRefused) {
   EXPECT_THAT(result.output, HasSubstr("broken.bvh: line 4"));
 }
 
+TEST_F(BvhCliTest, PosePriorFromBvhHasTheFramesStatistics) {
+  writeMotion("motion.bvh");
+  const CommandResult result = run(cli() + " model pose-prior " + path("motion.bvh") + " -o " + path("prior.json"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("estimated from 3 retargeted frames of 1 file(s)"));
+  std::ifstream file(path("prior.json"));
+  const nlohmann::json prior = nlohmann::json::parse(file);
+  // calf_l bends 0.4, 0.8, 1.2 rad about x: mean 0.8, sample standard deviation 0.4;
+  // a joint that never moves gets the 0.05 rad floor.
+  EXPECT_NEAR(prior["mean"]["calf_l"][0].get<double>(), 0.8, 1e-3);
+  EXPECT_NEAR(prior["standard_deviation"]["calf_l"][0].get<double>(), 0.4, 1e-3);
+  EXPECT_NEAR(prior["standard_deviation"]["head"][1].get<double>(), 0.05, 1e-9);
+  // fit refuses a malformed prior, naming it, before it fits anything.
+  ASSERT_EQ(run(cli() + " simulate --points 500 -o " + path("scan.ply")).exit_code, 0);
+  writeText("bad_prior.json", R"({"mean": {}})");
+  const CommandResult bad =
+      run(cli() + " fit " + path("scan.ply") + " --pose-prior " + path("bad_prior.json") + " -o " + path("fit"));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("bad_prior.json: mean[\"spine_01\"] is missing"));
+  EXPECT_FALSE(fs::exists(path("fit/params.json")));
+}
+
 }  // namespace
 }  // namespace humanfit

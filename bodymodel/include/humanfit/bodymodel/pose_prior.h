@@ -106,6 +106,20 @@ class JointLimits {
   Eigen::VectorXd upper_;
 };
 
+// A diagonal Gaussian prior estimated from example poses (e.g. retargeted motion capture):
+// per value, the sample mean and variance, each standard deviation raised to at least
+// `minimum_standard_deviation` radians (values the examples never move, such as fingers in
+// a walk, would otherwise get an arbitrarily stiff prior). The root carries no prior (mean
+// 0, variance 1). poses: each 3#J values; at least two.
+GaussianPosePrior estimatePosePrior(const std::vector<Eigen::VectorXd>& poses, double minimum_standard_deviation = 0.05);
+
+// A diagonal prior as JSON: {"mean": {joint: [x, y, z]}, "standard_deviation": {joint: [x, y, z]}}
+// over the non-root joints (radians). Writing throws if the prior is not diagonal; reading
+// throws naming the file and key for an unknown joint, a missing joint, a non-positive or
+// non-finite value.
+void writePosePriorJson(const BodyModel& model, const GaussianPosePrior& prior, const std::string& path);
+GaussianPosePrior readPosePriorJson(const BodyModel& model, const std::string& path);
+
 // Hand-set, anatomically sensible defaults for the game_engine rig of the default model
 // (joint names such as spine_01, calf_l, lowerarm_r, index_02_l), documented in
 // pose_prior_defaults.cpp; joints of other names get a broad prior (standard deviation 1 rad)

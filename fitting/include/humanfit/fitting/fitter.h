@@ -29,12 +29,14 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "humanfit/bodymodel/body_model.h"
 #include "humanfit/bodymodel/forward.h"
+#include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/mesh.h"
 #include "humanfit/core/progress.h"
 
@@ -104,6 +106,9 @@ struct FitOptions {
   // The data terms are means, so these are relative to one whole data term: 3e-2 (the
   // earlier default) biased a fit started at the truth by 9 mm; 1e-3 by 2 mm.
   double pose_prior_weight = 1e-3;
+  // The Gaussian pose prior; null: defaultPosePrior(model) (hand-set). Another one, e.g.
+  // estimatePosePrior() of retargeted motion capture, must be for the model's joints.
+  std::shared_ptr<const GaussianPosePrior> pose_prior;
   // Joints whose name starts with one of these prefixes (the fingers of the default rig)
   // have their pose prior weighted by stiff_joint_prior_weight instead: scans resolve
   // them poorly, so they are held near the prior mean (rest) rather than left free.
