@@ -1,7 +1,8 @@
 #pragma once
 // Private to humanfit_bodymodel: the kinematic tree and skinning weights of the body model
 // from a MakeHuman rig (game_engine): the rig's root bone (`Root`) is dropped, its only
-// child (`pelvis`) becomes joint 0 and receives Root's weights.
+// child (`pelvis`) becomes joint 0 and receives Root's weights. buildRigSkeleton keeps a
+// rig whole, its root as joint 0 (buildMakeHumanRigModel).
 
 #include <string>
 #include <vector>
@@ -37,6 +38,13 @@ struct Skeleton {
 // are within 1e-4 of 1) are renormalised per vertex.
 Skeleton buildSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights,
                        int num_body_vertices, const std::string& weights_path);
+
+// The same with every bone of the rig, its root bone as joint 0 (any number of children):
+// #J = the number of bones. Throws, naming rig_path, if the rig has not exactly one root or
+// some bones do not descend from it; and, naming weights_path, like buildSkeleton for the
+// weights.
+Skeleton buildRigSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights,
+                          int num_body_vertices, const std::string& rig_path, const std::string& weights_path);
 
 }  // namespace makehuman
 }  // namespace humanfit

@@ -71,6 +71,28 @@ struct MakeHumanModel {
 MakeHumanModel buildMakeHumanModel(const MakeHumanModelOptions& options,
                                    const ProgressCallback& progress = {});
 
+// A body model of one MakeHuman rig on the base mesh, without shape space or pose blend
+// shapes, for checking retargeting against a rig's own skinning (the CMU rig, cmu_mb):
+//  - template: the base mesh's skin (vertices 0..13379 of 3dobjs/base.obj, metres, +Y up,
+//    facing +Z), the default model's vertex order and faces; the base mesh itself, not the
+//    default model's population-mean template;
+//  - kinematic tree and skinning weights: the rig's (rigs/standard/rig.<rig_name>.json,
+//    weights.<rig_name>.json), every bone, the rig's own root as joint 0 (game_engine's
+//    `Root` too), depth first with children by name, so parents before children. Every skin
+//    vertex must have a weight in the file (cmu_mb's and game_engine's do); one without is an
+//    Error naming it;
+//  - joint regressor: each bone head as its rig defines it on the base mesh (the mean of its
+//    joint CUBE's vertices, or of its MEAN strategy's vertices). A head whose vertices are
+//    all skin vertices is their average; joint cubes are helper geometry outside the
+//    template, so such a head is written as the non-negative combination (weights summing
+//    to one) of the nearest skin vertices (up to 1024) that comes closest to it: within
+//    0.1 mm for a head inside the skin; a head outside it gets the nearest point of their
+//    convex hull if that is within 1 cm (game_engine's Root, on the floor between the
+//    feet: 3.6 mm from it), else an Error naming the bone;
+//  - mirror map from mesh_metadata/hm08.mirror.
+// Passes validateBodyModel. Throws humanfit::Error naming the file at fault.
+BodyModel buildMakeHumanRigModel(const std::string& assets_directory, const std::string& rig_name);
+
 // Writes the report as JSON (atomically).
 void writeMakeHumanReport(const MakeHumanModelReport& report, const std::string& path);
 
