@@ -57,11 +57,12 @@ struct JointTargetsResidual {
   }
 };
 
-// w (p - p_start) over the non-root joints, or w * limit residuals.
+// w_k (p_k - p_start,k) over the non-root joints, or w * limit residuals.
 struct PoseTermResidual {
   const Eigen::VectorXd& start;
   const JointLimits* limits;  // null: the start term
   double weight;
+  const Eigen::VectorXd* joint_weights;  // the start term: one weight per pose value
 
   template <typename T>
   bool operator()(T const* const* parameters, T* residuals) const {
@@ -72,7 +73,7 @@ struct PoseTermResidual {
       for (int i = 0; i < n; ++i) residuals[i] *= T(weight);
       return true;
     }
-    for (int i = 0; i < n; ++i) residuals[i] = i < 3 ? T(0) : T(weight) * (pose[i] - T(start[i]));
+    for (int i = 0; i < n; ++i) residuals[i] = i < 3 ? T(0) : T((*joint_weights)[i]) * (pose[i] - T(start[i]));
     return true;
   }
 };
@@ -126,6 +127,8 @@ void JointPositionFit::fit(const std::vector<int>& joints, const Points& targets
   ceres::Problem problem;
   // The residual functors hold references: everything they read lives until Solve returns.
   const Eigen::VectorXd start = pose;
+  Eigen::VectorXd start_weights = Eigen::VectorXd::Constant(num_pose, options.pose_weight);
+  for (int k : options.held_joints) start_weights.segment<3>(3 * k).setConstant(options.held_joint_weight);
   auto* targets_cost = new ceres::DynamicAutoDiffCostFunction<JointTargetsResidual, kStride>(
       new JointTargetsResidual{model_.parents, base_joints_, shape_derivatives_, joints, targets, num_shape});
   targets_cost->AddParameterBlock(num_pose);
@@ -140,13 +143,13 @@ void JointPositionFit::fit(const std::vector<int>& joints, const Points& targets
   if (num_shape > 0 && !fit_shape) problem.SetParameterBlockConstant(shape.data());
 
   auto* start_cost = new ceres::DynamicAutoDiffCostFunction<PoseTermResidual, kStride>(
-      new PoseTermResidual{start, nullptr, options.pose_weight});
+      new PoseTermResidual{start, nullptr, 0.0, &start_weights});
   start_cost->AddParameterBlock(num_pose);
   start_cost->SetNumResiduals(num_pose);
   problem.AddResidualBlock(start_cost, nullptr, pose.data());
   if (limits) {
     auto* limit_cost = new ceres::DynamicAutoDiffCostFunction<PoseTermResidual, kStride>(
-        new PoseTermResidual{start, limits, options.limit_weight});
+        new PoseTermResidual{start, limits, options.limit_weight, nullptr});
     limit_cost->AddParameterBlock(num_pose);
     limit_cost->SetNumResiduals(num_pose);
     problem.AddResidualBlock(limit_cost, nullptr, pose.data());

@@ -6,9 +6,12 @@
 // Minimises, over pose p (3#J), translation t and, when fit_shape, betas b (Ceres,
 // Levenberg-Marquardt, automatic derivatives through a joints-only forward pass):
 //   sum_i |J_posed,k_i(p, b) + t - target_i|^2                     (metres)
-//   + pose_weight^2 |p_nonroot - p_start,nonroot|^2                  (keeps what positions
+//   + sum_k w_k^2 |p_k - p_start,k|^2 over non-root joints k           (keeps what positions
 //                                                                     leave free: bone twist,
-//                                                                     joints without targets)
+//                                                                     joints without targets;
+//                                                                     w_k = pose_weight, or
+//                                                                     held_joint_weight for
+//                                                                     the held joints)
 //   + limit_weight^2 |limit residuals of p|^2                        (JointLimits, soft)
 //   + shape_weight^2 |b|^2
 // Rest joints are linear in the betas: J(b) = J_0 + sum_j b_j D_j with D_j = R S_j.
@@ -24,6 +27,10 @@ namespace detail {
 
 struct JointPositionFitOptions {
   double pose_weight = 0.01;   // metres per radian of change from the start
+  // Joints whose start rotation is itself data to keep (retargeting: those driven by a BVH
+  // joint at another place, such as CMU's trunk) and their weight.
+  std::vector<int> held_joints;
+  double held_joint_weight = 0.1;
   double limit_weight = 1.0;   // metres per radian outside the limits
   double shape_weight = 0.01;  // metres per beta
   int max_iterations = 50;

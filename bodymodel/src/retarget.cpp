@@ -275,8 +275,13 @@ RetargetedFrame BvhRetargeter::retarget(int frame) const {
   const Points targets = sourceTargets(source.positions);
   if (options_.fit_joint_positions) {
     Eigen::VectorXd unused_shape = shape_;
-    fit_->fit(comparedModelJoints(), targets, options_.clamp_to_joint_limits ? &limits : nullptr, false,
-              detail::JointPositionFitOptions(), parameters.pose, parameters.translation, unused_shape);
+    detail::JointPositionFitOptions fit_options;
+    fit_options.held_joint_weight = options_.driven_joint_weight;
+    for (const MappedJoint& joint : joints_) {
+      if (!joint.same_place) fit_options.held_joints.push_back(joint.model_joint);
+    }
+    fit_->fit(comparedModelJoints(), targets, options_.clamp_to_joint_limits ? &limits : nullptr, false, fit_options,
+              parameters.pose, parameters.translation, unused_shape);
   }
   if (options_.clamp_to_joint_limits) {
     parameters.pose = limits.clamp(parameters.pose);

@@ -106,11 +106,12 @@ SkeletonMap cmuSkeletonMap() {
   map.name = "cmu";
   Joints& joints = map.joints;
   // CMU's trunk is not MakeHuman's: its Hips and lowerback sit 9 cm above the hip joints
-  // (where the model's spine_01 is), Chest2, lowerneck and the collars share one point, and
-  // the shoulders sit at the base of the neck. Those joints only drive the trunk's rotation;
-  // Neck and Head are the base and the top of the neck, as the model's neck_01 and head.
+  // (where the model's spine_01 is), Chest2, lowerneck and the collars share one point, the
+  // shoulders sit at the base of the neck, and the neck (Neck to Head) rises from shoulder
+  // height where the model's (neck_01 to head) starts 9 cm higher and leans forwards. Those
+  // joints only drive the trunk's, the neck's and the head's rotations.
   joints = {drivenBy("pelvis", "Hips"), drivenBy("spine_01", "lowerback"), drivenBy("spine_03", "Chest"),
-            samePlace("neck_01", "Neck"), samePlace("head", "Head")};
+            drivenBy("neck_01", "Neck"), drivenBy("head", "Head")};
   addBothSides(joints, drivenBy("clavicle_{side}", "{side}Collar"), "Left", "Right");
   addBothSides(joints, samePlace("upperarm_{side}", "{side}Shoulder"), "Left", "Right");
   addBothSides(joints, samePlace("lowerarm_{side}", "{side}Elbow"), "Left", "Right");

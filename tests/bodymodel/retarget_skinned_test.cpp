@@ -3,19 +3,16 @@
 // (buildMakeHumanRigModel(assets, "cmu_mb"): the MakeHuman base mesh skinned by the
 // MotionBuilder skeleton that CMU's names correspond to, with its own skinning weights).
 //
-// What the figures are made of (measured on 131_01, frames 0, 400, 900):
-//  - the shapes alone: 25.4 mm mean at rest (base mesh against the default model with the
+// What the figures are made of (every 100th frame of the three takes):
+//  - the shapes alone: 24.6 mm mean at rest (base mesh against the default model with the
 //    betas fitted to CMU's bone lengths);
-//  - the heads turn 40 degrees apart: cmu_mb's Neck1 -> Head bone leans 21 degrees back,
-//    game_engine's neck_01 -> head 19.5 degrees forward, CMU's Neck -> Head is upright, and
-//    both maps align the neck to it;
-//  - from the hip joints to the shoulders the bodies are 6 (default, mean shape) and 8 cm
-//    (cmu_mb) longer than CMU's skeleton, whose shoulders sit at the neck's base (the
-//    models' 9 and 12 cm below it): reaching those same-place joints, the refinement turns
-//    the pelvis and spine away from the BVH's trunk rotations, differently in each model
-//    (the default's spine_01 52 degrees in each of those frames, cmu_mb's LowerBack 15 to 32).
-// Hence the torso (65 mm) and head and neck (63 mm) dominate; arms 41, legs 45, feet 33,
-// hands 32, fingers 38 mm.
+//  - the necks and heads: cmu_mb's Neck1 -> Head bone leans 21 degrees back at rest,
+//    game_engine's neck_01 -> head 19.5 degrees forward; both copy CMU's neck and head
+//    rotations, so the heads stay that far apart;
+//  - the trunks: from the hip joints to the shoulders the bodies are 6 (default) and 8 cm
+//    (cmu_mb, no shape space) longer than CMU's skeleton, whose shoulders sit at the neck's
+//    base; both hold their trunk near CMU's rotations, so the arms land differently.
+// By part: head and neck 48 mm, torso 44, fingers 41, arms 29, legs 29, hands 28, feet 26.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -99,9 +96,8 @@ double mean(const std::vector<double>& values) {
 }
 
 // The cmu_mb rig's map from CMU's names (mocap/README.md), with the roles cmuSkeletonMap()
-// gives the default model's joints: the trunk, the collars and the hand segments only drive
-// rotations; the limbs, the neck's base (CMU Neck = Neck1) and the head are the same place,
-// aligned to their bone. LHipJoint and RHipJoint, which the default model lacks, are driven
+// gives the default model's joints: the trunk, the neck, the head, the collars and the hand
+// segments only drive rotations; the limbs are the same place, aligned to their bone. LHipJoint and RHipJoint, which the default model lacks, are driven
 // by CMU's (whose channels are zero in these takes: they turn with the hips).
 SkeletonMap cmuRigMap() {
   SkeletonMap map;
@@ -120,8 +116,8 @@ SkeletonMap cmuRigMap() {
   driven("Spine", "Chest");
   driven("Spine1", "Chest2");
   driven("Neck", "lowerneck");
-  same("Neck1", "Neck");
-  same("Head", "Head");
+  driven("Neck1", "Neck");
+  driven("Head", "Head");
   for (const std::string side : {"Left", "Right"}) {
     const std::string s = side.substr(0, 1);  // L, R
     driven(s + "HipJoint", s + "HipJoint");
@@ -338,7 +334,7 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
     const Eigen::VectorXd rest = centredDistances(rig.template_vertices, posedMesh(body, shaped).vertices);
     std::printf("%s at rest (shapes only): vertices mean %.1f p95 %.1f mm\n", take, 1000 * rest.mean(),
                 1000 * percentile(std::vector<double>(rest.data(), rest.data() + rest.size()), 0.95));
-    EXPECT_LT(rest.mean(), 0.028) << take;  // measured 25.4 mm for every take (one subject)
+    EXPECT_LT(rest.mean(), 0.028) << take;  // measured 24.6 mm for every take (one subject)
     std::vector<double> take_errors;
     std::vector<double> take_body_errors;
     for (int frame = 0; frame < motion.numFrames(); frame += 100) {
@@ -355,9 +351,10 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
         EXPECT_NEAR(distance, rig_frame.joint_errors[i], 1e-6) << take << " frame " << frame << " " << compared[i];
       }
       worst_rig_joint = std::max(worst_rig_joint, rig_frame.maxJointError());
-      // Measured 11.7 to 13.6 mm per frame, the worst joint 20.7 to 23.4 mm.
-      EXPECT_LT(rig_frame.meanJointError(), 0.015) << take << " frame " << frame;
-      EXPECT_LT(rig_frame.maxJointError(), 0.026) << take << " frame " << frame;
+      // Measured 18.3 to 21.7 mm per frame, the worst joint 45.0 to 49.9 mm (the rig has no
+      // shape space: its trunk is 8 cm longer than CMU's).
+      EXPECT_LT(rig_frame.meanJointError(), 0.024) << take << " frame " << frame;
+      EXPECT_LT(rig_frame.maxJointError(), 0.053) << take << " frame " << frame;
 
       const Eigen::VectorXd distances = centredDistances(rig_state.vertices, posedMesh(body, body_frame.parameters).vertices);
       std::vector<double> errors(distances.data(), distances.data() + distances.size());
@@ -376,11 +373,11 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
                   take, frame, 1000 * frame_mean, 1000 * frame_p95, 1000 * frame_body_mean, 1000 * frame_body_p95,
                   1000 * rig_frame.meanJointError(), 1000 * rig_frame.maxJointError(),
                   1000 * body_frame.meanJointError(), 1000 * body_frame.maxJointError());
-      // Measured at worst 56.1 mm mean, 105.9 mm p95; without the fingers 57.1 and 116.1 mm.
-      EXPECT_LT(frame_mean, 0.060) << take << " frame " << frame;
-      EXPECT_LT(frame_p95, 0.112) << take << " frame " << frame;
-      EXPECT_LT(frame_body_mean, 0.061) << take << " frame " << frame;
-      EXPECT_LT(frame_body_p95, 0.122) << take << " frame " << frame;
+      // Measured at worst 49.1 mm mean, 85.3 mm p95; without the fingers 51.9 and 86.4 mm.
+      EXPECT_LT(frame_mean, 0.053) << take << " frame " << frame;
+      EXPECT_LT(frame_p95, 0.090) << take << " frame " << frame;
+      EXPECT_LT(frame_body_mean, 0.055) << take << " frame " << frame;
+      EXPECT_LT(frame_body_p95, 0.091) << take << " frame " << frame;
       worst_frame_mean = std::max(worst_frame_mean, frame_mean);
       worst_frame_p95 = std::max(worst_frame_p95, frame_p95);
       worst_frame_body_mean = std::max(worst_frame_body_mean, frame_body_mean);
@@ -410,11 +407,11 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
   RecordProperty("vertex_error_p95_mm", std::to_string(1000 * overall_p95));
   RecordProperty("vertex_error_without_fingers_mean_mm", std::to_string(1000 * overall_body_mean));
   RecordProperty("vertex_error_without_fingers_p95_mm", std::to_string(1000 * overall_body_p95));
-  // Measured 49.2 mm mean, 88.0 mm p95; without the fingers 51.9 and 90.8 mm.
-  EXPECT_LT(overall_mean, 0.052);
-  EXPECT_LT(overall_p95, 0.093);
-  EXPECT_LT(overall_body_mean, 0.055);
-  EXPECT_LT(overall_body_p95, 0.096);
+  // Measured 38.9 mm mean, 70.9 mm p95; without the fingers 38.3 and 71.8 mm.
+  EXPECT_LT(overall_mean, 0.042);
+  EXPECT_LT(overall_p95, 0.075);
+  EXPECT_LT(overall_body_mean, 0.042);
+  EXPECT_LT(overall_body_p95, 0.076);
 }
 
 }  // namespace

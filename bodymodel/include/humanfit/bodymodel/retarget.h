@@ -113,6 +113,11 @@ struct RetargetOptions {
   // Refine each frame's analytic pose by fitting the posed joints to the BVH's (pose and
   // translation; bone twist and joints without a counterpart stay near the analytic pose).
   bool fit_joint_positions = true;
+  // How firmly the refinement keeps the analytic rotation of joints that a BVH joint at
+  // another place drives (same_place false: CMU's trunk), metres per radian; the other
+  // joints are held at 0.01 m/rad. Reaching CMU's shoulders, which sit at the base of its
+  // neck, would otherwise bend the model's spine by about 50 degrees.
+  double driven_joint_weight = 0.1;
   // Keep the pose inside defaultJointLimits(model): a soft term in the refinement, then a
   // clamp; false leaves the pose as retargeted.
   bool clamp_to_joint_limits = true;
