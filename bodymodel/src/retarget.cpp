@@ -277,8 +277,8 @@ RetargetedFrame BvhRetargeter::retarget(int frame) const {
     Eigen::VectorXd unused_shape = shape_;
     detail::JointPositionFitOptions fit_options;
     fit_options.held_joint_weight = options_.driven_joint_weight;
-    for (const MappedJoint& joint : joints_) {
-      if (!joint.same_place) fit_options.held_joints.push_back(joint.model_joint);
+    for (int k = 1; k < model_.numJoints(); ++k) {
+      if (mapped_index_[k] < 0 || !joints_[mapped_index_[k]].same_place) fit_options.held_joints.push_back(k);
     }
     fit_->fit(comparedModelJoints(), targets, options_.clamp_to_joint_limits ? &limits : nullptr, false, fit_options,
               parameters.pose, parameters.translation, unused_shape);

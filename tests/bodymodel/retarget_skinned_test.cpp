@@ -12,7 +12,7 @@
 //  - the trunks: from the hip joints to the shoulders the bodies are 6 (default) and 8 cm
 //    (cmu_mb, no shape space) longer than CMU's skeleton, whose shoulders sit at the neck's
 //    base; both hold their trunk near CMU's rotations, so the arms land differently.
-// By part: head and neck 48 mm, torso 44, fingers 41, arms 29, legs 29, hands 28, feet 26.
+// By part: fingers 36 mm, head and neck 27, arms 25, hands 24, legs 23, feet 21, torso 20.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -351,7 +351,7 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
         EXPECT_NEAR(distance, rig_frame.joint_errors[i], 1e-6) << take << " frame " << frame << " " << compared[i];
       }
       worst_rig_joint = std::max(worst_rig_joint, rig_frame.maxJointError());
-      // Measured 18.3 to 21.7 mm per frame, the worst joint 45.0 to 49.9 mm (the rig has no
+      // Measured 18.3 to 21.7 mm per frame, the worst joint 44.1 to 49.9 mm (the rig has no
       // shape space: its trunk is 8 cm longer than CMU's).
       EXPECT_LT(rig_frame.meanJointError(), 0.024) << take << " frame " << frame;
       EXPECT_LT(rig_frame.maxJointError(), 0.053) << take << " frame " << frame;
@@ -373,11 +373,11 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
                   take, frame, 1000 * frame_mean, 1000 * frame_p95, 1000 * frame_body_mean, 1000 * frame_body_p95,
                   1000 * rig_frame.meanJointError(), 1000 * rig_frame.maxJointError(),
                   1000 * body_frame.meanJointError(), 1000 * body_frame.maxJointError());
-      // Measured at worst 49.1 mm mean, 85.3 mm p95; without the fingers 51.9 and 86.4 mm.
-      EXPECT_LT(frame_mean, 0.053) << take << " frame " << frame;
-      EXPECT_LT(frame_p95, 0.090) << take << " frame " << frame;
-      EXPECT_LT(frame_body_mean, 0.055) << take << " frame " << frame;
-      EXPECT_LT(frame_body_p95, 0.091) << take << " frame " << frame;
+      // Measured at worst 34.3 mm mean, 76.9 mm p95; without the fingers 31.9 and 48.1 mm.
+      EXPECT_LT(frame_mean, 0.037) << take << " frame " << frame;
+      EXPECT_LT(frame_p95, 0.081) << take << " frame " << frame;
+      EXPECT_LT(frame_body_mean, 0.035) << take << " frame " << frame;
+      EXPECT_LT(frame_body_p95, 0.052) << take << " frame " << frame;
       worst_frame_mean = std::max(worst_frame_mean, frame_mean);
       worst_frame_p95 = std::max(worst_frame_p95, frame_p95);
       worst_frame_body_mean = std::max(worst_frame_body_mean, frame_body_mean);
@@ -407,11 +407,11 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
   RecordProperty("vertex_error_p95_mm", std::to_string(1000 * overall_p95));
   RecordProperty("vertex_error_without_fingers_mean_mm", std::to_string(1000 * overall_body_mean));
   RecordProperty("vertex_error_without_fingers_p95_mm", std::to_string(1000 * overall_body_p95));
-  // Measured 38.9 mm mean, 70.9 mm p95; without the fingers 38.3 and 71.8 mm.
-  EXPECT_LT(overall_mean, 0.042);
-  EXPECT_LT(overall_p95, 0.075);
-  EXPECT_LT(overall_body_mean, 0.042);
-  EXPECT_LT(overall_body_p95, 0.076);
+  // Measured 26.5 mm mean, 48.6 mm p95; without the fingers 24.0 and 42.2 mm.
+  EXPECT_LT(overall_mean, 0.029);
+  EXPECT_LT(overall_p95, 0.052);
+  EXPECT_LT(overall_body_mean, 0.027);
+  EXPECT_LT(overall_body_p95, 0.046);
 }
 
 }  // namespace

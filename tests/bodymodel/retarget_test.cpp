@@ -157,17 +157,17 @@ TEST_F(RetargetTest, CmuFramesReachTheirSkeletonWithinLimits) {
       const Points source = retargeter.sourceJointPositions(frame);
       // Upright whatever the frame: the head above the hips (+Y up), metres.
       EXPECT_GT(source(motion.jointIndex("Head"), 1) - source(motion.jointIndex("Hips"), 1), 0.3);
-      // Measured 12.4 to 14.6 mm per frame, the worst joint 37 to 50 mm: CMU's hip joints
+      // Measured 8.6 to 11.1 mm per frame, the worst joint 34 to 36 mm: CMU's hip joints
       // are 14 cm apart (the model's 21 cm), and its shoulders sit at the base of the neck,
       // which the model's trunk, held near CMU's trunk rotations, does not bend to reach.
-      EXPECT_LT(result.meanJointError(), 0.0165) << take << " frame " << frame;
-      EXPECT_LT(result.maxJointError(), 0.055) << take << " frame " << frame;
+      EXPECT_LT(result.meanJointError(), 0.013) << take << " frame " << frame;
+      EXPECT_LT(result.maxJointError(), 0.045) << take << " frame " << frame;
       EXPECT_TRUE(limits.contains(result.parameters.pose)) << take << " frame " << frame;
       total += result.meanJointError();
       ++count;
     }
   }
-  EXPECT_LT(total / count, 0.0145);
+  EXPECT_LT(total / count, 0.0105);
 }
 
 TEST_F(RetargetTest, UnknownSkeletonAsksForAMapFile) {

@@ -113,10 +113,11 @@ struct RetargetOptions {
   // Refine each frame's analytic pose by fitting the posed joints to the BVH's (pose and
   // translation; bone twist and joints without a counterpart stay near the analytic pose).
   bool fit_joint_positions = true;
-  // How firmly the refinement keeps the analytic rotation of joints that a BVH joint at
-  // another place drives (same_place false: CMU's trunk), metres per radian; the other
-  // joints are held at 0.01 m/rad. Reaching CMU's shoulders, which sit at the base of its
-  // neck, would otherwise bend the model's spine by about 50 degrees.
+  // How firmly the refinement keeps the analytic rotation of the joints that are not at
+  // the same place as a BVH joint (driven by one elsewhere, as CMU's trunk, or not mapped,
+  // as the model's spine_02 for CMU), metres per radian; the same-place joints are held at
+  // 0.01 m/rad. Reaching CMU's shoulders, which sit at the base of its neck, would
+  // otherwise bend the model's spine by 25 to 60 degrees.
   double driven_joint_weight = 0.1;
   // Keep the pose inside defaultJointLimits(model): a soft term in the refinement, then a
   // clamp; false leaves the pose as retargeted.
