@@ -7,10 +7,12 @@
 //   depth     four 160x120 depth views with 6 holes (error over the seen vertices)
 //   partial   one 240x180 front view, FitOptions::partial, body facing the camera (error
 //             over the seen vertices)
+//   mocap     as uniform, but each body takes a retargeted motion-capture pose (MakeHuman's
+//             15 poses and 5 frames of CMU's 131_03, cycled) with its random shape and heading
 // Error = mean distance between fitted and true vertices (joints: posed joints).
 //
 // Run: bench_fit_accuracy [--benchmark_filter=scenario:2] (0 uniform, 1 outliers, 2 depth,
-// 3 partial); HUMANFIT_BENCH_BODIES=N (default 20);
+// 3 partial, 4 mocap); HUMANFIT_BENCH_BODIES=N (default 20);
 // HUMANFIT_BENCH_VERBOSE=1 prints each body's errors; HUMANFIT_BENCH_POSE_PRIOR=FILE.json fits
 // with that pose prior (humanfit model pose-prior) instead of the hand-set default. Counters: mean_mm and worst_mm
 // (over bodies, vertex error), joint_mean_mm, joint_worst_mm, s_per_fit; outliers also
@@ -25,15 +27,36 @@
 #include <vector>
 
 #include "bench_support.h"
+#include <Eigen/Geometry>
+
+#include "humanfit/bodymodel/rotation.h"
+#include "humanfit/core/error.h"
 #include "humanfit/fitting/fitter.h"
+#include "humanfit/fitting/pose_corpus.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 
 namespace humanfit {
 namespace {
 
-enum Scenario { kUniform = 0, kOutliers = 1, kDepth = 2, kPartial = 3 };
-const char* const kScenarioNames[] = {"uniform", "outliers", "depth", "partial"};
+enum Scenario { kUniform = 0, kOutliers = 1, kDepth = 2, kPartial = 3, kMotionCapture = 4 };
+const char* const kScenarioNames[] = {"uniform", "outliers", "depth", "partial", "mocap"};
+
+// The mocap scenario's poses: MakeHuman's 15 and 5 frames of CMU take 131_03 (the hop),
+// retargeted (capturedPoses); kept apart from 131_01 and 131_02 (walks), from which a prior
+// can be estimated without seeing them.
+const std::vector<CorpusPose>& motionCapturePoses() {
+  static const std::vector<CorpusPose> poses = [] {
+    const std::string assets = HUMANFIT_BENCH_ASSETS;
+    std::vector<CorpusPose> all = capturedPoses(bench::defaultModel(), assets + "/poses/bvh", assets + "/../mocap/cmu", 5, 1);
+    std::vector<CorpusPose> kept;
+    for (const CorpusPose& pose : all) {
+      if (pose.family == "makehuman" || pose.name.rfind("cmu/131_03", 0) == 0) kept.push_back(pose);
+    }
+    return kept;
+  }();
+  return poses;
+}
 
 int bodyCount() {
   const char* value = std::getenv("HUMANFIT_BENCH_BODIES");
@@ -91,7 +114,17 @@ struct Errors {
 Errors fitOnce(int scenario, int seed) {
   const BodyModel& model = bench::defaultModel();
   const Trial trial = trialOf(scenario, seed);
-  const BodyParameters truth = randomPlausibleBody(model, static_cast<uint64_t>(seed), trial.body);
+  BodyParameters truth = randomPlausibleBody(model, static_cast<uint64_t>(seed), trial.body);
+  if (scenario == kMotionCapture) {
+    // The random body's shape and heading, a captured pose.
+    const std::vector<CorpusPose>& poses = motionCapturePoses();
+    if (poses.empty()) throw Error("bench_fit_accuracy: no motion capture under " HUMANFIT_BENCH_ASSETS);
+    const Eigen::Vector3d heading = truth.pose.head<3>();
+    truth.pose = poses[(seed - 1) % poses.size()].pose;
+    const Eigen::Matrix3d root = axisAngleToRotation(heading.data()) * axisAngleToRotation(truth.pose.data());
+    const Eigen::AngleAxisd turned(root);
+    truth.pose.head<3>() = turned.angle() * turned.axis();
+  }
   const VirtualScan scan = virtualScanOfBody(model, truth, trial.scan);
   FitInput input;
   input.points = scan.cloud.points;
@@ -153,7 +186,7 @@ void benchmarkFitAccuracy(benchmark::State& state) {
 
 BENCHMARK(benchmarkFitAccuracy)
     ->ArgName("scenario")
-    ->DenseRange(kUniform, kPartial)
+    ->DenseRange(kUniform, kMotionCapture)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
