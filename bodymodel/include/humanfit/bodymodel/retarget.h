@@ -141,7 +141,8 @@ struct RetargetedFrame {
 };
 
 // Retargets the frames of one BVH motion; the per-file work (map check, shape, rest
-// alignment) is done once, in the constructor.
+// alignment) is done once, in the constructor. The model must outlive the retargeter; the
+// motion is copied.
 class BvhRetargeter {
  public:
   // Throws humanfit::Error when a map names a joint the model or the motion does not have,
@@ -183,7 +184,7 @@ class BvhRetargeter {
   Points sourceTargets(const Points& source_positions) const;  // their BVH joints' positions
 
   const BodyModel& model_;
-  const BvhMotion& motion_;
+  BvhMotion motion_;
   SkeletonMap map_;
   RetargetOptions options_;
   Eigen::VectorXd shape_;
