@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "humanfit/bodymodel/body_motion_bvh.h"
@@ -14,6 +16,7 @@
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/bodymodel/retarget.h"
 #include "humanfit/core/error.h"
+#include "../../bench/synthetic_model.h"
 #include "test_support/error_message.h"
 #include "test_support/temporary_directory.h"
 
@@ -237,6 +240,35 @@ TEST(SkeletonMapFile, RefusesMalformedMaps) {
   EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips"}, "metres_per_unit": -1})"), HasSubstr("must be a positive number"));
   EXPECT_THAT(testing::errorMessage([] { readSkeletonMap("/nonexistent/map.json"); }),
               HasSubstr("/nonexistent/map.json: cannot open"));
+}
+
+TEST(RetargetOtherModel, AnSmplTreeModelThroughAMapFileRecoversItsPose) {
+  // SMPL's kinematic tree (24 joints "joint_0".. "joint_23", random rest joints), its
+  // motion written as a BVH whose joints are renamed "mocap_<k>", read back through a map
+  // file that names them.
+  const BodyModel model = bench::smplSizedModel(3);
+  std::mt19937_64 random(5);
+  std::normal_distribution<double> normal(0.0, 0.3);
+  BodyParameters truth = BodyParameters::restPose(model);
+  for (int i = 0; i < truth.pose.size(); ++i) truth.pose[i] = normal(random);
+  truth.translation = Eigen::Vector3d(0.2, -0.1, 0.4);
+  BvhMotion motion = bodyMotionToBvh(model, {truth});
+  nlohmann::json joints = nlohmann::json::object();
+  for (BvhJoint& joint : motion.joints) {
+    const std::string renamed = "mocap_" + joint.name.substr(joint.name.find('_') + 1);
+    joints[joint.name] = renamed;
+    joint.name = renamed;
+  }
+  EXPECT_THAT(testing::errorMessage([&] { builtinSkeletonMap(model, motion, "smpl.bvh"); }), HasSubstr("--joint-map"));
+  testing::TemporaryDirectory directory;
+  const std::string map_path = (directory.path() / "map.json").string();
+  std::ofstream(map_path) << nlohmann::json({{"joints", joints}, {"up", "+Y"}, {"forward", "+Z"}, {"metres_per_unit", 1.0}}).dump();
+  const BvhRetargeter retargeter(model, motion, skeletonMapFor(model, motion, "smpl.bvh", map_path));
+  const RetargetedFrame result = retargeter.retarget(0);
+  EXPECT_LT(result.maxJointError(), 1e-4);
+  for (int k = 0; k < model.numJoints(); ++k) {
+    EXPECT_LT(angleBetween(result.parameters.pose.segment<3>(3 * k), truth.pose.segment<3>(3 * k)), 1e-3) << k;
+  }
 }
 
 }  // namespace
