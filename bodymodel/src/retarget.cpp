@@ -115,11 +115,8 @@ BvhRetargeter::BvhRetargeter(const BodyModel& model, const BvhMotion& motion, Sk
   const int num_shape = options.fit_shape ? std::min(options.shape_components, model.numShapeComponents()) : 0;
   shape_ = Eigen::VectorXd::Zero(num_shape);
   fit_ = std::make_shared<detail::JointPositionFit>(model, num_shape);
+  if (num_shape > 0) fitShapeToBoneLengths(rest.positions);
   computeRestAlignments(rest.positions);
-  if (num_shape > 0) {
-    fitShapeToBoneLengths(rest.positions);
-    computeRestAlignments(rest.positions);
-  }
 }
 
 // Gauss-Newton on sum_bones (|J_c(b) - J_a(b)| - L_ca)^2 + w^2 |b|^2 over the bones between
