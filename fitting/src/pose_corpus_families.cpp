@@ -158,19 +158,26 @@ void squatLeg(PoseBuilder& b, int side, double tilt, double thigh_world, double 
   b.setSide("foot", side, foot_world - (thigh_world + knee), b.gauss(0.05), b.gauss(0.05));
 }
 
+// The trunk of a squatting pose bent forwards on top of the pelvis tilt: each spine joint
+// by a uniform [lowest, highest] about X, the neck turned back by neck_share of the total
+// so the head looks ahead.
+void bendTrunkForward(PoseBuilder& b, double tilt, double lowest, double highest, double neck_share) {
+  double trunk = tilt;
+  for (const char* spine : {"spine_01", "spine_02", "spine_03"}) {
+    const double bend = b.uniform(lowest, highest);
+    trunk += bend;
+    b.set(spine, bend, b.gauss(0.05), b.gauss(0.05));
+  }
+  b.set("neck_01", -neck_share * trunk, b.gauss(0.1), b.gauss(0.05));
+}
+
 void deepSquat(PoseBuilder& b, int) {
   const double tilt = b.uniform(0.1, 0.35);
   b.setRoot(aboutX(tilt));
   for (int side : {1, -1}) {
     squatLeg(b, side, tilt, -b.uniform(1.65, 1.95), b.uniform(2.2, 2.45), b.gauss(0.05), b.uniform(0.1, 0.4));
   }
-  double trunk = tilt;
-  for (const char* spine : {"spine_01", "spine_02", "spine_03"}) {
-    const double bend = b.uniform(0.05, 0.25);
-    trunk += bend;
-    b.set(spine, bend, b.gauss(0.05), b.gauss(0.05));
-  }
-  b.set("neck_01", -0.6 * trunk, b.gauss(0.1), b.gauss(0.05));
+  bendTrunkForward(b, tilt, 0.05, 0.25, 0.6);
   for (int side : {1, -1}) {
     b.pointArm(side, degrees(b.uniform(-25.0, 15.0)), degrees(b.uniform(55.0, 90.0)));
     b.setHingeSide("lowerarm", side, kStraightElbow + b.uniform(0.0, 0.8), b.uniform(-0.5, 0.5));
@@ -240,13 +247,7 @@ void crouching(PoseBuilder& b, int) {
     squatLeg(b, side, tilt, thigh_world, knee, foot_world, b.uniform(0.0, 0.35));
     b.setSide("ball", side, -foot_world, 0.0, 0.0);  // the toes flat on the floor
   }
-  double trunk = tilt;
-  for (const char* spine : {"spine_01", "spine_02", "spine_03"}) {
-    const double bend = b.uniform(0.1, 0.3);
-    trunk += bend;
-    b.set(spine, bend, b.gauss(0.05), b.gauss(0.05));
-  }
-  b.set("neck_01", -0.5 * trunk, b.gauss(0.1), b.gauss(0.05));
+  bendTrunkForward(b, tilt, 0.1, 0.3, 0.5);
   for (int side : {1, -1}) {
     b.pointArm(side, degrees(b.uniform(-80.0, -35.0)), degrees(b.uniform(50.0, 90.0)));
     b.setHingeSide("lowerarm", side, kStraightElbow + b.uniform(0.2, 1.2), b.uniform(-0.5, 0.5));
