@@ -111,11 +111,22 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
   const Eigen::Vector3d side = axes.eigenvectors().col(1);
   const Eigen::VectorXd heights = centred * up;
   const double scan_height = heights.maxCoeff() - heights.minCoeff();
-  const double model_height = start_mesh.vertices.col(1).maxCoeff() - start_mesh.vertices.col(1).minCoeff();
+  const Eigen::Vector3d model_centroid = start_mesh.vertices.colwise().mean().transpose();
+  // The model's frame as (long axis, second axis, their cross product) columns.
+  Eigen::Matrix3d model_axes;
+  model_axes << 0, 0, 1, 1, 0, 0, 0, 1, 0;  // (+Y, +Z, +X)
+  if (options.axes_from_start) {
+    const Points model_centred = start_mesh.vertices.rowwise() - model_centroid.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> model_pca(model_centred.transpose() * model_centred);
+    model_axes.col(0) = model_pca.eigenvectors().col(2);
+    model_axes.col(1) = model_pca.eigenvectors().col(1);
+    model_axes.col(2) = model_axes.col(0).cross(model_axes.col(1));
+  }
+  const Eigen::VectorXd model_heights = start_mesh.vertices * model_axes.col(0);
+  const double model_height = model_heights.maxCoeff() - model_heights.minCoeff();
   InitialAlignment best;
   best.height_ratio = scan_height / model_height;
   best.score = std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d model_centroid = start_mesh.vertices.colwise().mean().transpose();
 
   std::vector<Similarity> candidates;
   std::vector<double> scores;
@@ -125,9 +136,9 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
       const double angle = 2.0 * M_PI * r / options.num_rotations;
       const Eigen::Vector3d facing = std::cos(angle) * side + std::sin(angle) * model_up.cross(side);
       Similarity transform;
-      transform.rotation.col(0) = model_up.cross(facing);
-      transform.rotation.col(1) = model_up;
-      transform.rotation.col(2) = facing;
+      Eigen::Matrix3d scan_axes;
+      scan_axes << model_up, facing, model_up.cross(facing);
+      transform.rotation = scan_axes * model_axes.transpose();
       transform.scale = options.fit_scale ? best.height_ratio : 1.0;
       transform.translation = scan_centroid.transpose() - transform.scale * transform.rotation * model_centroid;
       for (int iteration = 0; iteration < options.icp_iterations; ++iteration) {

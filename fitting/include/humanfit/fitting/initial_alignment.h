@@ -28,6 +28,10 @@ struct InitialAlignmentOptions {
   int max_points = 1500;   // scan points used (evenly strided subset)
   bool fit_scale = false;  // similarity (scale from the height, then refined) vs rigid
   bool partial = false;    // score by scan -> model only
+  // Map the start mesh's own principal axes (largest variance, then second) onto the
+  // scan's instead of the model's +Y and +Z: for starts whose long axis is not +Y (a
+  // sitting or crouching body). The height ratio is then measured along that axis.
+  bool axes_from_start = false;
   // Scans with gross outliers: each ICP step fits only the pairs shorter than
   // outliers_cutoff_factor robust standard deviations (1.4826 times the median length), at
   // least outliers_min_cutoff metres (a trimmed ICP, cf. Chetverikov et al. 2002, as the
