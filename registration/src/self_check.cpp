@@ -1,0 +1,263 @@
+// The registration's self-check (self_check.h).
+#include "humanfit/registration/self_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include "humanfit/bodymodel/pose_prior.h"
+#include "humanfit/core/closest_point.h"
+#include "humanfit/core/error.h"
+#include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/fit_correspondences.h"
+
+namespace humanfit {
+namespace {
+
+constexpr double kInsideCosine = 0.8;
+
+struct DistanceSummary {
+  double mean = 0, p95 = 0, far_fraction = 0;
+};
+
+DistanceSummary summarise(std::vector<double> distances, double far_distance) {
+  DistanceSummary summary;
+  if (distances.empty()) return summary;
+  double sum = 0;
+  int far = 0;
+  for (double d : distances) {
+    sum += d;
+    far += d > far_distance;
+  }
+  std::sort(distances.begin(), distances.end());
+  summary.mean = sum / distances.size();
+  summary.p95 = distances[static_cast<std::size_t>(0.95 * (distances.size() - 1))];
+  summary.far_fraction = static_cast<double>(far) / distances.size();
+  return summary;
+}
+
+std::vector<double> pointsToSurface(const Points& points, const TriangleMesh& surface) {
+  const MeshClosestPoint closest(surface);
+  std::vector<SurfacePoint> hits;
+  closest.closestAll(points, hits);
+  std::vector<double> distances(hits.size());
+  for (std::size_t i = 0; i < hits.size(); ++i) distances[i] = std::sqrt(hits[i].squared_distance);
+  return distances;
+}
+
+std::vector<double> pointsToPoints(const Points& points, const Points& targets) {
+  const KdTree tree(targets);
+  std::vector<double> distances(points.rows());
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    double squared = 0;
+    tree.nearest(points.row(i).transpose(), &squared);
+    distances[i] = std::sqrt(squared);
+  }
+  return distances;
+}
+
+bool isFinger(const std::string& joint_name, const std::vector<std::string>& prefixes) {
+  for (const std::string& prefix : prefixes) {
+    if (joint_name.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
+// Each joint's part: the joint itself, or for a finger joint its first non-finger ancestor.
+std::vector<int> jointParts(const BodyModel& model, const std::vector<std::string>& finger_prefixes) {
+  std::vector<int> part(model.numJoints());
+  for (int k = 0; k < model.numJoints(); ++k) {
+    int p = k;
+    while (p > 0 && isFinger(model.joint_names[p], finger_prefixes)) p = model.parents[p];
+    part[k] = p;
+  }
+  return part;
+}
+
+// Number of bones between two joints of the kinematic tree.
+int treeDistance(const BodyModel& model, int a, int b) {
+  std::vector<int> depth_of_a(model.numJoints(), -1);
+  int depth = 0;
+  for (int j = a; j >= 0; j = model.parents[j]) depth_of_a[j] = depth++;
+  depth = 0;
+  for (int j = b; j >= 0; j = model.parents[j], ++depth) {
+    if (depth_of_a[j] >= 0) return depth + depth_of_a[j];
+  }
+  return depth + static_cast<int>(depth_of_a.size());
+}
+
+// The skeleton's parts of each vertex: its largest skinning weight's joint, merged as above.
+std::vector<int> vertexParts(const BodyModel& model, const std::vector<int>& joint_part) {
+  std::vector<int> parts(model.numVertices(), 0);
+  for (int v = 0; v < model.numVertices(); ++v) {
+    double best = -1;
+    for (SparseMatrixRowMajor::InnerIterator it(model.skinning_weights, v); it; ++it) {
+      if (it.value() > best) {
+        best = it.value();
+        parts[v] = joint_part[it.col()];
+      }
+    }
+  }
+  return parts;
+}
+
+std::vector<PenetratingParts> penetrations(const BodyModel& model, const Points& vertices,
+                                           const SelfCheckOptions& options) {
+  const std::vector<int> joint_part = jointParts(model, options.finger_prefixes);
+  const std::vector<int> part_of = vertexParts(model, joint_part);
+  const Points normals = vertexNormals(vertices, model.faces);
+  std::vector<std::vector<int>> members(model.numJoints());
+  for (int v = 0; v < model.numVertices(); ++v) members[part_of[v]].push_back(v);
+  std::vector<std::unique_ptr<KdTree>> trees(model.numJoints());
+  for (int k = 0; k < model.numJoints(); ++k) {
+    if (members[k].empty()) continue;
+    Points points(static_cast<Eigen::Index>(members[k].size()), 3);
+    for (std::size_t i = 0; i < members[k].size(); ++i) points.row(i) = vertices.row(members[k][i]);
+    trees[k] = std::make_unique<KdTree>(points);
+  }
+  std::vector<PenetratingParts> found;
+  for (int a = 0; a < model.numJoints(); ++a) {
+    for (int b = 0; b < model.numJoints(); ++b) {
+      if (!trees[a] || !trees[b] || treeDistance(model, a, b) < options.min_tree_distance) continue;
+      PenetratingParts pair{model.joint_names[a], model.joint_names[b], 0, 0.0};
+      for (int v : members[a]) {
+        const Eigen::Vector3d point = vertices.row(v).transpose();
+        double squared = 0;
+        const int u = members[b][trees[b]->nearest(point, &squared)];
+        const double distance = std::sqrt(squared);
+        if (distance <= options.penetration_depth || distance > options.max_penetration_search) continue;
+        // Inside: straight behind the nearest vertex, against its normal (outside a part,
+        // or beside it at a concave junction, the offset leans away from the normal).
+        const Eigen::Vector3d offset = point - vertices.row(u).transpose();
+        if (offset.dot(normals.row(u).transpose()) < -kInsideCosine * distance) {
+          const double depth = distance;
+          ++pair.vertices;
+          pair.deepest = std::max(pair.deepest, depth);
+        }
+      }
+      if (pair.vertices > options.suspect_penetrating_vertices) found.push_back(pair);
+    }
+  }
+  std::sort(found.begin(), found.end(),
+            [](const PenetratingParts& x, const PenetratingParts& y) { return x.vertices > y.vertices; });
+  return found;
+}
+
+std::vector<std::string> jointsAtLimits(const BodyModel& model, const BodyParameters& parameters,
+                                        const SelfCheckOptions& options) {
+  const JointLimits limits = defaultJointLimits(model);
+  std::vector<std::string> joints;
+  for (int k = 1; k < model.numJoints(); ++k) {
+    if (limits.excess(parameters.pose.segment<3>(3 * k), k) > options.limit_tolerance) {
+      joints.push_back(model.joint_names[k]);
+    }
+  }
+  return joints;
+}
+
+// Mean squared Mahalanobis distance per pose value, fingers held at the prior's mean.
+double priorDistance(const BodyModel& model, const BodyParameters& parameters, const SelfCheckOptions& options) {
+  const GaussianPosePrior prior = defaultPosePrior(model);
+  Eigen::VectorXd pose = parameters.pose;
+  int counted = 0;
+  for (int k = 1; k < model.numJoints(); ++k) {
+    if (isFinger(model.joint_names[k], options.finger_prefixes)) {
+      pose.segment<3>(3 * k) = prior.mean().segment<3>(3 * k);
+    } else {
+      ++counted;
+    }
+  }
+  return counted > 0 ? prior.mahalanobisSquared(pose) / (3.0 * counted) : 0.0;
+}
+
+std::string percent(double fraction) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 100.0 * fraction << "%";
+  return out.str();
+}
+
+std::string millimetres(double metres) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 1000.0 * metres << " mm";
+  return out.str();
+}
+
+}  // namespace
+
+std::string registrationStatusName(RegistrationStatus status) {
+  switch (status) {
+    case RegistrationStatus::Ok:
+      return "ok";
+    case RegistrationStatus::Suspect:
+      return "suspect";
+    case RegistrationStatus::Failed:
+      return "failed";
+  }
+  throw Error("unknown registration status " + std::to_string(static_cast<int>(status)));
+}
+
+std::string SelfCheck::oneLine() const {
+  std::string line = registrationStatusName(status);
+  for (std::size_t r = 0; r < reasons.size(); ++r) line += (r == 0 ? ": " : "; ") + reasons[r];
+  return line;
+}
+
+SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, const TriangleMesh& result,
+                            const BodyParameters& parameters, const SelfCheckOptions& options) {
+  if (scan.numVertices() == 0) throw Error("self-check: the scan has no points");
+  if (result.numVertices() == 0 || result.numFaces() == 0) throw Error("self-check: the result has no faces");
+  if (parameters.pose.size() != 3 * model.numJoints()) {
+    throw Error("self-check: the parameters have " + std::to_string(parameters.pose.size()) +
+                " pose values; the model has " + std::to_string(3 * model.numJoints()));
+  }
+  SelfCheck check;
+  SelfCheckMeasures& m = check.measures;
+  const DistanceSummary scan_side = summarise(pointsToSurface(scan.vertices, result), options.far_distance);
+  m.scan_to_result_mean = scan_side.mean;
+  m.scan_to_result_p95 = scan_side.p95;
+  m.unexplained_scan_fraction = scan_side.far_fraction;
+  const DistanceSummary result_side =
+      summarise(scan.numFaces() > 0 ? pointsToSurface(result.vertices, scan) : pointsToPoints(result.vertices, scan.vertices),
+                options.far_distance);
+  m.result_to_scan_mean = result_side.mean;
+  m.result_to_scan_p95 = result_side.p95;
+  m.unsupported_result_fraction = result_side.far_fraction;
+  ForwardOptions no_blend_shapes;
+  no_blend_shapes.use_pose_blend_shapes = false;  // the body as the fit evaluated it
+  m.penetrations = penetrations(model, evaluateBody(model, parameters, no_blend_shapes).vertices, options);
+  m.joints_at_limits = jointsAtLimits(model, parameters, options);
+  m.prior_distance = priorDistance(model, parameters, options);
+
+  auto flag = [&](bool failed, bool suspect, const std::string& reason) {
+    if (!failed && !suspect) return;
+    check.reasons.push_back(reason);
+    const RegistrationStatus status = failed ? RegistrationStatus::Failed : RegistrationStatus::Suspect;
+    check.status = std::max(check.status, status);
+  };
+  const std::string far = millimetres(options.far_distance);
+  flag(m.unexplained_scan_fraction > options.failed_unexplained_scan,
+       m.unexplained_scan_fraction > options.suspect_unexplained_scan,
+       percent(m.unexplained_scan_fraction) + " of the scan is farther than " + far + " from the result");
+  flag(m.unsupported_result_fraction > options.failed_unsupported_result,
+       m.unsupported_result_fraction > options.suspect_unsupported_result,
+       percent(m.unsupported_result_fraction) + " of the result is farther than " + far + " from the scan");
+  for (const PenetratingParts& pair : m.penetrations) {
+    flag(false, true,
+         pair.part + " passes through " + pair.through + " (" + std::to_string(pair.vertices) + " vertices, up to " +
+             millimetres(pair.deepest) + " deep)");
+  }
+  if (static_cast<int>(m.joints_at_limits.size()) >= options.suspect_joints_at_limits) {
+    std::string names;
+    for (const std::string& name : m.joints_at_limits) names += (names.empty() ? "" : ", ") + name;
+    flag(false, true, std::to_string(m.joints_at_limits.size()) + " joint(s) past their limits: " + names);
+  }
+  std::ostringstream prior;
+  prior << std::fixed << std::setprecision(2) << m.prior_distance;
+  flag(false, m.prior_distance > options.suspect_prior_distance,
+       "the pose is far from the prior (" + prior.str() + " per value)");
+  return check;
+}
+
+}  // namespace humanfit

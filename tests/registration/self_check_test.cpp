@@ -1,0 +1,148 @@
+// The registration self-check (self_check.h) on results whose rightness is known: the
+// true body of a scan is ok; the same body turned round, with its arms swapped, with a
+// forearm pushed into the torso or bent past its limits is flagged with the reason that
+// names it.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "humanfit/bodymodel/model_io.h"
+#include "humanfit/bodymodel/pose_prior.h"
+#include "humanfit/core/error.h"
+#include "humanfit/fitting/virtual_scanner.h"
+#include "humanfit/registration/self_check.h"
+
+namespace humanfit {
+namespace {
+
+using ::testing::HasSubstr;
+
+const BodyModel& model() {
+  static const BodyModel loaded = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
+  return loaded;
+}
+
+// A body with the left arm raised sideways and the right one down.
+BodyParameters leftArmRaised() {
+  BodyParameters body = BodyParameters::restPose(model());
+  body.pose.segment<3>(3 * model().jointIndex("upperarm_l")) = Eigen::Vector3d(0.0, 0.0, 1.2);
+  return body;
+}
+
+TriangleMesh bodyMesh(const BodyParameters& body) {
+  ForwardOptions no_blend_shapes;
+  no_blend_shapes.use_pose_blend_shapes = false;
+  TriangleMesh mesh;
+  mesh.vertices = evaluateBody(model(), body, no_blend_shapes).vertices;
+  mesh.faces = model().faces;
+  return mesh;
+}
+
+// The body's scan: a remeshed surface of 8,000 vertices, 1 mm noise.
+TriangleMesh scanOf(const BodyParameters& body) {
+  VirtualScanOptions options;
+  options.mode = ScanMode::RemeshedSurface;
+  options.remesh_vertices = 8000;
+  options.noise_mm = 1.0;
+  return virtualScanOfBody(model(), body, options).mesh();
+}
+
+TEST(SelfCheckTest, TheTrueBodyOfAScanIsOk) {
+  const BodyParameters truth = leftArmRaised();
+  const SelfCheck check = checkRegistration(model(), scanOf(truth), bodyMesh(truth), truth);
+  EXPECT_EQ(check.status, RegistrationStatus::Ok) << check.oneLine();
+  EXPECT_TRUE(check.reasons.empty());
+  EXPECT_LT(check.measures.unexplained_scan_fraction, 0.005);
+  EXPECT_LT(check.measures.unsupported_result_fraction, 0.01);
+  EXPECT_LT(check.measures.scan_to_result_mean, 0.002);
+  EXPECT_TRUE(check.measures.penetrations.empty());
+  EXPECT_TRUE(check.measures.joints_at_limits.empty());
+  EXPECT_EQ(check.oneLine(), "ok");
+}
+
+TEST(SelfCheckTest, ArmsSwappedLeaveScanAndBodyUnexplained) {
+  const BodyParameters truth = leftArmRaised();
+  BodyParameters swapped = BodyParameters::restPose(model());
+  swapped.pose.segment<3>(3 * model().jointIndex("upperarm_r")) = Eigen::Vector3d(0.0, 0.0, -1.2);
+  const SelfCheck check = checkRegistration(model(), scanOf(truth), bodyMesh(swapped), swapped);
+  EXPECT_NE(check.status, RegistrationStatus::Ok);
+  EXPECT_GT(check.measures.unexplained_scan_fraction, 0.03);
+  EXPECT_GT(check.measures.unsupported_result_fraction, 0.03);
+  EXPECT_THAT(check.oneLine(), HasSubstr("of the scan is farther than 20.0 mm from the result"));
+}
+
+TEST(SelfCheckTest, ABodyTurnedRoundIsFlagged) {
+  const BodyParameters truth = leftArmRaised();
+  BodyParameters turned = truth;
+  turned.pose.segment<3>(0) = Eigen::Vector3d(0.0, M_PI, 0.0);  // about +Y through the root
+  const SelfCheck check = checkRegistration(model(), scanOf(truth), bodyMesh(turned), turned);
+  EXPECT_NE(check.status, RegistrationStatus::Ok);
+  EXPECT_GT(check.measures.unexplained_scan_fraction, 0.03);
+}
+
+TEST(SelfCheckTest, AScanFarFromTheResultFails) {
+  const BodyParameters truth = leftArmRaised();
+  TriangleMesh scan = scanOf(truth);
+  scan.vertices.col(0).array() += 0.5;  // the result half a metre away
+  const SelfCheck check = checkRegistration(model(), scan, bodyMesh(truth), truth);
+  EXPECT_EQ(check.status, RegistrationStatus::Failed);
+  EXPECT_GT(check.measures.unexplained_scan_fraction, 0.9);
+  EXPECT_THAT(check.oneLine(), HasSubstr("failed: "));
+}
+
+TEST(SelfCheckTest, AForearmInsideTheTorsoIsReported) {
+  // The left upper arm forwards and the elbow folded back: the forearm and hand go into the
+  // chest. The scan is of that same body, so only the interpenetration can flag it.
+  BodyParameters body = BodyParameters::restPose(model());
+  const JointLimits limits = defaultJointLimits(model());
+  const int elbow = model().jointIndex("lowerarm_l");
+  body.pose.segment<3>(3 * model().jointIndex("upperarm_l")) = Eigen::Vector3d(-1.2, 0.0, -0.6);
+  body.pose.segment<3>(3 * elbow) = limits.frames()[elbow] * Eigen::Vector3d(2.2, 0.0, 0.0);
+  SelfCheckOptions options;
+  options.limit_tolerance = 10.0;  // this test is about the interpenetration alone
+  const SelfCheck check = checkRegistration(model(), scanOf(body), bodyMesh(body), body, options);
+  ASSERT_FALSE(check.measures.penetrations.empty()) << check.oneLine();
+  const PenetratingParts& worst = check.measures.penetrations.front();
+  EXPECT_THAT(worst.part + " " + worst.through, ::testing::ContainsRegex("(lowerarm_l|hand_l) .*spine"));
+  EXPECT_GT(worst.deepest, 0.02);
+  EXPECT_EQ(check.status, RegistrationStatus::Suspect);
+  EXPECT_THAT(check.oneLine(), HasSubstr("passes through"));
+}
+
+TEST(SelfCheckTest, AJointPastItsLimitIsReported) {
+  BodyParameters body = BodyParameters::restPose(model());
+  const int knee = model().jointIndex("calf_l");
+  const JointLimits limits = defaultJointLimits(model());
+  // The knee bent forwards (hyperextended) by 0.6 rad: past the limit by about that much.
+  body.pose.segment<3>(3 * knee) = limits.frames()[knee] * Eigen::Vector3d(-0.6, 0.0, 0.0);
+  ASSERT_GT(limits.excess(body.pose.segment<3>(3 * knee), knee), 0.3);
+  const SelfCheck check = checkRegistration(model(), scanOf(body), bodyMesh(body), body);
+  EXPECT_EQ(check.status, RegistrationStatus::Suspect);
+  EXPECT_THAT(check.measures.joints_at_limits, ::testing::ElementsAre("calf_l"));
+  EXPECT_THAT(check.oneLine(), HasSubstr("past their limits: calf_l"));
+}
+
+TEST(SelfCheckTest, RefusesEmptyInputsAndParametersOfAnotherModel) {
+  const BodyParameters truth = BodyParameters::restPose(model());
+  const TriangleMesh body = bodyMesh(truth);
+  EXPECT_THROW(checkRegistration(model(), TriangleMesh{}, body, truth), Error);
+  EXPECT_THROW(checkRegistration(model(), body, TriangleMesh{}, truth), Error);
+  BodyParameters wrong = truth;
+  wrong.pose.resize(9);
+  try {
+    checkRegistration(model(), body, body, wrong);
+    FAIL() << "expected an error";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr("pose values"));
+  }
+}
+
+TEST(SelfCheckTest, StatusNames) {
+  EXPECT_EQ(registrationStatusName(RegistrationStatus::Ok), "ok");
+  EXPECT_EQ(registrationStatusName(RegistrationStatus::Suspect), "suspect");
+  EXPECT_EQ(registrationStatusName(RegistrationStatus::Failed), "failed");
+}
+
+}  // namespace
+}  // namespace humanfit
