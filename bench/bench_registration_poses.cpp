@@ -76,28 +76,41 @@ double mean(const std::vector<double>& values) {
 }
 
 struct CaseResult {
-  std::string name, family, kind, start;
+  std::string name, family, kind, start, check;
+  RegistrationStatus status = RegistrationStatus::Failed;
   int scan_points = 0;
   bool failed = false;
   std::vector<double> errors, errors_without_fingers;  // metres, per measured vertex
   double mean_all = 0, p95_all = 0, mean_no_fingers = 0, p95_no_fingers = 0, seconds = 0;
   bool catastrophic() const { return failed || p95_all > 0.05; }
+  bool good() const { return !failed && p95_all <= 0.01; }
 };
 
 // Cases pooled: mean over cases of the case means, p95 over all their vertices.
 struct Summary {
   int cases = 0, failed = 0, catastrophic = 0;
+  int good = 0, good_flagged = 0;        // 95th percentile within 1 cm; of those, self-check not ok
+  int checked_ok = 0, ok_but_bad = 0;    // self-check ok; of those, 95th percentile over 1 cm
+  int flagged_catastrophic = 0;          // catastrophic and self-check not ok
   double mean_all = 0, p95_all = 0, mean_no_fingers = 0, p95_no_fingers = 0, worst_mean = 0, seconds = 0;
+  double median_seconds = 0;
 };
 
 Summary summarise(const std::vector<const CaseResult*>& results) {
   Summary summary;
-  std::vector<double> all, no_fingers, means, means_no_fingers;
+  std::vector<double> all, no_fingers, means, means_no_fingers, seconds;
   for (const CaseResult* r : results) {
     ++summary.cases;
     summary.failed += r->failed;
     summary.catastrophic += r->catastrophic();
     summary.seconds += r->seconds;
+    seconds.push_back(r->seconds);
+    const bool flagged = r->status != RegistrationStatus::Ok;
+    summary.good += r->good();
+    summary.good_flagged += r->good() && flagged;
+    summary.checked_ok += !flagged;
+    summary.ok_but_bad += !flagged && !r->good();
+    summary.flagged_catastrophic += r->catastrophic() && flagged;
     if (r->failed) continue;
     all.insert(all.end(), r->errors.begin(), r->errors.end());
     no_fingers.insert(no_fingers.end(), r->errors_without_fingers.begin(), r->errors_without_fingers.end());
@@ -110,6 +123,10 @@ Summary summarise(const std::vector<const CaseResult*>& results) {
   summary.p95_all = percentile95(all);
   summary.p95_no_fingers = percentile95(no_fingers);
   if (summary.cases > 0) summary.seconds /= summary.cases;
+  if (!seconds.empty()) {
+    std::sort(seconds.begin(), seconds.end());
+    summary.median_seconds = seconds[seconds.size() / 2];
+  }
   return summary;
 }
 
@@ -137,6 +154,8 @@ CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options, const
     const RegistrationResult registration = registerScan(sharedTemplate(), input);
     result.seconds = registration.seconds;
     result.start = registration.chosen_start;
+    result.status = registration.check.status;
+    result.check = registration.check.oneLine();
     for (int v : measured) {
       const double error = (registration.registered.vertices.row(v) - scan.surface.vertices.row(v)).norm();
       result.errors.push_back(error);
@@ -187,6 +206,7 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
       std::printf("%-22s %-7s %6d %8.2f %8.2f %8.2f %8.2f %7.1f  %s%s\n", r.name.c_str(), r.kind.c_str(), r.scan_points,
                   1000 * r.mean_all, 1000 * r.p95_all, 1000 * r.mean_no_fingers, 1000 * r.p95_no_fingers, r.seconds,
                   r.start.c_str(), r.catastrophic() ? "  CATASTROPHIC" : "");
+      if (!r.failed) std::printf("%-22s self-check %s\n", "", r.check.c_str());
       std::fflush(stdout);
     }
 
@@ -204,7 +224,12 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
     for (const std::string& family : families) printSummaryRow(family, summarise(by_family[family]));
     const Summary total = summarise(everything);
     printSummaryRow("total", total);
-    std::printf("(catastrophic: 95th percentile over 50 mm or registration failed; _nf: without finger vertices)\n\n");
+    std::printf("(catastrophic: 95th percentile over 50 mm or registration failed; _nf: without finger vertices)\n");
+    std::printf("median seconds per case %.1f\n", total.median_seconds);
+    std::printf("self-check: %d of %d good cases (95th percentile within 10 mm) flagged; %d called ok, %d of them "
+                "not good; %d of %d catastrophic cases flagged\n\n",
+                total.good_flagged, total.good, total.checked_ok, total.ok_but_bad, total.flagged_catastrophic,
+                total.catastrophic);
     std::fflush(stdout);
 
     state.counters["cases"] = total.cases;
@@ -215,6 +240,8 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
     state.counters["worst_case_mm"] = 1000 * total.worst_mean;
     state.counters["catastrophic"] = total.catastrophic;
     state.counters["s_per_case"] = total.seconds;
+    state.counters["good_flagged"] = total.good_flagged;
+    state.counters["ok_but_bad"] = total.ok_but_bad;
   }
   state.SetLabel(std::to_string(cases.size()) + " cases, " + std::to_string(options.scan_points) + " points");
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -35,6 +36,7 @@ struct RegisterArguments {
   std::string pose_prior_file;
   std::string initialisation = "spectral";
   bool no_refine = false;
+  bool strict = false;
   int subdivide = 0;
   int threads = 2;
   int jobs = 1;
@@ -77,6 +79,13 @@ void registerOne(const RegisterArguments& arguments, const RegistrationTemplate&
   writeRegistrationOutputs(arguments.output_directory, model_template, scan, arguments.scan, result);
   std::cout << result.summary() << "wrote registered.ply, fitted.ply, params.json, correspondences.txt, error.ply and "
             << "report.json to " << arguments.output_directory << "\n";
+  if (result.check.status != RegistrationStatus::Ok) {
+    std::cerr << "humanfit: warning: the registration is " << result.check.oneLine() << "\n";
+    if (arguments.strict) {
+      throw Error("--strict: the self-check says " + registrationStatusName(result.check.status) +
+                  "; the outputs are in " + arguments.output_directory);
+    }
+  }
 }
 
 void registerManifest(const RegisterArguments& arguments, const RegistrationTemplate& model_template,
@@ -93,22 +102,44 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
     std::ostringstream mean, p95;
     mean << result.registered_distances.mean;
     p95 << result.registered_distances.p95;
-    return BatchFields{{"mean_distance", mean.str()}, {"p95_distance", p95.str()}};
+    std::string reasons;
+    for (const std::string& reason : result.check.reasons) reasons += (reasons.empty() ? "" : "; ") + reason;
+    return BatchFields{{"check", registrationStatusName(result.check.status)},
+                       {"check_reasons", reasons},
+                       {"mean_distance", mean.str()},
+                       {"p95_distance", p95.str()}};
   };
+  // A skipped folder's check is read back from its report.json.
   const CompletionCheck complete = [](const BatchItem& item) { return registrationOutputsComplete(item.output_dir); };
   const BatchItemCallback report = [](const BatchItemResult& result, int done, int total) {
     std::cerr << "[" << done << "/" << total << "] " << batchStatusName(result.status) << " " << result.item.scan_path;
     if (result.status == BatchStatus::Failed) std::cerr << ": " << result.message;
+    for (const auto& [key, value] : result.fields) {
+      if (key == "check" && value != "ok") std::cerr << " (self-check: " << value << ")";
+    }
     std::cerr << "\n";
   };
-  const BatchSummary summary = runBatch(items, job, complete, batch, report);
+  BatchSummary summary = runBatch(items, job, complete, batch, report);
+  std::map<std::string, int> checks;
+  for (BatchItemResult& result : summary.results) {
+    if (result.status == BatchStatus::Skipped) result.fields = registrationCheckFields(result.item.output_dir);
+    for (const auto& [key, value] : result.fields) {
+      if (key == "check") ++checks[value];
+    }
+  }
   const std::string summary_path = batchSummaryPath(arguments.output_directory, shard);
   writeBatchSummaryCsv(summary_path, summary);
   std::cout << summary.registered << " registered, " << summary.skipped << " skipped (already complete), "
-            << summary.failed << " failed; summary in " << summary_path << "\n";
+            << summary.failed << " failed; self-check: " << checks["ok"] << " ok, " << checks["suspect"]
+            << " suspect, " << checks["failed"] << " failed; summary in " << summary_path << "\n";
   if (summary.failed > 0) {
     throw Error(std::to_string(summary.failed) + " of " + std::to_string(items.size()) +
                 " scans failed; their messages are in " + summary_path);
+  }
+  const int flagged = checks["suspect"] + checks["failed"];
+  if (arguments.strict && flagged > 0) {
+    throw Error("--strict: the self-check flagged " + std::to_string(flagged) + " of " +
+                std::to_string(items.size()) + " registrations; see the check column of " + summary_path);
   }
 }
 
@@ -140,9 +171,11 @@ void addRegisterCommand(CLI::App& app) {
       "preprocess, find head/hands/feet, spectral map with a left/right check, fit the model, refine non-rigidly. "
       "Writes OUTDIR/registered.ply (model topology), fitted.ply, params.json, correspondences.txt (per scan "
       "vertex: face, barycentric coordinates, distance), error.ply (scan coloured blue 0 -> red >= 1 cm) and "
-      "report.json (timings, error statistics per stage; written last). With --manifest, every scan of LIST.txt "
+      "report.json (status ok/suspect/failed from a self-check with its reasons, timings, error statistics per "
+      "stage; written last). With --manifest, every scan of LIST.txt "
       "(one path per line, # comments) into OUTDIR/<scan name>/, --jobs at once; complete folders are skipped, "
-      "so a rerun resumes; failures are listed in OUTDIR/summary.csv and make the exit status non-zero.");
+      "so a rerun resumes; failures are listed in OUTDIR/summary.csv and make the exit status non-zero, the "
+      "self-check of each scan is its check column.");
   command->footer(std::string("--config FILE.json: ") + kRegistrationConfigHelp);
   command->add_option("SCAN", arguments->scan, "Scan: .ply, .obj, .off (mesh) or .ply/.xyz without faces (point cloud)")
       ->check(CLI::ExistingFile);
@@ -157,9 +190,13 @@ void addRegisterCommand(CLI::App& app) {
                       "Initial fit (a params.json, metres): skips landmarks, spectral map and correspondence fit")
       ->check(CLI::ExistingFile);
   command->add_option("--init", arguments->initialisation,
-                      "Initialisation: 'spectral' (FARM-style map) or 'alignment' (rigid search of the rest pose)")
+                      "Initialisation: 'spectral' (FARM-style map, then canonical poses as further start hypotheses) or "
+                      "'alignment' (canonical poses only, each placed by a rotation search)")
       ->capture_default_str();
   command->add_flag("--no-refine", arguments->no_refine, "Stop after the model fit (registered.ply = fitted.ply)");
+  command->add_flag("--strict", arguments->strict,
+                    "Exit non-zero when the self-check calls a registration suspect or failed (the outputs are "
+                    "still written; without --strict it is a warning)");
   command->add_flag("--subdivide", arguments->subdivide,
                     "Loop-subdivide the fitted mesh before refinement, for scans finer than the template "
                     "(--subdivide=2: twice; registered.ply then has the subdivided topology)");

@@ -86,7 +86,7 @@ const char* const kRegistrationConfigHelp =
     "zoomout_step, reliable_score}, correspondence_fit and fit (FitOptions keys, as for 'humanfit fit --config'), "
     "refinement {rounds, iterations_per_round, normal_threshold_degrees, arap_weight, laplacian_weight, edge_weight, "
     "stiffness_start, scan_to_model and model_to_scan: {weight, loss, sigma}}, and the values "
-    "max_map_correspondences, race_alignment (true/false), min_map_orientation, refine (true/false), subdivision_levels (0-2), initialisation (spectral|alignment). "
+    "max_map_correspondences, hypotheses (true/false), full_fits, retry_fits, refine (true/false), subdivision_levels (0-2), initialisation (spectral|alignment). "
     "An unknown key is an error.";
 
 void applyRegistrationConfig(const json& config, const std::string& where, RegistrationOptions& options) {
@@ -100,8 +100,9 @@ void applyRegistrationConfig(const json& config, const std::string& where, Regis
     else if (key == "refinement") applyRefinement(value, at, options.refinement);
     else if (key == "max_map_correspondences") readField(value, at, options.max_map_correspondences);
     else if (key == "refine") readField(value, at, options.refine);
-    else if (key == "race_alignment") readField(value, at, options.race_alignment);
-    else if (key == "min_map_orientation") readField(value, at, options.min_map_orientation);
+    else if (key == "hypotheses") readField(value, at, options.hypotheses);
+    else if (key == "full_fits") readField(value, at, options.full_fits);
+    else if (key == "retry_fits") readField(value, at, options.retry_fits);
     else if (key == "subdivision_levels") readField(value, at, options.subdivision_levels);
     else if (key == "initialisation") {
       std::string name;

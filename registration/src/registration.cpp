@@ -179,12 +179,183 @@ FitResult fitToCorrespondences(const BodyModel& model, const PreparedScan& prepa
   return Fitter(model, options).fit(input, progress);
 }
 
+namespace {
+
+// The spectral stages (2-3) and the fit to the map's correspondences (4a); returns the fit.
+BodyParameters spectralStart(const RegistrationTemplate& model_template, const RegistrationOptions& options,
+                             const ProgressCallback& progress, RegistrationResult& result) {
+  const PreparedScan& prepared = result.scan;
+  auto stage_start = Clock::now();
+  result.scan_extremities = scanExtremities(prepared, options.extremities);
+  const Extremities& found = result.scan_extremities->extremities;
+  result.stages.push_back({"landmarks", secondsSince(stage_start),
+                           "head, hands, feet at working vertices " + std::to_string(found.head) + ", " +
+                               std::to_string(found.hands[0]) + ", " + std::to_string(found.hands[1]) + ", " +
+                               std::to_string(found.feet[0]) + ", " + std::to_string(found.feet[1])});
+
+  stage_start = Clock::now();
+  result.spectral = spectralStage(model_template, prepared, found, options.spectral, progress);
+  result.stages.push_back({"spectral", secondsSince(stage_start), result.spectral->oneLine()});
+
+  stage_start = Clock::now();
+  std::vector<int> reliable;
+  for (Eigen::Index v = 0; v < result.spectral->template_to_scan.size(); ++v) {
+    if (result.spectral->template_to_scan[v] >= 0) reliable.push_back(static_cast<int>(v));
+  }
+  const std::size_t stride = std::max<std::size_t>(1, reliable.size() / std::max(1, options.max_map_correspondences));
+  std::map<int, Eigen::Vector3d> correspondences;
+  for (std::size_t k = 0; k < reliable.size(); k += stride) {
+    const int v = reliable[k];
+    correspondences[v] = prepared.mesh.vertices.row(result.spectral->template_to_scan[v]).transpose();
+  }
+  FitOptions correspondence_fit = options.correspondence_fit;
+  correspondence_fit.num_threads = options.num_threads;
+  result.correspondence_fit = fitToCorrespondences(model_template.model(), prepared, correspondences,
+                                                   correspondence_fit, stageProgress(progress, "correspondence fit"));
+  result.stages.push_back({"correspondence fit", secondsSince(stage_start),
+                           std::to_string(correspondences.size()) + " map correspondences; " +
+                               std::to_string(reliable.size()) + " of " +
+                               std::to_string(result.spectral->template_to_scan.size()) +
+                               " template vertices reliable"});
+  return result.correspondence_fit->parameters;
+}
+
+// Given landmarks: the fit to them (4a) as the only start.
+BodyParameters landmarkStart(const BodyModel& model, const RegistrationOptions& options,
+                             const ProgressCallback& progress, RegistrationResult& result) {
+  const auto stage_start = Clock::now();
+  std::map<int, Eigen::Vector3d> landmarks;
+  for (const auto& [vertex, position] : options.landmarks) landmarks[vertex] = result.scan.scale * position;
+  FitOptions landmark_fit = options.correspondence_fit;
+  landmark_fit.num_threads = options.num_threads;
+  landmark_fit.landmarks = options.chamfer_fit.landmarks;
+  result.correspondence_fit =
+      fitToCorrespondences(model, result.scan, landmarks, landmark_fit, stageProgress(progress, "landmark fit"));
+  result.stages.push_back(
+      {"landmark fit", secondsSince(stage_start), std::to_string(landmarks.size()) + " given landmarks"});
+  return result.correspondence_fit->parameters;
+}
+
+// One start taken through the chamfer fit, refinement and the self-check.
+struct Registered {
+  std::string start;
+  FitResult fit;
+  std::optional<NonrigidResult> refinement;
+  TriangleMesh registered;  // metres, the preprocessed scan's frame
+  double score = 0.0;       // fitScore of the fit
+  SelfCheck check;
+  double fit_seconds = 0.0, refine_seconds = 0.0, check_seconds = 0.0;
+};
+
+class Finisher {
+ public:
+  Finisher(const BodyModel& model, const RegistrationOptions& options, const PreparedScan& prepared,
+           const ProgressCallback& progress)
+      : model_(model),
+        options_(options),
+        prepared_(prepared),
+        progress_(progress),
+        fitter_(model, chamferOptions(options)),
+        sample_(prepared.mesh, options.hypothesis.score_points) {
+    input_.points = prepared.mesh.vertices;
+    input_.normals = prepared.mesh.normals;
+    for (const auto& [vertex, position] : options.landmarks) input_.landmarks[vertex] = prepared.scale * position;
+  }
+
+  // The chamfer fit from `start` (the fitter's own alignment when absent), scored.
+  Registered fit(const std::string& name, const std::optional<BodyParameters>& start) const {
+    const auto stage_start = Clock::now();
+    Registered candidate;
+    candidate.start = name;
+    FitInput input = input_;
+    input.initial = start;
+    candidate.fit = fitter_.fit(input, stageProgress(progress_, "chamfer fit"));
+    candidate.score = fitScore(sample_, candidate.fit.mesh, options_.hypothesis.score);
+    candidate.fit_seconds = secondsSince(stage_start);
+    return candidate;
+  }
+
+  // Refinement (step 5) and the self-check (step 6) of a fitted candidate.
+  void finish(Registered& candidate) const {
+    auto stage_start = Clock::now();
+    candidate.registered = candidate.fit.mesh;
+    if (options_.refine) {
+      if (options_.subdivision_levels > 0) {
+        candidate.registered = loopSubdivide(candidate.registered, options_.subdivision_levels);
+      }
+      PointCloud cloud;
+      cloud.points = prepared_.mesh.vertices;
+      cloud.normals = prepared_.mesh.normals;
+      NonrigidOptions refinement = options_.refinement;
+      refinement.num_threads = options_.num_threads;
+      candidate.refinement = refineNonrigid(candidate.registered, cloud, refinement, stageProgress(progress_, "refine"));
+      candidate.registered = candidate.refinement->mesh;
+    }
+    candidate.refine_seconds = secondsSince(stage_start);
+    stage_start = Clock::now();
+    candidate.check = checkRegistration(model_, prepared_.mesh, candidate.registered, candidate.fit.parameters,
+                                        options_.self_check);
+    candidate.check_seconds = secondsSince(stage_start);
+  }
+
+ private:
+  static FitOptions chamferOptions(const RegistrationOptions& options) {
+    FitOptions chamfer = options.chamfer_fit;
+    chamfer.num_threads = options.num_threads;
+    return chamfer;
+  }
+
+  const BodyModel& model_;
+  const RegistrationOptions& options_;
+  const PreparedScan& prepared_;
+  const ProgressCallback& progress_;
+  const Fitter fitter_;
+  const ScoreSample sample_;
+  FitInput input_;
+};
+
+// A result of a better status, or of the same status and a lower score.
+bool better(const Registered& a, const Registered& b) {
+  if (a.check.status != b.check.status) return a.check.status < b.check.status;
+  return a.score < b.score;
+}
+
+std::string fixed(double value, int decimals) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(decimals) << value;
+  return out.str();
+}
+
+std::string fitDetail(const Registered& candidate) {
+  return "start: " + candidate.start + "; score " + fixed(candidate.score, 3) + "; mean scan distance " +
+         fixed(1000 * candidate.fit.residual_distances.mean(), 2) + " mm";
+}
+
+void recordFinish(const Registered& candidate, const RegistrationOptions& options, const std::string& suffix,
+                  RegistrationResult& result) {
+  if (candidate.refinement) {
+    std::string detail = std::to_string(candidate.refinement->rounds.size()) + " rounds, mean scan distance " +
+                         fixed(1000 * candidate.refinement->final_mean_scan_to_model_distance, 2) + " mm";
+    if (options.subdivision_levels > 0) {
+      detail += ", " + std::to_string(options.subdivision_levels) + " Loop subdivision(s)";
+    }
+    result.stages.push_back({"refine" + suffix, candidate.refine_seconds, detail});
+  }
+  result.stages.push_back({"self-check" + suffix, candidate.check_seconds, candidate.check.oneLine()});
+}
+
+}  // namespace
+
 RegistrationResult registerScan(const RegistrationTemplate& model_template, const TriangleMesh& scan,
                                 const RegistrationOptions& options, const ProgressCallback& progress) {
   const auto start = Clock::now();
   const BodyModel& model = model_template.model();
   if (options.subdivision_levels < 0 || options.subdivision_levels > 2) {
     throw Error("subdivision_levels must be 0, 1 or 2 (got " + std::to_string(options.subdivision_levels) + ")");
+  }
+  if (options.full_fits < 1 || options.retry_fits < 0) {
+    throw Error("full_fits must be >= 1 and retry_fits >= 0 (got " + std::to_string(options.full_fits) + " and " +
+                std::to_string(options.retry_fits) + ")");
   }
   RegistrationResult result;
 
@@ -194,112 +365,91 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
   if (preprocess_detail.rfind("preprocess: ", 0) == 0) preprocess_detail.erase(0, 12);
   result.stages.push_back({"preprocess", secondsSince(stage_start), preprocess_detail});
   const PreparedScan& prepared = result.scan;
+  const Finisher finisher(model, options, prepared, progress);
 
-  FitOptions chamfer = options.chamfer_fit;
-  chamfer.num_threads = options.num_threads;
-  std::optional<BodyParameters> start_parameters = options.initial_fit;
-  if (!start_parameters && !options.landmarks.empty()) {
-    stage_start = Clock::now();
-    std::map<int, Eigen::Vector3d> landmarks;
-    for (const auto& [vertex, position] : options.landmarks) landmarks[vertex] = prepared.scale * position;
-    FitOptions landmark_fit = options.correspondence_fit;
-    landmark_fit.num_threads = options.num_threads;
-    landmark_fit.landmarks = chamfer.landmarks;
-    result.correspondence_fit = fitToCorrespondences(model, prepared, landmarks, landmark_fit,
-                                                     stageProgress(progress, "landmark fit"));
-    start_parameters = result.correspondence_fit->parameters;
-    result.stages.push_back({"landmark fit", secondsSince(stage_start),
-                             std::to_string(landmarks.size()) + " given landmarks"});
-  } else if (!start_parameters && options.initialisation == Initialisation::Spectral) {
-    stage_start = Clock::now();
-    result.scan_extremities = scanExtremities(prepared, options.extremities);
-    const Extremities& found = result.scan_extremities->extremities;
-    result.stages.push_back({"landmarks", secondsSince(stage_start),
-                             "head, hands, feet at working vertices " + std::to_string(found.head) + ", " +
-                                 std::to_string(found.hands[0]) + ", " + std::to_string(found.hands[1]) + ", " +
-                                 std::to_string(found.feet[0]) + ", " + std::to_string(found.feet[1])});
-
-    stage_start = Clock::now();
-    result.spectral = spectralStage(model_template, prepared, found, options.spectral, progress);
-    result.stages.push_back({"spectral", secondsSince(stage_start), result.spectral->oneLine()});
-
-    stage_start = Clock::now();
-    std::vector<int> reliable;
-    for (Eigen::Index v = 0; v < result.spectral->template_to_scan.size(); ++v) {
-      if (result.spectral->template_to_scan[v] >= 0) reliable.push_back(static_cast<int>(v));
+  // The starts, best first: one when given (initial fit, landmarks) or without hypotheses.
+  std::vector<StartHypothesis> starts;
+  std::optional<BodyParameters> single_start;
+  std::string single_name;
+  if (options.initial_fit) {
+    single_start = options.initial_fit;
+    single_name = "initial fit";
+  } else if (!options.landmarks.empty()) {
+    single_start = landmarkStart(model, options, progress, result);
+    single_name = "landmarks";
+  } else {
+    if (options.initialisation == Initialisation::Spectral) {
+      const BodyParameters spectral = spectralStart(model_template, options, progress, result);
+      starts.push_back({"spectral", spectral, {}, 0.0});
     }
-    const std::size_t stride = std::max<std::size_t>(1, reliable.size() / std::max(1, options.max_map_correspondences));
-    std::map<int, Eigen::Vector3d> correspondences;
-    for (std::size_t k = 0; k < reliable.size(); k += stride) {
-      const int v = reliable[k];
-      correspondences[v] = prepared.mesh.vertices.row(result.spectral->template_to_scan[v]).transpose();
+    if (options.hypotheses) {
+      stage_start = Clock::now();
+      const std::vector<StartHypothesis> canonical =
+          canonicalStarts(model, prepared.mesh.vertices, options.hypothesis);
+      starts.insert(starts.end(), canonical.begin(), canonical.end());
+      FitOptions coarse = options.chamfer_fit;
+      coarse.num_threads = options.num_threads;
+      result.hypotheses = rankStarts(model, prepared.mesh, starts, coarse, options.hypothesis);
+      std::string detail = std::to_string(result.hypotheses.size()) + " starts coarse-fitted; best:";
+      for (std::size_t h = 0; h < std::min<std::size_t>(4, result.hypotheses.size()); ++h) {
+        detail += (h == 0 ? " " : ", ") + result.hypotheses[h].name + " " + fixed(result.hypotheses[h].score, 3);
+      }
+      result.stages.push_back({"hypotheses", secondsSince(stage_start), detail});
+    } else if (!starts.empty()) {
+      single_start = starts.front().start;
+      single_name = starts.front().name;
+    } else {
+      single_name = "alignment";  // the fitter's own alignment of the rest pose
     }
-    FitOptions correspondence_fit = options.correspondence_fit;
-    correspondence_fit.num_threads = options.num_threads;
-    result.correspondence_fit = fitToCorrespondences(model, prepared, correspondences, correspondence_fit,
-                                                     stageProgress(progress, "correspondence fit"));
-    start_parameters = result.correspondence_fit->parameters;
-    result.stages.push_back({"correspondence fit", secondsSince(stage_start),
-                             std::to_string(correspondences.size()) + " map correspondences; " +
-                                 std::to_string(reliable.size()) + " of " +
-                                 std::to_string(result.spectral->template_to_scan.size()) + " template vertices reliable"});
   }
 
+  // The chamfer fit of the best full_fits starts (or the single one); the lowest score wins.
   stage_start = Clock::now();
-  FitInput input;
-  input.points = prepared.mesh.vertices;
-  input.normals = prepared.mesh.normals;
-  input.initial = start_parameters;
-  for (const auto& [vertex, position] : options.landmarks) input.landmarks[vertex] = prepared.scale * position;
-  const Fitter chamfer_fitter(model, chamfer);
-  result.fit = chamfer_fitter.fit(input, stageProgress(progress, "chamfer fit"));
-  result.chosen_start = options.initial_fit            ? "initial fit"
-                        : !options.landmarks.empty()   ? "landmarks"
-                        : result.spectral              ? "spectral"
-                                                       : "alignment";
-  std::ostringstream fit_detail;
-  fit_detail << std::fixed << std::setprecision(2);
-  const bool weak_map = result.spectral && result.spectral->symmetry.whole_body_after < options.min_map_orientation;
-  if (result.spectral && (options.race_alignment || weak_map)) {
-    // Race the map's start against the fitter's own alignment of the rest pose.
-    input.initial.reset();
-    result.alignment_fit = chamfer_fitter.fit(input, stageProgress(progress, "alignment fit"));
-    const double spectral_cost = result.fit.stages.back().final_cost;
-    const double alignment_cost = result.alignment_fit->stages.back().final_cost;
-    fit_detail << (weak_map ? "weak map" : "map") << " (orientation " << result.spectral->symmetry.whole_body_after
-               << "): final cost from the map " << spectral_cost << ", from the alignment " << alignment_cost << "; ";
-    if (alignment_cost < spectral_cost) {
-      std::swap(result.fit, *result.alignment_fit);
-      result.chosen_start = "alignment";
+  std::vector<Registered> fitted;
+  if (result.hypotheses.empty()) {
+    fitted.push_back(finisher.fit(single_name, single_start));
+  } else {
+    const std::size_t count = std::min<std::size_t>(options.full_fits, result.hypotheses.size());
+    for (std::size_t h = 0; h < count; ++h) {
+      if (h > 0 && result.hypotheses[h].score > result.hypotheses[0].score + options.full_fit_margin) break;
+      fitted.push_back(finisher.fit(result.hypotheses[h].name, result.hypotheses[h].coarse));
     }
   }
-  result.parameters = result.fit.parameters;
-  fit_detail << "start: " << result.chosen_start << "; mean scan distance " << 1000 * result.fit.residual_distances.mean()
-             << " mm";
-  result.stages.push_back({"chamfer fit", secondsSince(stage_start), fit_detail.str()});
-
-  TriangleMesh registered = result.fit.mesh;
-  if (options.refine) {
-    stage_start = Clock::now();
-    if (options.subdivision_levels > 0) registered = loopSubdivide(registered, options.subdivision_levels);
-    PointCloud cloud;
-    cloud.points = prepared.mesh.vertices;
-    cloud.normals = prepared.mesh.normals;
-    NonrigidOptions refinement = options.refinement;
-    refinement.num_threads = options.num_threads;
-    result.refinement = refineNonrigid(registered, cloud, refinement, stageProgress(progress, "refine"));
-    registered = result.refinement->mesh;
-    std::ostringstream detail;
-    detail << std::fixed << std::setprecision(2) << result.refinement->rounds.size() << " rounds, mean scan distance "
-           << 1000 * result.refinement->final_mean_scan_to_model_distance << " mm";
-    if (options.subdivision_levels > 0) detail << ", " << options.subdivision_levels << " Loop subdivision(s)";
-    result.stages.push_back({"refine", secondsSince(stage_start), detail.str()});
+  std::size_t best = 0;
+  std::string chamfer_detail;
+  for (std::size_t f = 0; f < fitted.size(); ++f) {
+    if (fitted[f].score < fitted[best].score) best = f;
+    chamfer_detail += (f == 0 ? "" : "; ") + fitDetail(fitted[f]);
   }
+  result.stages.push_back({"chamfer fit", secondsSince(stage_start), chamfer_detail + "; kept " + fitted[best].start});
+  Registered chosen = std::move(fitted[best]);
+  finisher.finish(chosen);
+  recordFinish(chosen, options, "", result);
+
+  // Not ok: the next hypotheses, each fitted, refined and checked; the best result is kept.
+  std::size_t next = fitted.size();
+  for (int retry = 0; retry < options.retry_fits && chosen.check.status != RegistrationStatus::Ok &&
+                      next < result.hypotheses.size();
+       ++retry, ++next) {
+    Registered candidate = finisher.fit(result.hypotheses[next].name, result.hypotheses[next].coarse);
+    finisher.finish(candidate);
+    const std::string suffix = " (retry " + std::to_string(retry + 1) + ")";
+    result.stages.push_back({"chamfer fit" + suffix, candidate.fit_seconds, fitDetail(candidate)});
+    recordFinish(candidate, options, suffix, result);
+    if (better(candidate, chosen)) chosen = std::move(candidate);
+  }
+
+  result.chosen_start = chosen.start;
+  result.fit = std::move(chosen.fit);
+  result.refinement = std::move(chosen.refinement);
+  result.check = std::move(chosen.check);
+  result.score = chosen.score;
+  result.parameters = result.fit.parameters;
 
   // Back to the input's coordinates; distances of every input point.
   const double to_input = 1.0 / prepared.scale;
   result.fitted = scaled(result.fit.mesh, to_input);
-  result.registered = scaled(registered, to_input);
+  result.registered = scaled(chosen.registered, to_input);
   result.fitted_distances = distanceStatistics(distancesToSurface(result.fitted, scan.vertices));
   result.registered_distances = distanceStatistics(distancesToSurface(result.registered, scan.vertices));
   result.seconds = secondsSince(start);

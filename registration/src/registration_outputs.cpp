@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/core/atomic_file.h"
@@ -24,10 +25,29 @@ json statisticsJson(const DistanceStatistics& statistics) {
           {"median", statistics.median}, {"p95", statistics.p95}, {"max", statistics.max}};
 }
 
+json selfCheckJson(const SelfCheck& check) {
+  const SelfCheckMeasures& m = check.measures;
+  json penetrations = json::array();
+  for (const PenetratingParts& pair : m.penetrations) {
+    penetrations.push_back(
+        {{"part", pair.part}, {"through", pair.through}, {"vertices", pair.vertices}, {"deepest_m", pair.deepest}});
+  }
+  return {{"status", registrationStatusName(check.status)},
+          {"reasons", check.reasons},
+          {"scan_to_result_m", {{"mean", m.scan_to_result_mean}, {"p95", m.scan_to_result_p95}}},
+          {"unexplained_scan_fraction", m.unexplained_scan_fraction},
+          {"result_to_scan_m", {{"mean", m.result_to_scan_mean}, {"p95", m.result_to_scan_p95}}},
+          {"unsupported_result_fraction", m.unsupported_result_fraction},
+          {"penetrations", penetrations},
+          {"joints_at_limits", m.joints_at_limits},
+          {"prior_distance", m.prior_distance}};
+}
+
 json reportJson(const RegistrationTemplate& model_template, const std::string& scan_path,
                 const RegistrationResult& result) {
   json report;
-  report["status"] = "ok";
+  report["status"] = registrationStatusName(result.check.status);
+  report["self_check"] = selfCheckJson(result.check);
   report["scan"] = scan_path;
   report["model_vertices"] = model_template.model().numVertices();
   report["scale"] = result.scan.scale;
@@ -58,6 +78,12 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
   }
   report["chamfer_fit_stages"] = fit_stages;
   report["chosen_start"] = result.chosen_start;
+  report["score"] = result.score;
+  json hypotheses = json::array();
+  for (const StartHypothesis& hypothesis : result.hypotheses) {
+    hypotheses.push_back({{"name", hypothesis.name}, {"coarse_score", hypothesis.score}});
+  }
+  report["hypotheses"] = hypotheses;
   if (result.refinement) {
     json rounds = json::array();
     for (const NonrigidRoundReport& round : result.refinement->rounds) {
@@ -149,11 +175,37 @@ bool registrationOutputsComplete(const std::string& directory) {
   std::ifstream file(folder / "report.json");
   if (!file) return false;
   const json report = json::parse(file, nullptr, false);
-  if (report.is_discarded() || !report.is_object() || report.value("status", "") != "ok") return false;
+  if (report.is_discarded() || !report.is_object()) return false;
+  const std::string status = report.value("status", "");
+  if (status != "ok" && status != "suspect" && status != "failed") return false;
   for (const std::string& name : registrationOutputFiles()) {
     if (!fs::exists(folder / name)) return false;
   }
   return true;
+}
+
+BatchFields registrationCheckFields(const std::string& directory) {
+  const fs::path path = fs::path(directory) / "report.json";
+  std::ifstream file(path);
+  if (!file) throw Error("cannot read '" + path.string() + "'");
+  const json report = json::parse(file, nullptr, false);
+  if (report.is_discarded() || !report.is_object()) throw Error("'" + path.string() + "' is not a JSON object");
+  std::string reasons;
+  if (report.contains("self_check") && report["self_check"].contains("reasons")) {
+    for (const json& reason : report["self_check"]["reasons"]) {
+      reasons += (reasons.empty() ? "" : "; ") + reason.get<std::string>();
+    }
+  }
+  BatchFields fields = {{"check", report.value("status", "")}, {"check_reasons", reasons}};
+  if (report.contains("errors") && report["errors"].contains("scan_to_registered")) {
+    const json& errors = report["errors"]["scan_to_registered"];
+    std::ostringstream mean, p95;
+    mean << errors.value("mean", 0.0);
+    p95 << errors.value("p95", 0.0);
+    fields.push_back({"mean_distance", mean.str()});
+    fields.push_back({"p95_distance", p95.str()});
+  }
+  return fields;
 }
 
 }  // namespace humanfit

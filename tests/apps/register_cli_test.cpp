@@ -11,7 +11,11 @@
 #include <sstream>
 
 #include "cli_test_fixture.h"
+#include <Eigen/Geometry>
+
 #include "humanfit/bodymodel/model_io.h"
+#include "humanfit/bodymodel/pose_io.h"
+#include "humanfit/bodymodel/rotation.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
@@ -43,6 +47,14 @@ int countLines(const std::string& path) {
   int lines = 0;
   for (std::string line; std::getline(file, line);) ++lines;
   return lines;
+}
+
+// "self-check: A ok, B suspect, C failed" from a batch's output.
+std::string selfCheckCounts(const std::string& output) {
+  const std::size_t start = output.find("self-check: ");
+  if (start == std::string::npos) return "";
+  const std::size_t end = output.find(';', start);
+  return output.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
 using RegisterCliTest = CliTestFixture;
@@ -118,9 +130,54 @@ TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes
   EXPECT_TRUE(fs::exists(path("batch/body32/registered.ply")));
   EXPECT_FALSE(fs::exists(path("batch/broken/report.json")));
 
+  EXPECT_THAT(summary, HasSubstr(",check,check_reasons,"));
+  const std::string checks = selfCheckCounts(first.output);
+  EXPECT_THAT(checks, ::testing::MatchesRegex("self-check: [0-2] ok, [0-2] suspect, [0-2] failed"));
+
   const CommandResult second = run(command);
   EXPECT_NE(second.exit_code, 0);
   EXPECT_THAT(second.output, HasSubstr("0 registered, 2 skipped (already complete), 1 failed"));
+  // The skipped folders' checks are read back from their reports.
+  EXPECT_EQ(selfCheckCounts(second.output), checks);
+}
+
+TEST_F(RegisterCliTest, AStartTurnedRoundIsFlaggedAndStrictMakesItAnError) {
+  VirtualScanOptions options;
+  options.mode = ScanMode::RemeshedSurface;
+  options.remesh_vertices = 6000;
+  options.noise_mm = 1.0;
+  options.seed = 41;
+  const BodyParameters truth = randomPlausibleBody(defaultModel(), 41);
+  const VirtualScan scan = virtualScanOfBody(defaultModel(), truth, options);
+  TriangleMesh input = scan.mesh();
+  input.normals.resize(0, 3);
+  writeMesh(input, path("scan.ply"));
+  // The true body turned by half a turn about the vertical: the fit cannot turn it back.
+  BodyParameters turned = truth;
+  const Eigen::Matrix3d root = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                               axisAngleToRotation(truth.pose.data());
+  const Eigen::AngleAxisd turned_root(root);
+  turned.pose.segment<3>(0) = turned_root.angle() * turned_root.axis();
+  writeText("turned.json", bodyParametersToJson(defaultModel(), turned).dump());
+
+  const std::string arguments = "'" + path("scan.ply") + "' --initial '" + path("turned.json") + "' --no-refine";
+  const CommandResult warned = run(registerCommand(arguments + " -o '" + path("out") + "'"));
+  ASSERT_EQ(warned.exit_code, 0) << warned.output;
+  EXPECT_THAT(warned.output, ::testing::ContainsRegex("warning: the registration is (suspect|failed): .*of the scan is "
+                                                      "farther than 20.0 mm from the result"));
+  const nlohmann::json report = readJson(path("out/report.json"));
+  EXPECT_NE(report["status"], "ok");
+  EXPECT_EQ(report["self_check"]["status"], report["status"]);
+  EXPECT_FALSE(report["self_check"]["reasons"].empty());
+  EXPECT_GT(report["self_check"]["unexplained_scan_fraction"].get<double>(), 0.03);
+  EXPECT_EQ(report["chosen_start"], "initial fit");
+  const TriangleMesh fitted = readMesh(path("out/fitted.ply"));
+  EXPECT_GT((fitted.vertices - scan.surface.vertices).rowwise().norm().mean(), 0.05);  // it is wrong
+
+  const CommandResult strict = run(registerCommand(arguments + " --strict -o '" + path("strict") + "'"));
+  EXPECT_NE(strict.exit_code, 0);
+  EXPECT_THAT(strict.output, HasSubstr("--strict: the self-check says"));
+  EXPECT_TRUE(fs::exists(path("strict/report.json")));  // the outputs are still written
 }
 
 TEST_F(RegisterCliTest, RefusesBadArguments) {

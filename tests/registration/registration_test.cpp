@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
@@ -13,6 +14,7 @@
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/fitting/pose_corpus.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/loop_subdivision.h"
@@ -90,6 +92,37 @@ TEST(RegistrationTest, PointCloudScanRegistersUnderEightMillimetres) {
   std::printf("%sregistered %.2f mm (fitted %.2f mm)\n", result.summary().c_str(), 1000 * registered,
               1000 * meanVertexError(result.fitted, simulated.truth));
   EXPECT_LT(registered, 0.008);
+}
+
+// A deep squat of the pose corpus (random shape and heading): far from the rest pose, it
+// needs a start from the canonical poses (without them: 624 mm on bench_registration_poses'
+// deep_squat-0, a case like this one).
+TEST(RegistrationTest, ADeepSquatRegistersFromTheCanonicalStartsAndChecksOk) {
+  CorpusOptions corpus;
+  corpus.seed = 1;
+  corpus.scan_points = 8000;
+  corpus.kinds = {CorpusScanKind::Remesh};
+  std::vector<CorpusPose> poses = wideRandomPoses(model(), 1, corpus.seed);
+  poses.erase(std::remove_if(poses.begin(), poses.end(), [](const CorpusPose& p) { return p.family != "deep_squat"; }),
+              poses.end());
+  ASSERT_EQ(poses.size(), 1u);
+  const CorpusCase squat = corpusCases(model(), poses, corpus).front();
+  const VirtualScan scan = scanCorpusCase(model(), squat, corpus);
+  TriangleMesh input = scan.mesh();
+  input.normals.resize(0, 3);
+  const RegistrationResult result = registerScan(registrationTemplate(), input);
+  const Eigen::VectorXd errors = (result.registered.vertices - scan.surface.vertices).rowwise().norm();
+  std::vector<double> sorted(errors.data(), errors.data() + errors.size());
+  std::sort(sorted.begin(), sorted.end());
+  std::printf("%sregistered %.2f mm, 95%% %.2f mm\n", result.summary().c_str(), 1000 * errors.mean(),
+              1000 * sorted[sorted.size() * 95 / 100]);
+  EXPECT_LT(errors.mean(), 0.005);
+  EXPECT_LT(sorted[sorted.size() * 95 / 100], 0.015);
+  EXPECT_EQ(result.check.status, RegistrationStatus::Ok) << result.check.oneLine();
+  ASSERT_GE(result.hypotheses.size(), 10u);  // the map's start and five poses facing both ways
+  for (std::size_t h = 1; h < result.hypotheses.size(); ++h) {
+    EXPECT_LE(result.hypotheses[h - 1].score, result.hypotheses[h].score);
+  }
 }
 
 TEST(RegistrationTest, GivenLandmarksReplaceTheSpectralStage) {

@@ -4,18 +4,24 @@
 //   1. preprocess   clean, scale, orient normals, working shape   (scan_preprocessing.h)
 //   2. landmarks    five extremities on template and scan         (extremities.h)
 //   3. spectral     template-to-scan map, symmetry fixed          (spectral_initialisation.h)
-//   4. fit          the model fitted to the map's correspondences, then by chamfer
-//                   (fitting/fitter.h), with pose prior, shape prior and joint limits
+//   4. fit          the model fitted to the map's correspondences; that fit and the
+//                   canonical poses placed by a rotation search are the start hypotheses,
+//                   each coarse-fitted and ranked by one score (start_hypotheses.h); the
+//                   best full_fits are fitted by chamfer (fitting/fitter.h), with pose
+//                   prior, shape prior and joint limits, and the lowest score kept
 //   5. refine       non-rigid refinement of the fitted mesh       (nonrigid_refinement.h),
 //                   optionally on a Loop-subdivided template      (loop_subdivision.h)
+//   6. self-check   ok, suspect or failed, with reasons           (self_check.h); when not
+//                   ok, up to retry_fits further hypotheses go through 4-6 and the best
+//                   result (status, then score) is kept
 //
 // Each step is a library call of its own; registerScan chains them. Steps can be skipped
-// or replaced through RegistrationOptions: given landmarks replace steps 2-3 (the fit
-// starts from the similarity that best maps the landmark vertices onto their positions);
-// a given initial fit replaces steps 2-4's correspondence fit (the chamfer fit starts
-// there); a weak spectral map (min_map_orientation) is raced against the alignment start;
-// Initialisation::Alignment skips steps 2-3 and lets the fitter align the rest
-// pose itself (initial_alignment.h); refine = false stops after step 4.
+// or replaced through RegistrationOptions: given landmarks replace steps 2-3 and the
+// hypotheses (the fit starts from the similarity that best maps the landmark vertices onto
+// their positions); a given initial fit replaces steps 2-4's starts (the chamfer fit
+// starts there); Initialisation::Alignment skips steps 2-3 (the canonical poses remain);
+// hypotheses = false fits the single start (the map's, or the fitter's own alignment of
+// the rest pose); refine = false stops after step 4 (the self-check still runs).
 //
 // Frames: every stage works on the preprocessed scan (metres, PreparedScan::scale times the
 // input). The meshes of RegistrationResult are mapped back to the input's coordinates
@@ -35,13 +41,15 @@
 #include "humanfit/registration/extremities.h"
 #include "humanfit/registration/nonrigid_refinement.h"
 #include "humanfit/registration/scan_preprocessing.h"
+#include "humanfit/registration/self_check.h"
 #include "humanfit/registration/spectral_initialisation.h"
+#include "humanfit/registration/start_hypotheses.h"
 
 namespace humanfit {
 
 enum class Initialisation {
   Spectral,   // steps 2-3: extremities, functional map, symmetry check (FARM)
-  Alignment,  // the fitter's own initial alignment of the rest pose (no spectral stage)
+  Alignment,  // no spectral stage: the canonical poses' starts only
 };
 // "spectral" or "alignment". Throws humanfit::Error listing the names.
 Initialisation parseInitialisation(const std::string& name);
@@ -57,21 +65,21 @@ struct RegistrationOptions {
   // with a robust loss, plus the chamfer terms at a lower weight.
   FitOptions correspondence_fit = defaultCorrespondenceFit();
   int max_map_correspondences = 1500;
-  // Step 4b: the chamfer fit (fitter.h defaults) from 4a's result.
+  // Step 4b: the start hypotheses and the chamfer fit (fitter.h defaults).
+  bool hypotheses = true;
+  HypothesisOptions hypothesis;
+  // The best-ranked hypothesis is taken to the chamfer fit, and with it up to full_fits - 1
+  // more whose coarse score is within full_fit_margin of the best's.
+  int full_fits = 2;  // >= 1
+  double full_fit_margin = 0.15;
+  int retry_fits = 2;  // further hypotheses tried when the self-check is not ok (>= 0)
   FitOptions chamfer_fit;
-  // The chamfer fit from the spectral start is raced against one from the fitter's own
-  // initial alignment, and the fit with the lower final cost (the same energy) is kept; the
-  // report says which. A map can be wrong in ways the orientation test cannot see (a
-  // proper motion such as a half turn of the body: on 3 simulated clouds one such map
-  // fitted to 6.9 mm scan distance and 366 mm vertex error), so the race is on by default
-  // (about 4 s more at 50k points). With race_alignment off it still runs when the map is
-  // weak: its orientation score (symmetry_check.h) ends below min_map_orientation.
-  bool race_alignment = true;
-  double min_map_orientation = 0.75;
   // Step 5.
   bool refine = true;
   int subdivision_levels = 0;  // Loop subdivisions of the fitted mesh before refinement (0-2)
   NonrigidOptions refinement;
+  // Step 6: the self-check of the result (self_check.h).
+  SelfCheckOptions self_check;
   // Replacements (see the file comment). Landmark positions are in the scan's input units.
   std::map<int, Eigen::Vector3d> landmarks;   // model vertex -> scan position
   std::optional<BodyParameters> initial_fit;  // in metres, the preprocessed scan's frame
@@ -123,15 +131,17 @@ struct RegistrationResult {
   std::optional<ExtremityResult> scan_extremities;
   std::optional<SpectralCorrespondences> spectral;
   std::optional<FitResult> correspondence_fit;
-  std::optional<FitResult> alignment_fit;    // the chamfer fit from the alignment start, when it was tried
-  std::string chosen_start;                  // "spectral", "alignment", "landmarks" or "initial fit"
+  std::vector<StartHypothesis> hypotheses;   // ranked best first (empty for a single start)
+  std::string chosen_start;                  // a hypothesis' name, "alignment", "landmarks" or "initial fit"
   FitResult fit;                             // the final model fit (chamfer)
+  double score = 0.0;                        // its fitScore (start_hypotheses.h)
   std::optional<NonrigidResult> refinement;  // absent with refine = false
   BodyParameters parameters;                 // of the fit, metres
   TriangleMesh fitted;                       // the fitted model, input coordinates
   TriangleMesh registered;                   // the refined mesh (model topology, or subdivided), input coordinates
   DistanceStatistics fitted_distances;       // input scan points to `fitted`
   DistanceStatistics registered_distances;   // input scan points to `registered`
+  SelfCheck check;                           // on the preprocessed scan (metres)
   std::vector<StageTiming> stages;
   double seconds = 0;
   std::string summary() const;  // one line per stage

@@ -11,16 +11,19 @@
 //   error.ply            the scan coloured by that distance, blue (0) to red (1 cm and
 //                        more, in metres of the preprocessed scan); point clouds also carry
 //                        it as a "distance" vertex property
-//   report.json          status, timings and details per stage, error statistics
+//   report.json          status (the self-check's: ok, suspect or failed) and self_check
+//                        (reasons and measures), timings and details per stage, the
+//                        ranked start hypotheses, error statistics
 //
 // Every file is written atomically (core/atomic_file.h), report.json last, after an old
-// report.json is removed: a folder whose report.json exists and says "status": "ok" is
-// complete (registrationOutputsComplete), even after an interrupted rerun.
+// report.json is removed: a folder whose report.json exists and has a status is complete
+// (registrationOutputsComplete), even after an interrupted rerun.
 
 #include <string>
 #include <vector>
 
 #include "humanfit/core/mesh.h"
+#include "humanfit/registration/batch.h"
 #include "humanfit/registration/registration.h"
 
 namespace humanfit {
@@ -36,7 +39,13 @@ const std::vector<std::string>& registrationOutputFiles();
 void writeRegistrationOutputs(const std::string& directory, const RegistrationTemplate& model_template,
                               const TriangleMesh& scan, const std::string& scan_path, const RegistrationResult& result);
 
-// True when directory/report.json parses, says "status": "ok" and every output file exists.
+// True when directory/report.json parses, has "status" ok, suspect or failed (a registration
+// that ran to the end, whatever its self-check said) and every output file exists.
 bool registrationOutputsComplete(const std::string& directory);
+
+// The batch summary's fields of a complete folder, read back from its report.json: check
+// (the status), check_reasons, mean_distance and p95_distance (scan units), as a fresh
+// registration's job returns them. Throws humanfit::Error when report.json cannot be read.
+BatchFields registrationCheckFields(const std::string& directory);
 
 }  // namespace humanfit

@@ -1,0 +1,118 @@
+// Starts, their coarse fits and the one score (start_hypotheses.h).
+#include "humanfit/registration/start_hypotheses.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "humanfit/core/closest_point.h"
+#include "humanfit/core/error.h"
+#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/fitting/initial_alignment.h"
+
+namespace humanfit {
+namespace {
+
+Points stridedRows(const Points& rows, int max_rows) {
+  const Eigen::Index count = rows.rows();
+  if (count <= max_rows) return rows;
+  Points subset(max_rows, 3);
+  for (int r = 0; r < max_rows; ++r) subset.row(r) = rows.row(static_cast<Eigen::Index>(r) * count / max_rows);
+  return subset;
+}
+
+Points checkedSample(const TriangleMesh& scan, int max_points) {
+  if (scan.numVertices() == 0) throw Error("fit score: the scan has no points");
+  if (max_points < 1) throw Error("fit score: max_points must be >= 1");
+  return stridedRows(scan.vertices, max_points);
+}
+
+double gemanMcClure(double squared_distance, double sigma) {
+  return squared_distance / (squared_distance + sigma * sigma);
+}
+
+}  // namespace
+
+ScoreSample::ScoreSample(const TriangleMesh& scan, int max_points)
+    : points_(checkedSample(scan, max_points)),
+      normals_(scan.hasNormals() ? stridedRows(scan.normals, max_points) : Points()),
+      all_normals_(scan.hasNormals() ? scan.normals : Points()),
+      tree_(scan.vertices) {}
+
+double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScoreOptions& options) {
+  const MeshClosestPoint surface(body);
+  std::vector<SurfacePoint> closest;
+  surface.closestAll(scan.points(), closest);
+  const bool with_normals = scan.normals().rows() == scan.points().rows();
+  const Points face_normals = with_normals ? faceNormals(body.vertices, body.faces) : Points();
+  const double min_cosine = std::cos(options.max_normal_angle_degrees * M_PI / 180.0);
+  double scan_side = 0.0;
+  for (Eigen::Index i = 0; i < scan.points().rows(); ++i) {
+    const SurfacePoint& hit = closest[static_cast<std::size_t>(i)];
+    if (with_normals && face_normals.row(hit.face).dot(scan.normals().row(i)) < min_cosine) {
+      scan_side += 1.0;
+    } else {
+      scan_side += gemanMcClure(hit.squared_distance, options.sigma);
+    }
+  }
+  const Points body_sample = stridedRows(body.vertices, options.max_body_vertices);
+  double body_side = 0.0;
+  const bool planes = scan.allNormals().rows() == scan.tree().size();
+  for (Eigen::Index j = 0; j < body_sample.rows(); ++j) {
+    const Eigen::Vector3d vertex = body_sample.row(j).transpose();
+    double squared = 0.0;
+    const int nearest = scan.tree().nearest(vertex, &squared);
+    if (planes && squared < options.plane_radius * options.plane_radius) {
+      const double along_normal = (vertex - scan.tree().points().row(nearest).transpose()).dot(
+          scan.allNormals().row(nearest).transpose());
+      squared = along_normal * along_normal;
+    }
+    body_side += gemanMcClure(squared, options.sigma);
+  }
+  return scan_side / scan.points().rows() + body_side / body_sample.rows();
+}
+
+std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const Points& scan,
+                                             const HypothesisOptions& options) {
+  std::vector<StartHypothesis> starts;
+  for (const CanonicalPose& canonical : canonicalPoses(model)) {
+    BodyParameters posed = BodyParameters::restPose(model);
+    posed.pose = canonical.pose;
+    InitialAlignmentOptions alignment_options;
+    alignment_options.num_rotations = options.alignment_rotations;
+    alignment_options.axes_from_start = true;
+    const InitialAlignment alignment = alignBodyToScan(model, scan, posed, alignment_options);
+    if (canonical.name == "standing" && (alignment.height_ratio > 3.0 || alignment.height_ratio < 1.0 / 3.0)) {
+      throw Error("the scan is " + std::to_string(alignment.height_ratio) +
+                  " times as tall as the model; give the scan in metres or let preprocessing scale it");
+    }
+    starts.push_back({canonical.name, alignment.parameters, {}, 0.0});
+    if (std::isfinite(alignment.reversed_score)) {
+      starts.push_back({canonical.name + ", reversed", alignment.reversed, {}, 0.0});
+    }
+  }
+  return starts;
+}
+
+std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMesh& scan,
+                                        std::vector<StartHypothesis> starts, const FitOptions& fit_options,
+                                        const HypothesisOptions& options) {
+  FitOptions coarse = fit_options;
+  coarse.stages = options.coarse_stages;
+  coarse.model_to_scan_max_vertices = options.coarse_model_vertices;
+  const Fitter fitter(model, coarse);
+  const ScoreSample sample(scan, options.score_points);
+  FitInput input;
+  input.points = scan.vertices;
+  input.normals = scan.normals;
+  for (StartHypothesis& start : starts) {
+    input.initial = start.start;
+    const FitResult fitted = fitter.fit(input);
+    start.coarse = fitted.parameters;
+    start.score = fitScore(sample, fitted.mesh, options.score);
+  }
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const StartHypothesis& a, const StartHypothesis& b) { return a.score < b.score; });
+  return starts;
+}
+
+}  // namespace humanfit
