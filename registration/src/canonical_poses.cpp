@@ -18,6 +18,9 @@ class CanonicalPoseBuilder {
   explicit CanonicalPoseBuilder(const BodyModel& model)
       : model_(model), limits_(defaultJointLimits(model)), pose_(Eigen::VectorXd::Zero(3 * model.numJoints())) {}
 
+  bool has(const std::string& joint) const {
+    return std::find(model_.joint_names.begin(), model_.joint_names.end(), joint) != model_.joint_names.end();
+  }
   void set(const std::string& joint, double x, double y, double z) {
     pose_.segment<3>(3 * model_.jointIndex(joint)) = Eigen::Vector3d(x, y, z);
   }
@@ -40,9 +43,8 @@ class CanonicalPoseBuilder {
 };
 
 bool hasDefaultRigJoints(const BodyModel& model) {
-  const auto has = [&](const std::string& name) {
-    return std::find(model.joint_names.begin(), model.joint_names.end(), name) != model.joint_names.end();
-  };
+  const CanonicalPoseBuilder builder(model);
+  const auto has = [&](const std::string& name) { return builder.has(name); };
   for (const char* base : {"thigh", "calf", "foot", "upperarm", "lowerarm"}) {
     if (!has(std::string(base) + "_l") || !has(std::string(base) + "_r")) return false;
   }
@@ -88,6 +90,22 @@ Eigen::VectorXd squatting(const BodyModel& model) {
   return b.pose();
 }
 
+// On the balls of the feet, heels raised, knees fully bent, trunk forwards, arms forwards.
+Eigen::VectorXd crouching(const BodyModel& model) {
+  CanonicalPoseBuilder b(model);
+  const double tilt = 0.2;
+  const double thigh_world = -2.1, knee = 2.4, foot_world = 0.7;  // foot_world 0: flat
+  b.set("pelvis", tilt, 0.0, 0.0);
+  b.setBoth("thigh", thigh_world - tilt, 0.0, 0.2);
+  b.flexBoth("calf", knee);
+  b.setBoth("foot", foot_world - (thigh_world + knee), 0.0, 0.0);
+  if (b.has("ball_l") && b.has("ball_r")) b.setBoth("ball", -foot_world, 0.0, 0.0);  // the toes flat
+  for (const char* spine : {"spine_01", "spine_02", "spine_03"}) b.set(spine, 0.2, 0.0, 0.0);
+  b.setBoth("upperarm", -0.9, 0.0, 0.0);
+  b.flexBoth("lowerarm", 0.5);
+  return b.pose();
+}
+
 }  // namespace
 
 std::vector<CanonicalPose> canonicalPoses(const BodyModel& model) {
@@ -97,6 +115,7 @@ std::vector<CanonicalPose> canonicalPoses(const BodyModel& model) {
   poses.push_back({"sitting", sitting(model)});
   poses.push_back({"kneeling", kneeling(model)});
   poses.push_back({"squatting", squatting(model)});
+  poses.push_back({"crouching", crouching(model)});
   return poses;
 }
 

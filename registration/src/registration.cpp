@@ -17,6 +17,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The fewest reliable map correspondences the correspondence fit is started from.
+constexpr std::size_t kMinimumCorrespondences = 10;
+
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 // Progress of one stage reported under the pipeline's stage name.
@@ -181,9 +184,11 @@ FitResult fitToCorrespondences(const BodyModel& model, const PreparedScan& prepa
 
 namespace {
 
-// The spectral stages (2-3) and the fit to the map's correspondences (4a); returns the fit.
-BodyParameters spectralStart(const RegistrationTemplate& model_template, const RegistrationOptions& options,
-                             const ProgressCallback& progress, RegistrationResult& result) {
+// The spectral stages (2-3) and the fit to the map's correspondences (4a); returns the
+// fit, or nothing when the map has too few reliable correspondences to place the body.
+std::optional<BodyParameters> spectralStart(const RegistrationTemplate& model_template,
+                                            const RegistrationOptions& options, const ProgressCallback& progress,
+                                            RegistrationResult& result) {
   const PreparedScan& prepared = result.scan;
   auto stage_start = Clock::now();
   result.scan_extremities = scanExtremities(prepared, options.extremities);
@@ -207,6 +212,12 @@ BodyParameters spectralStart(const RegistrationTemplate& model_template, const R
   for (std::size_t k = 0; k < reliable.size(); k += stride) {
     const int v = reliable[k];
     correspondences[v] = prepared.mesh.vertices.row(result.spectral->template_to_scan[v]).transpose();
+  }
+  if (correspondences.size() < kMinimumCorrespondences) {
+    result.stages.push_back({"correspondence fit", secondsSince(stage_start),
+                             std::to_string(correspondences.size()) +
+                                 " reliable map correspondences: too few to place the body; the map is not a start"});
+    return std::nullopt;
   }
   FitOptions correspondence_fit = options.correspondence_fit;
   correspondence_fit.num_threads = options.num_threads;
@@ -379,8 +390,13 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
     single_name = "landmarks";
   } else {
     if (options.initialisation == Initialisation::Spectral) {
-      const BodyParameters spectral = spectralStart(model_template, options, progress, result);
-      starts.push_back({"spectral", spectral, {}, 0.0});
+      const std::optional<BodyParameters> spectral = spectralStart(model_template, options, progress, result);
+      if (spectral) {
+        starts.push_back({"spectral", *spectral, {}, 0.0});
+      } else if (!options.hypotheses) {
+        throw Error("the spectral map found no reliable correspondences on this scan, so it cannot place the body; "
+                    "leave the start hypotheses on, or give --landmarks or --initial");
+      }
     }
     if (options.hypotheses) {
       stage_start = Clock::now();

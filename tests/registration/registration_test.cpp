@@ -119,9 +119,51 @@ TEST(RegistrationTest, ADeepSquatRegistersFromTheCanonicalStartsAndChecksOk) {
   EXPECT_LT(errors.mean(), 0.005);
   EXPECT_LT(sorted[sorted.size() * 95 / 100], 0.015);
   EXPECT_EQ(result.check.status, RegistrationStatus::Ok) << result.check.oneLine();
-  ASSERT_GE(result.hypotheses.size(), 10u);  // the map's start and five poses facing both ways
+  ASSERT_GE(result.hypotheses.size(), 12u);  // six poses facing both ways (and the map's start)
   for (std::size_t h = 1; h < result.hypotheses.size(); ++h) {
     EXPECT_LE(result.hypotheses[h - 1].score, result.hypotheses[h].score);
+  }
+}
+
+// Registrations started on purpose from wrong fits (arms swapped, legs swapped, the body
+// turned round) and kept there (a rigid-only fit, no refinement) are flagged; the same from
+// the right fit is ok.
+TEST(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
+  const auto set = [](BodyParameters& body, const std::string& joint, const Eigen::Vector3d& value) {
+    body.pose.segment<3>(3 * model().jointIndex(joint)) = value;
+  };
+  BodyParameters truth = BodyParameters::restPose(model());
+  set(truth, "upperarm_l", {0.0, 0.0, 1.2});  // the left arm raised sideways
+  set(truth, "thigh_r", {-0.9, 0.0, 0.0});    // the right thigh lifted forwards
+  const VirtualScan scan = virtualScanOfBody(model(), truth, remeshedScan(51));
+  TriangleMesh input = scan.mesh();
+  input.normals.resize(0, 3);
+
+  BodyParameters arms_swapped = BodyParameters::restPose(model());
+  set(arms_swapped, "upperarm_r", {0.0, 0.0, -1.2});
+  set(arms_swapped, "thigh_r", {-0.9, 0.0, 0.0});
+  BodyParameters legs_swapped = BodyParameters::restPose(model());
+  set(legs_swapped, "upperarm_l", {0.0, 0.0, 1.2});
+  set(legs_swapped, "thigh_l", {-0.9, 0.0, 0.0});
+  BodyParameters turned_round = truth;
+  set(turned_round, "pelvis", {0.0, M_PI, 0.0});
+
+  RegistrationOptions options;
+  options.chamfer_fit.stages = {{"rigid", false, false, 6, 3, 1.0, 1.0, 2000}};
+  options.refine = false;
+  const auto check = [&](const BodyParameters& start) {
+    options.initial_fit = start;
+    return registerScan(registrationTemplate(), input, options).check;
+  };
+  const SelfCheck right = check(truth);
+  EXPECT_EQ(right.status, RegistrationStatus::Ok) << right.oneLine();
+  for (const auto& [name, start] : {std::pair<std::string, BodyParameters>{"arms swapped", arms_swapped},
+                                    {"legs swapped", legs_swapped},
+                                    {"turned round", turned_round}}) {
+    const SelfCheck wrong = check(start);
+    EXPECT_NE(wrong.status, RegistrationStatus::Ok) << name;
+    EXPECT_GT(wrong.measures.unexplained_scan_fraction, 0.03) << name << ": " << wrong.oneLine();
+    std::printf("%s: %s\n", name.c_str(), wrong.oneLine().c_str());
   }
 }
 

@@ -67,7 +67,7 @@ TEST(FitScoreTest, RefusesAnEmptyScan) {
   EXPECT_THROW(ScoreSample(bodyMesh(BodyParameters::restPose(model())), 0), Error);
 }
 
-TEST(CanonicalPosesTest, FivePosesInsideTheLimitsForTheDefaultRigStandingForOthers) {
+TEST(CanonicalPosesTest, SixPosesInsideTheLimitsForTheDefaultRigStandingForOthers) {
   const std::vector<CanonicalPose> poses = canonicalPoses(model());
   std::vector<std::string> names;
   const JointLimits limits = defaultJointLimits(model());
@@ -76,7 +76,8 @@ TEST(CanonicalPosesTest, FivePosesInsideTheLimitsForTheDefaultRigStandingForOthe
     EXPECT_TRUE(limits.contains(pose.pose, 1e-9)) << pose.name;
     EXPECT_EQ(pose.pose.size(), 3 * model().numJoints());
   }
-  EXPECT_THAT(names, ::testing::ElementsAre("standing", "arms_up", "sitting", "kneeling", "squatting"));
+  EXPECT_THAT(names,
+              ::testing::ElementsAre("standing", "arms_up", "sitting", "kneeling", "squatting", "crouching"));
   EXPECT_TRUE(poses[0].pose.isZero());
   // Squatting: the thighs lifted well above horizontal (the knees higher than the hips).
   BodyParameters squat = BodyParameters::restPose(model());
@@ -106,7 +107,7 @@ TEST(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
   const TriangleMesh scan = scanOf(truth);
 
   std::vector<StartHypothesis> starts = canonicalStarts(model(), scan.vertices);
-  EXPECT_EQ(starts.size(), 10u);  // five poses, each facing both ways
+  EXPECT_EQ(starts.size(), 12u);  // six poses, each facing both ways
   const std::vector<StartHypothesis> ranked = rankStarts(model(), scan, starts, FitOptions());
   ASSERT_EQ(ranked.size(), starts.size());
   for (std::size_t h = 1; h < ranked.size(); ++h) EXPECT_LE(ranked[h - 1].score, ranked[h].score);

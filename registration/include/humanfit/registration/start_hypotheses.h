@@ -2,9 +2,9 @@
 // Starts for the model fit that do not depend on the scan being near the rest pose.
 //
 // A start is a named body: the spectral map's correspondence fit, or one of a few
-// canonical poses of the model (standing, arms up, sitting, kneeling, squatting) placed on
-// the scan by a rotation search (initial_alignment.h, the pose's own principal axes onto
-// the scan's, every heading about them), facing either way. Each start gets the same short
+// canonical poses of the model (standing, arms up, sitting, kneeling, squatting,
+// crouching) placed on the scan by a rotation search (initial_alignment.h, the pose's own
+// principal axes onto the scan's, every heading about them), facing either way. Each start gets the same short
 // coarse fit (rigid, then pose, on a subsample) and is ranked by fitScore; the pipeline
 // takes the best ones to the full fit (registration.h).
 //
@@ -62,10 +62,11 @@ struct CanonicalPose {
   Eigen::VectorXd pose;  // 3#J axis-angle values, root included (zero)
 };
 
-// standing (the rest pose) for any model; arms_up, sitting, kneeling and squatting when
-// the model has the default rig's joints (pelvis, spine_01..03, thigh_l, calf_l, foot_l,
-// upperarm_l, lowerarm_l and the right side's), written in the conventions of
-// bodymodel/src/pose_prior_defaults.cpp and inside defaultJointLimits.
+// standing (the rest pose) for any model; arms_up, sitting, kneeling, squatting and
+// crouching when the model has the default rig's joints (pelvis, spine_01..03, thigh_l,
+// calf_l, foot_l, upperarm_l, lowerarm_l and the right side's; ball_l/_r when present),
+// written in the conventions of bodymodel/src/pose_prior_defaults.cpp and inside
+// defaultJointLimits.
 std::vector<CanonicalPose> canonicalPoses(const BodyModel& model);
 
 struct StartHypothesis {
