@@ -12,16 +12,14 @@
 #include "humanfit/core/error.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/self_check.h"
+#include "test_support/default_model_body.h"
 
 namespace humanfit {
 namespace {
 
 using ::testing::HasSubstr;
 
-const BodyModel& model() {
-  static const BodyModel loaded = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-  return loaded;
-}
+const BodyModel& model() { return testing::defaultModel(); }
 
 // A body with the left arm raised sideways and the right one down.
 BodyParameters leftArmRaised() {
@@ -30,14 +28,7 @@ BodyParameters leftArmRaised() {
   return body;
 }
 
-TriangleMesh bodyMesh(const BodyParameters& body) {
-  ForwardOptions no_blend_shapes;
-  no_blend_shapes.use_pose_blend_shapes = false;
-  TriangleMesh mesh;
-  mesh.vertices = evaluateBody(model(), body, no_blend_shapes).vertices;
-  mesh.faces = model().faces;
-  return mesh;
-}
+TriangleMesh bodyMesh(const BodyParameters& body) { return testing::defaultModelMesh(body); }
 
 // The body's scan: a remeshed surface of 8,000 vertices, 1 mm noise.
 TriangleMesh scanOf(const BodyParameters& body) {

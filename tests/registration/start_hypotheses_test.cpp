@@ -13,25 +13,16 @@
 #include "humanfit/fitting/pose_corpus.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/start_hypotheses.h"
+#include "test_support/default_model_body.h"
 
 namespace humanfit {
 namespace {
 
 using ::testing::StartsWith;
 
-const BodyModel& model() {
-  static const BodyModel loaded = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-  return loaded;
-}
+const BodyModel& model() { return testing::defaultModel(); }
 
-TriangleMesh bodyMesh(const BodyParameters& body) {
-  ForwardOptions no_blend_shapes;
-  no_blend_shapes.use_pose_blend_shapes = false;
-  TriangleMesh mesh;
-  mesh.vertices = evaluateBody(model(), body, no_blend_shapes).vertices;
-  mesh.faces = model().faces;
-  return mesh;
-}
+TriangleMesh bodyMesh(const BodyParameters& body) { return testing::defaultModelMesh(body); }
 
 // A remeshed surface of 6,000 vertices with its vertex normals (as preprocessing gives
 // every scan), 1 mm noise.
