@@ -32,12 +32,17 @@ json selfCheckJson(const SelfCheck& check) {
     penetrations.push_back(
         {{"part", pair.part}, {"through", pair.through}, {"vertices", pair.vertices}, {"deepest_m", pair.deepest}});
   }
+  json unsupported_parts = json::array();
+  for (const UnsupportedPart& part : m.unsupported_parts) {
+    unsupported_parts.push_back({{"part", part.part}, {"fraction", part.fraction}});
+  }
   return {{"status", registrationStatusName(check.status)},
           {"reasons", check.reasons},
           {"scan_to_result_m", {{"mean", m.scan_to_result_mean}, {"p95", m.scan_to_result_p95}}},
           {"unexplained_scan_fraction", m.unexplained_scan_fraction},
           {"result_to_scan_m", {{"mean", m.result_to_scan_mean}, {"p95", m.result_to_scan_p95}}},
           {"unsupported_result_fraction", m.unsupported_result_fraction},
+          {"unsupported_parts", unsupported_parts},
           {"penetrations", penetrations},
           {"joints_at_limits", m.joints_at_limits},
           {"prior_distance", m.prior_distance}};

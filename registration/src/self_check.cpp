@@ -145,6 +145,26 @@ std::vector<PenetratingParts> penetrations(const BodyModel& model, const Points&
   return found;
 }
 
+// Parts (fingers counted with their hand) most of whose vertices have no scan near them.
+std::vector<UnsupportedPart> unsupportedParts(const BodyModel& model, const std::vector<double>& distances,
+                                              const SelfCheckOptions& options) {
+  const std::vector<int> part_of = vertexParts(model, jointParts(model, options.finger_prefixes));
+  std::vector<int> total(model.numJoints(), 0), far(model.numJoints(), 0);
+  for (int v = 0; v < model.numVertices(); ++v) {
+    ++total[part_of[v]];
+    far[part_of[v]] += distances[v] > options.far_distance;
+  }
+  std::vector<UnsupportedPart> parts;
+  for (int k = 0; k < model.numJoints(); ++k) {
+    if (total[k] < options.min_part_vertices) continue;
+    const double fraction = static_cast<double>(far[k]) / total[k];
+    if (fraction > options.suspect_unsupported_part) parts.push_back({model.joint_names[k], fraction});
+  }
+  std::sort(parts.begin(), parts.end(),
+            [](const UnsupportedPart& a, const UnsupportedPart& b) { return a.fraction > b.fraction; });
+  return parts;
+}
+
 std::vector<std::string> jointsAtLimits(const BodyModel& model, const BodyParameters& parameters,
                                         const SelfCheckOptions& options) {
   const JointLimits limits = defaultJointLimits(model);
@@ -226,7 +246,10 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   m.unsupported_result_fraction = result_side.far_fraction;
   ForwardOptions no_blend_shapes;
   no_blend_shapes.use_pose_blend_shapes = false;  // the body as the fit evaluated it
-  m.penetrations = penetrations(model, evaluateBody(model, parameters, no_blend_shapes).vertices, options);
+  const Points body = evaluateBody(model, parameters, no_blend_shapes).vertices;
+  m.penetrations = penetrations(model, body, options);
+  m.unsupported_parts = unsupportedParts(
+      model, scan.numFaces() > 0 ? pointsToSurface(body, scan) : pointsToPoints(body, scan.vertices), options);
   m.joints_at_limits = jointsAtLimits(model, parameters, options);
   m.prior_distance = priorDistance(model, parameters, options);
 
@@ -243,6 +266,9 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   flag(m.unsupported_result_fraction > options.failed_unsupported_result,
        m.unsupported_result_fraction > options.suspect_unsupported_result,
        percent(m.unsupported_result_fraction) + " of the result is farther than " + far + " from the scan");
+  for (const UnsupportedPart& part : m.unsupported_parts) {
+    flag(false, true, percent(part.fraction) + " of " + part.part + " is farther than " + far + " from the scan");
+  }
   for (const PenetratingParts& pair : m.penetrations) {
     flag(false, true,
          pair.part + " passes through " + pair.through + " (" + std::to_string(pair.vertices) + " vertices, up to " +

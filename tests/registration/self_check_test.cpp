@@ -48,6 +48,7 @@ TEST(SelfCheckTest, TheTrueBodyOfAScanIsOk) {
   EXPECT_LT(check.measures.unsupported_result_fraction, 0.01);
   EXPECT_LT(check.measures.scan_to_result_mean, 0.002);
   EXPECT_TRUE(check.measures.penetrations.empty());
+  EXPECT_TRUE(check.measures.unsupported_parts.empty());
   EXPECT_TRUE(check.measures.joints_at_limits.empty());
   EXPECT_EQ(check.oneLine(), "ok");
 }
@@ -70,6 +71,25 @@ TEST(SelfCheckTest, ABodyTurnedRoundIsFlagged) {
   const SelfCheck check = checkRegistration(model(), scanOf(truth), bodyMesh(turned), turned);
   EXPECT_NE(check.status, RegistrationStatus::Ok);
   EXPECT_GT(check.measures.unexplained_scan_fraction, 0.03);
+}
+
+TEST(SelfCheckTest, AHandOffTheScanIsReportedByItsPart) {
+  // The scan's left elbow is bent, the result's straight: the hand (a fifth of the model's
+  // vertices with its fingers, but a small part of the scan) lies off the scan.
+  const JointLimits limits = defaultJointLimits(model());
+  const int elbow = model().jointIndex("lowerarm_l");
+  BodyParameters truth = BodyParameters::restPose(model());
+  truth.pose.segment<3>(3 * elbow) = limits.frames()[elbow] * Eigen::Vector3d(1.0, 0.0, 0.0);
+  BodyParameters straight = BodyParameters::restPose(model());
+  straight.pose.segment<3>(3 * elbow) = limits.frames()[elbow] * Eigen::Vector3d(-0.7, 0.0, 0.0);
+  const SelfCheck check = checkRegistration(model(), scanOf(truth), bodyMesh(straight), straight);
+  ASSERT_FALSE(check.measures.unsupported_parts.empty()) << check.oneLine();
+  EXPECT_EQ(check.measures.unsupported_parts.front().part, "hand_l");
+  EXPECT_GT(check.measures.unsupported_parts.front().fraction, 0.6);
+  EXPECT_NE(check.status, RegistrationStatus::Ok);
+  EXPECT_THAT(check.oneLine(), HasSubstr("of hand_l is farther than 20.0 mm from the scan"));
+  // The true body: no part off the scan.
+  EXPECT_TRUE(checkRegistration(model(), scanOf(truth), bodyMesh(truth), truth).measures.unsupported_parts.empty());
 }
 
 TEST(SelfCheckTest, AScanFarFromTheResultFails) {

@@ -2,7 +2,8 @@
 // A registration's check of itself, from measures that need no ground truth:
 //
 //   scan left unexplained      scan points farther than far_distance from the result
-//   result left unsupported    result vertices farther than far_distance from the scan
+//   result left unsupported    result vertices farther than far_distance from the scan,
+//                              over the whole body and per part (a hand off the scan)
 //   limbs through the body     vertices of one body part deeper than penetration_depth
 //                              inside a part that is not its neighbour in the skeleton
 //   joints at their limits     joints the fit pushed past defaultJointLimits
@@ -41,6 +42,12 @@ struct SelfCheckOptions {
   // is looser.
   double suspect_unsupported_result = 0.16;
   double failed_unsupported_result = 0.3;
+  // The same per part of the fitted body (parts as below, with at least min_part_vertices
+  // vertices): a hand or foot whose vertices are mostly off the scan is misplaced even when
+  // the whole body's fraction stays small. Four depth views of the corpus's true bodies
+  // leave up to 46% of a part (the pelvis of a sitting body) unseen.
+  double suspect_unsupported_part = 0.6;
+  int min_part_vertices = 100;
   // Interpenetration. A vertex belongs to the part of its largest skinning weight's joint
   // (finger joints count as their hand). It is inside part B when B's vertex nearest to it
   // is between penetration_depth and max_penetration_search away, straight behind it
@@ -65,11 +72,17 @@ struct PenetratingParts {
   double deepest = 0.0;  // metres
 };
 
+struct UnsupportedPart {
+  std::string part;       // joint name
+  double fraction = 0.0;  // of its vertices farther than far_distance from the scan
+};
+
 struct SelfCheckMeasures {
   double scan_to_result_mean = 0, scan_to_result_p95 = 0;
   double unexplained_scan_fraction = 0;
   double result_to_scan_mean = 0, result_to_scan_p95 = 0;
   double unsupported_result_fraction = 0;
+  std::vector<UnsupportedPart> unsupported_parts;  // past suspect_unsupported_part, worst first
   std::vector<PenetratingParts> penetrations;  // worst first
   std::vector<std::string> joints_at_limits;
   double prior_distance = 0;
