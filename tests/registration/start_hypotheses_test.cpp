@@ -102,8 +102,9 @@ TEST(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
   const std::vector<StartHypothesis> ranked = rankStarts(model(), scan, starts, FitOptions());
   ASSERT_EQ(ranked.size(), starts.size());
   for (std::size_t h = 1; h < ranked.size(); ++h) EXPECT_LE(ranked[h - 1].score, ranked[h].score);
-  // A squat is closest to the starts with the thighs raised (sitting or squatting).
-  EXPECT_THAT(ranked.front().name, ::testing::AnyOf(StartsWith("squatting"), StartsWith("sitting")));
+  // A squat is closest to the starts with the thighs raised (sitting, squatting, crouching).
+  EXPECT_THAT(ranked.front().name,
+              ::testing::AnyOf(StartsWith("squatting"), StartsWith("sitting"), StartsWith("crouching")));
   const auto standing = std::find_if(ranked.begin(), ranked.end(),
                                      [](const StartHypothesis& h) { return h.name == "standing"; });
   ASSERT_NE(standing, ranked.end());
