@@ -191,6 +191,19 @@ TEST_F(RegisterCliTest, RefusesBadArguments) {
   EXPECT_NE(config.exit_code, 0);
   EXPECT_THAT(config.output, HasSubstr("unknown key 'stifness'"));
   EXPECT_FALSE(fs::exists(path("out")));
+  // The start hypotheses' keys; the race they replaced is gone.
+  writeText("race.json", "{\"race_alignment\": true}");
+  const CommandResult race = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" +
+                                                 path("race.json") + "'"));
+  EXPECT_NE(race.exit_code, 0);
+  EXPECT_THAT(race.output, HasSubstr("unknown key 'race_alignment'"));
+  EXPECT_THAT(race.output, HasSubstr("hypotheses (true/false), full_fits, retry_fits"));
+  writeText("fits.json", "{\"full_fits\": 0}");
+  const CommandResult fits = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" +
+                                                 path("fits.json") + "'"));
+  EXPECT_NE(fits.exit_code, 0);
+  EXPECT_THAT(fits.output, HasSubstr("full_fits must be >= 1"));
+  EXPECT_FALSE(fs::exists(path("out")));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/closest_point.h"
+#include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/fitting/fit_correspondences.h"
 #include "humanfit/fitting/pose_corpus.h"
@@ -164,6 +165,21 @@ TEST(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
     EXPECT_NE(wrong.status, RegistrationStatus::Ok) << name;
     EXPECT_GT(wrong.measures.unexplained_scan_fraction, 0.03) << name << ": " << wrong.oneLine();
     std::printf("%s: %s\n", name.c_str(), wrong.oneLine().c_str());
+  }
+}
+
+TEST(RegistrationTest, RefusesFitCountsThatCannotWork) {
+  const TriangleMesh scan = simulate(19, remeshedScan(19), false).scan;
+  for (const auto& [full_fits, retry_fits] : {std::pair<int, int>{0, 2}, {2, -1}}) {
+    RegistrationOptions options;
+    options.full_fits = full_fits;
+    options.retry_fits = retry_fits;
+    try {
+      registerScan(registrationTemplate(), scan, options);
+      FAIL() << "expected an error for full_fits " << full_fits << ", retry_fits " << retry_fits;
+    } catch (const Error& error) {
+      EXPECT_THAT(error.what(), ::testing::HasSubstr("full_fits must be >= 1 and retry_fits >= 0"));
+    }
   }
 }
 
