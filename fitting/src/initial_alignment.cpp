@@ -24,14 +24,6 @@ struct Similarity {  // x -> scale * rotation * x + translation
   double scale = 1.0;
 };
 
-Points stridedRows(const Points& points, int max_rows) {
-  const int count = static_cast<int>(points.rows());
-  if (count <= max_rows) return points;
-  Points subset(max_rows, 3);
-  for (int r = 0; r < max_rows; ++r) subset.row(r) = points.row(static_cast<Eigen::Index>(r) * count / max_rows);
-  return subset;
-}
-
 // One ICP step: pairs (closest model point, scan point), then Umeyama on all of them or,
 // with `outliers`, on those within the robust cutoff. Returns the trimmed mean squared
 // scan -> model distance before the step.
@@ -99,9 +91,9 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
   start_mesh.vertices = start_state.vertices;
   start_mesh.faces = model.faces;
   const MeshClosestPoint model_surface(start_mesh);
-  const Points scan_subset = stridedRows(scan, options.max_points);
+  const Points scan_subset = evenlyStridedRows(scan, options.max_points);
   const KdTree scan_tree(scan_subset);
-  const Points model_subset = stridedRows(start_mesh.vertices, options.max_points);
+  const Points model_subset = evenlyStridedRows(start_mesh.vertices, options.max_points);
 
   // Principal axes of the scan.
   const Eigen::RowVector3d scan_centroid = scan_subset.colwise().mean();

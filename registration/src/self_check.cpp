@@ -47,16 +47,38 @@ std::vector<double> pointsToSurface(const Points& points, const TriangleMesh& su
   return distances;
 }
 
-std::vector<double> pointsToPoints(const Points& points, const Points& targets) {
-  const KdTree tree(targets);
-  std::vector<double> distances(points.rows());
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    double squared = 0;
-    tree.nearest(points.row(i).transpose(), &squared);
-    distances[i] = std::sqrt(squared);
+// Distances to the scan: to its surface when it has faces, else to its nearest point. The
+// search structure is built once for every set of points measured.
+class ScanDistances {
+ public:
+  explicit ScanDistances(const TriangleMesh& scan) {
+    if (scan.numFaces() > 0) {
+      surface_ = std::make_unique<MeshClosestPoint>(scan);
+    } else {
+      points_ = std::make_unique<KdTree>(scan.vertices);
+    }
   }
-  return distances;
-}
+
+  std::vector<double> of(const Points& points) const {
+    std::vector<double> distances(points.rows());
+    if (surface_) {
+      std::vector<SurfacePoint> hits;
+      surface_->closestAll(points, hits);
+      for (std::size_t i = 0; i < hits.size(); ++i) distances[i] = std::sqrt(hits[i].squared_distance);
+    } else {
+      for (Eigen::Index i = 0; i < points.rows(); ++i) {
+        double squared = 0;
+        points_->nearest(points.row(i).transpose(), &squared);
+        distances[i] = std::sqrt(squared);
+      }
+    }
+    return distances;
+  }
+
+ private:
+  std::unique_ptr<MeshClosestPoint> surface_;
+  std::unique_ptr<KdTree> points_;
+};
 
 bool isFinger(const std::string& joint_name, const std::vector<std::string>& prefixes) {
   for (const std::string& prefix : prefixes) {
@@ -103,10 +125,9 @@ std::vector<int> vertexParts(const BodyModel& model, const std::vector<int>& joi
   return parts;
 }
 
-std::vector<PenetratingParts> penetrations(const BodyModel& model, const Points& vertices,
-                                           const SelfCheckOptions& options) {
-  const std::vector<int> joint_part = jointParts(model, options.finger_prefixes);
-  const std::vector<int> part_of = vertexParts(model, joint_part);
+// part_of: vertexParts of the model.
+std::vector<PenetratingParts> penetrations(const BodyModel& model, const std::vector<int>& part_of,
+                                           const Points& vertices, const SelfCheckOptions& options) {
   const Points normals = vertexNormals(vertices, model.faces);
   std::vector<std::vector<int>> members(model.numJoints());
   for (int v = 0; v < model.numVertices(); ++v) members[part_of[v]].push_back(v);
@@ -132,9 +153,8 @@ std::vector<PenetratingParts> penetrations(const BodyModel& model, const Points&
         // or beside it at a concave junction, the offset leans away from the normal).
         const Eigen::Vector3d offset = point - vertices.row(u).transpose();
         if (offset.dot(normals.row(u).transpose()) < -kInsideCosine * distance) {
-          const double depth = distance;
           ++pair.vertices;
-          pair.deepest = std::max(pair.deepest, depth);
+          pair.deepest = std::max(pair.deepest, distance);
         }
       }
       if (pair.vertices > options.suspect_penetrating_vertices) found.push_back(pair);
@@ -146,9 +166,8 @@ std::vector<PenetratingParts> penetrations(const BodyModel& model, const Points&
 }
 
 // Parts (fingers counted with their hand) most of whose vertices have no scan near them.
-std::vector<UnsupportedPart> unsupportedParts(const BodyModel& model, const std::vector<double>& distances,
-                                              const SelfCheckOptions& options) {
-  const std::vector<int> part_of = vertexParts(model, jointParts(model, options.finger_prefixes));
+std::vector<UnsupportedPart> unsupportedParts(const BodyModel& model, const std::vector<int>& part_of,
+                                              const std::vector<double>& distances, const SelfCheckOptions& options) {
   std::vector<int> total(model.numJoints(), 0), far(model.numJoints(), 0);
   for (int v = 0; v < model.numVertices(); ++v) {
     ++total[part_of[v]];
@@ -238,18 +257,17 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   m.scan_to_result_mean = scan_side.mean;
   m.scan_to_result_p95 = scan_side.p95;
   m.unexplained_scan_fraction = scan_side.far_fraction;
-  const DistanceSummary result_side =
-      summarise(scan.numFaces() > 0 ? pointsToSurface(result.vertices, scan) : pointsToPoints(result.vertices, scan.vertices),
-                options.far_distance);
+  const ScanDistances to_scan(scan);
+  const DistanceSummary result_side = summarise(to_scan.of(result.vertices), options.far_distance);
   m.result_to_scan_mean = result_side.mean;
   m.result_to_scan_p95 = result_side.p95;
   m.unsupported_result_fraction = result_side.far_fraction;
   ForwardOptions no_blend_shapes;
   no_blend_shapes.use_pose_blend_shapes = false;  // the body as the fit evaluated it
   const Points body = evaluateBody(model, parameters, no_blend_shapes).vertices;
-  m.penetrations = penetrations(model, body, options);
-  m.unsupported_parts = unsupportedParts(
-      model, scan.numFaces() > 0 ? pointsToSurface(body, scan) : pointsToPoints(body, scan.vertices), options);
+  const std::vector<int> part_of = vertexParts(model, jointParts(model, options.finger_prefixes));
+  m.penetrations = penetrations(model, part_of, body, options);
+  m.unsupported_parts = unsupportedParts(model, part_of, to_scan.of(body), options);
   m.joints_at_limits = jointsAtLimits(model, parameters, options);
   m.prior_distance = priorDistance(model, parameters, options);
 

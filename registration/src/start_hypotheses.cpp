@@ -12,18 +12,10 @@
 namespace humanfit {
 namespace {
 
-Points stridedRows(const Points& rows, int max_rows) {
-  const Eigen::Index count = rows.rows();
-  if (count <= max_rows) return rows;
-  Points subset(max_rows, 3);
-  for (int r = 0; r < max_rows; ++r) subset.row(r) = rows.row(static_cast<Eigen::Index>(r) * count / max_rows);
-  return subset;
-}
-
 Points checkedSample(const TriangleMesh& scan, int max_points) {
   if (scan.numVertices() == 0) throw Error("fit score: the scan has no points");
   if (max_points < 1) throw Error("fit score: max_points must be >= 1");
-  return stridedRows(scan.vertices, max_points);
+  return evenlyStridedRows(scan.vertices, max_points);
 }
 
 double gemanMcClure(double squared_distance, double sigma) {
@@ -34,7 +26,7 @@ double gemanMcClure(double squared_distance, double sigma) {
 
 ScoreSample::ScoreSample(const TriangleMesh& scan, int max_points)
     : points_(checkedSample(scan, max_points)),
-      normals_(scan.hasNormals() ? stridedRows(scan.normals, max_points) : Points()),
+      normals_(scan.hasNormals() ? evenlyStridedRows(scan.normals, max_points) : Points()),
       all_normals_(scan.hasNormals() ? scan.normals : Points()),
       tree_(scan.vertices) {}
 
@@ -54,7 +46,7 @@ double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScor
       scan_side += gemanMcClure(hit.squared_distance, options.sigma);
     }
   }
-  const Points body_sample = stridedRows(body.vertices, options.max_body_vertices);
+  const Points body_sample = evenlyStridedRows(body.vertices, options.max_body_vertices);
   double body_side = 0.0;
   const bool planes = scan.allNormals().rows() == scan.tree().size();
   for (Eigen::Index j = 0; j < body_sample.rows(); ++j) {

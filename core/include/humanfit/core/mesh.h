@@ -40,4 +40,14 @@ struct PointCloud {
   bool hasColors() const { return colors.rows() > 0; }
 };
 
+// An evenly strided subset of at most max_rows of the rows, in order: row r * #rows /
+// max_rows for r < max_rows, or every row when there are no more than max_rows.
+inline Points evenlyStridedRows(const Points& rows, int max_rows) {
+  const Eigen::Index count = rows.rows();
+  if (count <= max_rows) return rows;
+  Points subset(max_rows, 3);
+  for (int r = 0; r < max_rows; ++r) subset.row(r) = rows.row(static_cast<Eigen::Index>(r) * count / max_rows);
+  return subset;
+}
+
 }  // namespace humanfit
