@@ -257,6 +257,20 @@ TriangleMesh templateMesh(const BodyModel& model) {
   return mesh;
 }
 
+std::vector<int> dominantJoints(const BodyModel& model) {
+  std::vector<int> joints(model.skinning_weights.rows(), -1);
+  for (Eigen::Index v = 0; v < model.skinning_weights.rows(); ++v) {
+    double best = -1.0;
+    for (SparseMatrixRowMajor::InnerIterator it(model.skinning_weights, v); it; ++it) {
+      if (it.value() > best) {
+        best = it.value();
+        joints[v] = static_cast<int>(it.col());
+      }
+    }
+  }
+  return joints;
+}
+
 std::string defaultModelPath() {
   const char* from_environment = std::getenv("HUMANFIT_MODEL");
   if (from_environment != nullptr && from_environment[0] != '\0') return from_environment;

@@ -158,18 +158,9 @@ std::vector<bool> fingerVertices(const BodyModel& model) {
       if (startsWith(name, prefix)) finger_joint[k] = true;
     }
   }
+  const std::vector<int> joints = dominantJoints(model);
   std::vector<bool> fingers(model.numVertices(), false);
-  for (Eigen::Index i = 0; i < model.skinning_weights.rows(); ++i) {
-    int best = -1;
-    double best_weight = -1.0;
-    for (SparseMatrixRowMajor::InnerIterator it(model.skinning_weights, i); it; ++it) {
-      if (it.value() > best_weight) {
-        best_weight = it.value();
-        best = static_cast<int>(it.col());
-      }
-    }
-    fingers[i] = best >= 0 && finger_joint[best];
-  }
+  for (int v = 0; v < model.numVertices(); ++v) fingers[v] = joints[v] >= 0 && finger_joint[joints[v]];
   return fingers;
 }
 

@@ -112,16 +112,8 @@ int treeDistance(const BodyModel& model, int a, int b) {
 
 // The skeleton's parts of each vertex: its largest skinning weight's joint, merged as above.
 std::vector<int> vertexParts(const BodyModel& model, const std::vector<int>& joint_part) {
-  std::vector<int> parts(model.numVertices(), 0);
-  for (int v = 0; v < model.numVertices(); ++v) {
-    double best = -1;
-    for (SparseMatrixRowMajor::InnerIterator it(model.skinning_weights, v); it; ++it) {
-      if (it.value() > best) {
-        best = it.value();
-        parts[v] = joint_part[it.col()];
-      }
-    }
-  }
+  std::vector<int> parts = dominantJoints(model);
+  for (int& part : parts) part = part >= 0 ? joint_part[part] : 0;
   return parts;
 }
 

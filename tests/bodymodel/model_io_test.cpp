@@ -261,6 +261,17 @@ TEST(ModelIo, TemplateMeshJointIndexAndDefaultPath) {
   if (had_value) ::setenv("HUMANFIT_MODEL", saved.c_str(), 1);
 }
 
+TEST(ModelIo, DominantJointIsEachVertexsLargestWeight) {
+  BodyModel model = randomModel(kFourJoints, 4);
+  Eigen::MatrixXd weights(4, 4);
+  weights << 0.1, 0.2, 0.3, 0.4,  //
+      0.0, 0.6, 0.4, 0.0,         //
+      1.0, 0.0, 0.0, 0.0,         //
+      0.0, 0.0, 0.5, 0.5;         // a tie keeps the first
+  model.skinning_weights = weights.sparseView();
+  EXPECT_EQ(dominantJoints(model), (std::vector<int>{3, 1, 0, 2}));
+}
+
 // ---- file errors ---------------------------------------------------------------------
 
 TEST(ModelIoErrors, MissingKeyListsThePresentOnes) {

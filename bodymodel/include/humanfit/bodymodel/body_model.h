@@ -68,6 +68,10 @@ void validateBodyModel(const BodyModel& model, const std::string& source = "body
 // The template as a triangle mesh (vertices and faces).
 TriangleMesh templateMesh(const BodyModel& model);
 
+// #V: the joint with each vertex's largest skinning weight (the part of the body it moves
+// with), -1 for a vertex without weights.
+std::vector<int> dominantJoints(const BodyModel& model);
+
 // Path of the default model: $HUMANFIT_MODEL if set, else the model the build wrote to
 // <build>/models/humanfit-default.npz.
 std::string defaultModelPath();
