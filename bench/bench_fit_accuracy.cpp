@@ -9,10 +9,16 @@
 //             over the seen vertices)
 //   mocap     as uniform, but each body takes a retargeted motion-capture pose (MakeHuman's
 //             15 poses and 5 frames of CMU's 131_03, cycled) with its random shape and heading
-// Error = mean distance between fitted and true vertices (joints: posed joints).
+//   fingers   50,000 uniform surface samples of a body whose finger joints are posed at
+//             random (N(0, 0.2 rad) per axis-angle value, clamped into the joint limits)
+//   fingers_noisy  the same bodies, 50,000 samples with 6 mm noise (three times a scanner's:
+//             fitting the fingers must not make the hands worse there)
+// Error = mean distance between fitted and true vertices (joints: posed joints); hand_mm is
+// the mean over the hand vertices (largest skinning weight on a hand, finger or thumb
+// joint: a quarter of the default model's), body_mm over the others.
 //
 // Run: bench_fit_accuracy [--benchmark_filter=scenario:2] (0 uniform, 1 outliers, 2 depth,
-// 3 partial, 4 mocap); HUMANFIT_BENCH_BODIES=N (default 20);
+// 3 partial, 4 mocap, 5 fingers, 6 fingers_noisy); HUMANFIT_BENCH_BODIES=N (default 20);
 // HUMANFIT_BENCH_VERBOSE=1 prints each body's errors; HUMANFIT_BENCH_POSE_PRIOR=FILE.json fits
 // with that pose prior (humanfit model pose-prior) instead of the hand-set default. Counters: mean_mm and worst_mm
 // (over bodies, vertex error), joint_mean_mm, joint_worst_mm, s_per_fit; outliers also
@@ -39,8 +45,9 @@
 namespace humanfit {
 namespace {
 
-enum Scenario { kUniform = 0, kOutliers = 1, kDepth = 2, kPartial = 3, kMotionCapture = 4 };
-const char* const kScenarioNames[] = {"uniform", "outliers", "depth", "partial", "mocap"};
+enum Scenario { kUniform = 0, kOutliers = 1, kDepth = 2, kPartial = 3, kMotionCapture = 4, kFingers = 5, kFingersNoisy = 6 };
+const char* const kScenarioNames[] = {"uniform", "outliers", "depth", "partial", "mocap", "fingers", "fingers_noisy"};
+
 
 // The mocap scenario's poses: MakeHuman's 15 and 5 frames of CMU take 131_03 (the hop),
 // retargeted (capturedPoses); kept apart from 131_01 and 131_02 (walks), from which a prior
@@ -103,12 +110,18 @@ Trial trialOf(int scenario, int seed) {
     trial.scan.image_height = 180;
     trial.fit.partial = true;
     trial.body.random_heading = false;  // view 0 looks at the front
+  } else if (scenario == kFingers || scenario == kFingersNoisy) {
+    trial.scan.num_points = 50000;
+    if (scenario == kFingersNoisy) trial.scan.noise_mm = 6.0;
+    trial.body.finger_standard_deviation = 0.2;
   }
   return trial;
 }
 
 struct Errors {
   double vertex = 0, joint = 0, seconds = 0;  // metres, metres, wall seconds of the fit
+  double hand = 0, body = 0;                  // metres: mean over the hand vertices, the others
+  std::string stage_details;                  // the stages' details (the fingers stage's hands)
 };
 
 Errors fitOnce(int scenario, int seed) {
@@ -139,8 +152,19 @@ Errors fitOnce(int scenario, int seed) {
   } else {
     errors.vertex = distances.mean();
   }
+  static const std::vector<bool> hand = handVertices(model);
+  int hand_count = 0;
+  for (Eigen::Index v = 0; v < distances.size(); ++v) {
+    (hand[v] ? errors.hand : errors.body) += distances[v];
+    hand_count += hand[v] ? 1 : 0;
+  }
+  errors.hand /= std::max(1, hand_count);
+  errors.body /= std::max<Eigen::Index>(1, distances.size() - hand_count);
   errors.joint = (evaluateBody(model, fit.parameters).posed_joints - expected.posed_joints).rowwise().norm().mean();
-  for (const FitStageReport& stage : fit.stages) errors.seconds += stage.seconds;
+  for (const FitStageReport& stage : fit.stages) {
+    errors.seconds += stage.seconds;
+    if (!stage.detail.empty()) errors.stage_details += " [" + stage.name + ": " + stage.detail + "]";
+  }
   errors.seconds += fit.alignment_seconds;
   return errors;
 }
@@ -150,13 +174,15 @@ void benchmarkFitAccuracy(benchmark::State& state) {
   const int bodies = bodyCount();
   const bool verbose = std::getenv("HUMANFIT_BENCH_VERBOSE") != nullptr;
   for (auto _ : state) {
-    double vertex_sum = 0, vertex_worst = 0, joint_sum = 0, joint_worst = 0, seconds = 0;
+    double vertex_sum = 0, vertex_worst = 0, joint_sum = 0, joint_worst = 0, seconds = 0, hand_sum = 0, body_sum = 0;
     double ratio_sum = 0, ratio_worst = 0;
     for (int seed = 1; seed <= bodies; ++seed) {
       const Errors errors = fitOnce(scenario, seed);
       vertex_sum += errors.vertex;
       vertex_worst = std::max(vertex_worst, errors.vertex);
       joint_sum += errors.joint;
+      hand_sum += errors.hand;
+      body_sum += errors.body;
       joint_worst = std::max(joint_worst, errors.joint);
       seconds += errors.seconds;
       double ratio = 0;
@@ -166,8 +192,9 @@ void benchmarkFitAccuracy(benchmark::State& state) {
         ratio_worst = std::max(ratio_worst, ratio);
       }
       if (verbose) {
-        std::fprintf(stderr, "%s seed %d: vertex %.2f mm, joint %.2f mm%s\n", kScenarioNames[scenario], seed,
-                     1000 * errors.vertex, 1000 * errors.joint,
+        std::fprintf(stderr, "%s seed %d: vertex %.2f mm, joint %.2f mm, hand %.2f mm, body %.2f mm, %.1f s%s%s\n",
+                     kScenarioNames[scenario], seed, 1000 * errors.vertex, 1000 * errors.joint, 1000 * errors.hand,
+                     1000 * errors.body, errors.seconds, errors.stage_details.c_str(),
                      scenario == kOutliers ? (", ratio " + std::to_string(ratio)).c_str() : "");
       }
     }
@@ -175,6 +202,8 @@ void benchmarkFitAccuracy(benchmark::State& state) {
     state.counters["worst_mm"] = 1000 * vertex_worst;
     state.counters["joint_mean_mm"] = 1000 * joint_sum / bodies;
     state.counters["joint_worst_mm"] = 1000 * joint_worst;
+    state.counters["hand_mm"] = 1000 * hand_sum / bodies;
+    state.counters["body_mm"] = 1000 * body_sum / bodies;
     state.counters["s_per_fit"] = seconds / bodies;
     if (scenario == kOutliers) {
       state.counters["ratio_mean"] = ratio_sum / bodies;
@@ -186,7 +215,7 @@ void benchmarkFitAccuracy(benchmark::State& state) {
 
 BENCHMARK(benchmarkFitAccuracy)
     ->ArgName("scenario")
-    ->DenseRange(kUniform, kMotionCapture)
+    ->DenseRange(kUniform, kFingersNoisy)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -65,7 +65,8 @@ json reportJson(const FitArguments& arguments, const std::string& model_path, co
                                 {"final_cost", stage.final_cost},
                                 {"iterations", stage.iterations},
                                 {"refreshes", stage.refreshes},
-                                {"seconds", stage.seconds}});
+                                {"seconds", stage.seconds},
+                                {"detail", stage.detail}});
   }
   const Eigen::VectorXd& d = fit.residual_distances;
   std::vector<double> sorted(d.data(), d.data() + d.size());

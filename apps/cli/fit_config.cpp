@@ -13,13 +13,13 @@ const char* const kConfigHelp =
     "--config FILE.json overrides FitOptions fields (fitting/include/humanfit/fitting/fitter.h) by name; "
     "keys: num_shape, fit_scale, distance_scale, model_to_scan_max_vertices, normal_threshold_degrees, "
     "shape_prior_weight, pose_prior_weight, joint_limits_weight, stiff_joint_prior_weight, stiff_joint_prefixes (a list "
-    "of joint-name prefixes), partial, outliers, outliers_isolation_k, outliers_isolation_factor, "
+    "of joint-name prefixes), finger_min_scan_points, partial, outliers, outliers_isolation_k, outliers_isolation_factor, "
     "outliers_model_to_scan_factor, outliers_cutoff_factor, "
     "outliers_min_cutoff, alignment_rotations, alignment_iterations, alignment_points, alignment_trial_points, "
     "num_threads; "
     "scan_to_model, model_to_scan, landmarks: objects with weight, loss, loss_sigma, point_to_plane; "
     "stages: a list of objects with name, fit_pose, fit_shape, iterations, refresh_every, prior_scale, "
-    "final_prior_scale, max_points. "
+    "final_prior_scale, max_points, fit_fingers. "
     "An unknown key is an error.";
 
 json readJsonFile(const std::string& path) {
@@ -63,6 +63,7 @@ std::vector<FitStageOptions> readStages(const json& list, const std::string& whe
       else if (key == "prior_scale") readField(value, field, stage.prior_scale);
       else if (key == "final_prior_scale") readField(value, field, stage.final_prior_scale);
       else if (key == "max_points") readField(value, field, stage.max_points);
+      else if (key == "fit_fingers") readField(value, field, stage.fit_fingers);
       else {
         throw Error(at + ": unknown key '" + key +
                     "' (valid: name, fit_pose, fit_shape, iterations, refresh_every, prior_scale, final_prior_scale, "
@@ -93,6 +94,7 @@ void applyFitConfig(const json& config, const std::string& where, FitOptions& op
     else if (key == "outliers_cutoff_factor") readField(value, at, options.outliers_cutoff_factor);
     else if (key == "outliers_min_cutoff") readField(value, at, options.outliers_min_cutoff);
     else if (key == "alignment_trial_points") readField(value, at, options.alignment_trial_points);
+    else if (key == "finger_min_scan_points") readField(value, at, options.finger_min_scan_points);
     else if (key == "partial") readField(value, at, options.partial);
     else if (key == "outliers") readField(value, at, options.outliers);
     else if (key == "outliers_model_to_scan_factor") readField(value, at, options.outliers_model_to_scan_factor);

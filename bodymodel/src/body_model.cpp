@@ -257,6 +257,13 @@ TriangleMesh templateMesh(const BodyModel& model) {
   return mesh;
 }
 
+bool isFingerJoint(const std::string& joint_name) {
+  for (const char* prefix : {"thumb_", "index_", "middle_", "ring_", "pinky_"}) {
+    if (joint_name.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
 std::vector<int> dominantJoints(const BodyModel& model) {
   std::vector<int> joints(model.skinning_weights.rows(), -1);
   for (Eigen::Index v = 0; v < model.skinning_weights.rows(); ++v) {

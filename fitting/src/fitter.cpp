@@ -1,6 +1,7 @@
 // The staged Ceres fit: alignment, then per stage rounds of (correspondences, solve).
 #include "humanfit/fitting/fitter.h"
 
+#include "hand_regions.h"
 #include "trimmed_mean.h"
 
 #include <ceres/loss_function.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -117,12 +119,27 @@ StagePoints selectRows(const FitInput& input, const std::vector<Eigen::Index>& r
   return subset;
 }
 
+// Ascending rows of an evenly strided subset of max_points of `count` rows (all when
+// max_points is 0 or at least count).
+std::vector<Eigen::Index> stridedRows(Eigen::Index count, int max_points) {
+  const Eigen::Index kept = max_points <= 0 ? count : std::min<Eigen::Index>(count, max_points);
+  std::vector<Eigen::Index> rows(static_cast<std::size_t>(kept));
+  for (Eigen::Index n = 0; n < kept; ++n) rows[n] = n * count / kept;
+  return rows;
+}
+
 StagePoints stagePoints(const FitInput& input, int max_points) {
   const Eigen::Index count = input.points.rows();
   if (max_points <= 0 || count <= max_points) return {input.points, input.normals, input.confidences};
-  std::vector<Eigen::Index> rows(static_cast<std::size_t>(max_points));
-  for (int n = 0; n < max_points; ++n) rows[n] = static_cast<Eigen::Index>(n) * count / max_points;
-  return selectRows(input, rows);
+  return selectRows(input, stridedRows(count, max_points));
+}
+
+// The union of two ascending lists.
+template <typename Index>
+std::vector<Index> sortedUnion(const std::vector<Index>& a, const std::vector<Index>& b) {
+  std::vector<Index> both;
+  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
+  return both;
 }
 
 // Outliers mode: `input` without its isolated points (FitOptions::outliers_isolation_k);
@@ -212,6 +229,7 @@ struct FitSetup {
   double model_to_scan_weight;
   Points landmark_targets;
   std::vector<Correspondence> landmark_pairs;
+  HandRegions hand_regions;
 
   FitSetup(const BodyModel& model_in, const FitOptions& options_in, const FitInput& input_in)
       : model(model_in),
@@ -224,7 +242,8 @@ struct FitSetup {
         joint_limits(defaultJointLimits(model_in)),
         cos_threshold(std::cos(options_in.normal_threshold_degrees * M_PI / 180.0)),
         model_to_scan_weight(options_in.partial ? 0.0 : options_in.model_to_scan.weight),
-        landmark_targets(input_in.landmarks.size(), 3) {
+        landmark_targets(input_in.landmarks.size(), 3),
+        hand_regions(model_in, options_in.stiff_joint_prefixes) {
     for (int k = 1; k < model.numJoints(); ++k) {
       for (const std::string& prefix : options.stiff_joint_prefixes) {
         if (model.joint_names[k].rfind(prefix, 0) == 0) joint_prior_weights[k] = options.stiff_joint_prior_weight;
@@ -276,8 +295,29 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
     const Clock::time_point stage_start = Clock::now();
     FitStageReport report;
     report.name = stage.name;
-    const StagePoints scan = stagePoints(input, stage.max_points);
     const int num_rounds = (stage.iterations + stage.refresh_every - 1) / stage.refresh_every;
+    StagePoints scan;
+    std::vector<int> stage_model_vertices = model_to_scan_vertices;
+    Eigen::VectorXd stage_prior_weights = joint_prior_weights;
+    if (stage.fit_fingers) {
+      body.evaluate(false);
+      const ResolvedHands hands =
+          resolvedHands(model, setup.hand_regions, body.vertices(), scan_tree, options.finger_min_scan_points);
+      report.detail = hands.detail;
+      if (hands.vertices.empty()) {
+        rounds_done += num_rounds;
+        report.seconds = secondsSince(stage_start);
+        if (reports) reports->push_back(report);
+        continue;
+      }
+      scan = selectRows(input, sortedUnion(stridedRows(input.points.rows(), stage.max_points), hands.scan_rows));
+      stage_model_vertices = sortedUnion(model_to_scan_vertices, hands.vertices);
+      for (int k = 1; k < model.numJoints(); ++k) {
+        if (hands.free_joint[k]) stage_prior_weights[k] = std::min(stage_prior_weights[k], options.pose_prior_weight);
+      }
+    } else {
+      scan = stagePoints(input, stage.max_points);
+    }
     const int annealing_rounds = stage.prior_scale == stage.final_prior_scale ? 0 : std::max(1, num_rounds / 2);
     int iterations_left = stage.iterations;
     for (int round_index = 0; iterations_left > 0; ++round_index) {
@@ -291,7 +331,7 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
       if (options.outliers) dropLongPairs(options, scan_pairs);
       std::vector<Correspondence> model_pairs =
           model_to_scan_weight > 0.0
-              ? modelToScanCorrespondences(body.vertices(), model.faces, model_to_scan_vertices, scan_tree,
+              ? modelToScanCorrespondences(body.vertices(), model.faces, stage_model_vertices, scan_tree,
                                            input.normals, cos_threshold)
               : std::vector<Correspondence>();
       if (options.outliers) dropLongPairs(options, model_pairs);
@@ -307,10 +347,10 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
         problem.AddResidualBlock(makeShapePriorCost(options.num_shape, prior_scale * options.shape_prior_weight), nullptr,
                                  blocks.shape.data());
       }
-      if (stage.fit_pose && joint_prior_weights.tail(model.numJoints() - 1).maxCoeff() > 0.0) {
+      if (stage.fit_pose && stage_prior_weights.tail(model.numJoints() - 1).maxCoeff() > 0.0) {
         std::vector<double*> joint_blocks;
         for (int k = 0; k < model.numJoints(); ++k) joint_blocks.push_back(blocks.jointBlock(k));
-        problem.AddResidualBlock(makePosePriorCost(pose_prior, prior_scale * joint_prior_weights), nullptr,
+        problem.AddResidualBlock(makePosePriorCost(pose_prior, prior_scale * stage_prior_weights), nullptr,
                                  joint_blocks);
       }
       if (stage.fit_pose && options.joint_limits_weight > 0.0) {
@@ -405,7 +445,7 @@ std::string FitResult::summary() const {
   for (const FitStageReport& stage : stages) {
     out << "stage " << stage.name << ": cost " << stage.initial_cost << " -> " << stage.final_cost << ", "
         << stage.iterations << " iterations, " << stage.refreshes << " correspondence updates, " << stage.seconds
-        << " s\n";
+        << " s" << (stage.detail.empty() ? "" : " (" + stage.detail + ")") << "\n";
   }
   if (residual_distances.size() > 0) {
     std::vector<double> sorted(residual_distances.data(), residual_distances.data() + residual_distances.size());
@@ -433,6 +473,9 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
     throw Error("fit options: outliers_cutoff_factor must be positive and outliers_min_cutoff >= 0");
   }
   if (options_.stages.empty()) throw Error("fit options: no stages");
+  if (options_.finger_min_scan_points < 0) {
+    throw Error("fit options: finger_min_scan_points must be >= 0, got " + std::to_string(options_.finger_min_scan_points));
+  }
   for (const FitStageOptions& stage : options_.stages) {
     if (stage.iterations < 1 || stage.refresh_every < 1 || stage.max_points < 0) {
       throw Error("fit options: stage '" + stage.name +

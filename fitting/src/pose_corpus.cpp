@@ -12,8 +12,6 @@
 namespace humanfit {
 namespace {
 
-bool startsWith(const std::string& name, const char* prefix) { return name.rfind(prefix, 0) == 0; }
-
 // The depth scanner's defaults (virtual_scanner.h) that scanCorpusCase relies on.
 constexpr double kCameraHeightFraction = 0.72;
 constexpr double kCameraDistance = 2.5;
@@ -151,17 +149,19 @@ VirtualScan scanCorpusCase(const BodyModel& model, const CorpusCase& c, const Co
 }
 
 std::vector<bool> fingerVertices(const BodyModel& model) {
-  std::vector<bool> finger_joint(model.numJoints(), false);
-  for (int k = 0; k < model.numJoints(); ++k) {
-    const std::string& name = model.joint_names[k];
-    for (const char* prefix : {"thumb_", "index_", "middle_", "ring_", "pinky_"}) {
-      if (startsWith(name, prefix)) finger_joint[k] = true;
-    }
-  }
   const std::vector<int> joints = dominantJoints(model);
   std::vector<bool> fingers(model.numVertices(), false);
-  for (int v = 0; v < model.numVertices(); ++v) fingers[v] = joints[v] >= 0 && finger_joint[joints[v]];
+  for (int v = 0; v < model.numVertices(); ++v) fingers[v] = joints[v] >= 0 && isFingerJoint(model.joint_names[joints[v]]);
   return fingers;
+}
+
+std::vector<bool> handVertices(const BodyModel& model) {
+  const std::vector<int> joints = dominantJoints(model);
+  std::vector<bool> hand = fingerVertices(model);
+  for (int v = 0; v < model.numVertices(); ++v) {
+    hand[v] = hand[v] || (joints[v] >= 0 && model.joint_names[joints[v]].rfind("hand_", 0) == 0);
+  }
+  return hand;
 }
 
 }  // namespace humanfit

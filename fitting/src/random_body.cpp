@@ -8,12 +8,13 @@
 #include "humanfit/core/error.h"
 
 namespace humanfit {
-
 BodyParameters randomPlausibleBody(const BodyModel& model, uint64_t seed, const RandomBodyOptions& options) {
   if (options.num_shape < 0 || !(options.shape_standard_deviation >= 0.0) || !(options.shape_clip >= 0.0) ||
-      !(options.pose_scale >= 0.0) || !std::isfinite(options.shape_standard_deviation + options.shape_clip + options.pose_scale)) {
-    throw Error("randomPlausibleBody: num_shape, shape_standard_deviation, shape_clip and pose_scale must be finite "
-                "and >= 0");
+      !(options.pose_scale >= 0.0) || !(options.finger_standard_deviation >= 0.0) ||
+      !std::isfinite(options.shape_standard_deviation + options.shape_clip + options.pose_scale +
+                     options.finger_standard_deviation)) {
+    throw Error("randomPlausibleBody: num_shape, shape_standard_deviation, shape_clip, pose_scale and "
+                "finger_standard_deviation must be finite and >= 0");
   }
   std::mt19937_64 random(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -42,6 +43,17 @@ BodyParameters randomPlausibleBody(const BodyModel& model, uint64_t seed, const 
   if (options.random_heading) {
     std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
     parameters.pose.segment<3>(0) = Eigen::Vector3d(0.0, angle(random), 0.0);
+  }
+  if (options.finger_standard_deviation > 0.0) {
+    // A generator of its own: the rest of the body is the same as without.
+    std::mt19937_64 finger_random(seed ^ 0x9e3779b97f4a7c15ull);
+    std::normal_distribution<double> finger_normal(0.0, options.finger_standard_deviation);
+    for (int k = 1; k < model.numJoints(); ++k) {
+      if (!isFingerJoint(model.joint_names[k])) continue;
+      const Eigen::Vector3d rotation(finger_normal(finger_random), finger_normal(finger_random),
+                                     finger_normal(finger_random));
+      parameters.pose.segment<3>(3 * k) = limits.clampJoint(rotation, k);
+    }
   }
   return parameters;
 }

@@ -79,7 +79,7 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
   json fit_stages = json::array();
   for (const FitStageReport& stage : result.fit.stages) {
     fit_stages.push_back({{"name", stage.name}, {"initial_cost", stage.initial_cost}, {"final_cost", stage.final_cost},
-                          {"iterations", stage.iterations}, {"seconds", stage.seconds}});
+                          {"iterations", stage.iterations}, {"seconds", stage.seconds}, {"detail", stage.detail}});
   }
   report["chamfer_fit_stages"] = fit_stages;
   report["chosen_start"] = result.chosen_start;

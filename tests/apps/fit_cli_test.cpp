@@ -137,9 +137,13 @@ TEST(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
     ASSERT_NEAR(residuals.colors(i, 2), 255.0 - red, 1.0) << "point " << i;
   }
 
-  // report.json: the three default stages with costs that did not rise, and the statistics.
+  // report.json: the default stages with costs that did not rise (the fingers stage holds
+  // both hands of this 4000-point scan and says so), and the statistics.
   const nlohmann::json report = readJson(output + "/report.json");
-  ASSERT_EQ(report.at("stages").size(), 3u);
+  ASSERT_EQ(report.at("stages").size(), 4u);
+  EXPECT_EQ(report["stages"][3].at("name"), "fingers");
+  EXPECT_EQ(report["stages"][3].at("iterations"), 0);
+  EXPECT_THAT(report["stages"][3].at("detail").get<std::string>(), HasSubstr("hand_l held"));
   const std::vector<std::string> stage_names = {"rigid", "pose", "pose+shape"};
   for (size_t n = 0; n < 3; ++n) {
     const nlohmann::json& stage = report["stages"][n];

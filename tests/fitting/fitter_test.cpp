@@ -98,12 +98,17 @@ TEST(FitterTest, FitsAUniformScanOfARandomBodyWithinTheIssuesBounds) {
   EXPECT_LT(errors.joint, 0.010);
   ASSERT_EQ(fit.residual_distances.size(), scan.input.points.rows());
   EXPECT_LT(fit.residual_distances.mean(), 0.0025);  // 2 mm noise: mean |N(0, 2 mm)| is 1.6 mm
-  ASSERT_EQ(fit.stages.size(), 3u);
+  ASSERT_EQ(fit.stages.size(), 4u);
   EXPECT_EQ(fit.stages[0].name, "rigid");
-  for (const FitStageReport& stage : fit.stages) {
-    EXPECT_GE(stage.iterations, 1) << stage.name;
-    EXPECT_LE(stage.final_cost, stage.initial_cost) << stage.name;
+  for (int n = 0; n < 3; ++n) {
+    EXPECT_GE(fit.stages[n].iterations, 1) << fit.stages[n].name;
+    EXPECT_LE(fit.stages[n].final_cost, fit.stages[n].initial_cost) << fit.stages[n].name;
   }
+  // 4000 points leave about 90 per hand: the fingers stage holds both.
+  EXPECT_EQ(fit.stages[3].name, "fingers");
+  EXPECT_EQ(fit.stages[3].iterations, 0);
+  EXPECT_THAT(fit.stages[3].detail, HasSubstr("hand_l held"));
+  EXPECT_THAT(fit.stages[3].detail, HasSubstr("hand_r held"));
 }
 
 TEST(FitterTest, TenPercentOutliersCostAtMostHalfAgainTheError) {

@@ -384,6 +384,22 @@ TEST(PoseCorpusTest, FingerVerticesAreTheHandsSmallShare) {
   EXPECT_EQ(left, right);
 }
 
+TEST(PoseCorpusTest, HandVerticesAreTheFingersAndThePalms) {
+  const BodyModel& model = defaultModel();
+  const std::vector<bool> fingers = fingerVertices(model);
+  const std::vector<bool> hands = handVertices(model);
+  const std::vector<int> joints = dominantJoints(model);
+  int count = 0;
+  for (int i = 0; i < model.numVertices(); ++i) {
+    const std::string& joint = model.joint_names[joints[i]];
+    EXPECT_EQ(hands[i], fingers[i] || joint == "hand_l" || joint == "hand_r") << "vertex " << i << " of " << joint;
+    count += hands[i] ? 1 : 0;
+  }
+  // The default model: 3192 of the 13380 vertices (24%), the palms adding 470 to the fingers' 2722.
+  EXPECT_GT(count, 0.22 * model.numVertices());
+  EXPECT_LT(count, 0.28 * model.numVertices());
+}
+
 TEST(PoseCorpusTest, CapturedPosesAreMakeHumansAndCmuFramesWithoutHeading) {
   const std::string assets = HUMANFIT_TEST_ASSETS;
   if (!std::filesystem::exists(assets + "/poses/bvh") || !std::filesystem::exists(assets + "/../mocap/cmu")) {

@@ -68,6 +68,10 @@ void validateBodyModel(const BodyModel& model, const std::string& source = "body
 // The template as a triangle mesh (vertices and faces).
 TriangleMesh templateMesh(const BodyModel& model);
 
+// A finger or thumb joint of the default rig: the name starts with thumb_, index_, middle_,
+// ring_ or pinky_.
+bool isFingerJoint(const std::string& joint_name);
+
 // #V: the joint with each vertex's largest skinning weight (the part of the body it moves
 // with), -1 for a vertex without weights.
 std::vector<int> dominantJoints(const BodyModel& model);

@@ -18,7 +18,8 @@
 //
 // Stages (each a Ceres solve, restarted with fresh correspondences every
 // refresh_every iterations): rigid (global rotation, translation, scale if fit_scale),
-// pose (+ every joint), pose+shape (+ betas); each stage scales the prior weights
+// pose (+ every joint), pose+shape (+ betas), fingers (pose+shape again, the fingers of the
+// hands the scan resolves set free); each stage scales the prior weights
 // (annealed from stiff to weak) and may use a subset of the scan points. Without initial
 // parameters the fit starts from the model's rest pose after an initial alignment
 // (initial_alignment.h) whose front/back ambiguity is settled by two short trial fits
@@ -68,19 +69,31 @@ struct FitStageOptions {
   // else an evenly strided subset (the early stages only need the coarse shape; the
   // per-iteration cost is linear in the points used).
   int max_points = 0;
+  // A fingers stage: the stiff joints (the fingers) of the hands the scan resolves
+  // (FitOptions::finger_min_scan_points) take pose_prior_weight instead of
+  // stiff_joint_prior_weight, and every scan point within 3 cm of those hands and every
+  // vertex of them join the stage's data. Skipped when the scan resolves no hand. Meant to
+  // come last: with the body already fitted, the fingers start from good correspondences
+  // (fingers free from the first stage on fell into local minima: 7.6 against 4.8 mm over
+  // the hands on bench_fit_accuracy's fingers scenario).
+  bool fit_fingers = false;
 };
 
 struct FitOptions {
   // The stages, in order. Default: rigid (12 iterations, refresh every 3, 2000 points),
   // pose (20, refresh 5, prior x30, 5000 points), pose+shape (90, refresh 5, prior x10
   // annealed to x1 over 45 iterations, 10000 points; on a 50k-point scan the error is the
-  // same as with every point, at a fifth of the time). With constant priors (the earlier default) the test body
+  // same as with every point, at a fifth of the time), fingers (40, refresh 5, 3000 points
+  // plus those near the resolved hands; on bench_fit_accuracy's fingers scenario, with 10000
+  // points the hands end at 4.8 mm, with 3000 at 3.8 mm in half the time, the rest of the
+  // body 0.2 mm worse). With constant priors the test body
   // ended either biased (a prior strong enough to avoid the local minima pulls every joint
   // towards the mean: 12 mm) or in a local minimum of the head (a weak one: 18 mm).
   std::vector<FitStageOptions> stages = {
       {"rigid", false, false, 12, 3, 1.0, 1.0, 2000},
       {"pose", true, false, 20, 5, 30.0, 30.0, 5000},
       {"pose+shape", true, true, 90, 5, 10.0, 1.0, 10000},
+      {"fingers", true, true, 40, 5, 1.0, 1.0, 3000, true},
   };
   // Number of betas fitted (at most the model's); the rest stay zero.
   int num_shape = 10;
@@ -114,6 +127,9 @@ struct FitOptions {
   // them poorly, so they are held near the prior mean (rest) rather than left free.
   std::vector<std::string> stiff_joint_prefixes = {"thumb_", "index_", "middle_", "ring_", "pinky_"};
   double stiff_joint_prior_weight = 3e-2;
+  // A fingers stage fits a hand only when at least this many scan points lie within 1 cm
+  // of its vertices; the others keep their stiff prior.
+  int finger_min_scan_points = 300;
   double joint_limits_weight = 1.0;
 
   // Partial scans (single views, cropped scans): no model-to-scan term.
@@ -173,6 +189,7 @@ struct FitStageReport {
   int iterations = 0;         // Ceres iterations run
   int refreshes = 0;          // correspondence updates
   double seconds = 0.0;
+  std::string detail;         // a fingers stage: which hands it fitted, and why
 };
 
 struct FitResult {

@@ -143,5 +143,8 @@ VirtualScanOptions corpusScanOptions(const BodyModel& model, const CorpusCase& c
 // Vertices whose largest skinning weight belongs to a finger or thumb joint (names starting
 // thumb_, index_, middle_, ring_, pinky_): excluded in the "without fingers" figures.
 std::vector<bool> fingerVertices(const BodyModel& model);
+// The finger vertices and those skinned mostly to a hand joint (names starting hand_): a
+// quarter of the default model's vertices (3192 of 13380).
+std::vector<bool> handVertices(const BodyModel& model);
 
 }  // namespace humanfit

@@ -11,6 +11,10 @@
 //                p <- F clamp(F^T p, lower, upper))
 //   root         a rotation about the up axis (+Y) by an angle uniform in [0, 2 pi) when
 //                random_heading is set (else none)
+//   fingers      when finger_standard_deviation > 0: the finger and thumb joints' values
+//                (names starting thumb_, index_, middle_, ring_, pinky_) ~
+//                N(0, finger_standard_deviation^2) instead, clamped likewise, from a
+//                generator of their own (the rest of the body does not change)
 //   translation  zero; scale 1
 // Deterministic for a seed on one platform (libstdc++'s distributions).
 
@@ -27,6 +31,7 @@ struct RandomBodyOptions {
   double shape_clip = 2.0;
   double pose_scale = 0.5;               // times the pose prior's standard deviations
   bool random_heading = true;            // uniform rotation about +Y
+  double finger_standard_deviation = 0;  // radians; 0: the fingers as every other joint
 };
 
 // Throws humanfit::Error on negative or non-finite options.
