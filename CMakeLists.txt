@@ -51,6 +51,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(assimp REQUIRED)
 
 # Adds a library target humanfit_<folder> from <folder>/src/*.cpp with public headers
 # under <folder>/include/humanfit/<folder>/.

@@ -1,7 +1,7 @@
 #pragma once
 // Internal interface between mesh_io.cpp (extension dispatch and validation common to all
 // formats) and the per-format readers and writers (ply_io.cpp, obj_io.cpp, off_io.cpp,
-// xyz_io.cpp).
+// xyz_io.cpp; assimp_io.cpp reads every other format).
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +21,9 @@ namespace humanfit::detail {
 struct MeshFileData {
   PointCloud vertices;
   Triangles faces;
+  // When there are no faces: what the file holds instead, for the message of a reader that
+  // needs faces ("4 points and 2 lines"); empty when the format has nothing but faces.
+  std::string instead_of_faces;
 };
 
 // What a writer writes: references to the caller's data, already validated (finite,
@@ -40,6 +43,12 @@ MeshFileData readPly(const std::string& path, FileReader& file);
 MeshFileData readObj(const std::string& path, FileReader& file);
 MeshFileData readOff(const std::string& path, FileReader& file);
 MeshFileData readXyz(const std::string& path, FileReader& file);
+
+// Every other format, through Assimp (assimp_io.cpp; mesh_io.h describes what is read).
+// True when Assimp reads files with `extension` (lowercase, with its dot).
+bool assimpReadsExtension(const std::string& extension);
+// Reads `path` whole; `units` receives how its coordinates were brought to metres.
+MeshFileData readWithAssimp(const std::string& path, MeshFileUnits& units);
 
 // True when the file declares at least one face (PLY and OFF: from the header only).
 bool plyHasFaces(const std::string& path, FileReader& file);

@@ -1,5 +1,6 @@
 // Extension dispatch and the validation shared by every format; the formats themselves
-// live in ply_io.cpp, obj_io.cpp, off_io.cpp and xyz_io.cpp.
+// live in ply_io.cpp, obj_io.cpp, off_io.cpp and xyz_io.cpp, and assimp_io.cpp reads every
+// other format Assimp knows.
 
 #include "humanfit/core/mesh_io.h"
 
@@ -16,17 +17,29 @@ namespace {
 using detail::MeshFileData;
 using detail::MeshFileView;
 
-enum class FileFormat { Ply, Obj, Off, Xyz };
+enum class FileFormat { Ply, Obj, Off, Xyz, Assimp };
 
-// The format named by the extension of `path`, among those `accepted` lists (".ply .obj").
-FileFormat formatOf(const std::string& path, const std::string& accepted, const std::string& action) {
+// The main formats read through Assimp, for messages and --help texts.
+const char* const kAssimpExamples = ".stl .gltf .glb .fbx .3mf .dae";
+
+// Whether a format named by its extension may be read through Assimp, or only written.
+enum class Access { Read, Write };
+
+// The format named by the extension of `path`, among those `accepted` lists (".ply .obj"),
+// or, for reading, any other that Assimp reads.
+FileFormat formatOf(const std::string& path, const std::string& accepted, const std::string& action, Access access) {
   const std::string extension = detail::lowercaseExtension(path);
   const bool known = !extension.empty() && (accepted + " ").find(extension + " ") != std::string::npos;
   if (!known) {
+    const bool assimp = extension != ".xyz" && detail::assimpReadsExtension(extension);
+    if (assimp && access == Access::Read) return FileFormat::Assimp;
     std::string message = "cannot " + action + " '" + path + "': ";
     message += extension.empty() ? "the file name has no extension" : "unknown extension '" + extension + "'";
-    message += " (expected " + accepted + ")";
+    message += " (expected " + accepted;
+    if (access == Access::Read) message += std::string(", or a format Assimp reads such as ") + kAssimpExamples;
+    message += ")";
     if (extension == ".xyz") message += "; .xyz files hold point clouds";
+    if (assimp) message += "; " + extension + " files are read, not written";
     throw Error(message);
   }
   if (extension == ".ply") return FileFormat::Ply;
@@ -51,15 +64,18 @@ void checkFinite(const std::string& prefix, const Points& points, const std::str
   }
 }
 
-MeshFileData readMeshFile(const std::string& path, FileFormat format) {
+MeshFileData readMeshFile(const std::string& path, FileFormat format, MeshFileUnits* units) {
   detail::FileReader file(path);
   MeshFileData data;
+  MeshFileUnits read_units;
   switch (format) {
     case FileFormat::Ply: data = detail::readPly(path, file); break;
     case FileFormat::Obj: data = detail::readObj(path, file); break;
     case FileFormat::Off: data = detail::readOff(path, file); break;
     case FileFormat::Xyz: data = detail::readXyz(path, file); break;
+    case FileFormat::Assimp: data = detail::readWithAssimp(path, read_units); break;
   }
+  if (units != nullptr) *units = read_units;
   if (data.vertices.numPoints() == 0) throw Error(path + ": has no vertices");
   checkFinite(path + ": ", data.vertices.points, "coordinate");
   checkFinite(path + ": ", data.vertices.normals, "normal");
@@ -118,6 +134,7 @@ void writeMeshFile(const std::string& path, FileFormat format, const MeshFileVie
         case FileFormat::Obj: detail::writeObj(mesh, options, stream); break;
         case FileFormat::Off: detail::writeOff(mesh, options, stream); break;
         case FileFormat::Xyz: detail::writeXyz(mesh, options, stream); break;
+        case FileFormat::Assimp: break;  // formatOf refuses to write through Assimp
       }
     } catch (const Error& error) {
       throw Error("cannot write '" + path + "': " + error.what());
@@ -127,9 +144,12 @@ void writeMeshFile(const std::string& path, FileFormat format, const MeshFileVie
 
 }  // namespace
 
-TriangleMesh readMesh(const std::string& path) {
-  MeshFileData data = readMeshFile(path, formatOf(path, ".ply .obj .off", "read a mesh from"));
-  if (data.faces.rows() == 0) throw Error(path + ": has no faces; read it as a point cloud");
+TriangleMesh readMesh(const std::string& path, MeshFileUnits* units) {
+  MeshFileData data = readMeshFile(path, formatOf(path, ".ply .obj .off", "read a mesh from", Access::Read), units);
+  if (data.faces.rows() == 0) {
+    const std::string instead = data.instead_of_faces.empty() ? "" : " (only " + data.instead_of_faces + ")";
+    throw Error(path + ": has no faces" + instead + "; read it as a point cloud");
+  }
   TriangleMesh mesh;
   mesh.vertices = std::move(data.vertices.points);
   mesh.faces = std::move(data.faces);
@@ -143,26 +163,29 @@ PointCloud readPointCloud(const std::string& path) {
   return readPointCloud(path, faces);
 }
 
-PointCloud readPointCloud(const std::string& path, Triangles& faces) {
-  MeshFileData data = readMeshFile(path, formatOf(path, ".ply .xyz .obj .off", "read a point cloud from"));
+PointCloud readPointCloud(const std::string& path, Triangles& faces, MeshFileUnits* units) {
+  MeshFileData data =
+      readMeshFile(path, formatOf(path, ".ply .xyz .obj .off", "read a point cloud from", Access::Read), units);
   faces = std::move(data.faces);
   return std::move(data.vertices);
 }
 
 bool fileHasFaces(const std::string& path) {
-  const FileFormat format = formatOf(path, ".ply .xyz .obj .off", "read");
+  const FileFormat format = formatOf(path, ".ply .xyz .obj .off", "read", Access::Read);
   detail::FileReader file(path);
+  MeshFileUnits units;
   switch (format) {
     case FileFormat::Ply: return detail::plyHasFaces(path, file);
     case FileFormat::Obj: return detail::objHasFaces(file);
     case FileFormat::Off: return detail::offHasFaces(path, file);
     case FileFormat::Xyz: return false;
+    case FileFormat::Assimp: return detail::readWithAssimp(path, units).faces.rows() > 0;
   }
   return false;
 }
 
 void writeMesh(const TriangleMesh& mesh, const std::string& path, const MeshWriteOptions& options) {
-  const FileFormat format = formatOf(path, ".ply .obj .off", "write a mesh to");
+  const FileFormat format = formatOf(path, ".ply .obj .off", "write a mesh to", Access::Write);
   static const std::map<std::string, Eigen::VectorXd> kNoScalars;
   const MeshFileView view{mesh.vertices, mesh.normals, mesh.colors, kNoScalars, mesh.faces};
   validateForWriting(path, view, "vertices");
@@ -171,7 +194,7 @@ void writeMesh(const TriangleMesh& mesh, const std::string& path, const MeshWrit
 }
 
 void writePointCloud(const PointCloud& cloud, const std::string& path, const MeshWriteOptions& options) {
-  const FileFormat format = formatOf(path, ".ply .xyz .obj .off", "write a point cloud to");
+  const FileFormat format = formatOf(path, ".ply .xyz .obj .off", "write a point cloud to", Access::Write);
   static const Triangles kNoFaces;
   const MeshFileView view{cloud.points, cloud.normals, cloud.colors, cloud.scalars, kNoFaces};
   validateForWriting(path, view, "points");

@@ -279,10 +279,10 @@ TEST(PlyReadErrors, MissingFileAndUnknownExtension) {
   std::filesystem::create_directory(folder.file("folder.ply"));
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("folder.ply")); }), HasSubstr("it is a folder, not a file"));
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("mesh")); }), HasSubstr("the file name has no extension"));
-  const std::string stl = folder.file("mesh.stl");
-  writeFileBytes(stl, "solid");
-  EXPECT_THAT(errorMessage([&] { readMesh(stl); }), HasSubstr("unknown extension '.stl' (expected .ply .obj .off)"));
-  EXPECT_THAT(errorMessage([&] { readPointCloud(stl); }), HasSubstr("unknown extension '.stl'"));
+  const std::string unknown = folder.file("mesh.abc");
+  writeFileBytes(unknown, "solid");
+  EXPECT_THAT(errorMessage([&] { readMesh(unknown); }), HasSubstr("unknown extension '.abc' (expected .ply .obj .off, or"));
+  EXPECT_THAT(errorMessage([&] { readPointCloud(unknown); }), HasSubstr("unknown extension '.abc'"));
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("cloud.xyz")); }), HasSubstr(".xyz files hold point clouds"));
 }
 

@@ -20,6 +20,19 @@
 //         polygons fan-triangulated.
 //   .xyz  one point per line, "x y z" or "x y z nx ny nz" (the same for every line); `#`
 //         comments and blank lines skipped.
+//   any other extension Assimp reads (readable only; tested: .stl ascii and binary, .gltf,
+//         .glb, .fbx ascii and binary, .3mf, .dae): through Assimp (assimp_io.cpp). The
+//         meshes of the scene become one mesh in world coordinates (node transforms
+//         applied; a mesh used by several nodes appears once per node), polygons
+//         triangulated. Vertices at the same position are welded into one (FBX, glTF, STL
+//         store a vertex per face corner); a welded vertex's normal is the normalised sum
+//         of its copies' normals, its colour the first copy's. Normals and colours are kept
+//         when every mesh has them. Coordinates are brought to metres, +Y up, where the
+//         format states how: FBX UnitScaleFactor and axes, COLLADA <unit> and <up_axis>,
+//         glTF is metres and +Y up by definition; other formats state no unit (STL) or one
+//         Assimp ignores (3MF), and their coordinates are taken as metres. MeshFileUnits
+//         says which applied. Points and lines are vertices of a point cloud; in a file
+//         that also has triangles, the meshes without triangles are left out.
 // Files are read in chunks (never held whole in memory); binary PLY bodies are decoded with
 // memcpy and byte swaps, text with std::from_chars.
 // Every reader validates the file and throws humanfit::Error naming the file and the
@@ -63,28 +76,42 @@ struct MeshWriteOptions {
   bool write_colors = true;
 };
 
-// Reads a triangle mesh from .ply, .obj or .off. Polygons are fan-triangulated; normals and
-// colours are filled when the file has them (PLY scalar properties are dropped: read the file
-// as a point cloud to get them).
+// How a reader brought a file's coordinates to metres.
+struct MeshFileUnits {
+  // The factor applied to the file's coordinates: 0.01 for an FBX file in centimetres
+  // (UnitScaleFactor 1), 1 for glTF and for formats that state no unit.
+  double metres_per_unit = 1;
+  // For the user, on one line: what the file states and what was done ("FBX UnitScaleFactor
+  // 2.54: 1 unit = 0.0254 m, scaled to metres; Z up turned to +Y up", "STL states no unit:
+  // coordinates taken as metres"). Empty for .ply, .obj, .off and .xyz, which are metres by
+  // this project's convention.
+  std::string description;
+};
+
+// Reads a triangle mesh from .ply, .obj, .off or a format Assimp reads (see above). Polygons
+// are triangulated; normals and colours are filled when the file has them (PLY scalar
+// properties are dropped: read the file as a point cloud to get them). `units`, when given,
+// receives how the coordinates were brought to metres.
 // Throws humanfit::Error on any invalid input, and when the file has vertices but no faces
 // ("has no faces; read it as a point cloud").
-TriangleMesh readMesh(const std::string& path);
+TriangleMesh readMesh(const std::string& path, MeshFileUnits* units = nullptr);
 
-// Reads the vertices of a .ply, .xyz, .obj or .off file as a point cloud, with normals,
-// colours and (PLY) scalar properties when present; faces are validated like readMesh does
-// but not returned.
+// Reads the vertices of a .ply, .xyz, .obj, .off or Assimp-read file as a point cloud, with
+// normals, colours and (PLY) scalar properties when present; faces are validated like
+// readMesh does but not returned.
 PointCloud readPointCloud(const std::string& path);
 // The same, reading the file once, and also returns its faces (triangulated) in `faces`:
-// none for .xyz or a file that has no faces.
-PointCloud readPointCloud(const std::string& path, Triangles& faces);
+// none for .xyz or a file that has no faces. `units` as for readMesh.
+PointCloud readPointCloud(const std::string& path, Triangles& faces, MeshFileUnits* units = nullptr);
 
-// True when the file (.ply, .obj, .off; .xyz never) declares at least one face, so a program
-// can choose between readMesh and readPointCloud. Reads only the PLY/OFF header; scans the
-// lines of an OBJ up to its first `f`. Throws humanfit::Error when the file is unreadable or
-// its header invalid.
+// True when the file (.ply, .obj, .off, Assimp formats; .xyz never) declares at least one
+// face, so a program can choose between readMesh and readPointCloud. Reads only the PLY/OFF
+// header; scans the lines of an OBJ up to its first `f`; reads a file of another format
+// whole through Assimp (readPointCloud with `faces` reads it once instead). Throws
+// humanfit::Error when the file is unreadable or its header invalid.
 bool fileHasFaces(const std::string& path);
 
-// Writes a triangle mesh to .ply, .obj or .off. The mesh needs at least one vertex and one
+// Writes a triangle mesh to .ply, .obj or .off (no other format is written). The mesh needs at least one vertex and one
 // face; normals and colours, when not empty, need one row per vertex.
 void writeMesh(const TriangleMesh& mesh, const std::string& path, const MeshWriteOptions& options = {});
 

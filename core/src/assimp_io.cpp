@@ -1,0 +1,266 @@
+// Reader for every format that is not one of the project's own (PLY, OBJ, OFF, XYZ), through
+// Assimp: the scene's meshes become one welded triangle mesh in world coordinates, metres,
+// +Y up.
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <Eigen/Dense>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <sstream>
+#include <unordered_map>
+#include <vector>
+
+#include "humanfit/core/error.h"
+#include "mesh_formats.h"
+#include "text_parsing.h"
+
+namespace humanfit::detail {
+namespace {
+
+// Triangulate: polygons become triangles (points and lines stay). GlobalScale: applies the
+// scale the importer read from the file; in Assimp 5.2 only the FBX importer sets one
+// (UnitScaleFactor / 100, FBX units being centimetres), and the step multiplies vertices and
+// node translations by it. ValidateDataStructure: refuses indices out of range and the like.
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_GlobalScale | aiProcess_ValidateDataStructure;
+
+std::string shortNumber(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+Eigen::Matrix4d toEigen(const aiMatrix4x4& matrix) {
+  Eigen::Matrix4d result;
+  for (int row = 0; row < 4; ++row) {
+    for (int column = 0; column < 4; ++column) result(row, column) = matrix[row][column];
+  }
+  return result;
+}
+
+// An FBX axis property (0, 1, 2 for X, Y, Z; signs +1 or -1), or `fallback` when absent.
+int fbxAxisProperty(const aiScene& scene, const char* key, int fallback) {
+  int32_t value = fallback;
+  if (scene.mMetaData != nullptr) scene.mMetaData->Get(key, value);
+  return value;
+}
+
+std::string axisName(int axis, int sign) { return std::string(sign < 0 ? "-" : "+") + "XYZ"[axis]; }
+
+// The rotation (or, for a left-handed file, reflection) taking FBX's axes to humanfit's
+// (+X right, +Y up, +Z front): its rows are the file's right (CoordAxis), up and front
+// directions. Assimp 5.2 reads these properties but leaves the coordinates in the file's
+// axes. Appends what was done to `description`.
+Eigen::Matrix3d fbxAxes(const std::string& path, const aiScene& scene, std::string& description) {
+  const std::array<const char*, 3> names = {"CoordAxis", "UpAxis", "FrontAxis"};
+  const std::array<int, 3> defaults = {0, 1, 2};  // right X, up Y, front Z
+  std::array<int, 3> axes{};
+  std::array<int, 3> signs{};
+  Eigen::Matrix3d rows = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    axes[k] = fbxAxisProperty(scene, names[k], defaults[k]);
+    signs[k] = fbxAxisProperty(scene, (std::string(names[k]) + "Sign").c_str(), 1);
+    if (axes[k] < 0 || axes[k] > 2 || (signs[k] != 1 && signs[k] != -1)) {
+      throw Error(path + ": FBX " + names[k] + " " + std::to_string(axes[k]) + " with sign " + std::to_string(signs[k]) +
+                  " is not an axis (0, 1 or 2, sign 1 or -1)");
+    }
+    rows(k, axes[k]) = signs[k];
+  }
+  if (axes[0] == axes[1] || axes[1] == axes[2] || axes[0] == axes[2]) {
+    throw Error(path + ": FBX CoordAxis, UpAxis and FrontAxis (" + std::to_string(axes[0]) + ", " +
+                std::to_string(axes[1]) + ", " + std::to_string(axes[2]) + ") are not three different axes");
+  }
+  if (!rows.isIdentity()) {
+    description += "; axes (right " + axisName(axes[0], signs[0]) + ", up " + axisName(axes[1], signs[1]) + ", front " +
+                   axisName(axes[2], signs[2]) + ") turned to right +X, up +Y, front +Z";
+    if (rows.determinant() < 0) description += " (mirrored: the file is left-handed)";
+  }
+  return rows;
+}
+
+// What the file states about its unit and axes, and the transform that applies what Assimp
+// does not (FBX axes).
+Eigen::Matrix4d sceneFrame(const std::string& path, const aiScene& scene, MeshFileUnits& units) {
+  Eigen::Matrix4d frame = Eigen::Matrix4d::Identity();
+  const std::string extension = lowercaseExtension(path);
+  if (extension == ".fbx") {
+    // Assimp 5.2 stores the property as a float.
+    float centimetres_per_unit = 1;
+    if (scene.mMetaData != nullptr) scene.mMetaData->Get("UnitScaleFactor", centimetres_per_unit);
+    units.metres_per_unit = static_cast<double>(centimetres_per_unit) / 100;
+    units.description = "FBX UnitScaleFactor " + shortNumber(centimetres_per_unit) + ": 1 unit = " +
+                        shortNumber(units.metres_per_unit) + " m, scaled to metres";
+    frame.topLeftCorner<3, 3>() = fbxAxes(path, scene, units.description);
+  } else if (extension == ".gltf" || extension == ".glb") {
+    units.description = "glTF: metres and +Y up by definition";
+  } else if (extension == ".dae" || extension == ".zae") {
+    // Assimp's COLLADA importer puts <unit> and <up_axis> into the root node's transform.
+    units.metres_per_unit = std::cbrt(std::abs(toEigen(scene.mRootNode->mTransformation).topLeftCorner<3, 3>().determinant()));
+    units.description = "COLLADA <unit>: 1 unit = " + shortNumber(units.metres_per_unit) +
+                        " m, scaled to metres; <up_axis> turned to +Y up";
+  } else if (extension == ".3mf") {
+    units.description = "3MF: the file's unit (millimetres unless it says otherwise) is not applied by Assimp "
+                        "5.2: coordinates taken as metres";
+  } else if (extension == ".stl") {
+    units.description = "STL states no unit: coordinates taken as metres";
+  } else {
+    units.description = extension + " read through Assimp, no unit applied: coordinates taken as metres";
+  }
+  return frame;
+}
+
+// One use of a mesh in the scene: its index and the node's world transform.
+struct MeshInstance {
+  unsigned mesh;
+  Eigen::Matrix4d world;
+};
+
+void collectInstances(const aiNode& node, const Eigen::Matrix4d& parent, std::vector<MeshInstance>& instances) {
+  const Eigen::Matrix4d world = parent * toEigen(node.mTransformation);
+  for (unsigned k = 0; k < node.mNumMeshes; ++k) instances.push_back({node.mMeshes[k], world});
+  for (unsigned k = 0; k < node.mNumChildren; ++k) collectInstances(*node.mChildren[k], world, instances);
+}
+
+int triangleCount(const aiMesh& mesh) {
+  int count = 0;
+  for (unsigned f = 0; f < mesh.mNumFaces; ++f) count += mesh.mFaces[f].mNumIndices == 3;
+  return count;
+}
+
+// The bits of a position, -0 made +0, as a hash key.
+struct PositionKey {
+  std::array<uint64_t, 3> bits;
+  bool operator==(const PositionKey& other) const { return bits == other.bits; }
+};
+
+struct PositionHash {
+  std::size_t operator()(const PositionKey& key) const {
+    uint64_t hash = 1469598103934665603ull;
+    for (const uint64_t word : key.bits) hash = (hash ^ word) * 1099511628211ull;
+    return static_cast<std::size_t>(hash ^ (hash >> 29));
+  }
+};
+
+PositionKey positionKey(const Eigen::Vector3d& position) {
+  PositionKey key;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double value = position[axis] + 0.0;
+    std::memcpy(&key.bits[axis], &value, sizeof value);
+  }
+  return key;
+}
+
+std::string countOf(int count, const char* noun) {
+  return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
+}
+
+}  // namespace
+
+bool assimpReadsExtension(const std::string& extension) {
+  return !extension.empty() && Assimp::Importer().IsExtensionSupported(extension);
+}
+
+MeshFileData readWithAssimp(const std::string& path, MeshFileUnits& units) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, kImportFlags);
+  if (scene == nullptr) throw Error("cannot read '" + path + "': " + importer.GetErrorString());
+  if (scene->mRootNode == nullptr || scene->mNumMeshes == 0) {
+    throw Error(path + ": has no meshes (no vertices, points or faces)");
+  }
+  const Eigen::Matrix4d frame = sceneFrame(path, *scene, units);
+  std::vector<MeshInstance> instances;
+  collectInstances(*scene->mRootNode, frame, instances);
+  bool any_triangles = false;
+  for (const MeshInstance& instance : instances) any_triangles |= triangleCount(*scene->mMeshes[instance.mesh]) > 0;
+
+  // Welding: corners at bitwise-equal world positions become one vertex, whatever their
+  // normals, colours or texture coordinates (FBX, glTF and STL store a vertex per face
+  // corner, or per corner with a distinct normal). Each vertex sums its copies' normals and
+  // takes its first copy's colour.
+  std::unordered_map<PositionKey, int, PositionHash> vertex_of;
+  RowAppender<Points> positions;
+  std::vector<Eigen::Vector3d> normal_sums;
+  std::vector<Eigen::Vector3d> first_normals;
+  RowAppender<Points> colors;  // 0..1
+  TriangleBuilder triangles;
+  bool normals_everywhere = true;
+  bool colors_everywhere = true;
+  int points = 0;
+  int lines = 0;
+  std::vector<int> welded;
+  for (const MeshInstance& instance : instances) {
+    const aiMesh& mesh = *scene->mMeshes[instance.mesh];
+    if (any_triangles && triangleCount(mesh) == 0) continue;
+    normals_everywhere &= mesh.HasNormals();
+    colors_everywhere &= mesh.HasVertexColors(0);
+    const Eigen::Matrix3d linear = instance.world.topLeftCorner<3, 3>();
+    const Eigen::Vector3d translation = instance.world.topRightCorner<3, 1>();
+    const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
+    welded.resize(mesh.mNumVertices);
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D& p = mesh.mVertices[v];
+      const Eigen::Vector3d position = linear * Eigen::Vector3d(p.x, p.y, p.z) + translation;
+      const auto [entry, added] = vertex_of.try_emplace(positionKey(position), static_cast<int>(positions.size()));
+      welded[v] = entry->second;
+      Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+      if (mesh.HasNormals()) {
+        const aiVector3D& n = mesh.mNormals[v];
+        normal = (normal_matrix * Eigen::Vector3d(n.x, n.y, n.z)).normalized();
+      }
+      if (added) {
+        positions.append(position.x(), position.y(), position.z());
+        normal_sums.push_back(normal);
+        first_normals.push_back(normal);
+        const aiColor4D color = mesh.HasVertexColors(0) ? mesh.mColors[0][v] : aiColor4D(0, 0, 0, 1);
+        colors.append(color.r, color.g, color.b);
+      } else {
+        normal_sums[entry->second] += normal;
+      }
+    }
+    // A mirroring transform turns the faces inside out; swapping two corners turns them back.
+    const bool mirrored = linear.determinant() < 0;
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices == 1) ++points;
+      if (face.mNumIndices == 2) ++lines;
+      if (face.mNumIndices != 3) continue;
+      for (unsigned corner = 0; corner < 3; ++corner) {
+        if (face.mIndices[corner] >= mesh.mNumVertices) {
+          throw Error(path + ": face " + std::to_string(f) + " of mesh " + std::to_string(instance.mesh) +
+                      " refers to vertex " + std::to_string(face.mIndices[corner]) + " but the mesh has " +
+                      std::to_string(mesh.mNumVertices) + " vertices");
+        }
+      }
+      const int corners[3] = {welded[face.mIndices[0]], welded[face.mIndices[mirrored ? 2 : 1]],
+                              welded[face.mIndices[mirrored ? 1 : 2]]};
+      triangles.addPolygon(corners, 3);
+    }
+  }
+
+  MeshFileData data;
+  data.vertices.points = positions.finish();
+  data.faces = triangles.finish();
+  if (normals_everywhere) {
+    data.vertices.normals.resize(data.vertices.points.rows(), 3);
+    for (std::size_t v = 0; v < normal_sums.size(); ++v) {
+      const double length = normal_sums[v].norm();
+      // Copies whose normals cancel out keep the first copy's.
+      data.vertices.normals.row(v) = length > 1e-12 ? Eigen::Vector3d(normal_sums[v] / length) : first_normals[v];
+    }
+  }
+  if (colors_everywhere) {
+    const Points values = colors.finish();
+    data.vertices.colors.resize(values.rows(), 3);
+    for (Eigen::Index v = 0; v < values.rows(); ++v) {
+      for (int channel = 0; channel < 3; ++channel) data.vertices.colors(v, channel) = colorByteFromText(values(v, channel), false);
+    }
+  }
+  if (data.faces.rows() == 0) data.instead_of_faces = countOf(points, "point") + " and " + countOf(lines, "line");
+  return data;
+}
+
+}  // namespace humanfit::detail
