@@ -34,6 +34,18 @@ std::string shortNumber(double value) {
   return text.str();
 }
 
+// Assimp's message, cut short: some quote the rest of the file ("Cannot parse string \"...\"
+// as a real number").
+std::string assimpMessage(const char* message) {
+  constexpr std::size_t kLongest = 200;
+  std::string text = message;
+  for (char& character : text) {
+    if (static_cast<unsigned char>(character) < ' ') character = ' ';
+  }
+  if (text.size() > kLongest) text = text.substr(0, kLongest) + "...";
+  return text;
+}
+
 Eigen::Matrix4d toEigen(const aiMatrix4x4& matrix) {
   Eigen::Matrix4d result;
   for (int row = 0; row < 4; ++row) {
@@ -167,7 +179,7 @@ bool assimpReadsExtension(const std::string& extension) {
 MeshFileData readWithAssimp(const std::string& path, MeshFileUnits& units) {
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, kImportFlags);
-  if (scene == nullptr) throw Error("cannot read '" + path + "': " + importer.GetErrorString());
+  if (scene == nullptr) throw Error("cannot read '" + path + "': " + assimpMessage(importer.GetErrorString()));
   if (scene->mRootNode == nullptr || scene->mNumMeshes == 0) {
     throw Error(path + ": has no meshes (no vertices, points or faces)");
   }
