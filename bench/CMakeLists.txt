@@ -8,3 +8,5 @@ foreach(_source ${_bench_sources})
   target_compile_definitions(${_name} PRIVATE HUMANFIT_BENCH_DEFAULT_MODEL="${HUMANFIT_DEFAULT_MODEL}"
                                                      HUMANFIT_BENCH_ASSETS="${HUMANFIT_ASSETS}")
 endforeach()
+# Writes its GLB, FBX and STL files with Assimp's exporters.
+target_link_libraries(bench_mesh_formats PRIVATE assimp::assimp)
