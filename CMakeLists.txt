@@ -13,6 +13,7 @@ option(HUMANFIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HUMANFIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HUMANFIT_BUILD_EXAMPLES "Build the examples" ON)
 option(HUMANFIT_BUILD_DEFAULT_MODEL "Build the default body model from the MakeHuman assets" ON)
+option(HUMANFIT_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 # Where the CC0 MakeHuman assets are read from, in order: the CMake option HUMANFIT_ASSETS;
 # the environment variable HUMANFIT_ASSETS; ../shared/assets/makehuman next to the source
@@ -41,6 +42,15 @@ message(STATUS "MakeHuman assets: ${HUMANFIT_ASSETS}")
 
 if(NOT MSVC)
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+endif()
+if(HUMANFIT_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HUMANFIT_BUILD_FUZZERS needs clang: configure with -DCMAKE_CXX_COMPILER=clang++-14 "
+                        "(Debian: clang-14 libclang-rt-14-dev), or use scripts/fuzz.sh")
+  endif()
+  # Every target is instrumented for libFuzzer's coverage and checked by the sanitizers.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -104,4 +114,7 @@ if(HUMANFIT_BUILD_TESTS)
 endif()
 if(HUMANFIT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(HUMANFIT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
