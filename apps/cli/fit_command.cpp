@@ -32,6 +32,7 @@
 #include "humanfit/fitting/fitter.h"
 #include "fit_config.h"
 #include "progress_printer.h"
+#include "scan_file.h"
 
 namespace humanfit::cli {
 namespace {
@@ -101,7 +102,8 @@ void writeJson(const std::string& path, const json& value) {
 }
 
 void fitScan(const FitArguments& arguments) {
-  const PointCloud scan = readPointCloud(arguments.scan);
+  Triangles faces;
+  const PointCloud scan = readScanFile(arguments.scan, faces);
   FitOptions options = arguments.config_file.empty() ? FitOptions() : readFitConfig(arguments.config_file);
   if (arguments.partial) options.partial = true;
   if (arguments.outliers) options.outliers = true;
@@ -144,7 +146,9 @@ void addFitCommand(CLI::App& app) {
       "residuals.ply (scan points coloured blue 0 -> red >= 2 cm by distance to the fit, with a 'distance' "
       "property) and report.json (per-stage cost, iterations, seconds; distance statistics)");
   fit->footer(kConfigHelp);
-  fit->add_option("SCAN", arguments->scan, "Scan in metres: .ply, .xyz, .obj or .off (points; normals used if present)")
+  fit->add_option("SCAN", arguments->scan,
+                  std::string("Scan in metres (points; normals used if present): ") + kReadFormats +
+                      "; FBX, glTF and COLLADA files are converted to metres from the unit they state")
       ->required()
       ->check(CLI::ExistingFile);
   fit->add_option("-o,--output", arguments->output_directory, "Output folder (created if missing)")->required();

@@ -18,6 +18,7 @@
 #include "humanfit/spectral/map_conversion.h"
 #include "humanfit/spectral/shape_matching.h"
 #include "progress_printer.h"
+#include "scan_file.h"
 
 namespace humanfit::cli {
 namespace {
@@ -71,10 +72,7 @@ std::pair<int, int> parseZoomOut(const std::string& text) {
 }
 
 TriangleMesh readMatchMesh(const std::string& path) {
-  if (!fileHasFaces(path)) {
-    throw Error(path + ": has no faces; matching point clouds is not implemented yet (give a mesh)");
-  }
-  return readMesh(path);
+  return readScanMesh(path, "matching point clouds is not implemented yet (give a mesh)");
 }
 
 void runMatch(const MatchArguments& arguments) {
@@ -125,8 +123,10 @@ void addMatchCommand(CLI::App& app) {
   auto arguments = std::make_shared<MatchArguments>();
   CLI::App* command = app.add_subcommand(
       "match", "Point-to-point map between two meshes by functional maps and ZoomOut");
-  command->add_option("SOURCE", arguments->source_path, "Source mesh")->required()->check(CLI::ExistingFile);
-  command->add_option("TARGET", arguments->target_path, "Target mesh")->required()->check(CLI::ExistingFile);
+  command->add_option("SOURCE", arguments->source_path, std::string("Source mesh: ") + kReadFormats)
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("TARGET", arguments->target_path, "Target mesh, in the same formats")->required()->check(CLI::ExistingFile);
   command->add_option("-o,--output", arguments->output, "Map file: target vertex of each source vertex, one per line")
       ->required();
   command->add_option("--ply", arguments->ply, "Target coloured by transferred source coordinates (default MAP.ply)");

@@ -9,6 +9,7 @@
 #include "humanfit/fitting/normal_estimation.h"
 #include "humanfit/fitting/normal_orientation.h"
 #include "progress_printer.h"
+#include "scan_file.h"
 
 namespace humanfit::cli {
 namespace {
@@ -63,7 +64,7 @@ NormalOrientationOptions orientationOptions(const std::vector<std::string>& orie
 
 void estimateScanNormals(const NormalsArguments& arguments) {
   Triangles faces;
-  PointCloud cloud = readPointCloud(arguments.input, faces);
+  PointCloud cloud = readScanFile(arguments.input, faces);
   if (cloud.numPoints() == 0) throw Error(arguments.input + ": no points");
   NormalEstimationOptions options;
   options.method = parseNormalMethod(arguments.method);
@@ -107,7 +108,7 @@ void addNormalsCommand(CLI::App& app) {
       "normals",
       "Estimate consistently oriented normals of a scan (a point cloud, or a mesh's vertices) and write them with "
       "a per-point confidence (planarity, 0..1) and inlier flag");
-  normals->add_option("INPUT", arguments->input, "Scan: .ply, .xyz, .obj or .off")->required()->check(CLI::ExistingFile);
+  normals->add_option("INPUT", arguments->input, std::string("Scan: ") + kReadFormats)->required()->check(CLI::ExistingFile);
   normals->add_option("-o,--output", arguments->output, "Output point cloud (.ply keeps the confidence and inlier scalars)")
       ->required();
   normals->add_option("--k", arguments->k, "Neighbours per point (the point itself included)")

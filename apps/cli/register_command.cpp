@@ -21,6 +21,7 @@
 #include "humanfit/registration/registration_outputs.h"
 #include "progress_printer.h"
 #include "register_config.h"
+#include "scan_file.h"
 
 namespace humanfit::cli {
 namespace {
@@ -46,11 +47,11 @@ struct RegisterArguments {
 // A scan file as the pipeline takes it: a mesh when the file has faces, else a point cloud
 // (its normals kept when present).
 TriangleMesh readScan(const std::string& path) {
-  if (fileHasFaces(path)) return readMesh(path);
-  const PointCloud cloud = readPointCloud(path);
   TriangleMesh scan;
+  const PointCloud cloud = readScanFile(path, scan.faces);
   scan.vertices = cloud.points;
   scan.normals = cloud.normals;
+  if (scan.numFaces() > 0) scan.colors = cloud.colors;
   return scan;
 }
 
@@ -177,7 +178,8 @@ void addRegisterCommand(CLI::App& app) {
       "so a rerun resumes; failures are listed in OUTDIR/summary.csv and make the exit status non-zero, the "
       "self-check of each scan is its check column.");
   command->footer(std::string("--config FILE.json: ") + kRegistrationConfigHelp);
-  command->add_option("SCAN", arguments->scan, "Scan: .ply, .obj, .off (mesh) or .ply/.xyz without faces (point cloud)")
+  command->add_option("SCAN", arguments->scan,
+                      std::string("Scan, a mesh or (a file without faces) a point cloud: ") + kReadFormats)
       ->check(CLI::ExistingFile);
   command->add_option("-o,--output", arguments->output_directory, "Output folder (created if missing)")->required();
   command->add_option("--model", arguments->model_path,

@@ -17,6 +17,7 @@
 #include "humanfit/core/npz.h"
 #include "humanfit/spectral/spectral_shape.h"
 #include "progress_printer.h"
+#include "scan_file.h"
 
 namespace humanfit::cli {
 namespace {
@@ -75,9 +76,7 @@ void writeSpectrum(const Eigenbasis& basis, const std::string& path) {
 }
 
 void runSpectrum(const SpectrumArguments& arguments) {
-  if (!fileHasFaces(arguments.mesh_path)) {
-    throw Error(arguments.mesh_path + ": has no faces; point-cloud spectra are not implemented yet (give a mesh)");
-  }
+  TriangleMesh mesh = readScanMesh(arguments.mesh_path, "point-cloud spectra are not implemented yet (give a mesh)");
   SpectralShapeOptions shape_options;
   if (arguments.mass == "voronoi") shape_options.mass_type = MassType::Voronoi;
   else if (arguments.mass == "barycentric") shape_options.mass_type = MassType::Barycentric;
@@ -87,7 +86,7 @@ void runSpectrum(const SpectrumArguments& arguments) {
     throw Error("--color-function " + std::to_string(arguments.color_function) + " must be in [0, " +
                 std::to_string(arguments.count) + ") (eigenfunction index; 0 is the constant)");
   }
-  SpectralShape shape(readMesh(arguments.mesh_path), shape_options);
+  SpectralShape shape(std::move(mesh), shape_options);
   ProgressPrinter progress;
   progress.callback()("eigenpairs", -1);
   const Eigenbasis basis = shape.eigenbasis(arguments.count);
@@ -114,7 +113,9 @@ void addSpectrumCommand(CLI::App& app) {
   auto arguments = std::make_shared<SpectrumArguments>();
   CLI::App* command = app.add_subcommand(
       "spectrum", "Laplace-Beltrami eigenpairs of a mesh (cotangent Laplacian, shift-invert Lanczos)");
-  command->add_option("MESH", arguments->mesh_path, "Input mesh (.ply, .obj, .off)")->required()->check(CLI::ExistingFile);
+  command->add_option("MESH", arguments->mesh_path, std::string("Input mesh: ") + kReadFormats)
+      ->required()
+      ->check(CLI::ExistingFile);
   command->add_option("-k,--count", arguments->count, "Number of eigenpairs")->check(CLI::Range(1, 100000))->capture_default_str();
   command->add_option("-o,--output", arguments->output,
                       "Output: .npz (arrays eigenvalues, eigenvectors) or text (header line, eigenvalues, one row per vertex)")
