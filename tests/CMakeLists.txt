@@ -23,7 +23,7 @@ function(humanfit_add_test_suite folder)
     PROPERTIES ENVIRONMENT "HUMANFIT_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
 
-humanfit_add_test_suite(core humanfit_core)
+humanfit_add_test_suite(core humanfit_core PkgConfig::LIBZIP)
 humanfit_add_test_suite(bodymodel humanfit_bodymodel nlohmann_json::nlohmann_json ZLIB::ZLIB)
 humanfit_add_test_suite(fitting humanfit_fitting)
 humanfit_add_test_suite(spectral humanfit_spectral humanfit_bodymodel)

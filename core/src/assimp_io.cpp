@@ -8,9 +8,11 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <sstream>
 #include <unordered_map>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "humanfit/core/error.h"
 #include "mesh_formats.h"
 #include "text_parsing.h"
+#include "zip_members.h"
 
 namespace humanfit::detail {
 namespace {
@@ -94,8 +97,78 @@ Eigen::Matrix3d fbxAxes(const std::string& path, const aiScene& scene, std::stri
   return rows;
 }
 
+// The start tags ("<name ...") of the elements `element` in `xml`, in order. Enough for the
+// two attributes the 3MF lookup reads; not an XML parser.
+std::vector<std::string> startTags(const std::string& xml, const std::string& element) {
+  std::vector<std::string> tags;
+  const std::string opening = "<" + element;
+  for (std::size_t at = xml.find(opening); at != std::string::npos; at = xml.find(opening, at + 1)) {
+    const std::size_t after = at + opening.size();
+    if (after < xml.size() && !std::isspace(static_cast<unsigned char>(xml[after])) && xml[after] != '>' &&
+        xml[after] != '/') {
+      continue;  // a longer name ("<modelx")
+    }
+    tags.push_back(xml.substr(at, xml.find('>', at) - at));
+  }
+  return tags;
+}
+
+// The value of the attribute `name` in a start tag (quoted with " or '), or "" without one.
+std::string attribute(const std::string& tag, const std::string& name) {
+  for (std::size_t at = tag.find(name); at != std::string::npos; at = tag.find(name, at + 1)) {
+    std::size_t k = at + name.size();
+    if (!std::isspace(static_cast<unsigned char>(tag[at - 1]))) continue;
+    while (k < tag.size() && std::isspace(static_cast<unsigned char>(tag[k]))) ++k;
+    if (k >= tag.size() || tag[k] != '=') continue;
+    ++k;
+    while (k < tag.size() && std::isspace(static_cast<unsigned char>(tag[k]))) ++k;
+    if (k >= tag.size() || (tag[k] != '"' && tag[k] != '\'')) continue;
+    const std::size_t close = tag.find(tag[k], k + 1);
+    if (close == std::string::npos) return "";
+    return tag.substr(k + 1, close - k - 1);
+  }
+  return "";
+}
+
+std::string zipMember(const std::string& path, zip_t* archive, const std::string& name) {
+  const zip_int64_t index = zip_name_locate(archive, name.c_str(), 0);
+  if (index < 0) throw Error(path + ": the 3MF package has no part '" + name + "'");
+  return readZipMember(archive, static_cast<zip_uint64_t>(index), path + ": part '" + name + "'");
+}
+
+// 3MF states its unit on the <model> element of the package's root model part (the part
+// _rels/.rels names with the 3dmodel relationship): micron, millimeter (when absent),
+// centimeter, inch, foot or meter (3MF Core Specification). Assimp 5.2 reads the geometry
+// but not the unit. Returns metres per unit and sets `unit` to the unit's name.
+double threeMfMetresPerUnit(const std::string& path, std::string& unit) {
+  int error_code = 0;
+  ZipArchivePointer archive(zip_open(path.c_str(), ZIP_RDONLY, &error_code));
+  if (!archive) throw Error(path + ": cannot open the 3MF package (a zip archive): " + libzipMessage(error_code));
+  std::string model_part = "3D/3dmodel.model";
+  for (const std::string& tag : startTags(zipMember(path, archive.get(), "_rels/.rels"), "Relationship")) {
+    const std::string type = attribute(tag, "Type");
+    const std::string kind = "/3dmodel";
+    if (type.size() >= kind.size() && type.compare(type.size() - kind.size(), kind.size(), kind) == 0) {
+      model_part = attribute(tag, "Target");
+      if (!model_part.empty() && model_part[0] == '/') model_part.erase(0, 1);
+      break;
+    }
+  }
+  const std::vector<std::string> models = startTags(zipMember(path, archive.get(), model_part), "model");
+  if (models.empty()) throw Error(path + ": part '" + model_part + "' has no <model> element");
+  unit = attribute(models[0], "unit");
+  if (unit.empty()) unit = "millimeter";
+  const std::map<std::string, double> metres = {{"micron", 1e-6}, {"millimeter", 1e-3}, {"centimeter", 1e-2},
+                                                {"inch", 0.0254}, {"foot", 0.3048},     {"meter", 1}};
+  const auto found = metres.find(unit);
+  if (found == metres.end()) {
+    throw Error(path + ": 3MF unit '" + unit + "' is not micron, millimeter, centimeter, inch, foot or meter");
+  }
+  return found->second;
+}
+
 // What the file states about its unit and axes, and the transform that applies what Assimp
-// does not (FBX axes).
+// does not (FBX axes, 3MF unit).
 Eigen::Matrix4d sceneFrame(const std::string& path, const aiScene& scene, MeshFileUnits& units) {
   Eigen::Matrix4d frame = Eigen::Matrix4d::Identity();
   const std::string extension = lowercaseExtension(path);
@@ -115,8 +188,10 @@ Eigen::Matrix4d sceneFrame(const std::string& path, const aiScene& scene, MeshFi
     units.description = "COLLADA <unit>: 1 unit = " + shortNumber(units.metres_per_unit) +
                         " m, scaled to metres; <up_axis> turned to +Y up";
   } else if (extension == ".3mf") {
-    units.description = "3MF: the file's unit (millimetres unless it says otherwise) is not applied by Assimp "
-                        "5.2: coordinates taken as metres";
+    std::string unit;
+    units.metres_per_unit = threeMfMetresPerUnit(path, unit);
+    units.description = "3MF unit " + unit + ": 1 unit = " + shortNumber(units.metres_per_unit) + " m, scaled to metres";
+    frame.topLeftCorner<3, 3>() *= units.metres_per_unit;
   } else if (extension == ".stl") {
     units.description = "STL states no unit: coordinates taken as metres";
   } else {

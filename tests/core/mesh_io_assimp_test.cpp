@@ -1,5 +1,5 @@
-// Formats read through Assimp: STL (ascii, binary), glTF and GLB, FBX, COLLADA, written by
-// hand here; welding, node transforms, units, axes, points-only files and malformed files.
+// Formats read through Assimp: STL (ascii, binary), glTF and GLB, FBX, COLLADA, 3MF, written
+// by hand here; welding, node transforms, units, axes, points-only files and malformed files.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,6 +11,8 @@
 #include <set>
 #include <sstream>
 #include <vector>
+
+#include <zip.h>
 
 #include "humanfit/core/mesh_io.h"
 #include "mesh_io_test_helpers.h"
@@ -334,6 +336,63 @@ TEST(AssimpRead, ColladaUnitAndUpAxisApplied) {
   EXPECT_LT((mesh.vertices - expected).cwiseAbs().maxCoeff(), 1e-6) << mesh.vertices;
   EXPECT_NEAR(units.metres_per_unit, 0.01, 1e-9);
   EXPECT_THAT(units.description, StartsWith("COLLADA <unit>: 1 unit = 0.01 m"));
+}
+
+// Writes a zip archive of `members` (name, contents).
+void writeZip(const std::string& path, const std::vector<std::pair<std::string, std::string>>& members) {
+  int error = 0;
+  zip_t* archive = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
+  ASSERT_NE(archive, nullptr) << error;
+  for (const auto& [name, contents] : members) {
+    zip_source_t* source = zip_source_buffer(archive, contents.data(), contents.size(), 0);
+    ASSERT_GE(zip_file_add(archive, name.c_str(), source, 0), 0) << zip_strerror(archive);
+  }
+  ASSERT_EQ(zip_close(archive), 0);
+}
+
+// A 3MF package of a tetrahedron 100 units across whose build item is moved 50 units along
+// X; `unit_attribute` is written into <model> as it is (" unit=\"centimeter\"" or nothing).
+// The model part is named by _rels/.rels after a thumbnail's relationship.
+void write3mf(const std::string& path, const std::string& unit_attribute) {
+  writeZip(path, {{"[Content_Types].xml", R"(<?xml version="1.0" encoding="UTF-8"?>
+<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">
+<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>
+<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/></Types>)"},
+                  {"_rels/.rels", R"(<?xml version="1.0" encoding="UTF-8"?>
+<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">
+<Relationship Target="/Metadata/thumbnail.png" Id="rel1" Type="http://schemas.openxmlformats.org/package/2006/relationships/metadata/thumbnail"/>
+<Relationship Target="/3D/body.model" Id="rel0" Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/>
+</Relationships>)"},
+                  {"3D/body.model", R"(<?xml version="1.0" encoding="UTF-8"?>
+<model)" + unit_attribute + R"( xml:lang="en-US" xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">
+<resources><object id="1" type="model"><mesh><vertices>
+<vertex x="0" y="0" z="0"/><vertex x="100" y="0" z="0"/><vertex x="0" y="100" z="0"/><vertex x="0" y="0" z="100"/>
+</vertices><triangles><triangle v1="0" v2="2" v3="1"/><triangle v1="0" v2="1" v3="3"/><triangle v1="0" v2="3" v3="2"/>
+<triangle v1="1" v2="2" v3="3"/></triangles></mesh></object></resources>
+<build><item objectid="1" transform="1 0 0 0 1 0 0 0 1 50 0 0"/></build></model>)"}});
+}
+
+TEST(AssimpRead, ThreeMfUnitAppliedMillimetresWhenAbsent) {
+  TemporaryDirectory folder;
+  const std::string path = folder.file("tetrahedron.3mf");
+  write3mf(path, R"( unit="centimeter")");
+  MeshFileUnits units;
+  TriangleMesh mesh = readMesh(path, &units);
+  Points expected(4, 3);
+  expected << 0.5, 0, 0, 1.5, 0, 0, 0.5, 1, 0, 0.5, 0, 1;
+  EXPECT_LT((mesh.vertices - expected).cwiseAbs().maxCoeff(), 1e-9) << mesh.vertices;
+  EXPECT_EQ(mesh.numFaces(), 4);
+  EXPECT_EQ(units.metres_per_unit, 0.01);
+  EXPECT_EQ(units.description, "3MF unit centimeter: 1 unit = 0.01 m, scaled to metres");
+
+  write3mf(path, "");
+  mesh = readMesh(path, &units);
+  EXPECT_LT((mesh.vertices - expected / 10).cwiseAbs().maxCoeff(), 1e-9) << mesh.vertices;
+  EXPECT_EQ(units.description, "3MF unit millimeter: 1 unit = 0.001 m, scaled to metres");
+
+  write3mf(path, R"( unit='parsec')");
+  EXPECT_EQ(errorMessage([&] { readMesh(path); }),
+            path + ": 3MF unit 'parsec' is not micron, millimeter, centimeter, inch, foot or meter");
 }
 
 TEST(AssimpRead, MalformedFilesAreRefusedNamingTheFile) {
