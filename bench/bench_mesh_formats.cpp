@@ -3,7 +3,9 @@
 // welded back into the same 100k vertices). The PLY is written by writeMesh, the others by
 // Assimp's exporters in the setup, into a temporary folder removed at exit. Assimp 5.2's
 // binary FBX exporter writes files its own importer refuses ("FBX-Tokenize ... block offset
-// is out of range"): that benchmark reports the error, and the ascii FBX stands in for it.
+// is out of range"): that benchmark reports the error, and a binary FBX written here (as
+// scanners' exporters write one: control points, polygons, normals per corner) stands in,
+// beside Assimp's ascii FBX.
 //
 // Run: bench_mesh_formats [--benchmark_filter=...]
 // "Time" is the wall time of one readMesh; the counters give the file's size in MB and the
@@ -13,12 +15,16 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "../tests/test_support/fbx_writer.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
 
@@ -50,9 +56,12 @@ TriangleMesh torus() {
   return mesh;
 }
 
-// The mesh as an Assimp scene of one mesh under the root node.
+// The mesh as an Assimp scene of one mesh under the root node. Its UnitScaleFactor (100:
+// metres) is for the FBX exporter, which otherwise states centimetres.
 std::unique_ptr<aiScene> sceneOf(const TriangleMesh& mesh) {
   auto scene = std::make_unique<aiScene>();
+  scene->mMetaData = aiMetadata::Alloc(1);
+  scene->mMetaData->Set(0, "UnitScaleFactor", 100.0);
   scene->mRootNode = new aiNode("torus");
   scene->mRootNode->mNumMeshes = 1;
   scene->mRootNode->mMeshes = new unsigned[1]{0};
@@ -82,7 +91,7 @@ std::unique_ptr<aiScene> sceneOf(const TriangleMesh& mesh) {
 // The files, written once on first use.
 struct Files {
   std::filesystem::path folder;
-  std::string ply, glb, fbx, fbx_ascii, stl;
+  std::string ply, glb, fbx, fbx_ascii, fbx_own, stl;
   Files() {
     folder = std::filesystem::temp_directory_path() / ("humanfit_bench_mesh_formats_" + std::to_string(::getpid()));
     std::filesystem::create_directories(folder);
@@ -95,6 +104,8 @@ struct Files {
     fbx = exportAs(exporter, *scene, "fbx", "torus.fbx");
     fbx_ascii = exportAs(exporter, *scene, "fbxa", "torus_ascii.fbx");
     stl = exportAs(exporter, *scene, "stlb", "torus.stl");
+    fbx_own = (folder / "torus_binary.fbx").string();
+    std::ofstream(fbx_own, std::ios::binary) << testing::binaryFbx(mesh, 100);
   }
   ~Files() {
     std::error_code ignored;
@@ -123,6 +134,19 @@ void readBenchmark(benchmark::State& state, const std::string Files::*member) {
     state.SkipWithError(error.what());
     return;
   }
+  // The same surface came back: as many vertices and faces, and the same bounding box.
+  static const TriangleMesh original = torus();
+  const Points& vertices = original.vertices;
+  const double box_error =
+      std::max((mesh.vertices.colwise().minCoeff() - vertices.colwise().minCoeff()).cwiseAbs().maxCoeff(),
+               (mesh.vertices.colwise().maxCoeff() - vertices.colwise().maxCoeff()).cwiseAbs().maxCoeff());
+  if (mesh.numVertices() != original.numVertices() || mesh.numFaces() != original.numFaces() || box_error > 1e-6) {
+    state.SkipWithError(("read back " + std::to_string(mesh.numVertices()) + " vertices, " +
+                         std::to_string(mesh.numFaces()) + " faces, bounding box off by " + std::to_string(box_error) +
+                         " m")
+                            .c_str());
+    return;
+  }
   for (auto _ : state) {
     mesh = readMesh(path);
     benchmark::DoNotOptimize(mesh.vertices.data());
@@ -136,6 +160,7 @@ BENCHMARK_CAPTURE(readBenchmark, ply, &Files::ply)->Unit(benchmark::kMillisecond
 BENCHMARK_CAPTURE(readBenchmark, glb, &Files::glb)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(readBenchmark, fbx, &Files::fbx)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(readBenchmark, fbx_ascii, &Files::fbx_ascii)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(readBenchmark, fbx_binary_written_here, &Files::fbx_own)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(readBenchmark, stl, &Files::stl)->Unit(benchmark::kMillisecond);
 
 }  // namespace

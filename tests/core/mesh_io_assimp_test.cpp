@@ -16,6 +16,7 @@
 
 #include "humanfit/core/mesh_io.h"
 #include "mesh_io_test_helpers.h"
+#include "test_support/fbx_writer.h"
 
 namespace humanfit {
 namespace {
@@ -308,6 +309,35 @@ TEST(AssimpRead, FbxUnitScaleAndAxesBringTheFileToMetresAndYUp) {
   const TriangleMesh centimetres = readMesh(path, &units);
   EXPECT_LT((centimetres.vertices - expected / 2.54).cwiseAbs().maxCoeff(), 1e-6) << centimetres.vertices;
   EXPECT_EQ(units.metres_per_unit, 0.01);
+}
+
+TEST(AssimpRead, BinaryFbxWeldedWithItsNormalsAndUnit) {
+  // The tetrahedron in inches with a normal per vertex; FBX stores positions per vertex and
+  // normals per face corner, which Assimp splits into 12 vertices.
+  TriangleMesh tetrahedron;
+  tetrahedron.vertices.resize(4, 3);
+  tetrahedron.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  tetrahedron.faces.resize(4, 3);
+  tetrahedron.faces << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+  tetrahedron.normals = tetrahedron.vertices.rowwise() - Eigen::RowVector3d(0.25, 0.25, 0.25);
+  tetrahedron.normals.rowwise().normalize();
+  TemporaryDirectory folder;
+  const std::string path = folder.file("tetrahedron.fbx");
+  writeFileBytes(path, testing::binaryFbx(tetrahedron, 2.54));
+  MeshFileUnits units;
+  const TriangleMesh mesh = readMesh(path, &units);
+  // Vertices come in the order the faces first use them: 0, 2, 1, 3.
+  const std::vector<int> order = {0, 2, 1, 3};
+  ASSERT_EQ(mesh.numVertices(), 4);
+  ASSERT_TRUE(mesh.hasNormals());
+  for (int v = 0; v < 4; ++v) {
+    EXPECT_LT((mesh.vertices.row(v) - 0.0254 * tetrahedron.vertices.row(order[v])).norm(), 1e-7) << "vertex " << v;
+    EXPECT_LT((mesh.normals.row(v) - tetrahedron.normals.row(order[v])).norm(), 1e-6) << "vertex " << v;
+  }
+  Triangles faces(4, 3);
+  faces << 0, 1, 2, 0, 2, 3, 0, 3, 1, 2, 1, 3;
+  EXPECT_EQ(mesh.faces, faces);
+  EXPECT_EQ(units.description, "FBX UnitScaleFactor 2.54: 1 unit = 0.0254 m, scaled to metres");
 }
 
 TEST(AssimpRead, ColladaUnitAndUpAxisApplied) {
