@@ -148,7 +148,7 @@ void addFitCommand(CLI::App& app) {
   fit->footer(kConfigHelp);
   fit->add_option("SCAN", arguments->scan,
                   std::string("Scan in metres (points; normals used if present): ") + kReadFormats +
-                      "; FBX, glTF and COLLADA files are converted to metres from the unit they state")
+                      "; FBX, COLLADA and 3MF files are converted to metres from the unit they state")
       ->required()
       ->check(CLI::ExistingFile);
   fit->add_option("-o,--output", arguments->output_directory, "Output folder (created if missing)")->required();

@@ -29,16 +29,18 @@
 //         of its copies' normals, its colour the first copy's. Normals and colours are kept
 //         when every mesh has them. Coordinates are brought to metres, +Y up, where the
 //         format states how: FBX UnitScaleFactor and axes, COLLADA <unit> and <up_axis>,
-//         glTF is metres and +Y up by definition; other formats state no unit (STL) or one
-//         Assimp ignores (3MF), and their coordinates are taken as metres. MeshFileUnits
-//         says which applied. Points and lines are vertices of a point cloud; in a file
-//         that also has triangles, the meshes without triangles are left out.
+//         3MF's unit (millimetres when absent; its axes are kept); glTF is metres and +Y up
+//         by definition; other formats state no unit (STL) and their coordinates are taken
+//         as metres. MeshFileUnits says which applied. Points and lines are vertices of a
+//         point cloud; in a file that also has triangles, the meshes without triangles are
+//         left out.
 // Files are read in chunks (never held whole in memory); binary PLY bodies are decoded with
 // memcpy and byte swaps, text with std::from_chars.
 // Every reader validates the file and throws humanfit::Error naming the file and the
 // element (line, vertex or face index): unreadable file, unknown extension, bad header,
 // truncated or extra data, unparsable number, face index out of range, face with fewer
-// than 3 vertices, non-finite coordinate or normal, no vertices. Vertex and face numbers in
+// than 3 vertices, non-finite coordinate or normal, no vertices; for a format read through
+// Assimp, its message after "cannot read '<path>': ". Vertex and face numbers in
 // messages count from 0, except OBJ vertex and normal indices, quoted as written (from 1).
 // Every writer validates its input first (finite coordinates and normals, face indices in
 // range, consistent sizes) and writes atomically (humanfit/core/atomic_file.h), so nothing
