@@ -14,7 +14,6 @@
 #include <cstring>
 #include <map>
 #include <sstream>
-#include <unordered_map>
 #include <vector>
 
 #include "humanfit/core/error.h"
@@ -218,28 +217,47 @@ int triangleCount(const aiMesh& mesh) {
   return count;
 }
 
-// The bits of a position, -0 made +0, as a hash key.
-struct PositionKey {
-  std::array<uint64_t, 3> bits;
-  bool operator==(const PositionKey& other) const { return bits == other.bits; }
-};
-
-struct PositionHash {
-  std::size_t operator()(const PositionKey& key) const {
+// The vertices welded so far, found by position: an open-addressing hash table of vertex
+// indices keyed by the bits of the positions (-0 made +0, so that it equals +0).
+class PositionIndex {
+ public:
+  // Room for `most` vertices without growing.
+  explicit PositionIndex(std::size_t most) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * most) capacity *= 2;
+    slots_.assign(capacity, -1);
+    keys_.reserve(most);
+  }
+  // The index of the vertex at `position`; a new one (the next index) when there is none.
+  // `added` tells which.
+  int find(const Eigen::Vector3d& position, bool& added) {
+    Key key;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double value = position[axis] + 0.0;
+      std::memcpy(&key[axis], &value, sizeof value);
+    }
     uint64_t hash = 1469598103934665603ull;
-    for (const uint64_t word : key.bits) hash = (hash ^ word) * 1099511628211ull;
-    return static_cast<std::size_t>(hash ^ (hash >> 29));
+    for (const uint64_t word : key) hash = (hash ^ word ^ (word >> 32)) * 1099511628211ull;
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t slot = (hash ^ (hash >> 31)) & mask;; slot = (slot + 1) & mask) {
+      if (slots_[slot] < 0) {
+        slots_[slot] = static_cast<int>(keys_.size());
+        keys_.push_back(key);
+        added = true;
+        return slots_[slot];
+      }
+      if (keys_[slots_[slot]] == key) {
+        added = false;
+        return slots_[slot];
+      }
+    }
   }
-};
 
-PositionKey positionKey(const Eigen::Vector3d& position) {
-  PositionKey key;
-  for (int axis = 0; axis < 3; ++axis) {
-    const double value = position[axis] + 0.0;
-    std::memcpy(&key.bits[axis], &value, sizeof value);
-  }
-  return key;
-}
+ private:
+  using Key = std::array<uint64_t, 3>;
+  std::vector<int> slots_;  // vertex index, or -1 for an empty slot
+  std::vector<Key> keys_;   // per vertex
+};
 
 std::string countOf(int count, const char* noun) {
   return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
@@ -268,7 +286,9 @@ MeshFileData readWithAssimp(const std::string& path, MeshFileUnits& units) {
   // normals, colours or texture coordinates (FBX, glTF and STL store a vertex per face
   // corner, or per corner with a distinct normal). Each vertex sums its copies' normals and
   // takes its first copy's colour.
-  std::unordered_map<PositionKey, int, PositionHash> vertex_of;
+  std::size_t corners = 0;
+  for (const MeshInstance& instance : instances) corners += scene->mMeshes[instance.mesh]->mNumVertices;
+  PositionIndex vertex_of(corners);
   RowAppender<Points> positions;
   std::vector<Eigen::Vector3d> normal_sums;
   std::vector<Eigen::Vector3d> first_normals;
@@ -291,8 +311,8 @@ MeshFileData readWithAssimp(const std::string& path, MeshFileUnits& units) {
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D& p = mesh.mVertices[v];
       const Eigen::Vector3d position = linear * Eigen::Vector3d(p.x, p.y, p.z) + translation;
-      const auto [entry, added] = vertex_of.try_emplace(positionKey(position), static_cast<int>(positions.size()));
-      welded[v] = entry->second;
+      bool added = false;
+      welded[v] = vertex_of.find(position, added);
       Eigen::Vector3d normal = Eigen::Vector3d::Zero();
       if (mesh.HasNormals()) {
         const aiVector3D& n = mesh.mNormals[v];
@@ -305,7 +325,7 @@ MeshFileData readWithAssimp(const std::string& path, MeshFileUnits& units) {
         const aiColor4D color = mesh.HasVertexColors(0) ? mesh.mColors[0][v] : aiColor4D(0, 0, 0, 1);
         colors.append(color.r, color.g, color.b);
       } else {
-        normal_sums[entry->second] += normal;
+        normal_sums[welded[v]] += normal;
       }
     }
     // A mirroring transform turns the faces inside out; swapping two corners turns them back.
