@@ -224,16 +224,19 @@ TEST(AssimpRead, GlbLikeGltf) {
   expectWeldedCube(path);
 }
 
-TEST(AssimpRead, GltfWithOnlyPointsIsAPointCloud) {
+TEST(AssimpRead, GltfWithOnlyPointsIsAPointCloudWithItsColours) {
   TemporaryDirectory folder;
   const std::string path = folder.file("points.gltf");
-  ByteBuilder positions(false);
-  for (const float value : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) positions.put(value);
+  ByteBuilder buffer(false);
+  for (const float value : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) buffer.put(value);
+  // COLOR_0, RGBA: red, green, a grey of 0.5.
+  for (const float value : {1.f, 0.f, 0.f, 1.f, 0.f, 1.f, 0.f, 1.f, .5f, .5f, .5f, 1.f}) buffer.put(value);
   writeFileBytes(path, R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}],
-  "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" + base64(positions.bytes()) + R"("}],
-  "bufferViews": [{"buffer": 0, "byteLength": 36}],
-  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}]})");
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1}, "mode": 0}]}],
+  "buffers": [{"byteLength": 84, "uri": "data:application/octet-stream;base64,)" + base64(buffer.bytes()) + R"("}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 48}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC4"}]})");
   EXPECT_FALSE(fileHasFaces(path));
   EXPECT_EQ(errorMessage([&] { readMesh(path); }),
             path + ": has no faces (only 3 points and 0 lines); read it as a point cloud");
@@ -243,6 +246,10 @@ TEST(AssimpRead, GltfWithOnlyPointsIsAPointCloud) {
   expected << 0, 0, 0, 1, 0, 0, 0, 1, 0;
   EXPECT_EQ(cloud.points, expected);
   EXPECT_EQ(faces.rows(), 0);
+  ASSERT_TRUE(cloud.hasColors());
+  Eigen::Matrix3i colours;
+  colours << 255, 0, 0, 0, 255, 0, 128, 128, 128;
+  EXPECT_EQ(cloud.colors.cast<int>(), colours);
 }
 
 // A quad in an ascii FBX file: `unit_scale` centimetres per unit, Z up (3ds Max's axes), its
