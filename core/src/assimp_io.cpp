@@ -284,8 +284,9 @@ MeshFileData readWithAssimp(const std::string& path, MeshFileUnits& units) {
 
   // Welding: corners at bitwise-equal world positions become one vertex, whatever their
   // normals, colours or texture coordinates (FBX, glTF and STL store a vertex per face
-  // corner, or per corner with a distinct normal). Each vertex sums its copies' normals and
-  // takes its first copy's colour.
+  // corner, or per corner with a distinct normal). Equality without a tolerance: an exporter
+  // repeats a vertex's floats exactly, and distinct vertices, however close, stay apart. Each
+  // vertex sums its copies' normals and takes its first copy's colour.
   std::size_t corners = 0;
   for (const MeshInstance& instance : instances) corners += scene->mMeshes[instance.mesh]->mNumVertices;
   PositionIndex vertex_of(corners);
