@@ -1,5 +1,5 @@
-// The loss zoo: derivatives against finite differences, the IRLS weight against the Ceres
-// form, the Ceres adapter, names, and robust line/plane fits with 30% gross outliers.
+// The loss zoo: derivatives against finite differences, every loss against its textbook
+// formula, the Ceres adapter, names, and robust line/plane fits with 30% gross outliers.
 #include <ceres/loss_function.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -44,7 +44,7 @@ TEST(RobustLossTest, CeresFormDerivativesMatchFiniteDifferences) {
   }
 }
 
-TEST(RobustLossTest, ResidualFormIsConsistent) {
+TEST(RobustLossTest, PsiIsTheDerivativeOfRho) {
   for (LossType type : allLossTypes()) {
     const RobustLoss loss(type, 0.7);
     for (double s : kSquaredResiduals) {
@@ -53,14 +53,120 @@ TEST(RobustLossTest, ResidualFormIsConsistent) {
         SCOPED_TRACE(lossTypeName(type) + " r=" + std::to_string(r));
         const double h = 1e-6;
         EXPECT_NEAR(loss.psi(r), (loss.rho(r + h) - loss.rho(r - h)) / (2 * h), 1e-6 * std::max(1.0, std::abs(loss.psi(r))));
-        EXPECT_NEAR(loss.weight(r), loss.psi(r) / r, 1e-12);
-        double ceres_form[3];
-        loss.evaluateSquared(r * r, ceres_form);
-        // The IRLS weight is 2 rho'(s) of the Ceres form: one definition for both.
-        EXPECT_DOUBLE_EQ(loss.weight(r), 2.0 * ceres_form[1]);
-        EXPECT_DOUBLE_EQ(loss.rho(r), ceres_form[0]);
       }
     }
+  }
+}
+
+// The textbook M-estimators of Zhang 1997 ("Parameter estimation techniques", table 1),
+// written here independently of robust_loss.cpp, with x the residual and c the scale:
+// rho(x), psi(x) = rho'(x) and the IRLS weight w(x) = psi(x) / x. Least squares there is
+// x^2 / 2, so the library's rho, psi and weight are twice these (robust_loss.h).
+struct Textbook {
+  double rho, psi, weight;
+};
+
+Textbook textbookHuber(double x, double c) {
+  if (std::abs(x) <= c) return {x * x / 2, x, 1.0};
+  const double sign = x < 0 ? -1.0 : 1.0;
+  return {c * (std::abs(x) - c / 2), c * sign, c / std::abs(x)};
+}
+Textbook textbookCauchy(double x, double c) {
+  const double q = 1 + (x / c) * (x / c);
+  return {c * c / 2 * std::log(q), x / q, 1 / q};
+}
+Textbook textbookFair(double x, double c) {
+  const double a = std::abs(x) / c;
+  return {c * c * (a - std::log(1 + a)), x / (1 + a), 1 / (1 + a)};
+}
+Textbook textbookWelsch(double x, double c) {
+  const double e = std::exp(-(x / c) * (x / c));
+  return {c * c / 2 * (1 - e), x * e, e};
+}
+Textbook textbookTukey(double x, double c) {
+  if (std::abs(x) > c) return {c * c / 6, 0.0, 0.0};
+  const double t = 1 - (x / c) * (x / c);
+  return {c * c / 6 * (1 - t * t * t), x * t * t, t * t};
+}
+// Zhang's Geman-McClure (x^2/2) / (1 + x^2), at scale c: c^2 rho(x / c).
+Textbook textbookGemanMcClure(double x, double c) {
+  const double q = 1 + (x / c) * (x / c);
+  return {x * x / 2 / q, x / (q * q), 1 / (q * q)};
+}
+// Zhang's L1-L2 2 (sqrt(1 + x^2/2) - 1), which has no scale.
+Textbook textbookL1L2(double x) {
+  const double root = std::sqrt(1 + x * x / 2);
+  return {2 * (root - 1), x / root, 1 / root};
+}
+// Zhang's least power |x|^nu / nu with nu = 1.2.
+Textbook textbookLeastPower(double x) {
+  const double nu = 1.2;
+  return {std::pow(std::abs(x), nu) / nu, (x < 0 ? -1.0 : 1.0) * std::pow(std::abs(x), nu - 1),
+          std::pow(std::abs(x), nu - 2)};
+}
+
+void expectTwiceTheTextbook(const RobustLoss& loss, double x, const Textbook& expected, double tolerance) {
+  SCOPED_TRACE(lossTypeName(loss.type()) + " x=" + std::to_string(x));
+  EXPECT_NEAR(loss.rho(x), 2 * expected.rho, tolerance * std::max(1.0, 2 * expected.rho));
+  EXPECT_NEAR(loss.psi(x), 2 * expected.psi, tolerance * std::max(1.0, 2 * std::abs(expected.psi)));
+  EXPECT_NEAR(loss.weight(x), 2 * expected.weight, tolerance * std::max(1.0, 2 * expected.weight));
+  double ceres_form[3];
+  loss.evaluateSquared(x * x, ceres_form);
+  EXPECT_NEAR(ceres_form[0], 2 * expected.rho, tolerance * std::max(1.0, 2 * expected.rho));
+  EXPECT_NEAR(ceres_form[1], expected.weight, tolerance * std::max(1.0, expected.weight));
+}
+
+TEST(RobustLossTest, MatchesTheTextbookFormulasWithTheLiteratureTuningConstants) {
+  // makeRobustLoss(type, sigma) sets c = k sigma with k the 95%-efficiency constant of
+  // Zhang 1997 and Holland and Welsch 1977.
+  const double sigma = 0.8;
+  struct Case {
+    LossType type;
+    double k;
+    Textbook (*formula)(double, double);
+  };
+  const std::vector<Case> cases = {{LossType::Huber, 1.345, textbookHuber},
+                                   {LossType::Cauchy, 2.3849, textbookCauchy},
+                                   {LossType::Fair, 1.3998, textbookFair},
+                                   {LossType::Welsch, 2.9846, textbookWelsch},
+                                   {LossType::Tukey, 4.6851, textbookTukey}};
+  for (const Case& test : cases) {
+    const RobustLoss loss = makeRobustLoss(test.type, sigma);
+    const double c = test.k * sigma;
+    EXPECT_NEAR(loss.scale(), c, 1e-12) << lossTypeName(test.type);
+    // Residuals on both sides of c (and beyond Tukey's and Huber's kink), of both signs.
+    for (double ratio : {0.05, 0.4, 0.9, 1.3, 2.5, 6.0}) {
+      for (double x : {ratio * c, -ratio * c}) expectTwiceTheTextbook(loss, x, test.formula(x, c), 1e-12);
+    }
+  }
+  for (double c : {0.5, 3.0}) {
+    const RobustLoss loss(LossType::GemanMcClure, c);
+    for (double x : {0.1, -0.7, 1.5, 4.0, -9.0}) expectTwiceTheTextbook(loss, x, textbookGemanMcClure(x, c), 1e-12);
+  }
+  // Zhang's unscaled L1-L2 is the library's at c = sqrt(2).
+  const RobustLoss l1l2(LossType::L1L2, std::sqrt(2.0));
+  for (double x : {0.1, -0.7, 1.5, 4.0, -30.0}) expectTwiceTheTextbook(l1l2, x, textbookL1L2(x), 1e-12);
+  // Least power at c = 1 is smoothed by e = 1e-3 at 0: rho is offset by (2/p) e^p ~ 4e-4,
+  // psi and the weight are off by a relative (1 - p/2) e^2 / x^2 < 5e-6 at |x| >= 0.3.
+  const RobustLoss least_power(LossType::LeastPower, 1.0);
+  for (double x : {0.3, -0.7, 1.5, 4.0, -30.0}) {
+    const Textbook expected = textbookLeastPower(x);
+    SCOPED_TRACE("least-power x=" + std::to_string(x));
+    EXPECT_NEAR(least_power.rho(x), 2 * expected.rho, 5e-4);
+    EXPECT_NEAR(least_power.psi(x), 2 * expected.psi, 1e-5 * std::abs(2 * expected.psi));
+    EXPECT_NEAR(least_power.weight(x), 2 * expected.weight, 1e-5 * 2 * expected.weight);
+  }
+  // Least absolute |x|, smoothed at width w = 0.01 sigma and scaled by w so that rho'(0) = 1
+  // (Ceres' convention): 2 w |x| - 2 w^2 < rho < 2 w |x|, and the weight w / |x| is off
+  // by a relative w^2 / (2 x^2) < 5e-5 at |x| >= 100 w.
+  const RobustLoss least_absolute = makeRobustLoss(LossType::LeastAbsolute, 1.0);
+  const double w = 0.01;
+  EXPECT_NEAR(least_absolute.scale(), w, 1e-15);
+  for (double x : {1.0, -7.0, 30.0}) {
+    SCOPED_TRACE("least-absolute x=" + std::to_string(x));
+    EXPECT_LT(least_absolute.rho(x), 2 * w * std::abs(x));
+    EXPECT_GT(least_absolute.rho(x), 2 * w * std::abs(x) - 2 * w * w);
+    EXPECT_NEAR(least_absolute.weight(x), 2 * w / std::abs(x), 5e-5 * 2 * w / std::abs(x));
   }
 }
 
