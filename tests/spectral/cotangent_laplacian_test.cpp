@@ -105,21 +105,47 @@ TEST(CotangentLaplacian, NeedlesAndNonManifoldEdgesStayPositiveSemiDefinite) {
   LaplacianSummary summary;
   const SparseMatrix laplacian = cotangentLaplacian(mesh, {}, &summary);
   EXPECT_EQ(summary.skipped_faces, 0);
-  EXPECT_GE(summary.negative_weight_edges, 0);
   const Eigen::MatrixXd dense(laplacian);
   EXPECT_LT((dense - dense.transpose()).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((dense.rowwise().sum()).cwiseAbs().maxCoeff(), 1e-6);
   // PSD relative to the needle's huge weights.
   EXPECT_GT(smallestEigenvalue(laplacian), -1e-10 * dense.cwiseAbs().maxCoeff());
-  // Edge 0-1 collects the three faces' cotangents: 2*(0.5/0.5... ) just check it is the sum.
-  TriangleMesh single = mesh;
-  single.faces.resize(1, 3);
-  double sum = 0;
-  for (int f = 0; f < 3; ++f) {
-    single.faces.row(0) = mesh.faces.row(f);
-    sum += Eigen::MatrixXd(cotangentLaplacian(single))(0, 1);
+  // Edge 0-1 collects the three faces' cotangents, worked by hand (cot = dot / |cross|):
+  // 0.75 at corner 2, 0.75 at corner 3, and h - 0.25 / h at the needle's corner 4 (h = 1e-5,
+  // an angle near 180 degrees), so the edge's weight is negative: the only such edge.
+  const double h = 1e-5;
+  EXPECT_EQ(summary.negative_weight_edges, 1);
+  const double expected_01 = -(0.75 + 0.75 + (h - 0.25 / h)) / 2;
+  EXPECT_NEAR(dense(0, 1), expected_01, 1e-12 * std::abs(expected_01));
+  // Edge 0-4 is opposite corner 1 of the needle, cot = 0.5 / h; edges 0-2 and 0-3 are
+  // opposite corner 1 of their faces, cot = 0.5.
+  EXPECT_NEAR(dense(0, 4), -0.25 / h, 1e-12 * 0.25 / h);
+  EXPECT_NEAR(dense(0, 2), -0.25, 1e-9);
+  EXPECT_NEAR(dense(0, 3), -0.25, 1e-9);
+  EXPECT_NEAR(dense(0, 0), -(expected_01 - 0.25 - 0.25 - 0.25 / h), 1e-12 * 0.25 / h);
+}
+
+TEST(CotangentLaplacian, KnownWeightsOfATiltedEquilateralAndAnObtuseTriangle) {
+  // Equilateral, side sqrt(2), in the tilted plane x + y + z = 1: cot(60) = 1 / sqrt(3).
+  TriangleMesh mesh;
+  mesh.vertices.resize(3, 3);
+  mesh.vertices << 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  mesh.faces.resize(1, 3);
+  mesh.faces << 0, 1, 2;
+  const Eigen::MatrixXd equilateral(cotangentLaplacian(mesh));
+  const double w = 1 / (2 * std::sqrt(3.0));
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(equilateral(i, j), i == j ? 2 * w : -w, 1e-15) << i << "," << j;
   }
-  EXPECT_NEAR(dense(0, 1), sum, 1e-9 * std::abs(sum));
+  // Obtuse (0,0) (2,0) (1,0.5): cot = -0.75 at the apex (opposite edge 0-1), 2 at the base
+  // corners (opposite edges 1-2 and 0-2).
+  mesh.vertices << 0, 0, 0, 2, 0, 0, 1, 0.5, 0;
+  const Eigen::MatrixXd obtuse(cotangentLaplacian(mesh));
+  EXPECT_NEAR(obtuse(0, 1), 0.375, 1e-15);
+  EXPECT_NEAR(obtuse(1, 2), -1.0, 1e-15);
+  EXPECT_NEAR(obtuse(0, 2), -1.0, 1e-15);
+  EXPECT_NEAR(obtuse(2, 2), 2.0, 1e-15);
+  EXPECT_NEAR(obtuse(0, 0), 0.625, 1e-15);
 }
 
 TEST(CotangentLaplacian, ClampingRemovesNegativeWeights) {
@@ -132,7 +158,9 @@ TEST(CotangentLaplacian, ClampingRemovesNegativeWeights) {
   LaplacianSummary summary;
   const Eigen::MatrixXd plain(cotangentLaplacian(mesh, {}, &summary));
   EXPECT_EQ(summary.negative_weight_edges, 1);
-  EXPECT_GT(plain(0, 1), 0.0);  // negative weight = positive off-diagonal entry
+  // Both opposite corners have cot = -0.99 / 0.2 = -4.95: a negative weight, that is a
+  // positive off-diagonal entry.
+  EXPECT_NEAR(plain(0, 1), 4.95, 1e-12);
   LaplacianOptions options;
   options.clamp_negative_weights = true;
   const Eigen::MatrixXd clamped(cotangentLaplacian(mesh, options, &summary));
