@@ -137,6 +137,10 @@ TEST(FitterModesTest, TwentyPercentOutliersCostAtMostHalfAgainTheCleanError) {
             << 1000 * clean_error << " mm clean, " << 1000 * noisy_error << " mm with outliers\n";
   EXPECT_EQ(noisy.num_outliers, 1000);
   EXPECT_LT(noisy_error, 1.5 * clean_error);
+  // Measured 3.3 mm clean, 3.4 mm with the outliers; 5 mm leaves room for compiler
+  // differences and stays under the clean-scan bound of fitter_test.cpp (6 mm).
+  EXPECT_LT(clean_error, 0.005);
+  EXPECT_LT(noisy_error, 0.005);
 }
 
 }  // namespace
