@@ -16,6 +16,7 @@
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/closest_point.h"
+#include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/scan_preprocessing.h"
@@ -107,19 +108,137 @@ TEST(ScanPreprocessing, CentimetreAndInchScansGetTheirUnitFactors) {
   EXPECT_EQ(preprocessScan(reference(), reference(), options).scale, 1.0);
 }
 
+// A box of the given edge lengths centred at the origin, turned by `rotation`: its 8
+// corners and 12 outward-wound triangles. Its largest principal extent is its longest edge.
+TriangleMesh boxMesh(const Eigen::Vector3d& size, const Eigen::Matrix3d& rotation = Eigen::Matrix3d::Identity()) {
+  TriangleMesh box;
+  box.vertices.resize(8, 3);
+  for (int v = 0; v < 8; ++v) {
+    const Eigen::Vector3d corner((v & 1 ? 0.5 : -0.5) * size.x(), (v & 2 ? 0.5 : -0.5) * size.y(),
+                                 (v & 4 ? 0.5 : -0.5) * size.z());
+    box.vertices.row(v) = (rotation * corner).transpose();
+  }
+  box.faces.resize(12, 3);
+  box.faces << 0, 1, 3, 0, 3, 2, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 3, 7, 1,
+      7, 5;
+  for (int f = 0; f < 12; ++f) {
+    const Eigen::Vector3d a = box.vertices.row(box.faces(f, 0)), b = box.vertices.row(box.faces(f, 1)),
+                          c = box.vertices.row(box.faces(f, 2));
+    if ((b - a).cross(c - a).dot(a + b + c) < 0) std::swap(box.faces(f, 1), box.faces(f, 2));
+  }
+  return box;
+}
+
+// The surface of the same box as a point cloud with outward normals: on each side the
+// centres of a grid of cells about `spacing` wide (no point is shared by two sides).
+TriangleMesh boxCloud(const Eigen::Vector3d& size, double spacing,
+                      const Eigen::Matrix3d& rotation = Eigen::Matrix3d::Identity()) {
+  std::vector<Eigen::Vector3d> points, normals;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    const int nu = std::max(1, static_cast<int>(std::round(size[u] / spacing)));
+    const int nv = std::max(1, static_cast<int>(std::round(size[v] / spacing)));
+    for (double side : {-1.0, 1.0}) {
+      for (int i = 0; i < nu; ++i) {
+        for (int j = 0; j < nv; ++j) {
+          Eigen::Vector3d point, normal = Eigen::Vector3d::Zero();
+          point[axis] = 0.5 * side * size[axis];
+          point[u] = ((i + 0.5) / nu - 0.5) * size[u];
+          point[v] = ((j + 0.5) / nv - 0.5) * size[v];
+          normal[axis] = side;
+          points.push_back(rotation * point);
+          normals.push_back(rotation * normal);
+        }
+      }
+    }
+  }
+  TriangleMesh cloud;
+  cloud.vertices.resize(static_cast<int>(points.size()), 3);
+  cloud.normals.resize(static_cast<int>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    cloud.vertices.row(static_cast<int>(i)) = points[i].transpose();
+    cloud.normals.row(static_cast<int>(i)) = normals[i].transpose();
+  }
+  return cloud;
+}
+
+const Eigen::Matrix3d kTurned =
+    Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
+
+// Surface area of a box of the given edge lengths.
+double boxArea(const Eigen::Vector3d& size) {
+  return 2 * (size.x() * size.y() + size.y() * size.z() + size.z() * size.x());
+}
+
+TEST(ScanPreprocessing, PrincipalHeightIsTheLongestEdgeOfATurnedBox) {
+  EXPECT_NEAR(principalHeight(boxMesh({0.4, 1.7, 0.25}, kTurned).vertices), 1.7, 1e-12);
+  EXPECT_NEAR(principalHeight(boxMesh({2.9, 0.3, 0.8}, kTurned).vertices), 2.9, 1e-12);
+  // The cloud's cell centres on the long sides stop short of the ends, its end caps do not.
+  EXPECT_NEAR(principalHeight(boxCloud({0.4, 1.7, 0.25}, 0.05, kTurned).vertices), 1.7, 1e-12);
+  EXPECT_THROW(principalHeight(Points(0, 3)), Error);
+}
+
+TEST(ScanPreprocessing, AutoTakesAUnitUpToTheEdgesOfThePlausibleHeights) {
+  // Plausible heights are [1.0, 2.3] m: a millimetre inside each edge takes the unit, a
+  // millimetre outside falls back to area scaling (a mesh).
+  const TriangleMesh reference_box = boxMesh({0.4, 1.7, 0.25});
+  struct Case {
+    double height;  // in the scan's units
+    double expected_unit;
+  };
+  for (const Case& test : std::vector<Case>{{1.001, 1.0}, {2.299, 1.0}, {100.1, 0.01}, {229.9, 0.01}, {2299.0, 0.001},
+                                            {1001.0, 0.001}, {1.001 / 0.0254, 0.0254}}) {
+    SCOPED_TRACE(test.height);
+    const Eigen::Vector3d size(0.3 * test.height / 1.7, test.height, 0.2 * test.height / 1.7);
+    const PreparedScan prepared = preprocessScan(boxMesh(size, kTurned), reference_box);
+    EXPECT_EQ(prepared.summary.scale_mode, ScaleMode::Auto);
+    EXPECT_EQ(prepared.scale, test.expected_unit);
+    EXPECT_NEAR(prepared.summary.height, test.height * test.expected_unit, 1e-9);
+  }
+  for (double height : {0.999, 2.301, 99.9, 230.1, 999.0, 2301.0}) {
+    SCOPED_TRACE(height);
+    const Eigen::Vector3d size(0.3 * height / 1.7, height, 0.2 * height / 1.7);
+    const PreparedScan prepared = preprocessScan(boxMesh(size, kTurned), reference_box);
+    EXPECT_EQ(prepared.summary.scale_mode, ScaleMode::Area);
+    EXPECT_NEAR(prepared.scale, std::sqrt(boxArea({0.4, 1.7, 0.25}) / boxArea(size)), 1e-12);
+    EXPECT_THAT(prepared.summary.scale_reason, ::testing::HasSubstr("no unit gives a height in [1.00, 2.30] m"));
+  }
+}
+
+TEST(ScanPreprocessing, ExplicitNoneAreaAndHeightScaleByTheirRules) {
+  const Eigen::Vector3d reference_size(0.4, 1.7, 0.25), scan_size(1.0, 3.0, 2.0);
+  const TriangleMesh reference_box = boxMesh(reference_size);
+  const TriangleMesh scan = boxMesh(scan_size, kTurned);
+  PreprocessOptions options;
+  options.scale_mode = ScaleMode::None;
+  const PreparedScan kept = preprocessScan(scaled(scan, 1000.0), reference_box, options);  // an implausible 3 km
+  EXPECT_EQ(kept.summary.scale_mode, ScaleMode::None);
+  EXPECT_EQ(kept.scale, 1.0);
+  EXPECT_NEAR(kept.summary.height, 3000.0, 1e-9);
+  EXPECT_LT((kept.mesh.vertices - 1000.0 * scan.vertices).cwiseAbs().maxCoeff(), 1e-12);
+  options.scale_mode = ScaleMode::Area;
+  const PreparedScan area = preprocessScan(scan, reference_box, options);  // 1.0 m would pass Auto: not asked
+  EXPECT_EQ(area.summary.scale_mode, ScaleMode::Area);
+  EXPECT_NEAR(area.scale, std::sqrt(boxArea(reference_size) / boxArea(scan_size)), 1e-12);
+  options.scale_mode = ScaleMode::Height;
+  const PreparedScan height = preprocessScan(scan, reference_box, options);
+  EXPECT_EQ(height.summary.scale_mode, ScaleMode::Height);
+  EXPECT_NEAR(height.scale, 1.7 / 3.0, 1e-12);
+  EXPECT_NEAR(height.summary.height, 1.7, 1e-12);
+  EXPECT_LT((height.mesh.vertices - (1.7 / 3.0) * scan.vertices).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(ScanPreprocessing, ImplausibleSizeFallsBackToAreaForMeshesAndHeightForClouds) {
   const PreparedScan mesh = preprocessScan(scaled(reference(), 3.7), reference());
   EXPECT_EQ(mesh.summary.scale_mode, ScaleMode::Area);
   EXPECT_NEAR(mesh.scale, 1.0 / 3.7, 1e-9);
-  TriangleMesh cloud;
-  cloud.vertices = 3.7 * cloudScan().cloud.points;
-  PreprocessOptions options;
-  options.normals.method = NormalMethod::Pca;
-  const PreparedScan points = preprocessScan(cloud, reference(), options);
+  // A box cloud 3.7 times the reference box: heights 6.29 m and 1.7 m.
+  const TriangleMesh cloud = boxCloud(3.7 * Eigen::Vector3d(0.4, 1.7, 0.25), 3.7 * 0.05, kTurned);
+  const PreparedScan points = preprocessScan(cloud, boxMesh({0.4, 1.7, 0.25}));
   EXPECT_EQ(points.summary.scale_mode, ScaleMode::Height);
   EXPECT_EQ(points.mesh.numVertices(), cloud.numVertices());
-  EXPECT_NEAR(points.scale, principalHeight(reference().vertices) / principalHeight(cloud.vertices), 1e-12);
-  EXPECT_NEAR(points.summary.height, principalHeight(reference().vertices), 1e-9);
+  EXPECT_NEAR(points.scale, 1.0 / 3.7, 1e-12);
+  EXPECT_NEAR(points.summary.height, 1.7, 1e-9);
   EXPECT_TRUE(points.mesh.faces.rows() == 0);
 }
 
