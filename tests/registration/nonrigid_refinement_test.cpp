@@ -271,9 +271,21 @@ PointCloud tetrahedronScan() {
   return scan;
 }
 
-TEST(NonrigidRefinement, RefinesATetrahedronOntoItself) {
-  const NonrigidResult result = refineNonrigid(tetrahedron(), tetrahedronScan());
-  EXPECT_LT((result.mesh.vertices - tetrahedron().vertices).cwiseAbs().maxCoeff(), 1e-9);
+// The tetrahedron moved by 5.4 mm, which the refinement has to undo (a translation: the
+// regularisers, relative to the start's shape, do not resist it).
+TriangleMesh displacedTetrahedron() {
+  TriangleMesh mesh = tetrahedron();
+  mesh.vertices.rowwise() += Eigen::RowVector3d(0.003, -0.002, 0.004);
+  return mesh;
+}
+
+TEST(NonrigidRefinement, RefinesADisplacedTetrahedronOntoTheScan) {
+  const TriangleMesh start = displacedTetrahedron();
+  ASSERT_GT((start.vertices - tetrahedron().vertices).rowwise().norm().minCoeff(), 0.005);
+  const NonrigidResult result = refineNonrigid(start, tetrahedronScan());
+  // Measured 0.011 mm left of the 5.4 mm (the proximal term slows the last rounds); 0.05 mm
+  // leaves room for compiler differences.
+  EXPECT_LT((result.mesh.vertices - tetrahedron().vertices).rowwise().norm().maxCoeff(), 5e-5);
 }
 
 TEST(NonrigidRefinement, RejectsInvalidInputs) {
@@ -321,7 +333,10 @@ TEST(NonrigidRefinement, RejectsInvalidScanMeshes) {
   scan.vertices.row(4) << 2, 2, 2;
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, scan); }),
               HasSubstr("scan mesh vertex 4 is in no face of non-zero area"));
-  EXPECT_LT((refineNonrigid(mesh, tetrahedron()).mesh.vertices - mesh.vertices).cwiseAbs().maxCoeff(), 1e-9);
+  // A valid scan mesh: the displaced start is moved onto it (measured 0.11 mm left of the
+  // 5.4 mm: the closest points of the faces pull less firmly than the cloud's normals).
+  const NonrigidResult result = refineNonrigid(displacedTetrahedron(), tetrahedron());
+  EXPECT_LT((result.mesh.vertices - mesh.vertices).rowwise().norm().maxCoeff(), 3e-4);
 }
 
 TEST(NonrigidRefinement, RejectsInvalidOptions) {
