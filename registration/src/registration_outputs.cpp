@@ -181,8 +181,9 @@ bool registrationOutputsComplete(const std::string& directory) {
   if (!file) return false;
   const json report = json::parse(file, nullptr, false);
   if (report.is_discarded() || !report.is_object()) return false;
-  const std::string status = report.value("status", "");
-  if (status != "ok" && status != "suspect" && status != "failed") return false;
+  const auto status = report.find("status");
+  if (status == report.end() || !status->is_string()) return false;
+  if (*status != "ok" && *status != "suspect" && *status != "failed") return false;
   for (const std::string& name : registrationOutputFiles()) {
     if (!fs::exists(folder / name)) return false;
   }
