@@ -73,12 +73,12 @@ TEST(FunctionalMap, SelfMatchOfARectangleWithOneLandmarkIsTheIdentity) {
   options.final_size = 30;
   const MatchResult result = matchShapes(source, target, {{0, 0}}, options);
   const Eigen::VectorXi identity = identityMap(source.numVertices());
-  EXPECT_GT((result.point_map.array() == identity.array()).cast<double>().mean(), 0.95);
+  EXPECT_EQ((result.point_map.array() != identity.array()).count(), 0);
   EXPECT_LT(result.estimation.descriptor_residual, 1e-6);
   // Without descriptor commutativity the per-row solve gives the same map here.
   options.functional_map.descriptor_commutativity_weight = 0;
   const MatchResult rows = matchShapes(source, target, {{0, 0}}, options);
-  EXPECT_GT((rows.point_map.array() == identity.array()).cast<double>().mean(), 0.95);
+  EXPECT_EQ((rows.point_map.array() != identity.array()).count(), 0);
 }
 
 TEST(FunctionalMap, ErrorsNameTheProblem) {
