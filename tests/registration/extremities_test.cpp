@@ -18,7 +18,16 @@
 namespace humanfit {
 namespace {
 
-constexpr double kTolerance = 0.12;  // metres
+// Distances from each extremity to what it stands for (metres). Measured on the template,
+// a remeshed and a point-cloud scan of a posed body: the top of the head 21-33 mm, the
+// fingertip from the last middle-finger joint 24-25 mm on the meshes and 58 mm on the
+// cloud (whose sparse fingers end nearer the palm or beside the tip), the toe tip from
+// the ball of the foot 67-73 mm (the ball joint lies behind the toes). Each bound leaves
+// about 1.5 times the measured worst case, or 10 mm, for compiler and sampling differences.
+constexpr double kHeadTopTolerance = 0.045;
+constexpr double kMeshHandTolerance = 0.035;
+constexpr double kCloudHandTolerance = 0.075;
+constexpr double kFootTolerance = 0.085;
 
 const BodyModel& model() {
   static const BodyModel loaded = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
@@ -30,7 +39,7 @@ const BodyModel& model() {
 // the base of the skull, about 15 cm below the top of the head, where a surface extremity
 // lies; so the head is checked against the top of the head (the template's highest rest
 // vertex, carried along by the pose), and against the head joint with that offset allowed.
-constexpr double kHeadJointTolerance = 0.20;  // metres
+constexpr double kHeadJointTolerance = 0.20;  // metres (measured 143-149 mm)
 
 int headTopVertex() {
   int top = 0;
@@ -75,17 +84,17 @@ double pairDistance(const Points& vertices, const std::array<int, 2>& pair, cons
 
 // surface: the posed model mesh (the model's topology), for the top of the head.
 void expectNearJoints(const char* what, const Points& vertices, const Extremities& found, const Points& joint_positions,
-                      const Points& surface) {
+                      const Points& surface, double hand_tolerance) {
   const double head_top = (vertices.row(found.head) - surface.row(headTopVertex())).norm();
   const double head = distance(vertices, found.head, joint_positions, joints().head);
   const double hands = pairDistance(vertices, found.hands, joint_positions, joints().hands);
   const double feet = pairDistance(vertices, found.feet, joint_positions, joints().feet);
   std::printf("%s: head %.1f mm from the head top (%.1f mm from the head joint), hands %.1f mm, feet %.1f mm from "
               "their joints\n", what, 1000 * head_top, 1000 * head, 1000 * hands, 1000 * feet);
-  EXPECT_LT(head_top, kTolerance) << what;
+  EXPECT_LT(head_top, kHeadTopTolerance) << what;
   EXPECT_LT(head, kHeadJointTolerance) << what;
-  EXPECT_LT(hands, kTolerance) << what;
-  EXPECT_LT(feet, kTolerance) << what;
+  EXPECT_LT(hands, hand_tolerance) << what;
+  EXPECT_LT(feet, kFootTolerance) << what;
 }
 
 TEST(Extremities, DefaultTemplateExtremitiesAreLabelledAndOrdered) {
@@ -105,9 +114,12 @@ TEST(Extremities, DefaultTemplateExtremitiesAreLabelledAndOrdered) {
   std::printf("template: head %.1f mm from the head top (%.1f mm from the head joint), hands %.1f / %.1f mm, "
               "feet %.1f / %.1f mm from their joints\n", 1000 * head_top, 1000 * head, 1000 * limbs[0], 1000 * limbs[1],
               1000 * limbs[2], 1000 * limbs[3]);
-  EXPECT_LT(head_top, kTolerance);
+  EXPECT_LT(head_top, kHeadTopTolerance);
   EXPECT_LT(head, kHeadJointTolerance);
-  for (double d : limbs) EXPECT_LT(d, kTolerance);
+  EXPECT_LT(limbs[0], kMeshHandTolerance);
+  EXPECT_LT(limbs[1], kMeshHandTolerance);
+  EXPECT_LT(limbs[2], kFootTolerance);
+  EXPECT_LT(limbs[3], kFootTolerance);
   EXPECT_GT(mesh.vertices(ordered.hands[0], 0), 0.0);  // left is +X
   EXPECT_LT(mesh.vertices(ordered.hands[1], 0), 0.0);
   EXPECT_GT(mesh.vertices(ordered.feet[0], 0), 0.0);
@@ -133,7 +145,7 @@ TEST(Extremities, RemeshedPosedBody) {
   ASSERT_GT(mesh.numFaces(), 0);
   const Points joint_positions = evaluateBody(model(), scan.parameters).posed_joints;
   expectNearJoints("remeshed posed body", mesh.vertices, findExtremities(mesh), joint_positions,
-                   scan.surface.vertices);
+                   scan.surface.vertices, kMeshHandTolerance);
 }
 
 TEST(Extremities, PointCloudOfPosedBody) {
@@ -142,7 +154,7 @@ TEST(Extremities, PointCloudOfPosedBody) {
   cloud.vertices = scan.cloud.points;
   const Points joint_positions = evaluateBody(model(), scan.parameters).posed_joints;
   expectNearJoints("point cloud of posed body", cloud.vertices, findExtremities(cloud), joint_positions,
-                   scan.surface.vertices);
+                   scan.surface.vertices, kCloudHandTolerance);
 }
 
 TEST(Extremities, FailsCleanlyOnTooSmallShapes) {
