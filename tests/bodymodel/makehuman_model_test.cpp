@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -82,8 +83,28 @@ TEST_F(MakeHumanModelTest, TemplateIsTheBodySurfaceInMetres) {
   const double height = body.template_vertices.col(1).maxCoeff() - body.template_vertices.col(1).minCoeff();
   EXPECT_GT(height, 1.5);
   EXPECT_LT(height, 1.9);
-  // Facing +Z: the toes (lowest vertices) are in front of the heels.
-  EXPECT_GT(body.template_vertices.col(2).maxCoeff(), -body.template_vertices.col(2).minCoeff());
+  // Facing +Z: on each foot's sole (its vertices within 3 cm of the floor) the toes reach
+  // further in front of the ankle joint than the heel reaches behind it (measured 188 and
+  // 50 mm; a model facing -Z has them the other way round).
+  const Points rest_joints = body.joint_regressor * body.template_vertices;  // J = R V
+  const double floor = body.template_vertices.col(1).minCoeff();
+  for (const char* ankle_name : {"foot_l", "foot_r"}) {
+    const Eigen::RowVector3d ankle = rest_joints.row(body.jointIndex(ankle_name));
+    double toe = -1e9, heel = 1e9;
+    int sole = 0;
+    for (int v = 0; v < body.numVertices(); ++v) {
+      const Eigen::RowVector3d p = body.template_vertices.row(v);
+      if (p.y() > floor + 0.03 || (p.x() > 0) != (ankle.x() > 0)) continue;
+      toe = std::max(toe, p.z());
+      heel = std::min(heel, p.z());
+      ++sole;
+    }
+    std::printf("%s: %d sole vertices, toes %.1f mm in front of the ankle, heel %.1f mm behind\n", ankle_name, sole,
+                1000 * (toe - ankle.z()), 1000 * (ankle.z() - heel));
+    ASSERT_GT(sole, 20) << ankle_name;
+    EXPECT_GT(toe - ankle.z(), 2.0 * (ankle.z() - heel)) << ankle_name;
+    EXPECT_GT(ankle.z() - heel, 0.0) << ankle_name;
+  }
   EXPECT_FALSE(body.hasPoseBlendShapes());
   EXPECT_EQ(body.pose_directions.rows(), 3 * 13380);
 }
