@@ -93,9 +93,11 @@ TEST(FitterTest, FitsAUniformScanOfARandomBodyWithinTheIssuesBounds) {
   const Errors errors = fitErrors(scan.truth, fit);
   std::cout << fit.summary() << "vertex error " << 1000 * errors.vertex << " mm, joint error "
             << 1000 * errors.joint << " mm\n";
-  // The issue's bounds (measured: 2.9 mm and 1.8 mm; other seeds in the fitter's report).
+  // The issue's vertex bound (measured 2.2 mm; other seeds in the fitter's report). The
+  // joints measured 2.3 mm (1.8 mm on an earlier build): 4 mm leaves room for compiler
+  // differences.
   EXPECT_LT(errors.vertex, 0.006);
-  EXPECT_LT(errors.joint, 0.010);
+  EXPECT_LT(errors.joint, 0.004);
   ASSERT_EQ(fit.residual_distances.size(), scan.input.points.rows());
   EXPECT_LT(fit.residual_distances.mean(), 0.0025);  // 2 mm noise: mean |N(0, 2 mm)| is 1.6 mm
   ASSERT_EQ(fit.stages.size(), 3u);
