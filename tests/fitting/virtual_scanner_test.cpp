@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <set>
 
 #include "humanfit/bodymodel/model_io.h"
@@ -389,6 +390,28 @@ TEST_F(VirtualScannerTest, RandomPlausibleBodiesRespectPriorAndLimits) {
     EXPECT_EQ(randomPlausibleBody(*model_, seed).pose, body.pose);
   }
   EXPECT_EQ(headings.size(), 5u);
+  // The pose is drawn from the default prior at pose_scale times its standard deviations:
+  // the mean squared Mahalanobis distance per pose value is pose_scale^2 before the joint
+  // limits clamp it (which only brings values nearer the prior's mean, inside the box).
+  const GaussianPosePrior prior = defaultPosePrior(*model_);
+  const int values = 3 * (model_->numJoints() - 1);
+  for (double pose_scale : {0.5, 1.5}) {
+    RandomBodyOptions options;
+    options.pose_scale = pose_scale;
+    double sum = 0.0;
+    const int bodies = 40;
+    for (uint64_t seed = 1; seed <= bodies; ++seed) {
+      sum += prior.mahalanobisSquared(randomPlausibleBody(*model_, seed, options).pose);
+    }
+    const double per_value = sum / (bodies * values) / (pose_scale * pose_scale);
+    std::cout << "pose_scale " << pose_scale << ": mean squared Mahalanobis distance per value " << per_value
+              << " pose_scale^2\n";
+    // Measured 0.998 (0.5) and 0.951 (1.5, clamped more often) over these 40 bodies (6120
+    // values: the statistic's sampling error is 2%). A pose ignoring the prior's deviations,
+    // its mean or pose_scale lands far outside (pose_scale alone: 4 and 0.44).
+    EXPECT_GT(per_value, 0.88) << pose_scale;
+    EXPECT_LT(per_value, 1.08) << pose_scale;
+  }
 }
 
 }  // namespace
