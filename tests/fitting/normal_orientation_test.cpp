@@ -10,6 +10,7 @@
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/error.h"
+#include "humanfit/core/ray_cast.h"
 #include "humanfit/fitting/normal_estimation.h"
 #include "humanfit/fitting/normal_orientation.h"
 #include "synthetic_surfaces.h"
@@ -113,8 +114,28 @@ TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutwar
   // sides of touching toes, the lips, behind the ears, the eyelids); the other 36 are
   // mostly the lining of the mouth pocket, reached only across the touching lips. Over the
   // mesh's own edges (the next test) none remain.
-  EXPECT_GT(good_outward, 0.982 * good);  // 0.9825 measured, 0.9820 without the sweeps
+  // 0.9825 measured (0.9820 without the sweeps): which of the touching sheets' points flip
+  // hangs on PCA normals near 90 degrees to the edges between the sheets, which rounding
+  // can tip; 0.975 leaves about 100 of the 13253 points for compiler differences, while a
+  // flipped limb or a tree crossing the body costs thousands.
+  EXPECT_GT(good_outward, 0.975 * good);
   EXPECT_GT(good, 0.95 * body.numVertices());
+  // The surface seen from outside (a ray along the true normal, from just off the vertex,
+  // meets no other part of the body) has no touching sheet: there the orientation must
+  // hold but for a handful (measured below; 0.5% is about twice it).
+  const MeshRayCaster caster(body);
+  int seen = 0, seen_inward = 0;
+  for (int v = 0; v < body.numVertices(); ++v) {
+    const Eigen::Vector3d n = truth.row(v).transpose();
+    const Eigen::Vector3d origin = body.vertices.row(v).transpose() + 1e-4 * n;
+    if (caster.firstHit(origin, n).hit()) continue;
+    ++seen;
+    const double cosine = normals.row(v).dot(truth.row(v));
+    seen_inward += std::abs(cosine) >= 0.5 && cosine < 0.0;
+  }
+  std::cout << "default body: " << seen_inward << " of the " << seen << " vertices seen from outside inward\n";
+  EXPECT_GT(seen, body.numVertices() / 2);
+  EXPECT_LT(seen_inward, 0.005 * seen);
 }
 
 // Over the mesh's edges the tree orients the normal lines of the mesh's vertices and each
