@@ -143,5 +143,29 @@ TEST(FitterModesTest, TwentyPercentOutliersCostAtMostHalfAgainTheCleanError) {
   EXPECT_LT(noisy_error, 0.005);
 }
 
+TEST(FitterModesTest, RepeatedFitsWithTheSameThreadsGiveTheSameBody) {
+  // Ceres on several threads need not be deterministic; with the fitter's default two
+  // threads the fits came out bit-identical (on 1500 points and one thread as well), so
+  // the test asks for exact equality. A short schedule on 1000 points from the true
+  // heading: the question is reproducibility, not accuracy.
+  const BodyParameters truth = randomPlausibleBody(defaultModel(), 35);
+  VirtualScanOptions options = scanOptions(ScanMode::SurfaceSamples, 35);
+  options.num_points = 1000;
+  FitInput input = inputOf(virtualScanOfBody(defaultModel(), truth, options));
+  input.initial = BodyParameters::restPose(defaultModel());
+  input.initial->pose.head<3>() = truth.pose.head<3>();
+  FitOptions fit_options;
+  ASSERT_EQ(fit_options.num_threads, 2);
+  fit_options.stages = {{"rigid", false, false, 4, 2, 1.0, 1.0, 1000}, {"pose+shape", true, true, 8, 4, 10.0, 1.0, 1000}};
+  const Fitter fitter(defaultModel(), fit_options);
+  const FitResult first = fitter.fit(input), second = fitter.fit(input);
+  EXPECT_GT(first.stages.back().iterations, 1);
+  EXPECT_EQ(first.parameters.pose, second.parameters.pose);
+  EXPECT_EQ(first.parameters.shape, second.parameters.shape);
+  EXPECT_EQ(first.parameters.translation, second.parameters.translation);
+  EXPECT_EQ(first.mesh.vertices, second.mesh.vertices);
+  EXPECT_EQ(first.residual_distances, second.residual_distances);
+}
+
 }  // namespace
 }  // namespace humanfit
