@@ -9,6 +9,7 @@
 
 #include "humanfit/core/mesh_io.h"
 #include "mesh_io_test_helpers.h"
+#include "test_support/random_points.h"
 
 namespace humanfit {
 namespace {
@@ -311,7 +312,7 @@ TEST(PlyReadErrors, BadHeaders) {
 TEST(PlyReadErrors, TruncatedAndOversizedBinaryBodies) {
   TemporaryDirectory folder;
   PointCloud cloud;
-  cloud.points = Points::Random(100, 3);
+  cloud.points = testing::randomPoints(100, 5);
   const std::string path = folder.file("cloud.ply");
   writePointCloud(cloud, path);  // 12 bytes per vertex
   const std::string full = testing::readFileBytes(path);

@@ -9,6 +9,7 @@
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "test_support/error_message.h"
+#include "test_support/random_points.h"
 
 namespace humanfit {
 namespace {
@@ -37,7 +38,7 @@ TEST(IsolatedPointsTest, FlagsScatteredOutliersAndKeepsTheSurface) {
 }
 
 TEST(IsolatedPointsTest, SmallSetsHaveNoneAndBadArgumentsAreRefused) {
-  const Points three = Points::Random(3, 3);
+  const Points three = testing::randomPoints(3, 5);
   EXPECT_EQ(isolatedPoints(three, 8, 3.0), std::vector<char>(3, 0));
   EXPECT_THAT(testing::errorMessage([&] { isolatedPoints(three, 0, 3.0); }), ::testing::HasSubstr("k must be >= 1"));
   EXPECT_THAT(testing::errorMessage([&] { isolatedPoints(three, 8, 0.0); }), ::testing::HasSubstr("factor > 0"));

@@ -14,6 +14,7 @@
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/extremities.h"
 #include "test_support/error_message.h"
+#include "test_support/random_points.h"
 
 namespace humanfit {
 namespace {
@@ -159,7 +160,7 @@ TEST(Extremities, PointCloudOfPosedBody) {
 
 TEST(Extremities, FailsCleanlyOnTooSmallShapes) {
   TriangleMesh tiny;
-  tiny.vertices = Points::Random(4, 3);
+  tiny.vertices = testing::randomPoints(4, 5);
   EXPECT_EQ(testing::errorMessage([&] { findExtremities(tiny); }),
             "findExtremities: the shape has 4 vertices; at least 5 are needed for head, hands and feet");
   Extremities unknown;
