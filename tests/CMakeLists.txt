@@ -19,8 +19,13 @@ function(humanfit_add_test_suite folder)
   if(TARGET default_model)
     add_dependencies(humanfit_${folder}_tests default_model)
   endif()
+  # HUMANFIT_MODEL would replace the default model the tests expect (body_model.h): unset.
+  # A test that hangs (batch_test's waits for two jobs at once, with a serial runner) fails
+  # after TIMEOUT seconds; the slowest test takes about a minute.
   gtest_discover_tests(humanfit_${folder}_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "HUMANFIT_BINARY_DIR=${PROJECT_BINARY_DIR}")
+    PROPERTIES ENVIRONMENT "HUMANFIT_BINARY_DIR=${PROJECT_BINARY_DIR}"
+               ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:"
+               TIMEOUT 600)
 endfunction()
 
 humanfit_add_test_suite(core humanfit_core)
@@ -28,7 +33,7 @@ humanfit_add_test_suite(bodymodel humanfit_bodymodel nlohmann_json::nlohmann_jso
 humanfit_add_test_suite(fitting humanfit_fitting)
 humanfit_add_test_suite(spectral humanfit_spectral humanfit_bodymodel)
 humanfit_add_test_suite(registration humanfit_registration)
-humanfit_add_test_suite(apps humanfit_bodymodel humanfit_fitting nlohmann_json::nlohmann_json)
+humanfit_add_test_suite(apps humanfit_bodymodel humanfit_fitting humanfit_spectral nlohmann_json::nlohmann_json)
 if(TARGET humanfit_apps_tests)
   if(NOT TARGET pose_body)
     message(FATAL_ERROR "the CLI tests run the examples: configure with HUMANFIT_BUILD_EXAMPLES=ON or HUMANFIT_BUILD_TESTS=OFF")

@@ -296,8 +296,9 @@ TEST(BatchRun, ACompletionCheckThatThrowsFailsOnlyThatItem) {
 }
 
 TEST(BatchRun, TwoJobsRunTwoItemsAtOnce) {
-  // Each job waits (up to 10 s, so a serial runner fails instead of hanging) until two
-  // items are in flight together.
+  // Each job waits until two items are in flight together: no wall-clock limit that a
+  // loaded machine could exceed; a runner that never runs two at once hangs here, and the
+  // tests' ctest TIMEOUT (tests/CMakeLists.txt) fails it.
   const std::vector<BatchItem> items = fakeItems(4);
   std::mutex mutex;
   std::condition_variable changed;
@@ -308,9 +309,8 @@ TEST(BatchRun, TwoJobsRunTwoItemsAtOnce) {
     ++in_flight;
     most_in_flight = std::max(most_in_flight, in_flight);
     changed.notify_all();
-    const bool paired = changed.wait_for(lock, std::chrono::seconds(10), [&] { return most_in_flight >= 2; });
+    changed.wait(lock, [&] { return most_in_flight >= 2; });
     --in_flight;
-    if (!paired) throw Error("no second item ran alongside this one");
     return {{"thread_peak", std::to_string(most_in_flight)}};
   };
   const BatchSummary summary = runBatch(items, job, {}, BatchOptions{2});
@@ -320,8 +320,8 @@ TEST(BatchRun, TwoJobsRunTwoItemsAtOnce) {
 }
 
 TEST(BatchRun, ResultsKeepManifestOrderWhenItemsFinishOutOfOrder) {
-  // Item 0 finishes only after item 1 has been reported (bounded wait), so items finish in
-  // the order 1, 0.
+  // Item 0 finishes only after item 1 has been reported (an unbounded wait, as above), so
+  // items finish in the order 1, 0.
   const std::vector<BatchItem> items = fakeItems(2);
   std::mutex mutex;
   std::condition_variable changed;
@@ -329,7 +329,7 @@ TEST(BatchRun, ResultsKeepManifestOrderWhenItemsFinishOutOfOrder) {
   const BatchJob job = [&](const BatchItem& item) -> BatchFields {
     if (item.index == 0) {
       std::unique_lock<std::mutex> lock(mutex);
-      changed.wait_for(lock, std::chrono::seconds(10), [&] { return second_reported; });
+      changed.wait(lock, [&] { return second_reported; });
     }
     return {{"item", std::to_string(item.index)}};
   };
