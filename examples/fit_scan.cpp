@@ -1,14 +1,17 @@
 // Simulates a scan of a random body with the virtual scanner, fits the body model to it
 // from the rest pose, and prints how far the fitted body is from the true one.
 //
-//   fit_scan [MODEL.npz]        (default: the build's default model or $HUMANFIT_MODEL)
+//   fit_scan [MODEL.npz [FITTED.ply]]   (default model: the build's default model or
+//                                        $HUMANFIT_MODEL; "" picks it too)
 //
 // Prints the fit's per-stage summary, then "mean vertex error: E mm" (the mean distance
-// between corresponding vertices of the fitted and the true body).
+// between corresponding vertices of the fitted and the true body). With FITTED.ply, also
+// writes the fitted body there.
 #include <iostream>
 
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/mesh_io.h"
 #include "humanfit/fitting/fitter.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
     const humanfit::TriangleMesh expected = humanfit::posedMesh(model, truth);
     const double error = (fit.mesh.vertices - expected.vertices).rowwise().norm().mean();
     std::cout << fit.summary() << "mean vertex error: " << 1000.0 * error << " mm\n";
+    if (argc > 2) humanfit::writeMesh(fit.mesh, argv[2]);
   } catch (const std::exception& error) {
     std::cerr << "fit_scan: " << error.what() << "\n";
     return 1;

@@ -1,7 +1,8 @@
 // End-to-end tests of `humanfit fit` and of examples/fit_scan: a virtual scan of a random
 // plausible body (randomPlausibleBody seed 11; 3000 uniform surface samples, 2 mm noise,
 // scanner seed 11) fitted from the rest pose; the output files, the accuracy against the
-// ground truth (the bounds of tests/fitting/fitter_test.cpp), --config and --landmarks,
+// ground truth (the vertex and residual bounds of tests/fitting/fitter_test.cpp), --config
+// (wrong JSON types included) and --landmarks,
 // and bad input that is refused with a clear message and no output folder.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -26,11 +27,14 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-// The bounds the fitter's own tests hold it to (fitter_test.cpp): mean vertex error (the
-// reached 14 mm, not the issue's 6 mm), mean joint error, mean scan-to-fit distance.
-constexpr double kVertexBound = 0.014;
-constexpr double kJointBound = 0.010;
-constexpr double kResidualBound = 0.004;
+// The bounds of the fitter's own test (fitter_test.cpp) on its mean vertex error and mean
+// scan-to-fit distance: 6 mm (measured here 3.5 mm, fit_scan 3.2 mm, the outlier scan
+// 3.4 mm) and 2.5 mm (measured 1.6 mm; 2 mm noise: mean |N(0, 2 mm)| is 1.6 mm). The joints of this
+// body come out 5.2 mm off (fitter_test's body: 2.3 mm, bound 4 mm): 8 mm leaves room for
+// compiler differences.
+constexpr double kVertexBound = 0.006;
+constexpr double kJointBound = 0.008;
+constexpr double kResidualBound = 0.0025;
 
 const BodyModel& defaultModel() {
   static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
@@ -127,6 +131,7 @@ TEST(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
   ASSERT_EQ(residuals.numPoints(), simulatedScan().points.rows());
   ASSERT_EQ(residuals.scalars.count("distance"), 1u);
   const Eigen::VectorXd& distance = residuals.scalars.at("distance");
+  std::cout << "mean scan-to-fit distance " << 1000 * distance.mean() << " mm\n";
   EXPECT_LT(distance.mean(), kResidualBound);
   EXPECT_GE(distance.minCoeff(), 0.0);
   ASSERT_TRUE(residuals.hasColors());
@@ -196,7 +201,9 @@ TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   EXPECT_EQ(report.at("residuals").at("points").get<int>(), 3000);
   const BodyParameters fitted = parametersFromJson(readJson(folder.file("out/params.json")));
   const Points expected = evaluateBody(defaultModel(), simulatedScan().truth).vertices;
-  EXPECT_LT((posedMesh(defaultModel(), fitted).vertices - expected).rowwise().norm().mean(), kVertexBound);
+  const double vertex_error = (posedMesh(defaultModel(), fitted).vertices - expected).rowwise().norm().mean();
+  std::cout << "vertex error with 10% outliers " << 1000 * vertex_error << " mm\n";
+  EXPECT_LT(vertex_error, kVertexBound);
 }
 
 // Runs `humanfit fit` on input that must be refused; returns its output after checking it
@@ -236,14 +243,50 @@ TEST(FitCliTest, RefusesBadInputWithAClearMessageAndWritesNothing) {
               HasSubstr("scan_to_model: unknown key 'sigma'"));
 }
 
-TEST(FitScanExampleTest, PrintsAMeanVertexErrorWithinTheFittersBound) {
-  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_FIT_SCAN + "' '" + HUMANFIT_TEST_DEFAULT_MODEL + "'");
+TEST(FitCliTest, ConfigValuesOfTheWrongJsonTypeAreRefusedNamingTheKey) {
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writeScan(folder.file("scan.ply"));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"num_shape": "four"})", R"(config.json: num_shape: expected an integer, got "four")"},
+      {R"({"num_shape": 4.5})", "config.json: num_shape: expected an integer, got 4.5"},
+      {R"({"fit_scale": 1})", "config.json: fit_scale: expected true or false, got 1"},
+      {R"({"distance_scale": "1cm"})", R"(config.json: distance_scale: expected a number, got "1cm")"},
+      {R"({"stiff_joint_prefixes": "hand"})", R"(config.json: stiff_joint_prefixes: expected a list of strings, got "hand")"},
+      {R"({"stiff_joint_prefixes": ["hand", 2]})", R"(expected a list of strings, got ["hand",2])"},
+      {R"({"scan_to_model": {"loss": 3}})", "config.json: scan_to_model.loss: expected a string, got 3"},
+      {R"({"landmarks": [1]})", "config.json: landmarks: expected an object, got [1]"},
+      {R"({"stages": {"name": "rigid"}})", "config.json: stages: expected a list of stage objects"},
+      {R"({"stages": [{"name": "rigid", "iterations": "ten"}]})",
+       R"(config.json: stages[0].iterations: expected an integer, got "ten")"},
+      {R"({"stages": [{"fit_pose": "yes"}]})", R"(config.json: stages[0].fit_pose: expected true or false, got "yes")"},
+      {"[1, 2]", "config.json: expected a JSON object of FitOptions fields"},
+  };
+  for (const auto& [config, message] : cases) {
+    writeText(folder.file("config.json"), config);
+    EXPECT_THAT(refusedFitOutput(folder, folder.file("scan.ply"), "--config '" + folder.file("config.json") + "'"),
+                HasSubstr(message))
+        << config;
+  }
+}
+
+TEST(FitScanExampleTest, FitsItsRandomBodyWithinTheFittersBound) {
+  testing::TemporaryDirectory folder("humanfit_fit_scan");
+  const std::string fitted_path = folder.file("fitted.ply");
+  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_FIT_SCAN + "' '" + HUMANFIT_TEST_DEFAULT_MODEL +
+                                   "' '" + fitted_path + "'");
   ASSERT_EQ(result.exit_code, 0) << result.output;
+  // The example's body, rebuilt here as it documents it (randomPlausibleBody seed 7), and
+  // the fitted body it wrote: the error is measured here, not taken from its output.
+  const TriangleMesh expected = posedMesh(defaultModel(), randomPlausibleBody(defaultModel(), 7));
+  const TriangleMesh fitted = readMesh(fitted_path);
+  ASSERT_EQ(fitted.numVertices(), expected.numVertices());
+  const double error = (fitted.vertices - expected.vertices).rowwise().norm().mean();
+  std::cout << "fit_scan: mean vertex error " << 1000 * error << " mm\n";
+  EXPECT_LT(error, kVertexBound);
+  // What it prints is that error (float PLY coordinates: micrometres apart).
   std::smatch match;
   ASSERT_TRUE(std::regex_search(result.output, match, std::regex("mean vertex error: ([0-9.eE+-]+) mm"))) << result.output;
-  const double error_mm = std::stod(match[1]);
-  EXPECT_GT(error_mm, 0.0);
-  EXPECT_LT(error_mm, 1000.0 * kVertexBound) << result.output;
+  EXPECT_NEAR(std::stod(match[1]), 1000 * error, 0.01) << result.output;
 }
 
 }  // namespace
