@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
@@ -14,6 +17,7 @@
 #include "humanfit/core/mesh_io.h"
 #include "cli_test_fixture.h"
 #include "run_command.h"
+#include "test_support/random_body_model.h"
 
 namespace humanfit {
 namespace {
@@ -26,12 +30,31 @@ class CliTest : public CliTestFixture {
   static std::string cli() { return std::string("'") + HUMANFIT_TEST_CLI + "'"; }
 };
 
+// The names listed under "Subcommands:" in a help text (the first word of each line there).
+std::vector<std::string> subcommandsInHelp(const std::string& help) {
+  std::vector<std::string> names;
+  std::istringstream lines(help);
+  std::string line;
+  bool listing = false;
+  while (std::getline(lines, line)) {
+    if (line == "Subcommands:") {
+      listing = true;
+    } else if (listing && !line.empty()) {
+      std::istringstream words(line);
+      std::string name;
+      words >> name;
+      names.push_back(name);
+    }
+  }
+  return names;
+}
+
 TEST_F(CliTest, HelpListsSubcommands) {
   const CommandResult result = run(cli() + " model --help");
   EXPECT_EQ(result.exit_code, 0);
-  EXPECT_THAT(result.output, HasSubstr("info"));
-  EXPECT_THAT(result.output, HasSubstr("pose"));
-  EXPECT_THAT(result.output, HasSubstr("build-makehuman"));
+  EXPECT_THAT(subcommandsInHelp(result.output),
+              ::testing::ElementsAre("info", "pose", "retarget", "pose-prior", "build-makehuman"))
+      << result.output;
 }
 
 TEST_F(CliTest, InfoOnTheDefaultModelNamesItsPathAndJoints) {
@@ -72,6 +95,31 @@ TEST_F(CliTest, PoseWritesTheSameBodyAsTheLibrary) {
   EXPECT_LT((written.vertices - expected.vertices).cwiseAbs().maxCoeff(), 5e-6);
 }
 
+TEST_F(CliTest, PoseTranslationScaleAndPoseBlendShapesMatchTheLibrary) {
+  // The default model has no pose blend shapes: a small random model that has them.
+  const BodyModel model = testing::randomModel({-1, 0, 1, 1}, 40, 2, /*pose_blend_shapes=*/true);
+  saveBodyModel(model, path("small.npz"));
+  writeText("pose.json", R"({"joint_2": [0.4, 0.0, 0.3], "joint_3": [0.0, -0.6, 0.0]})");
+  BodyParameters parameters = BodyParameters::restPose(model);
+  parameters.pose = readPoseJson(model, path("pose.json"));
+  parameters.translation = Eigen::Vector3d(0.5, -1.25, 2.0);
+  parameters.scale = 1.7;
+  const std::string command = cli() + " model pose " + path("small.npz") + " --pose " + path("pose.json") +
+                              " --translation 0.5 -1.25 2 --scale 1.7 -o ";
+  for (bool blend : {true, false}) {
+    SCOPED_TRACE(blend ? "with pose blend shapes" : "--no-pose-blend-shapes");
+    const std::string output = path(blend ? "blend.ply" : "plain.ply");
+    const CommandResult result = run(command + output + (blend ? "" : " --no-pose-blend-shapes"));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    ForwardOptions options;
+    options.use_pose_blend_shapes = blend;
+    const Points expected = evaluateBody(model, parameters, options).vertices;
+    EXPECT_LT((readMesh(output).vertices - expected).cwiseAbs().maxCoeff(), 1e-5);  // float PLY
+  }
+  // The blend shapes move the vertices by millimetres here: the flag is not a no-op.
+  EXPECT_GT((readMesh(path("blend.ply")).vertices - readMesh(path("plain.ply")).vertices).cwiseAbs().maxCoeff(), 1e-3);
+}
+
 TEST_F(CliTest, PoseWithAnUnknownJointFailsAndWritesNothing) {
   writeText("pose.json", R"({"knee_left": [1.0, 0.0, 0.0]})");
   const CommandResult result = run(cli() + " model pose --pose " + path("pose.json") + " -o " + path("body.ply"));
@@ -84,8 +132,14 @@ TEST_F(CliTest, PoseWithBadShapeValuesFails) {
   CommandResult result = run(cli() + " model pose --shape 1,abc -o " + path("body.ply"));
   EXPECT_NE(result.exit_code, 0);
   EXPECT_THAT(result.output, HasSubstr("abc"));
-  result = run(cli() + " model pose --shape " + std::string(200, '1') + " -o " + path("body.ply"));
+  // 200 comma-separated values, more than the model's shape components.
+  std::string values = "1";
+  for (int i = 1; i < 200; ++i) values += ",1";
+  result = run(cli() + " model pose --shape " + values + " -o " + path("body.ply"));
   EXPECT_NE(result.exit_code, 0);
+  const int components = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL).numShapeComponents();
+  EXPECT_THAT(result.output,
+              HasSubstr("200 shape values given but the model has " + std::to_string(components) + " shape components"));
   EXPECT_FALSE(fs::exists(path("body.ply")));
 }
 
