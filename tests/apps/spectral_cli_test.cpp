@@ -12,6 +12,8 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/core/npz.h"
+#include "humanfit/spectral/cotangent_laplacian.h"
+#include "humanfit/spectral/eigenpairs.h"
 #include "cli_test_fixture.h"
 #include "spectral/test_meshes.h"
 #include "run_command.h"
@@ -63,6 +65,36 @@ TEST_F(SpectralCliTest, SpectrumTextAndNpzMatchTheSphere) {
   ASSERT_EQ(arrays.count("eigenvalues"), 1u);
   EXPECT_EQ(arrays.at("eigenvectors").shape, (std::vector<std::size_t>{2562, 9}));
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(arrays.at("eigenvalues").numbers[i], values[i], 1e-12 * (1 + values[i]));
+}
+
+TEST_F(SpectralCliTest, SpectrumMassOptionPicksTheMassMatrix) {
+  // A coarse sphere (162 vertices), where the three mass matrices give visibly different
+  // spectra: each run's eigenvalues are the library's with that mass matrix.
+  const TriangleMesh sphere = test::icosphere(2);
+  writeMesh(sphere, path("sphere.ply"), {PlyEncoding::BinaryLittleEndian, PlyValueType::Float64});
+  const SparseMatrix laplacian = cotangentLaplacian(sphere);
+  EigenpairOptions options;
+  options.count = 6;
+  std::vector<double> fourth;  // eigenvalue 4 (the first of the l = 2 band) of each run
+  for (const auto& [name, type] : std::vector<std::pair<std::string, MassType>>{
+           {"voronoi", MassType::Voronoi}, {"barycentric", MassType::Barycentric}, {"full", MassType::Full}}) {
+    SCOPED_TRACE(name);
+    const CommandResult result =
+        run(cli() + "spectrum " + path("sphere.ply") + " -k 6 --mass " + name + " -o " + path(name + ".npz"));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    const std::vector<double> values = readNpz(path(name + ".npz")).at("eigenvalues").numbers;
+    const Eigenbasis expected = laplacianEigenpairs(laplacian, massMatrix(sphere, type), options);
+    ASSERT_EQ(values.size(), 6u);
+    for (int i = 1; i < 6; ++i) EXPECT_NEAR(values[i], expected.eigenvalues[i], 1e-8 * expected.eigenvalues[i]) << i;
+    fourth.push_back(values[4]);
+  }
+  // The consistent (full) mass raises the eigenvalues over the lumped ones.
+  EXPECT_GT(fourth[2], fourth[0] * 1.005);
+  EXPECT_GT(fourth[2], fourth[1] * 1.005);
+  const CommandResult bad = run(cli() + "spectrum " + path("sphere.ply") + " -k 6 --mass lumped -o " + path("x.npz"));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("--mass must be voronoi, barycentric or full, not 'lumped'"));
+  EXPECT_FALSE(fs::exists(path("x.npz")));
 }
 
 TEST_F(SpectralCliTest, SpectrumErrors) {
