@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -129,6 +131,36 @@ TEST_F(SimulateCliTest, DepthViewsWithOutliersHolesAndNormals) {
   }
   EXPECT_EQ(outliers, truth.at("scan").at("outliers").get<int>());
   EXPECT_LE(std::abs(outliers - 0.1 * cloud.numPoints()), 1.0);
+}
+
+TEST_F(SimulateCliTest, PartialIsOneViewFromTheFrontSeeingOnlyFrontFaces) {
+  const std::string scan = directory_.file("front.ply");
+  const CommandResult result = run(cli() + "--partial --resolution 160 120 -o " + scan);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const PointCloud cloud = readPointCloud(scan);
+  const nlohmann::json truth = readJson(directory_.file("front.truth.json"));
+  ASSERT_EQ(truth.at("views").size(), 1u);
+  const std::vector<double> view = truth.at("views").at(0).get<std::vector<double>>();
+  const Eigen::Vector3d sensor(view[0], view[1], view[2]);
+  const TriangleMesh body = bodyFromTruth(*model_, truth);
+  // The body faces +Z: the one camera stands in front of it.
+  EXPECT_GT(sensor.z(), body.vertices.col(2).maxCoeff());
+  const std::vector<Correspondence> rows = readCorrespondences(directory_.file("front.truth.txt"), true);
+  ASSERT_EQ(rows.size(), static_cast<size_t>(cloud.numPoints()));
+  ASSERT_GT(cloud.numPoints(), 500);  // 906 at 160 x 120 pixels
+  int facing_away = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].view, 0);
+    ASSERT_GE(rows[i].face, 0);
+    // Noise-free: each point is on its face, and that face turns towards the camera.
+    const Eigen::Vector3d point = cloud.points.row(static_cast<Eigen::Index>(i)).transpose();
+    EXPECT_LT((pointOn(body, rows[i]) - point).norm(), 1e-5) << i;  // float PLY
+    const Eigen::Vector3d a = body.vertices.row(body.faces(rows[i].face, 0)).transpose();
+    const Eigen::Vector3d b = body.vertices.row(body.faces(rows[i].face, 1)).transpose();
+    const Eigen::Vector3d c = body.vertices.row(body.faces(rows[i].face, 2)).transpose();
+    facing_away += (b - a).cross(c - a).dot(sensor - point) <= 0.0;
+  }
+  EXPECT_EQ(facing_away, 0);
 }
 
 TEST_F(SimulateCliTest, RemeshWritesAMeshOfAnotherConnectivity) {
