@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_test_fixture.h"
 #include <Eigen/Geometry>
@@ -123,9 +125,14 @@ TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes
   EXPECT_THAT(first.output, HasSubstr("1 of 3 scans failed"));
   const std::string summary = testing::readFileBytes(path("batch/summary.csv"));
   EXPECT_THAT(summary, HasSubstr("body31.ply"));
-  EXPECT_THAT(summary, HasSubstr("broken.ply"));
-  EXPECT_THAT(summary, HasSubstr("failed"));
-  EXPECT_THAT(summary, HasSubstr("broken.ply"));
+  // The broken file's row: status failed, and the reader's message saying what is wrong.
+  std::string broken_row;
+  std::istringstream rows(summary);
+  for (std::string row; std::getline(rows, row);) {
+    if (row.find("broken.ply") != std::string::npos) broken_row = row;
+  }
+  EXPECT_THAT(broken_row, HasSubstr(",failed,"));
+  EXPECT_THAT(broken_row, HasSubstr("the 'vertex' element has no 'y' property"));
   EXPECT_TRUE(fs::exists(path("batch/body31/report.json")));
   EXPECT_TRUE(fs::exists(path("batch/body32/registered.ply")));
   EXPECT_FALSE(fs::exists(path("batch/broken/report.json")));
@@ -180,11 +187,56 @@ TEST_F(RegisterCliTest, AStartTurnedRoundIsFlaggedAndStrictMakesItAnError) {
   EXPECT_TRUE(fs::exists(path("strict/report.json")));  // the outputs are still written
 }
 
+TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
+  // Five unreadable entries (each fails at once, nothing is registered): shard 1/2 takes
+  // entries 1 and 3, in a summary of its own.
+  for (int i = 0; i < 5; ++i) writeText("scan" + std::to_string(i) + ".xyz", "0 0 not-a-number\n");
+  writeText("list.txt", "scan0.xyz\nscan1.xyz\nscan2.xyz\nscan3.xyz\nscan4.xyz\n");
+  const CommandResult result =
+      run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") + "' --shard 1/2"));
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("0 registered, 0 skipped (already complete), 2 failed"));
+  EXPECT_THAT(result.output, HasSubstr("2 of 2 scans failed"));
+  EXPECT_FALSE(fs::exists(path("batch/summary.csv")));
+  const std::string summary = testing::readFileBytes(path("batch/summary-1-of-2.csv"));
+  std::vector<std::string> scans;
+  std::istringstream rows(summary);
+  std::string row;
+  std::getline(rows, row);  // the header
+  EXPECT_EQ(row.rfind("index,line,scan,output_dir,status,seconds,message", 0), 0u) << row;
+  while (std::getline(rows, row)) {
+    for (int i = 0; i < 5; ++i) {
+      if (row.find("scan" + std::to_string(i) + ".xyz") != std::string::npos) scans.push_back("scan" + std::to_string(i));
+    }
+    EXPECT_THAT(row, HasSubstr(",failed,"));
+  }
+  EXPECT_EQ(scans, (std::vector<std::string>{"scan1", "scan3"}));
+  const CommandResult bad = run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") +
+                                                "' --shard 2/2"));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("shard '2/2': the shard index must be in 0..1"));
+}
+
 TEST_F(RegisterCliTest, RefusesBadArguments) {
   const CommandResult neither = run(registerCommand("-o '" + path("out") + "'"));
   EXPECT_NE(neither.exit_code, 0);
   EXPECT_THAT(neither.output, HasSubstr("give either a SCAN or --manifest"));
   writeText("scan.xyz", "0 0 0\n1 0 0\n0 1 0\n");
+  writeText("list.txt", "scan.xyz\n");
+  writeText("landmarks.json", "{}");
+  const CommandResult both =
+      run(registerCommand("'" + path("scan.xyz") + "' --manifest '" + path("list.txt") + "' -o '" + path("out") + "'"));
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_THAT(both.output, HasSubstr("give either a SCAN or --manifest LIST.txt (not both, not neither)"));
+  for (const char* option : {"--landmarks", "--initial"}) {
+    const CommandResult batch = run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("out") + "' " +
+                                                    option + " '" + path("landmarks.json") + "'"));
+    EXPECT_NE(batch.exit_code, 0) << option;
+    EXPECT_THAT(batch.output, HasSubstr("--landmarks and --initial belong to one scan; they cannot be used with "
+                                        "--manifest"))
+        << option;
+  }
+  EXPECT_FALSE(fs::exists(path("out")));
   writeText("bad.json", "{\"refinement\": {\"stifness\": 2}}");
   const CommandResult config = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" +
                                                    path("bad.json") + "'"));
@@ -203,6 +255,9 @@ TEST_F(RegisterCliTest, RefusesBadArguments) {
                                                  path("fits.json") + "'"));
   EXPECT_NE(fits.exit_code, 0);
   EXPECT_THAT(fits.output, HasSubstr("full_fits must be >= 1"));
+  const CommandResult init = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --init random"));
+  EXPECT_NE(init.exit_code, 0);
+  EXPECT_THAT(init.output, HasSubstr("unknown initialisation 'random'; expected 'spectral' or 'alignment'"));
   EXPECT_FALSE(fs::exists(path("out")));
 }
 
