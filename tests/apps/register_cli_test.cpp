@@ -15,6 +15,7 @@
 #include "cli_test_fixture.h"
 #include <Eigen/Geometry>
 
+#include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/bodymodel/rotation.h"
@@ -185,6 +186,37 @@ TEST_F(RegisterCliTest, AStartTurnedRoundIsFlaggedAndStrictMakesItAnError) {
   EXPECT_NE(strict.exit_code, 0);
   EXPECT_THAT(strict.output, HasSubstr("--strict: the self-check says"));
   EXPECT_TRUE(fs::exists(path("strict/report.json")));  // the outputs are still written
+}
+
+TEST_F(RegisterCliTest, AnInitialFitReplacesTheSpectralStageAndStartsTheFit) {
+  // A 3000-point cloud of a random body; the initial fit is that body moved by 4 cm with
+  // its first two betas off by a standard deviation (115 mm mean vertex error), which the
+  // fit (no refinement) must undo: measured 4.1 mm, 8 mm leaves room for compiler
+  // differences.
+  const BodyParameters truth = randomPlausibleBody(defaultModel(), 41);
+  VirtualScanOptions options;
+  options.num_points = 3000;
+  options.noise_mm = 1.0;
+  options.seed = 41;
+  writePointCloud(virtualScanOfBody(defaultModel(), truth, options).cloud, path("scan.ply"));
+  BodyParameters initial = truth;
+  initial.translation += Eigen::Vector3d(0.03, 0.0, -0.025);
+  initial.shape[0] += 1.0;
+  initial.shape[1] -= 1.0;
+  writeText("initial.json", bodyParametersToJson(defaultModel(), initial).dump());
+  const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "' --initial '" +
+                                                   path("initial.json") + "' --no-refine"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json report = readJson(path("out/report.json"));
+  EXPECT_EQ(report.at("chosen_start"), "initial fit");
+  EXPECT_TRUE(report.at("hypotheses").empty());
+  EXPECT_FALSE(report.contains("symmetry"));  // no spectral map was made
+  const Points expected = posedMesh(defaultModel(), truth).vertices;
+  const double start_error = (posedMesh(defaultModel(), initial).vertices - expected).rowwise().norm().mean();
+  const double fit_error = (readMesh(path("out/fitted.ply")).vertices - expected).rowwise().norm().mean();
+  std::printf("initial %.1f mm, fitted %.1f mm from the truth\n", 1000 * start_error, 1000 * fit_error);
+  EXPECT_GT(start_error, 0.03);
+  EXPECT_LT(fit_error, 0.008);
 }
 
 TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
