@@ -10,16 +10,13 @@
 #include <cmath>
 #include <iostream>
 
-#include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/rotation.h"
+#include "test_support/default_model_body.h"
 
 namespace humanfit {
 namespace {
 
-const BodyModel& defaultModel() {
-  static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-  return model;
-}
+using testing::defaultModel;
 
 Eigen::Matrix3d rootRotation(const BodyParameters& parameters) {
   return axisAngleToRotation(parameters.pose.data());

@@ -21,19 +21,14 @@
 #include "humanfit/registration/loop_subdivision.h"
 #include "humanfit/registration/registration.h"
 #include "humanfit/registration/symmetry_check.h"
+#include "test_support/registration_template.h"
 
 namespace humanfit {
 namespace {
 
-const BodyModel& model() {
-  static const BodyModel loaded = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-  return loaded;
-}
+const BodyModel& model() { return testing::defaultModel(); }
 
-const RegistrationTemplate& registrationTemplate() {
-  static const RegistrationTemplate shared(model());
-  return shared;
-}
+const RegistrationTemplate& registrationTemplate() { return testing::defaultRegistrationTemplate(); }
 
 struct SimulatedScan {
   TriangleMesh scan;    // what the pipeline sees (rotated)

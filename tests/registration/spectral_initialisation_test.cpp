@@ -11,37 +11,33 @@
 #include <cstdio>
 #include <vector>
 
-#include "humanfit/bodymodel/forward.h"
-#include "humanfit/bodymodel/model_io.h"
 #include "humanfit/fitting/fit_correspondences.h"
 #include "humanfit/registration/registration.h"
 #include "test_support/error_message.h"
+#include "test_support/registration_template.h"
 
 namespace humanfit {
 namespace {
 
 using ::testing::HasSubstr;
 
-const BodyModel& model() {
-  static const BodyModel loaded = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-  return loaded;
-}
-
-const RegistrationTemplate& registrationTemplate() {
-  static const RegistrationTemplate shared(model());
-  return shared;
-}
+using testing::defaultRegistrationTemplate;
 
 ExtremityVertices landmarksOf(const Extremities& e) {
   return {e.head, e.hands[0], e.hands[1], e.feet[0], e.feet[1]};
 }
 
-TEST(SpectralInitialisation, TheTemplateMatchedToItselfWithSwappedLabelsIsRelabelledAndNearTheIdentity) {
-  const RegistrationTemplate& shared = registrationTemplate();
+// The template as its own scan: mesh, normals, a fresh spectral shape, ordered landmarks.
+class SpectralInitialisation : public ::testing::Test {
+ protected:
+  const RegistrationTemplate& shared = defaultRegistrationTemplate();
   const TriangleMesh& mesh = shared.mesh();
   const Points normals = vertexNormals(mesh.vertices, mesh.faces);
-  SpectralShape scan_shape(mesh);
+  SpectralShape scan_shape{mesh};
   const ExtremityVertices ordered = landmarksOf(shared.extremities());
+};
+
+TEST_F(SpectralInitialisation, TheTemplateMatchedToItselfWithSwappedLabelsIsRelabelledAndNearTheIdentity) {
   ExtremityVertices swapped = ordered;
   std::swap(swapped[1], swapped[2]);
   std::swap(swapped[3], swapped[4]);
@@ -77,12 +73,7 @@ TEST(SpectralInitialisation, TheTemplateMatchedToItselfWithSwappedLabelsIsRelabe
   EXPECT_LT(scores[2], scores[3] - 0.2);
 }
 
-TEST(SpectralInitialisation, RefusesLandmarksOutOfRangeAndMismatchedSizes) {
-  const RegistrationTemplate& shared = registrationTemplate();
-  const TriangleMesh& mesh = shared.mesh();
-  const Points normals = vertexNormals(mesh.vertices, mesh.faces);
-  SpectralShape scan_shape(mesh);
-  const ExtremityVertices ordered = landmarksOf(shared.extremities());
+TEST_F(SpectralInitialisation, RefusesLandmarksOutOfRangeAndMismatchedSizes) {
   ExtremityVertices bad = ordered;
   bad[3] = mesh.numVertices();
   const std::string n = std::to_string(mesh.numVertices());

@@ -43,13 +43,18 @@ TEST(CotangentLaplacian, SymmetricRowsSumToZeroAndExactOnLinearFunctionsInside) 
   EXPECT_GT(smallestEigenvalue(laplacian), -1e-12);
 }
 
-TEST(CotangentLaplacian, KnownWeightsOfOneRightTriangle) {
+// The one triangle (a, b, c) as a mesh.
+TriangleMesh triangle(const Eigen::RowVector3d& a, const Eigen::RowVector3d& b, const Eigen::RowVector3d& c) {
   TriangleMesh mesh;
   mesh.vertices.resize(3, 3);
-  mesh.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  mesh.vertices << a, b, c;
   mesh.faces.resize(1, 3);
   mesh.faces << 0, 1, 2;
-  const Eigen::MatrixXd laplacian(cotangentLaplacian(mesh));
+  return mesh;
+}
+
+TEST(CotangentLaplacian, KnownWeightsOfOneRightTriangle) {
+  const Eigen::MatrixXd laplacian(cotangentLaplacian(triangle({0, 0, 0}, {1, 0, 0}, {0, 1, 0})));
   // cot(90) = 0 opposite edge 1-2, cot(45) = 1 opposite edges 0-1 and 0-2.
   EXPECT_NEAR(laplacian(1, 2), 0.0, 1e-15);
   EXPECT_NEAR(laplacian(0, 1), -0.5, 1e-15);
@@ -127,20 +132,14 @@ TEST(CotangentLaplacian, NeedlesAndNonManifoldEdgesStayPositiveSemiDefinite) {
 
 TEST(CotangentLaplacian, KnownWeightsOfATiltedEquilateralAndAnObtuseTriangle) {
   // Equilateral, side sqrt(2), in the tilted plane x + y + z = 1: cot(60) = 1 / sqrt(3).
-  TriangleMesh mesh;
-  mesh.vertices.resize(3, 3);
-  mesh.vertices << 1, 0, 0, 0, 1, 0, 0, 0, 1;
-  mesh.faces.resize(1, 3);
-  mesh.faces << 0, 1, 2;
-  const Eigen::MatrixXd equilateral(cotangentLaplacian(mesh));
+  const Eigen::MatrixXd equilateral(cotangentLaplacian(triangle({1, 0, 0}, {0, 1, 0}, {0, 0, 1})));
   const double w = 1 / (2 * std::sqrt(3.0));
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(equilateral(i, j), i == j ? 2 * w : -w, 1e-15) << i << "," << j;
   }
   // Obtuse (0,0) (2,0) (1,0.5): cot = -0.75 at the apex (opposite edge 0-1), 2 at the base
   // corners (opposite edges 1-2 and 0-2).
-  mesh.vertices << 0, 0, 0, 2, 0, 0, 1, 0.5, 0;
-  const Eigen::MatrixXd obtuse(cotangentLaplacian(mesh));
+  const Eigen::MatrixXd obtuse(cotangentLaplacian(triangle({0, 0, 0}, {2, 0, 0}, {1, 0.5, 0})));
   EXPECT_NEAR(obtuse(0, 1), 0.375, 1e-15);
   EXPECT_NEAR(obtuse(1, 2), -1.0, 1e-15);
   EXPECT_NEAR(obtuse(0, 2), -1.0, 1e-15);
