@@ -21,7 +21,7 @@ function(humanfit_add_test_suite folder)
   endif()
   # HUMANFIT_MODEL would replace the default model the tests expect (body_model.h): unset.
   # A test that hangs (batch_test's waits for two jobs at once, with a serial runner) fails
-  # after TIMEOUT seconds; the slowest test takes about a minute.
+  # after TIMEOUT seconds; the slowest tests take one to two minutes on two loaded cores.
   gtest_discover_tests(humanfit_${folder}_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "HUMANFIT_BINARY_DIR=${PROJECT_BINARY_DIR}"
                ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:"

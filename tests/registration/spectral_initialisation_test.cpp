@@ -27,13 +27,14 @@ ExtremityVertices landmarksOf(const Extremities& e) {
   return {e.head, e.hands[0], e.hands[1], e.feet[0], e.feet[1]};
 }
 
-// The template as its own scan: mesh, normals, a fresh spectral shape, ordered landmarks.
+// The template as its own scan: mesh, normals, ordered landmarks, and as the scan's
+// spectral shape the template's own (its cached eigenbasis saves computing it twice).
 class SpectralInitialisation : public ::testing::Test {
  protected:
   const RegistrationTemplate& shared = defaultRegistrationTemplate();
   const TriangleMesh& mesh = shared.mesh();
   const Points normals = vertexNormals(mesh.vertices, mesh.faces);
-  SpectralShape scan_shape{mesh};
+  SpectralShape& scan_shape = shared.spectralShape();
   const ExtremityVertices ordered = landmarksOf(shared.extremities());
 };
 
