@@ -182,6 +182,47 @@ TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
   EXPECT_EQ(readJson(folder.file("out/params.json")).at("shape").size(), 4u);
 }
 
+TEST(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
+  // The scan 8% larger than the body, with 10% outliers; a short rigid-only schedule.
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  VirtualScanOptions options;
+  options.num_points = 2000;
+  options.noise_mm = 2.0;
+  options.outlier_fraction = 0.1;
+  options.seed = 12;
+  PointCloud cloud;
+  cloud.points = 1.08 * virtualScanOfBody(defaultModel(), simulatedScan().truth, options).cloud.points;
+  writePointCloud(cloud, folder.file("scan.ply"));
+  const std::string stages = R"("stages": [{"name": "scale", "iterations": 6, "refresh_every": 2}])";
+  writeText(folder.file("scaled.json"), "{" + stages + R"(, "fit_scale": true, "outliers": true, "num_shape": 2})");
+  writeText(folder.file("plain.json"), "{" + stages + "}");
+  for (const std::string name : {"scaled", "plain"}) {
+    const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file(name),
+                                                "--config '" + folder.file(name + ".json") + "'"));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+  }
+  const nlohmann::json scaled = readJson(folder.file("scaled/params.json"));
+  const nlohmann::json scaled_report = readJson(folder.file("scaled/report.json"));
+  const nlohmann::json plain = readJson(folder.file("plain/params.json"));
+  const nlohmann::json plain_report = readJson(folder.file("plain/report.json"));
+  std::cout << "scale " << scaled.at("scale") << " fitted, " << plain.at("scale") << " not; isolated points "
+            << scaled_report.at("isolated_points") << " / " << plain_report.at("isolated_points") << "\n";
+  // fit_scale: measured 1.066 (rigid stages fit the mean shape to another body, so the
+  // scale makes up part of the difference); without it the scale stays 1.
+  EXPECT_NEAR(scaled.at("scale").get<double>(), 1.08, 0.03);
+  EXPECT_EQ(plain.at("scale").get<double>(), 1.0);
+  // outliers: 179 of the 200 set aside (the others lie near the body, as in the test below).
+  EXPECT_GT(scaled_report.at("isolated_points").get<int>(), 140);
+  EXPECT_EQ(plain_report.at("isolated_points").get<int>(), 0);
+  EXPECT_EQ(scaled.at("shape").size(), 2u);  // num_shape
+  EXPECT_EQ(plain.at("shape").size(), 10u);
+  for (const nlohmann::json* report : {&scaled_report, &plain_report}) {
+    ASSERT_EQ(report->at("stages").size(), 1u);
+    EXPECT_EQ(report->at("stages")[0].at("name"), "scale");
+    EXPECT_LE(report->at("stages")[0].at("iterations").get<int>(), 6);
+  }
+}
+
 TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   VirtualScanOptions options;
