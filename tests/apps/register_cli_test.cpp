@@ -188,22 +188,29 @@ TEST_F(RegisterCliTest, AStartTurnedRoundIsFlaggedAndStrictMakesItAnError) {
   EXPECT_TRUE(fs::exists(path("strict/report.json")));  // the outputs are still written
 }
 
-TEST_F(RegisterCliTest, AnInitialFitReplacesTheSpectralStageAndStartsTheFit) {
-  // A 3000-point cloud of a random body; the initial fit is that body moved by 4 cm with
-  // its first two betas off by a standard deviation (115 mm mean vertex error), which the
-  // fit (no refinement) must undo: measured 4.1 mm, 8 mm leaves room for compiler
-  // differences.
-  const BodyParameters truth = randomPlausibleBody(defaultModel(), 41);
+// A 3000-point cloud of a random body (scan.ply), and as initial.json that body moved by
+// 4 cm with its first two betas off by a standard deviation (115 mm mean vertex error).
+struct InitialFitScenario {
+  BodyParameters truth, initial;
+};
+InitialFitScenario writeInitialFitScenario(const std::string& scan, const std::string& initial_json) {
+  InitialFitScenario scenario;
+  scenario.truth = randomPlausibleBody(defaultModel(), 41);
   VirtualScanOptions options;
   options.num_points = 3000;
   options.noise_mm = 1.0;
   options.seed = 41;
-  writePointCloud(virtualScanOfBody(defaultModel(), truth, options).cloud, path("scan.ply"));
-  BodyParameters initial = truth;
-  initial.translation += Eigen::Vector3d(0.03, 0.0, -0.025);
-  initial.shape[0] += 1.0;
-  initial.shape[1] -= 1.0;
-  writeText("initial.json", bodyParametersToJson(defaultModel(), initial).dump());
+  writePointCloud(virtualScanOfBody(defaultModel(), scenario.truth, options).cloud, scan);
+  scenario.initial = scenario.truth;
+  scenario.initial.translation += Eigen::Vector3d(0.03, 0.0, -0.025);
+  scenario.initial.shape[0] += 1.0;
+  scenario.initial.shape[1] -= 1.0;
+  std::ofstream(initial_json) << bodyParametersToJson(defaultModel(), scenario.initial).dump();
+  return scenario;
+}
+
+TEST_F(RegisterCliTest, AnInitialFitReplacesTheSpectralStageAndStartsTheFit) {
+  const InitialFitScenario scenario = writeInitialFitScenario(path("scan.ply"), path("initial.json"));
   const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "' --initial '" +
                                                    path("initial.json") + "' --no-refine"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -211,12 +218,45 @@ TEST_F(RegisterCliTest, AnInitialFitReplacesTheSpectralStageAndStartsTheFit) {
   EXPECT_EQ(report.at("chosen_start"), "initial fit");
   EXPECT_TRUE(report.at("hypotheses").empty());
   EXPECT_FALSE(report.contains("symmetry"));  // no spectral map was made
-  const Points expected = posedMesh(defaultModel(), truth).vertices;
-  const double start_error = (posedMesh(defaultModel(), initial).vertices - expected).rowwise().norm().mean();
+  // The fit (no refinement) undoes the start's error: measured 4.1 mm, 8 mm leaves room
+  // for compiler differences.
+  const Points expected = posedMesh(defaultModel(), scenario.truth).vertices;
+  const double start_error = (posedMesh(defaultModel(), scenario.initial).vertices - expected).rowwise().norm().mean();
   const double fit_error = (readMesh(path("out/fitted.ply")).vertices - expected).rowwise().norm().mean();
   std::printf("initial %.1f mm, fitted %.1f mm from the truth\n", 1000 * start_error, 1000 * fit_error);
   EXPECT_GT(start_error, 0.03);
   EXPECT_LT(fit_error, 0.008);
+}
+
+TEST_F(RegisterCliTest, ConfigSectionsTakeEffectAndWrongTypesAreRefused) {
+  writeInitialFitScenario(path("scan.ply"), path("initial.json"));
+  const std::string scan = "'" + path("scan.ply") + "' --initial '" + path("initial.json") + "' ";
+  // No refinement, a one-stage chamfer fit, the scale kept and a 500-vertex working shape.
+  writeText("config.json", R"({"refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
+                               "preprocess": {"scale_mode": "none", "working_vertices": 500}})");
+  const CommandResult result =
+      run(registerCommand(scan + "-o '" + path("out") + "' --config '" + path("config.json") + "'"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json report = readJson(path("out/report.json"));
+  ASSERT_EQ(report.at("chamfer_fit_stages").size(), 1u);
+  EXPECT_EQ(report["chamfer_fit_stages"][0].at("name"), "only");
+  EXPECT_LE(report["chamfer_fit_stages"][0].at("iterations").get<int>(), 3);
+  EXPECT_FALSE(report.contains("refinement_rounds"));
+  EXPECT_THAT(report.at("preprocess").get<std::string>(), HasSubstr("scale 1 (none: kept)"));
+  EXPECT_THAT(report.at("preprocess").get<std::string>(), HasSubstr("working 500 vertices"));
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {R"({"refine": "no"})", "bad.json: refine: expected true or false, got \"no\""},
+      {R"({"full_fits": 1.5})", "bad.json: full_fits: expected an integer, got 1.5"},
+      {R"({"fit": {"num_shape": "4"}})", "bad.json: fit: num_shape: expected an integer, got \"4\""},
+      {R"({"preprocess": []})", "bad.json: preprocess: expected an object, got []"},
+  };
+  for (const auto& [config, message] : refused) {
+    writeText("bad.json", config);
+    const CommandResult bad = run(registerCommand(scan + "-o '" + path("bad") + "' --config '" + path("bad.json") + "'"));
+    EXPECT_NE(bad.exit_code, 0) << config;
+    EXPECT_THAT(bad.output, HasSubstr(message)) << config;
+    EXPECT_FALSE(fs::exists(path("bad"))) << config;
+  }
 }
 
 TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
