@@ -259,6 +259,24 @@ TEST_F(RegisterCliTest, ConfigSectionsTakeEffectAndWrongTypesAreRefused) {
   }
 }
 
+TEST_F(RegisterCliTest, SubdivideRefinesALoopSubdividedTemplate) {
+  // From the initial fit, with one short refinement round (the topology is the point).
+  writeInitialFitScenario(path("scan.ply"), path("initial.json"));
+  writeText("config.json", R"({"refinement": {"rounds": 1, "iterations_per_round": 1}})");
+  const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "' --initial '" +
+                                                   path("initial.json") + "' --subdivide --config '" +
+                                                   path("config.json") + "'"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  // One Loop step: a vertex per template vertex and per edge (a closed mesh has 3F/2
+  // edges), four faces per face; fitted.ply keeps the model's topology.
+  const BodyModel& model = defaultModel();
+  const TriangleMesh registered = readMesh(path("out/registered.ply"));
+  EXPECT_EQ(registered.numFaces(), 4 * model.numFaces());
+  EXPECT_EQ(registered.numVertices(), model.numVertices() + 3 * model.numFaces() / 2);
+  EXPECT_EQ(readMesh(path("out/fitted.ply")).numVertices(), model.numVertices());
+  ASSERT_EQ(readJson(path("out/report.json")).at("refinement_rounds").size(), 1u);
+}
+
 TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
   // Five unreadable entries (each fails at once, nothing is registered): shard 1/2 takes
   // entries 1 and 3, in a summary of its own.
