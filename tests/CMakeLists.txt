@@ -38,11 +38,12 @@ if(TARGET humanfit_apps_tests)
   if(NOT TARGET pose_body)
     message(FATAL_ERROR "the CLI tests run the examples: configure with HUMANFIT_BUILD_EXAMPLES=ON or HUMANFIT_BUILD_TESTS=OFF")
   endif()
-  add_dependencies(humanfit_apps_tests humanfit pose_body fit_scan)
+  add_dependencies(humanfit_apps_tests humanfit pose_body fit_scan register_scan)
   target_compile_definitions(humanfit_apps_tests PRIVATE
     HUMANFIT_TEST_CLI="$<TARGET_FILE:humanfit>"
     HUMANFIT_TEST_POSE_BODY="$<TARGET_FILE:pose_body>"
-    HUMANFIT_TEST_FIT_SCAN="$<TARGET_FILE:fit_scan>")
+    HUMANFIT_TEST_FIT_SCAN="$<TARGET_FILE:fit_scan>"
+    HUMANFIT_TEST_REGISTER_SCAN="$<TARGET_FILE:register_scan>")
 endif()
 
 # The pkl-to-npz converter script, tested with plain numpy and a stand-in for chumpy

@@ -1,7 +1,8 @@
 // End-to-end tests of `humanfit register`: one remeshed scan written in millimetres (the
 // unit is detected), its output folder checked file by file against the ground truth; a
 // batch whose manifest holds a corrupt file (the others register, the failure is reported,
-// a rerun skips what is complete); and bad arguments refused with a clear message.
+// a rerun skips what is complete); --shard, --initial, --subdivide and --config; the
+// register_scan example; and bad arguments refused with a clear message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -305,6 +306,31 @@ TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
                                                 "' --shard 2/2"));
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_THAT(bad.output, HasSubstr("shard '2/2': the shard index must be in 0..1"));
+}
+
+TEST_F(RegisterCliTest, TheRegisterScanExampleRegistersItsSimulatedScan) {
+  // examples/register_scan --simulate, stage by stage through the library: the scan it
+  // documents (randomPlausibleBody seed 3, a remeshed surface of 8000 vertices, 2 mm noise,
+  // the scanner's default seed) rebuilt here, and its registered.ply measured against it.
+  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_REGISTER_SCAN + "' --simulate '" + path("out") +
+                                   "' '" + HUMANFIT_TEST_DEFAULT_MODEL + "'");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  for (const char* name : {"registered.ply", "fitted.ply", "params.json", "correspondences.txt", "error.ply", "report.json"}) {
+    EXPECT_TRUE(fs::exists(path("out/") + name)) << name;
+  }
+  VirtualScanOptions options;
+  options.mode = ScanMode::RemeshedSurface;
+  options.remesh_vertices = 8000;
+  options.noise_mm = 2.0;
+  const Points truth = virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 3), options).surface.vertices;
+  const TriangleMesh registered = readMesh(path("out/registered.ply"));
+  ASSERT_EQ(registered.numVertices(), truth.rows());
+  const double error = (registered.vertices - truth).rowwise().norm().mean();
+  std::printf("register_scan: registered vertex error %.2f mm\n", 1000 * error);
+  // Measured 1.56 mm; 3 mm leaves room for compiler differences (a wrong start is
+  // centimetres off).
+  EXPECT_LT(error, 0.003);
+  EXPECT_EQ(readJson(path("out/report.json")).at("status"), "ok");
 }
 
 TEST_F(RegisterCliTest, RefusesBadArguments) {
