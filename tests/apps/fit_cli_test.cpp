@@ -81,6 +81,19 @@ void writeScan(const std::string& path, double scale = 1.0) {
   writePointCloud(cloud, path, options);
 }
 
+// Writes a scan of the simulated body with 10% outliers (`points` in all, 2 mm noise,
+// scanner seed `seed`), scaled by `scale`.
+void writeScanWithOutliers(const std::string& path, int points, uint64_t seed, double scale = 1.0) {
+  VirtualScanOptions options;
+  options.num_points = points;
+  options.noise_mm = 2.0;
+  options.outlier_fraction = 0.1;
+  options.seed = seed;
+  PointCloud cloud;
+  cloud.points = scale * virtualScanOfBody(defaultModel(), simulatedScan().truth, options).cloud.points;
+  writePointCloud(cloud, path);
+}
+
 BodyParameters parametersFromJson(const nlohmann::json& params) {
   BodyParameters parameters = BodyParameters::restPose(defaultModel());
   const std::vector<double> shape = params.at("shape").get<std::vector<double>>();
@@ -185,14 +198,7 @@ TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
 TEST(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
   // The scan 8% larger than the body, with 10% outliers; a short rigid-only schedule.
   testing::TemporaryDirectory folder("humanfit_fit_cli");
-  VirtualScanOptions options;
-  options.num_points = 2000;
-  options.noise_mm = 2.0;
-  options.outlier_fraction = 0.1;
-  options.seed = 12;
-  PointCloud cloud;
-  cloud.points = 1.08 * virtualScanOfBody(defaultModel(), simulatedScan().truth, options).cloud.points;
-  writePointCloud(cloud, folder.file("scan.ply"));
+  writeScanWithOutliers(folder.file("scan.ply"), 2000, 12, 1.08);
   const std::string stages = R"("stages": [{"name": "scale", "iterations": 6, "refresh_every": 2}])";
   writeText(folder.file("scaled.json"), "{" + stages + R"(, "fit_scale": true, "outliers": true, "num_shape": 2})");
   writeText(folder.file("plain.json"), "{" + stages + "}");
@@ -225,14 +231,7 @@ TEST(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
 
 TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
-  VirtualScanOptions options;
-  options.num_points = 3000;
-  options.noise_mm = 2.0;
-  options.outlier_fraction = 0.1;
-  options.seed = 11;
-  PointCloud cloud;
-  cloud.points = virtualScanOfBody(defaultModel(), simulatedScan().truth, options).cloud.points;
-  writePointCloud(cloud, folder.file("scan.ply"));
+  writeScanWithOutliers(folder.file("scan.ply"), 3000, 11);
   const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file("out"), "--outliers"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json report = readJson(folder.file("out/report.json"));
