@@ -1,7 +1,8 @@
 // End-to-end tests of `humanfit fit` and of examples/fit_scan: a virtual scan of a random
 // plausible body (randomPlausibleBody seed 11; 3000 uniform surface samples, 2 mm noise,
 // scanner seed 11) fitted from the rest pose; the output files, the accuracy against the
-// ground truth (the bounds of tests/fitting/fitter_test.cpp), --config and --landmarks,
+// ground truth (the vertex and residual bounds of tests/fitting/fitter_test.cpp), --config
+// (wrong JSON types included) and --landmarks,
 // and bad input that is refused with a clear message and no output folder.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -26,11 +27,14 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-// The bounds the fitter's own tests hold it to (fitter_test.cpp): mean vertex error (the
-// reached 14 mm, not the issue's 6 mm), mean joint error, mean scan-to-fit distance.
-constexpr double kVertexBound = 0.014;
-constexpr double kJointBound = 0.010;
-constexpr double kResidualBound = 0.004;
+// The bounds of the fitter's own test (fitter_test.cpp) on its mean vertex error and mean
+// scan-to-fit distance: 6 mm (measured here 3.5 mm, fit_scan 3.2 mm, the outlier scan
+// 3.4 mm) and 2.5 mm (measured 1.6 mm; 2 mm noise: mean |N(0, 2 mm)| is 1.6 mm). The joints of this
+// body come out 5.2 mm off (fitter_test's body: 2.3 mm, bound 4 mm): 8 mm leaves room for
+// compiler differences.
+constexpr double kVertexBound = 0.006;
+constexpr double kJointBound = 0.008;
+constexpr double kResidualBound = 0.0025;
 
 const BodyModel& defaultModel() {
   static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
@@ -75,6 +79,19 @@ void writeScan(const std::string& path, double scale = 1.0) {
   MeshWriteOptions options;
   options.ply_value_type = PlyValueType::Float64;
   writePointCloud(cloud, path, options);
+}
+
+// Writes a scan of the simulated body with 10% outliers (`points` in all, 2 mm noise,
+// scanner seed `seed`), scaled by `scale`.
+void writeScanWithOutliers(const std::string& path, int points, uint64_t seed, double scale = 1.0) {
+  VirtualScanOptions options;
+  options.num_points = points;
+  options.noise_mm = 2.0;
+  options.outlier_fraction = 0.1;
+  options.seed = seed;
+  PointCloud cloud;
+  cloud.points = scale * virtualScanOfBody(defaultModel(), simulatedScan().truth, options).cloud.points;
+  writePointCloud(cloud, path);
 }
 
 BodyParameters parametersFromJson(const nlohmann::json& params) {
@@ -127,6 +144,7 @@ TEST(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
   ASSERT_EQ(residuals.numPoints(), simulatedScan().points.rows());
   ASSERT_EQ(residuals.scalars.count("distance"), 1u);
   const Eigen::VectorXd& distance = residuals.scalars.at("distance");
+  std::cout << "mean scan-to-fit distance " << 1000 * distance.mean() << " mm\n";
   EXPECT_LT(distance.mean(), kResidualBound);
   EXPECT_GE(distance.minCoeff(), 0.0);
   ASSERT_TRUE(residuals.hasColors());
@@ -181,16 +199,43 @@ TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
   EXPECT_EQ(readJson(folder.file("out/params.json")).at("shape").size(), 4u);
 }
 
+TEST(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
+  // The scan 8% larger than the body, with 10% outliers; a short rigid-only schedule.
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writeScanWithOutliers(folder.file("scan.ply"), 2000, 12, 1.08);
+  const std::string stages = R"("stages": [{"name": "scale", "iterations": 6, "refresh_every": 2}])";
+  writeText(folder.file("scaled.json"), "{" + stages + R"(, "fit_scale": true, "outliers": true, "num_shape": 2})");
+  writeText(folder.file("plain.json"), "{" + stages + "}");
+  for (const std::string name : {"scaled", "plain"}) {
+    const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file(name),
+                                                "--config '" + folder.file(name + ".json") + "'"));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+  }
+  const nlohmann::json scaled = readJson(folder.file("scaled/params.json"));
+  const nlohmann::json scaled_report = readJson(folder.file("scaled/report.json"));
+  const nlohmann::json plain = readJson(folder.file("plain/params.json"));
+  const nlohmann::json plain_report = readJson(folder.file("plain/report.json"));
+  std::cout << "scale " << scaled.at("scale") << " fitted, " << plain.at("scale") << " not; isolated points "
+            << scaled_report.at("isolated_points") << " / " << plain_report.at("isolated_points") << "\n";
+  // fit_scale: measured 1.066 (rigid stages fit the mean shape to another body, so the
+  // scale makes up part of the difference); without it the scale stays 1.
+  EXPECT_NEAR(scaled.at("scale").get<double>(), 1.08, 0.03);
+  EXPECT_EQ(plain.at("scale").get<double>(), 1.0);
+  // outliers: 179 of the 200 set aside (the others lie near the body, as in the test below).
+  EXPECT_GT(scaled_report.at("isolated_points").get<int>(), 140);
+  EXPECT_EQ(plain_report.at("isolated_points").get<int>(), 0);
+  EXPECT_EQ(scaled.at("shape").size(), 2u);  // num_shape
+  EXPECT_EQ(plain.at("shape").size(), 10u);
+  for (const nlohmann::json* report : {&scaled_report, &plain_report}) {
+    ASSERT_EQ(report->at("stages").size(), 1u);
+    EXPECT_EQ(report->at("stages")[0].at("name"), "scale");
+    EXPECT_LE(report->at("stages")[0].at("iterations").get<int>(), 6);
+  }
+}
+
 TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
-  VirtualScanOptions options;
-  options.num_points = 3000;
-  options.noise_mm = 2.0;
-  options.outlier_fraction = 0.1;
-  options.seed = 11;
-  PointCloud cloud;
-  cloud.points = virtualScanOfBody(defaultModel(), simulatedScan().truth, options).cloud.points;
-  writePointCloud(cloud, folder.file("scan.ply"));
+  writeScanWithOutliers(folder.file("scan.ply"), 3000, 11);
   const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file("out"), "--outliers"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json report = readJson(folder.file("out/report.json"));
@@ -200,7 +245,9 @@ TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   EXPECT_EQ(report.at("residuals").at("points").get<int>(), 3000);
   const BodyParameters fitted = parametersFromJson(readJson(folder.file("out/params.json")));
   const Points expected = evaluateBody(defaultModel(), simulatedScan().truth).vertices;
-  EXPECT_LT((posedMesh(defaultModel(), fitted).vertices - expected).rowwise().norm().mean(), kVertexBound);
+  const double vertex_error = (posedMesh(defaultModel(), fitted).vertices - expected).rowwise().norm().mean();
+  std::cout << "vertex error with 10% outliers " << 1000 * vertex_error << " mm\n";
+  EXPECT_LT(vertex_error, kVertexBound);
 }
 
 // Runs `humanfit fit` on input that must be refused; returns its output after checking it
@@ -240,14 +287,50 @@ TEST(FitCliTest, RefusesBadInputWithAClearMessageAndWritesNothing) {
               HasSubstr("scan_to_model: unknown key 'sigma'"));
 }
 
-TEST(FitScanExampleTest, PrintsAMeanVertexErrorWithinTheFittersBound) {
-  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_FIT_SCAN + "' '" + HUMANFIT_TEST_DEFAULT_MODEL + "'");
+TEST(FitCliTest, ConfigValuesOfTheWrongJsonTypeAreRefusedNamingTheKey) {
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writeScan(folder.file("scan.ply"));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"num_shape": "four"})", R"(config.json: num_shape: expected an integer, got "four")"},
+      {R"({"num_shape": 4.5})", "config.json: num_shape: expected an integer, got 4.5"},
+      {R"({"fit_scale": 1})", "config.json: fit_scale: expected true or false, got 1"},
+      {R"({"distance_scale": "1cm"})", R"(config.json: distance_scale: expected a number, got "1cm")"},
+      {R"({"stiff_joint_prefixes": "hand"})", R"(config.json: stiff_joint_prefixes: expected a list of strings, got "hand")"},
+      {R"({"stiff_joint_prefixes": ["hand", 2]})", R"(expected a list of strings, got ["hand",2])"},
+      {R"({"scan_to_model": {"loss": 3}})", "config.json: scan_to_model.loss: expected a string, got 3"},
+      {R"({"landmarks": [1]})", "config.json: landmarks: expected an object, got [1]"},
+      {R"({"stages": {"name": "rigid"}})", "config.json: stages: expected a list of stage objects"},
+      {R"({"stages": [{"name": "rigid", "iterations": "ten"}]})",
+       R"(config.json: stages[0].iterations: expected an integer, got "ten")"},
+      {R"({"stages": [{"fit_pose": "yes"}]})", R"(config.json: stages[0].fit_pose: expected true or false, got "yes")"},
+      {"[1, 2]", "config.json: expected a JSON object of FitOptions fields"},
+  };
+  for (const auto& [config, message] : cases) {
+    writeText(folder.file("config.json"), config);
+    EXPECT_THAT(refusedFitOutput(folder, folder.file("scan.ply"), "--config '" + folder.file("config.json") + "'"),
+                HasSubstr(message))
+        << config;
+  }
+}
+
+TEST(FitScanExampleTest, FitsItsRandomBodyWithinTheFittersBound) {
+  testing::TemporaryDirectory folder("humanfit_fit_scan");
+  const std::string fitted_path = folder.file("fitted.ply");
+  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_FIT_SCAN + "' '" + HUMANFIT_TEST_DEFAULT_MODEL +
+                                   "' '" + fitted_path + "'");
   ASSERT_EQ(result.exit_code, 0) << result.output;
+  // The example's body, rebuilt here as it documents it (randomPlausibleBody seed 7), and
+  // the fitted body it wrote: the error is measured here, not taken from its output.
+  const TriangleMesh expected = posedMesh(defaultModel(), randomPlausibleBody(defaultModel(), 7));
+  const TriangleMesh fitted = readMesh(fitted_path);
+  ASSERT_EQ(fitted.numVertices(), expected.numVertices());
+  const double error = (fitted.vertices - expected.vertices).rowwise().norm().mean();
+  std::cout << "fit_scan: mean vertex error " << 1000 * error << " mm\n";
+  EXPECT_LT(error, kVertexBound);
+  // What it prints is that error (float PLY coordinates: micrometres apart).
   std::smatch match;
   ASSERT_TRUE(std::regex_search(result.output, match, std::regex("mean vertex error: ([0-9.eE+-]+) mm"))) << result.output;
-  const double error_mm = std::stod(match[1]);
-  EXPECT_GT(error_mm, 0.0);
-  EXPECT_LT(error_mm, 1000.0 * kVertexBound) << result.output;
+  EXPECT_NEAR(std::stod(match[1]), 1000 * error, 0.01) << result.output;
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // End-to-end tests of `humanfit register`: one remeshed scan written in millimetres (the
 // unit is detected), its output folder checked file by file against the ground truth; a
 // batch whose manifest holds a corrupt file (the others register, the failure is reported,
-// a rerun skips what is complete); and bad arguments refused with a clear message.
+// a rerun skips what is complete); --shard, --initial, --subdivide and --config; the
+// register_scan example; and bad arguments refused with a clear message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,10 +10,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_test_fixture.h"
 #include <Eigen/Geometry>
 
+#include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/bodymodel/rotation.h"
@@ -123,9 +127,14 @@ TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes
   EXPECT_THAT(first.output, HasSubstr("1 of 3 scans failed"));
   const std::string summary = testing::readFileBytes(path("batch/summary.csv"));
   EXPECT_THAT(summary, HasSubstr("body31.ply"));
-  EXPECT_THAT(summary, HasSubstr("broken.ply"));
-  EXPECT_THAT(summary, HasSubstr("failed"));
-  EXPECT_THAT(summary, HasSubstr("broken.ply"));
+  // The broken file's row: status failed, and the reader's message saying what is wrong.
+  std::string broken_row;
+  std::istringstream rows(summary);
+  for (std::string row; std::getline(rows, row);) {
+    if (row.find("broken.ply") != std::string::npos) broken_row = row;
+  }
+  EXPECT_THAT(broken_row, HasSubstr(",failed,"));
+  EXPECT_THAT(broken_row, HasSubstr("the 'vertex' element has no 'y' property"));
   EXPECT_TRUE(fs::exists(path("batch/body31/report.json")));
   EXPECT_TRUE(fs::exists(path("batch/body32/registered.ply")));
   EXPECT_FALSE(fs::exists(path("batch/broken/report.json")));
@@ -180,11 +189,170 @@ TEST_F(RegisterCliTest, AStartTurnedRoundIsFlaggedAndStrictMakesItAnError) {
   EXPECT_TRUE(fs::exists(path("strict/report.json")));  // the outputs are still written
 }
 
+// A 3000-point cloud of a random body (scan.ply), and as initial.json that body moved by
+// 4 cm with its first two betas off by a standard deviation (115 mm mean vertex error).
+struct InitialFitScenario {
+  BodyParameters truth, initial;
+};
+InitialFitScenario writeInitialFitScenario(const std::string& scan, const std::string& initial_json) {
+  InitialFitScenario scenario;
+  scenario.truth = randomPlausibleBody(defaultModel(), 41);
+  VirtualScanOptions options;
+  options.num_points = 3000;
+  options.noise_mm = 1.0;
+  options.seed = 41;
+  writePointCloud(virtualScanOfBody(defaultModel(), scenario.truth, options).cloud, scan);
+  scenario.initial = scenario.truth;
+  scenario.initial.translation += Eigen::Vector3d(0.03, 0.0, -0.025);
+  scenario.initial.shape[0] += 1.0;
+  scenario.initial.shape[1] -= 1.0;
+  std::ofstream(initial_json) << bodyParametersToJson(defaultModel(), scenario.initial).dump();
+  return scenario;
+}
+
+TEST_F(RegisterCliTest, AnInitialFitReplacesTheSpectralStageAndStartsTheFit) {
+  const InitialFitScenario scenario = writeInitialFitScenario(path("scan.ply"), path("initial.json"));
+  const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "' --initial '" +
+                                                   path("initial.json") + "' --no-refine"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json report = readJson(path("out/report.json"));
+  EXPECT_EQ(report.at("chosen_start"), "initial fit");
+  EXPECT_TRUE(report.at("hypotheses").empty());
+  EXPECT_FALSE(report.contains("symmetry"));  // no spectral map was made
+  // The fit (no refinement) undoes the start's error: measured 4.1 mm, 8 mm leaves room
+  // for compiler differences.
+  const Points expected = posedMesh(defaultModel(), scenario.truth).vertices;
+  const double start_error = (posedMesh(defaultModel(), scenario.initial).vertices - expected).rowwise().norm().mean();
+  const double fit_error = (readMesh(path("out/fitted.ply")).vertices - expected).rowwise().norm().mean();
+  std::printf("initial %.1f mm, fitted %.1f mm from the truth\n", 1000 * start_error, 1000 * fit_error);
+  EXPECT_GT(start_error, 0.03);
+  EXPECT_LT(fit_error, 0.008);
+}
+
+TEST_F(RegisterCliTest, ConfigSectionsTakeEffectAndWrongTypesAreRefused) {
+  writeInitialFitScenario(path("scan.ply"), path("initial.json"));
+  const std::string scan = "'" + path("scan.ply") + "' --initial '" + path("initial.json") + "' ";
+  // No refinement, a one-stage chamfer fit, the scale kept and a 500-vertex working shape.
+  writeText("config.json", R"({"refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
+                               "preprocess": {"scale_mode": "none", "working_vertices": 500}})");
+  const CommandResult result =
+      run(registerCommand(scan + "-o '" + path("out") + "' --config '" + path("config.json") + "'"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json report = readJson(path("out/report.json"));
+  ASSERT_EQ(report.at("chamfer_fit_stages").size(), 1u);
+  EXPECT_EQ(report["chamfer_fit_stages"][0].at("name"), "only");
+  EXPECT_LE(report["chamfer_fit_stages"][0].at("iterations").get<int>(), 3);
+  EXPECT_FALSE(report.contains("refinement_rounds"));
+  EXPECT_THAT(report.at("preprocess").get<std::string>(), HasSubstr("scale 1 (none: kept)"));
+  EXPECT_THAT(report.at("preprocess").get<std::string>(), HasSubstr("working 500 vertices"));
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {R"({"refine": "no"})", "bad.json: refine: expected true or false, got \"no\""},
+      {R"({"full_fits": 1.5})", "bad.json: full_fits: expected an integer, got 1.5"},
+      {R"({"fit": {"num_shape": "4"}})", "bad.json: fit: num_shape: expected an integer, got \"4\""},
+      {R"({"preprocess": []})", "bad.json: preprocess: expected an object, got []"},
+  };
+  for (const auto& [config, message] : refused) {
+    writeText("bad.json", config);
+    const CommandResult bad = run(registerCommand(scan + "-o '" + path("bad") + "' --config '" + path("bad.json") + "'"));
+    EXPECT_NE(bad.exit_code, 0) << config;
+    EXPECT_THAT(bad.output, HasSubstr(message)) << config;
+    EXPECT_FALSE(fs::exists(path("bad"))) << config;
+  }
+}
+
+TEST_F(RegisterCliTest, SubdivideRefinesALoopSubdividedTemplate) {
+  // From the initial fit, with one short refinement round (the topology is the point).
+  writeInitialFitScenario(path("scan.ply"), path("initial.json"));
+  writeText("config.json", R"({"refinement": {"rounds": 1, "iterations_per_round": 1}})");
+  const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "' --initial '" +
+                                                   path("initial.json") + "' --subdivide --config '" +
+                                                   path("config.json") + "'"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  // One Loop step: a vertex per template vertex and per edge (a closed mesh has 3F/2
+  // edges), four faces per face; fitted.ply keeps the model's topology.
+  const BodyModel& model = defaultModel();
+  const TriangleMesh registered = readMesh(path("out/registered.ply"));
+  EXPECT_EQ(registered.numFaces(), 4 * model.numFaces());
+  EXPECT_EQ(registered.numVertices(), model.numVertices() + 3 * model.numFaces() / 2);
+  EXPECT_EQ(readMesh(path("out/fitted.ply")).numVertices(), model.numVertices());
+  ASSERT_EQ(readJson(path("out/report.json")).at("refinement_rounds").size(), 1u);
+}
+
+TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
+  // Five unreadable entries (each fails at once, nothing is registered): shard 1/2 takes
+  // entries 1 and 3, in a summary of its own.
+  for (int i = 0; i < 5; ++i) writeText("scan" + std::to_string(i) + ".xyz", "0 0 not-a-number\n");
+  writeText("list.txt", "scan0.xyz\nscan1.xyz\nscan2.xyz\nscan3.xyz\nscan4.xyz\n");
+  const CommandResult result =
+      run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") + "' --shard 1/2"));
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_THAT(result.output, HasSubstr("0 registered, 0 skipped (already complete), 2 failed"));
+  EXPECT_THAT(result.output, HasSubstr("2 of 2 scans failed"));
+  EXPECT_FALSE(fs::exists(path("batch/summary.csv")));
+  const std::string summary = testing::readFileBytes(path("batch/summary-1-of-2.csv"));
+  std::vector<std::string> scans;
+  std::istringstream rows(summary);
+  std::string row;
+  std::getline(rows, row);  // the header
+  EXPECT_EQ(row.rfind("index,line,scan,output_dir,status,seconds,message", 0), 0u) << row;
+  while (std::getline(rows, row)) {
+    for (int i = 0; i < 5; ++i) {
+      if (row.find("scan" + std::to_string(i) + ".xyz") != std::string::npos) scans.push_back("scan" + std::to_string(i));
+    }
+    EXPECT_THAT(row, HasSubstr(",failed,"));
+  }
+  EXPECT_EQ(scans, (std::vector<std::string>{"scan1", "scan3"}));
+  const CommandResult bad = run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") +
+                                                "' --shard 2/2"));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("shard '2/2': the shard index must be in 0..1"));
+}
+
+TEST_F(RegisterCliTest, TheRegisterScanExampleRegistersItsSimulatedScan) {
+  // examples/register_scan --simulate, stage by stage through the library: the scan it
+  // documents (randomPlausibleBody seed 3, a remeshed surface of 8000 vertices, 2 mm noise,
+  // the scanner's default seed) rebuilt here, and its registered.ply measured against it.
+  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_REGISTER_SCAN + "' --simulate '" + path("out") +
+                                   "' '" + HUMANFIT_TEST_DEFAULT_MODEL + "'");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  for (const char* name : {"registered.ply", "fitted.ply", "params.json", "correspondences.txt", "error.ply", "report.json"}) {
+    EXPECT_TRUE(fs::exists(path("out/") + name)) << name;
+  }
+  VirtualScanOptions options;
+  options.mode = ScanMode::RemeshedSurface;
+  options.remesh_vertices = 8000;
+  options.noise_mm = 2.0;
+  const Points truth = virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 3), options).surface.vertices;
+  const TriangleMesh registered = readMesh(path("out/registered.ply"));
+  ASSERT_EQ(registered.numVertices(), truth.rows());
+  const double error = (registered.vertices - truth).rowwise().norm().mean();
+  std::printf("register_scan: registered vertex error %.2f mm\n", 1000 * error);
+  // Measured 1.56 mm; 3 mm leaves room for compiler differences (a wrong start is
+  // centimetres off).
+  EXPECT_LT(error, 0.003);
+  EXPECT_EQ(readJson(path("out/report.json")).at("status"), "ok");
+}
+
 TEST_F(RegisterCliTest, RefusesBadArguments) {
   const CommandResult neither = run(registerCommand("-o '" + path("out") + "'"));
   EXPECT_NE(neither.exit_code, 0);
   EXPECT_THAT(neither.output, HasSubstr("give either a SCAN or --manifest"));
   writeText("scan.xyz", "0 0 0\n1 0 0\n0 1 0\n");
+  writeText("list.txt", "scan.xyz\n");
+  writeText("landmarks.json", "{}");
+  const CommandResult both =
+      run(registerCommand("'" + path("scan.xyz") + "' --manifest '" + path("list.txt") + "' -o '" + path("out") + "'"));
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_THAT(both.output, HasSubstr("give either a SCAN or --manifest LIST.txt (not both, not neither)"));
+  for (const char* option : {"--landmarks", "--initial"}) {
+    const CommandResult batch = run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("out") + "' " +
+                                                    option + " '" + path("landmarks.json") + "'"));
+    EXPECT_NE(batch.exit_code, 0) << option;
+    EXPECT_THAT(batch.output, HasSubstr("--landmarks and --initial belong to one scan; they cannot be used with "
+                                        "--manifest"))
+        << option;
+  }
+  EXPECT_FALSE(fs::exists(path("out")));
   writeText("bad.json", "{\"refinement\": {\"stifness\": 2}}");
   const CommandResult config = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" +
                                                    path("bad.json") + "'"));
@@ -203,6 +371,9 @@ TEST_F(RegisterCliTest, RefusesBadArguments) {
                                                  path("fits.json") + "'"));
   EXPECT_NE(fits.exit_code, 0);
   EXPECT_THAT(fits.output, HasSubstr("full_fits must be >= 1"));
+  const CommandResult init = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --init random"));
+  EXPECT_NE(init.exit_code, 0);
+  EXPECT_THAT(init.output, HasSubstr("unknown initialisation 'random'; expected 'spectral' or 'alignment'"));
   EXPECT_FALSE(fs::exists(path("out")));
 }
 
