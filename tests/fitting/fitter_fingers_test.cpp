@@ -70,7 +70,7 @@ TEST(FitterFingers, RecoversPosedFingersFromADenseScan) {
   ASSERT_EQ(fit.stages.size(), 1u);
   EXPECT_THAT(fit.stages[0].detail, HasSubstr("hand_l fitted"));
   EXPECT_THAT(fit.stages[0].detail, HasSubstr("hand_r fitted"));
-  // Measured: 9.4 mm at the start, 2.9 mm after the stage (2 mm noise on the scan). Not
+  // Measured: 9.4 mm at the start, 3.3 mm after the stage (2 mm noise on the scan). Not
   // every body gets there: seed 3 stops at 5.7 mm (bench_fit_accuracy's fingers scenario
   // gives the spread over bodies).
   EXPECT_GT(start_error, 0.008);

@@ -83,17 +83,17 @@ struct FitOptions {
   // The stages, in order. Default: rigid (12 iterations, refresh every 3, 2000 points),
   // pose (20, refresh 5, prior x30, 5000 points), pose+shape (90, refresh 5, prior x10
   // annealed to x1 over 45 iterations, 10000 points; on a 50k-point scan the error is the
-  // same as with every point, at a fifth of the time), fingers (40, refresh 5, 3000 points
-  // plus those near the resolved hands; on bench_fit_accuracy's fingers scenario, with 10000
-  // points the hands end at 4.8 mm, with 3000 at 3.8 mm in half the time, the rest of the
-  // body 0.2 mm worse). With constant priors the test body
+  // same as with every point, at a fifth of the time), fingers (40, refresh 5, 10000 points
+  // plus those near the resolved hands; with 3000 the hands end closer, 3.8 against 4.8 mm
+  // on bench_fit_accuracy's fingers scenario, in half the time, but the registrations of
+  // bench_registration_poses' remeshed scans lose 0.3 mm on the rest of the body). With constant priors the test body
   // ended either biased (a prior strong enough to avoid the local minima pulls every joint
   // towards the mean: 12 mm) or in a local minimum of the head (a weak one: 18 mm).
   std::vector<FitStageOptions> stages = {
       {"rigid", false, false, 12, 3, 1.0, 1.0, 2000},
       {"pose", true, false, 20, 5, 30.0, 30.0, 5000},
       {"pose+shape", true, true, 90, 5, 10.0, 1.0, 10000},
-      {"fingers", true, true, 40, 5, 1.0, 1.0, 3000, true},
+      {"fingers", true, true, 40, 5, 1.0, 1.0, 10000, true},
   };
   // Number of betas fitted (at most the model's); the rest stay zero.
   int num_shape = 10;
