@@ -2,13 +2,14 @@
 // plausible body (randomPlausibleBody seed 11; 3000 uniform surface samples, 2 mm noise,
 // scanner seed 11) fitted from the rest pose; the output files, the accuracy against the
 // ground truth (the vertex and residual bounds of tests/fitting/fitter_test.cpp), --config
-// (wrong JSON types included) and --landmarks,
+// (wrong JSON types included), --landmarks and --partial (a single depth view),
 // and bad input that is refused with a clear message and no output folder.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 
@@ -248,6 +249,62 @@ TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   const double vertex_error = (posedMesh(defaultModel(), fitted).vertices - expected).rowwise().norm().mean();
   std::cout << "vertex error with 10% outliers " << 1000 * vertex_error << " mm\n";
   EXPECT_LT(vertex_error, kVertexBound);
+}
+
+// A single depth view (as `humanfit simulate --partial`) of the simulated body: 240 x 180
+// rays, 2 mm noise, scanner seed 11.
+VirtualScan partialScan() {
+  VirtualScanOptions options;
+  options.mode = ScanMode::DepthViews;
+  options.partial = true;
+  options.image_width = 240;
+  options.image_height = 180;
+  options.noise_mm = 2.0;
+  options.seed = 11;
+  return virtualScanOfBody(defaultModel(), simulatedScan().truth, options);
+}
+
+TEST(FitCliTest, PartialFitsASingleDepthViewOnTheSurfaceItSees) {
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  const VirtualScan scan = partialScan();
+  writePointCloud(scan.cloud, folder.file("scan.ply"));
+  const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file("out"), "--partial"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const BodyParameters fitted = parametersFromJson(readJson(folder.file("out/params.json")));
+  const Points fitted_vertices = posedMesh(defaultModel(), fitted).vertices;
+  const std::vector<int> seen = scan.seenSurfaceVertices();
+  ASSERT_GT(seen.size(), 1000u);
+  double seen_error = 0.0;
+  for (int v : seen) seen_error += (fitted_vertices.row(v) - scan.surface.vertices.row(v)).norm();
+  seen_error /= static_cast<double>(seen.size());
+  const nlohmann::json report = readJson(folder.file("out/report.json"));
+  const double residual = report.at("residuals").at("mean").get<double>();
+  std::cout << scan.numPoints() << " points, " << seen.size() << " seen vertices: error there " << 1000 * seen_error
+            << " mm, mean residual " << 1000 * residual << " mm\n";
+  // Measured 2.9 mm over the 5925 seen vertices and 1.3 mm: the whole-scan bounds hold on
+  // the side the view sees.
+  EXPECT_LT(seen_error, kVertexBound);
+  EXPECT_LT(residual, kResidualBound);
+  EXPECT_EQ(report.at("residuals").at("points").get<int>(), scan.numPoints());
+}
+
+TEST(FitCliTest, PartialDropsTheModelToScanTerm) {
+  // One short rigid stage with and without --partial: the back of the body, which the view
+  // does not see, adds a model-to-scan cost only without it.
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writePointCloud(partialScan().cloud, folder.file("scan.ply"));
+  writeText(folder.file("config.json"), R"({"stages": [{"name": "rigid", "iterations": 1, "refresh_every": 1}]})");
+  std::map<std::string, double> initial_cost;
+  for (const std::string flag : {"", "--partial"}) {
+    const std::string output = folder.file(flag.empty() ? "plain" : "partial");
+    const CommandResult result =
+        run(fitCommand(folder.file("scan.ply"), output, "--config '" + folder.file("config.json") + "' " + flag));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    initial_cost[flag] = readJson(output + "/report.json").at("stages").at(0).at("initial_cost").get<double>();
+  }
+  std::cout << "initial cost " << initial_cost[""] << " without --partial, " << initial_cost["--partial"] << " with\n";
+  // Measured 1.88 with, 2.49 without (the same stage, the same scan).
+  EXPECT_LT(initial_cost["--partial"], 0.85 * initial_cost[""]);
 }
 
 // Runs `humanfit fit` on input that must be refused; returns its output after checking it
