@@ -1,7 +1,7 @@
 // End-to-end tests of `humanfit register`: one remeshed scan written in millimetres (the
 // unit is detected), its output folder checked file by file against the ground truth; a
 // batch whose manifest holds a corrupt file (the others register, the failure is reported,
-// a rerun skips what is complete); --shard, --initial, --subdivide and --config; the
+// a rerun skips what is complete); --shard, --init, --initial, --subdivide and --config; the
 // register_scan example; and bad arguments refused with a clear message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -276,6 +276,31 @@ TEST_F(RegisterCliTest, SubdivideRefinesALoopSubdividedTemplate) {
   EXPECT_EQ(registered.numVertices(), model.numVertices() + 3 * model.numFaces() / 2);
   EXPECT_EQ(readMesh(path("out/fitted.ply")).numVertices(), model.numVertices());
   ASSERT_EQ(readJson(path("out/report.json")).at("refinement_rounds").size(), 1u);
+}
+
+TEST_F(RegisterCliTest, InitAlignmentSkipsTheSpectralStagesAndStartsFromTheAlignment) {
+  // A 2000-vertex remeshed scan; no start hypotheses, no refinement and a three-iteration
+  // fit (which start is used is the point, not the result). The spectral default would
+  // add the landmarks, spectral and correspondence fit stages and start from "spectral".
+  VirtualScanOptions options;
+  options.mode = ScanMode::RemeshedSurface;
+  options.remesh_vertices = 2000;
+  options.noise_mm = 1.0;
+  options.seed = 51;
+  writeMesh(virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 51), options).mesh(), path("scan.ply"));
+  writeText("config.json", R"({"hypotheses": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
+                               "preprocess": {"working_vertices": 500}})");
+  const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") +
+                                                   "' --init alignment --config '" + path("config.json") + "'"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json report = readJson(path("out/report.json"));
+  EXPECT_EQ(report.at("chosen_start"), "alignment");
+  std::vector<std::string> stages;
+  for (const nlohmann::json& stage : report.at("stages")) stages.push_back(stage.at("name").get<std::string>());
+  EXPECT_EQ(stages, (std::vector<std::string>{"preprocess", "chamfer fit", "self-check"}));
+  EXPECT_THAT(report["stages"][1].at("detail").get<std::string>(), HasSubstr("start: alignment"));
+  EXPECT_FALSE(report.contains("symmetry"));  // no spectral map was made
+  EXPECT_TRUE(report.at("hypotheses").empty());
 }
 
 TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
