@@ -234,6 +234,28 @@ TEST(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
   }
 }
 
+TEST(FitCliTest, ConfigOutliersIsolationFactorTakesEffect) {
+  // The 10% outlier scan of the test above, one short rigid stage: a point is isolated when
+  // its neighbours lie farther than the factor times the scan's median spacing.
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writeScanWithOutliers(folder.file("scan.ply"), 2000, 12);
+  const std::string stages = R"("stages": [{"name": "rigid", "iterations": 1, "refresh_every": 1}], "outliers": true)";
+  writeText(folder.file("default.json"), "{" + stages + "}");
+  writeText(folder.file("lenient.json"), "{" + stages + R"(, "outliers_isolation_factor": 1000})");
+  std::map<std::string, int> isolated;
+  for (const std::string name : {"default", "lenient"}) {
+    const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file(name),
+                                                "--config '" + folder.file(name + ".json") + "'"));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    isolated[name] = readJson(folder.file(name + "/report.json")).at("isolated_points").get<int>();
+  }
+  std::cout << "isolated points " << isolated["default"] << " at the default factor, " << isolated["lenient"]
+            << " at 1000\n";
+  // Measured 179 (of 200 outliers) and 0.
+  EXPECT_GT(isolated["default"], 140);
+  EXPECT_LT(isolated["lenient"], 10);
+}
+
 TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writeScanWithOutliers(folder.file("scan.ply"), 3000, 11);
@@ -289,22 +311,28 @@ TEST(FitCliTest, PartialFitsASingleDepthViewOnTheSurfaceItSees) {
 }
 
 TEST(FitCliTest, PartialDropsTheModelToScanTerm) {
-  // One short rigid stage with and without --partial: the back of the body, which the view
-  // does not see, adds a model-to-scan cost only without it.
+  // One short rigid stage without --partial, with it, and with the config key "partial"
+  // instead: the back of the body, which the view does not see, adds a model-to-scan cost
+  // only without them.
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writePointCloud(partialScan().cloud, folder.file("scan.ply"));
-  writeText(folder.file("config.json"), R"({"stages": [{"name": "rigid", "iterations": 1, "refresh_every": 1}]})");
-  std::map<std::string, double> initial_cost;
-  for (const std::string flag : {"", "--partial"}) {
-    const std::string output = folder.file(flag.empty() ? "plain" : "partial");
-    const CommandResult result =
-        run(fitCommand(folder.file("scan.ply"), output, "--config '" + folder.file("config.json") + "' " + flag));
+  const std::string stages = R"("stages": [{"name": "rigid", "iterations": 1, "refresh_every": 1}])";
+  writeText(folder.file("config.json"), "{" + stages + "}");
+  writeText(folder.file("partial.json"), "{" + stages + R"(, "partial": true})");
+  std::vector<double> initial_cost;
+  for (const std::string extra : {"--config '" + folder.file("config.json") + "'",
+                                  "--config '" + folder.file("config.json") + "' --partial",
+                                  "--config '" + folder.file("partial.json") + "'"}) {
+    const std::string output = folder.file("out" + std::to_string(initial_cost.size()));
+    const CommandResult result = run(fitCommand(folder.file("scan.ply"), output, extra));
     ASSERT_EQ(result.exit_code, 0) << result.output;
-    initial_cost[flag] = readJson(output + "/report.json").at("stages").at(0).at("initial_cost").get<double>();
+    initial_cost.push_back(readJson(output + "/report.json").at("stages").at(0).at("initial_cost").get<double>());
   }
-  std::cout << "initial cost " << initial_cost[""] << " without --partial, " << initial_cost["--partial"] << " with\n";
+  std::cout << "initial cost " << initial_cost[0] << " without --partial, " << initial_cost[1] << " with, "
+            << initial_cost[2] << " with the config key\n";
   // Measured 1.88 with, 2.49 without (the same stage, the same scan).
-  EXPECT_LT(initial_cost["--partial"], 0.85 * initial_cost[""]);
+  EXPECT_LT(initial_cost[1], 0.85 * initial_cost[0]);
+  EXPECT_NEAR(initial_cost[2], initial_cost[1], 1e-6 * initial_cost[1]);
 }
 
 // Runs `humanfit fit` on input that must be refused; returns its output after checking it
