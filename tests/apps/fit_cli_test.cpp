@@ -2,13 +2,14 @@
 // plausible body (randomPlausibleBody seed 11; 3000 uniform surface samples, 2 mm noise,
 // scanner seed 11) fitted from the rest pose; the output files, the accuracy against the
 // ground truth (the vertex and residual bounds of tests/fitting/fitter_test.cpp), --config
-// (wrong JSON types included) and --landmarks,
+// (wrong JSON types included), --landmarks and --partial (a single depth view),
 // and bad input that is refused with a clear message and no output folder.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 
@@ -233,6 +234,28 @@ TEST(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
   }
 }
 
+TEST(FitCliTest, ConfigOutliersIsolationFactorTakesEffect) {
+  // The 10% outlier scan of the test above, one short rigid stage: a point is isolated when
+  // its neighbours lie farther than the factor times the scan's median spacing.
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writeScanWithOutliers(folder.file("scan.ply"), 2000, 12);
+  const std::string stages = R"("stages": [{"name": "rigid", "iterations": 1, "refresh_every": 1}], "outliers": true)";
+  writeText(folder.file("default.json"), "{" + stages + "}");
+  writeText(folder.file("lenient.json"), "{" + stages + R"(, "outliers_isolation_factor": 1000})");
+  std::map<std::string, int> isolated;
+  for (const std::string name : {"default", "lenient"}) {
+    const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file(name),
+                                                "--config '" + folder.file(name + ".json") + "'"));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    isolated[name] = readJson(folder.file(name + "/report.json")).at("isolated_points").get<int>();
+  }
+  std::cout << "isolated points " << isolated["default"] << " at the default factor, " << isolated["lenient"]
+            << " at 1000\n";
+  // Measured 179 (of 200 outliers) and 0.
+  EXPECT_GT(isolated["default"], 140);
+  EXPECT_LT(isolated["lenient"], 10);
+}
+
 TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writeScanWithOutliers(folder.file("scan.ply"), 3000, 11);
@@ -248,6 +271,68 @@ TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   const double vertex_error = (posedMesh(defaultModel(), fitted).vertices - expected).rowwise().norm().mean();
   std::cout << "vertex error with 10% outliers " << 1000 * vertex_error << " mm\n";
   EXPECT_LT(vertex_error, kVertexBound);
+}
+
+// A single depth view (as `humanfit simulate --partial`) of the simulated body: 240 x 180
+// rays, 2 mm noise, scanner seed 11.
+VirtualScan partialScan() {
+  VirtualScanOptions options;
+  options.mode = ScanMode::DepthViews;
+  options.partial = true;
+  options.image_width = 240;
+  options.image_height = 180;
+  options.noise_mm = 2.0;
+  options.seed = 11;
+  return virtualScanOfBody(defaultModel(), simulatedScan().truth, options);
+}
+
+TEST(FitCliTest, PartialFitsASingleDepthViewOnTheSurfaceItSees) {
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  const VirtualScan scan = partialScan();
+  writePointCloud(scan.cloud, folder.file("scan.ply"));
+  const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file("out"), "--partial"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const BodyParameters fitted = parametersFromJson(readJson(folder.file("out/params.json")));
+  const Points fitted_vertices = posedMesh(defaultModel(), fitted).vertices;
+  const std::vector<int> seen = scan.seenSurfaceVertices();
+  ASSERT_GT(seen.size(), 1000u);
+  double seen_error = 0.0;
+  for (int v : seen) seen_error += (fitted_vertices.row(v) - scan.surface.vertices.row(v)).norm();
+  seen_error /= static_cast<double>(seen.size());
+  const nlohmann::json report = readJson(folder.file("out/report.json"));
+  const double residual = report.at("residuals").at("mean").get<double>();
+  std::cout << scan.numPoints() << " points, " << seen.size() << " seen vertices: error there " << 1000 * seen_error
+            << " mm, mean residual " << 1000 * residual << " mm\n";
+  // Measured 2.9 mm over the 5925 seen vertices and 1.3 mm: the whole-scan bounds hold on
+  // the side the view sees.
+  EXPECT_LT(seen_error, kVertexBound);
+  EXPECT_LT(residual, kResidualBound);
+  EXPECT_EQ(report.at("residuals").at("points").get<int>(), scan.numPoints());
+}
+
+TEST(FitCliTest, PartialDropsTheModelToScanTerm) {
+  // One short rigid stage without --partial, with it, and with the config key "partial"
+  // instead: the back of the body, which the view does not see, adds a model-to-scan cost
+  // only without them.
+  testing::TemporaryDirectory folder("humanfit_fit_cli");
+  writePointCloud(partialScan().cloud, folder.file("scan.ply"));
+  const std::string stages = R"("stages": [{"name": "rigid", "iterations": 1, "refresh_every": 1}])";
+  writeText(folder.file("config.json"), "{" + stages + "}");
+  writeText(folder.file("partial.json"), "{" + stages + R"(, "partial": true})");
+  std::vector<double> initial_cost;
+  for (const std::string extra : {"--config '" + folder.file("config.json") + "'",
+                                  "--config '" + folder.file("config.json") + "' --partial",
+                                  "--config '" + folder.file("partial.json") + "'"}) {
+    const std::string output = folder.file("out" + std::to_string(initial_cost.size()));
+    const CommandResult result = run(fitCommand(folder.file("scan.ply"), output, extra));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    initial_cost.push_back(readJson(output + "/report.json").at("stages").at(0).at("initial_cost").get<double>());
+  }
+  std::cout << "initial cost " << initial_cost[0] << " without --partial, " << initial_cost[1] << " with, "
+            << initial_cost[2] << " with the config key\n";
+  // Measured 1.88 with, 2.49 without (the same stage, the same scan).
+  EXPECT_LT(initial_cost[1], 0.85 * initial_cost[0]);
+  EXPECT_NEAR(initial_cost[2], initial_cost[1], 1e-6 * initial_cost[1]);
 }
 
 // Runs `humanfit fit` on input that must be refused; returns its output after checking it
