@@ -35,7 +35,7 @@ struct RegisterArguments {
   std::string initial_file;
   std::string config_file;
   std::string pose_prior_file;
-  std::string initialisation = "spectral";
+  std::string initialisation;  // empty: the config's, else spectral
   bool no_refine = false;
   bool strict = false;
   int subdivide = 0;
@@ -58,7 +58,7 @@ TriangleMesh readScan(const std::string& path) {
 RegistrationOptions registrationOptions(const RegisterArguments& arguments, const BodyModel& model) {
   RegistrationOptions options;
   if (!arguments.config_file.empty()) applyRegistrationConfig(readJsonFile(arguments.config_file), arguments.config_file, options);
-  options.initialisation = parseInitialisation(arguments.initialisation);
+  if (!arguments.initialisation.empty()) options.initialisation = parseInitialisation(arguments.initialisation);
   if (arguments.no_refine) options.refine = false;
   if (arguments.subdivide > 0) options.subdivision_levels = arguments.subdivide;
   options.num_threads = std::max(1, arguments.threads);
@@ -193,8 +193,8 @@ void addRegisterCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("--init", arguments->initialisation,
                       "Initialisation: 'spectral' (FARM-style map, then canonical poses as further start hypotheses) or "
-                      "'alignment' (canonical poses only, each placed by a rotation search)")
-      ->capture_default_str();
+                      "'alignment' (canonical poses only, each placed by a rotation search); default: the --config "
+                      "file's initialisation, else spectral");
   command->add_flag("--no-refine", arguments->no_refine, "Stop after the model fit (registered.ply = fitted.ply)");
   command->add_flag("--strict", arguments->strict,
                     "Exit non-zero when the self-check calls a registration suspect or failed (the outputs are "

@@ -288,19 +288,25 @@ TEST_F(RegisterCliTest, InitAlignmentSkipsTheSpectralStagesAndStartsFromTheAlign
   options.noise_mm = 1.0;
   options.seed = 51;
   writeMesh(virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 51), options).mesh(), path("scan.ply"));
-  writeText("config.json", R"({"hypotheses": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
-                               "preprocess": {"working_vertices": 500}})");
-  const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") +
-                                                   "' --init alignment --config '" + path("config.json") + "'"));
-  ASSERT_EQ(result.exit_code, 0) << result.output;
-  const nlohmann::json report = readJson(path("out/report.json"));
-  EXPECT_EQ(report.at("chosen_start"), "alignment");
-  std::vector<std::string> stages;
-  for (const nlohmann::json& stage : report.at("stages")) stages.push_back(stage.at("name").get<std::string>());
-  EXPECT_EQ(stages, (std::vector<std::string>{"preprocess", "chamfer fit", "self-check"}));
-  EXPECT_THAT(report["stages"][1].at("detail").get<std::string>(), HasSubstr("start: alignment"));
-  EXPECT_FALSE(report.contains("symmetry"));  // no spectral map was made
-  EXPECT_TRUE(report.at("hypotheses").empty());
+  const std::string config = R"({"hypotheses": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
+                                  "preprocess": {"working_vertices": 500})";
+  // Asked for on the command line, and by the config's key alone.
+  for (const std::string& way : {"flag", "config"}) {
+    writeText("config.json", way == "flag" ? config + "}" : config + R"(, "initialisation": "alignment"})");
+    const std::string output = path("out-" + way);
+    const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + output + "' " +
+                                                     (way == "flag" ? "--init alignment " : "") + "--config '" +
+                                                     path("config.json") + "'"));
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    const nlohmann::json report = readJson(output + "/report.json");
+    EXPECT_EQ(report.at("chosen_start"), "alignment") << way;
+    std::vector<std::string> stages;
+    for (const nlohmann::json& stage : report.at("stages")) stages.push_back(stage.at("name").get<std::string>());
+    EXPECT_EQ(stages, (std::vector<std::string>{"preprocess", "chamfer fit", "self-check"})) << way;
+    EXPECT_THAT(report["stages"][1].at("detail").get<std::string>(), HasSubstr("start: alignment"));
+    EXPECT_FALSE(report.contains("symmetry")) << way;  // no spectral map was made
+    EXPECT_TRUE(report.at("hypotheses").empty()) << way;
+  }
 }
 
 TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
