@@ -89,11 +89,16 @@ void validateInput(const BodyModel& model, const FitInput& input) {
   }
 }
 
+// `kept` (<= count) evenly strided indices of `count`, ascending: n count / kept.
+template <typename Index>
+std::vector<Index> stridedIndices(Index count, Index kept) {
+  std::vector<Index> indices(static_cast<std::size_t>(kept));
+  for (Index n = 0; n < kept; ++n) indices[n] = static_cast<Index>(static_cast<long long>(n) * count / kept);
+  return indices;
+}
+
 std::vector<int> stridedVertices(int num_vertices, int max_count) {
-  std::vector<int> vertices;
-  const int count = std::min(num_vertices, max_count);
-  for (int n = 0; n < count; ++n) vertices.push_back(static_cast<int>(static_cast<long long>(n) * num_vertices / count));
-  return vertices;
+  return stridedIndices(num_vertices, std::min(num_vertices, max_count));
 }
 
 // The scan points (with their normals and confidences) one stage uses: all, or an evenly
@@ -122,10 +127,7 @@ StagePoints selectRows(const FitInput& input, const std::vector<Eigen::Index>& r
 // Ascending rows of an evenly strided subset of max_points of `count` rows (all when
 // max_points is 0 or at least count).
 std::vector<Eigen::Index> stridedRows(Eigen::Index count, int max_points) {
-  const Eigen::Index kept = max_points <= 0 ? count : std::min<Eigen::Index>(count, max_points);
-  std::vector<Eigen::Index> rows(static_cast<std::size_t>(kept));
-  for (Eigen::Index n = 0; n < kept; ++n) rows[n] = n * count / kept;
-  return rows;
+  return stridedIndices(count, max_points <= 0 ? count : std::min<Eigen::Index>(count, max_points));
 }
 
 StagePoints stagePoints(const FitInput& input, int max_points) {

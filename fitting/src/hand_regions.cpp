@@ -1,7 +1,5 @@
 #include "hand_regions.h"
 
-#include <cmath>
-
 namespace humanfit {
 namespace {
 
