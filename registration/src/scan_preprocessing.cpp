@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <tuple>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -129,15 +130,21 @@ ScaleChoice chooseScale(const TriangleMesh& scan, const TriangleMesh& reference,
   };
   static const std::array<Unit, 4> units{{{1.0, "metres"}, {0.01, "centimetres"}, {0.001, "millimetres"}, {0.0254, "inches"}}};
   const double height = principalHeight(scan.vertices);
-  for (const Unit& unit : units) {
-    const double metres = unit.factor * height;
-    if (metres >= options.min_plausible_height && metres <= options.max_plausible_height) {
-      return {unit.factor, ScaleMode::Auto,
-              std::string("unit ") + unit.name + " (height " + format("%.4g", height) + " -> " + format("%.3f m)", metres)};
+  // A standing-size extent first, then a compact one (a crouching body, a crop).
+  for (const auto& [low, high, kind] : {std::make_tuple(options.min_plausible_height, options.max_plausible_height, ""),
+                                        std::make_tuple(options.min_compact_height, options.min_plausible_height,
+                                                        ", compact: crouching or cropped")}) {
+    for (const Unit& unit : units) {
+      const double metres = unit.factor * height;
+      if (metres >= low && metres <= high) {
+        return {unit.factor, ScaleMode::Auto,
+                std::string("unit ") + unit.name + " (height " + format("%.4g", height) + " -> " +
+                    format("%.3f m", metres) + kind + ")"};
+      }
     }
   }
   ScaleChoice fallback = scan.numFaces() > 0 ? areaScale(scan, reference) : heightScale(scan, reference);
-  fallback.reason = "no unit gives a height in [" + format("%.2f", options.min_plausible_height) + ", " +
+  fallback.reason = "no unit gives a height in [" + format("%.2f", options.min_compact_height) + ", " +
                     format("%.2f", options.max_plausible_height) + "] m; " + fallback.reason;
   return fallback;
 }
@@ -325,6 +332,9 @@ void validatePreprocessOptions(const PreprocessOptions& options) {
   };
   if (!(options.min_plausible_height > 0) || !std::isfinite(options.min_plausible_height)) {
     fail("min_plausible_height", options.min_plausible_height, "finite and > 0");
+  }
+  if (!(options.min_compact_height > 0) || !(options.min_compact_height <= options.min_plausible_height)) {
+    fail("min_compact_height", options.min_compact_height, "> 0 and <= min_plausible_height");
   }
   if (!(options.max_plausible_height > options.min_plausible_height) || !std::isfinite(options.max_plausible_height)) {
     fail("max_plausible_height", options.max_plausible_height, "finite and > min_plausible_height");

@@ -179,15 +179,17 @@ TEST(ScanPreprocessing, PrincipalHeightIsTheLongestEdgeOfATurnedBox) {
 }
 
 TEST(ScanPreprocessing, AutoTakesAUnitUpToTheEdgesOfThePlausibleHeights) {
-  // Plausible heights are [1.0, 2.3] m: a millimetre inside each edge takes the unit, a
-  // millimetre outside falls back to area scaling (a mesh).
+  // Plausible heights are [1.0, 2.3] m, then compact ones [0.3, 1.0) m (a deep squat, a
+  // crop): a millimetre inside each edge takes the unit, a millimetre outside the whole
+  // range falls back to area scaling (a mesh).
   const TriangleMesh reference_box = boxMesh({0.4, 1.7, 0.25});
   struct Case {
     double height;  // in the scan's units
     double expected_unit;
   };
   for (const Case& test : std::vector<Case>{{1.001, 1.0}, {2.299, 1.0}, {100.1, 0.01}, {229.9, 0.01}, {2299.0, 0.001},
-                                            {1001.0, 0.001}, {1.001 / 0.0254, 0.0254}}) {
+                                            {1001.0, 0.001}, {1.001 / 0.0254, 0.0254}, {0.999, 1.0}, {0.301, 1.0},
+                                            {99.9, 0.01}, {30.1, 0.01}, {999.0, 0.001}, {301.0, 0.001}}) {
     SCOPED_TRACE(test.height);
     const Eigen::Vector3d size(0.3 * test.height / 1.7, test.height, 0.2 * test.height / 1.7);
     const PreparedScan prepared = preprocessScan(boxMesh(size, kTurned), reference_box);
@@ -195,13 +197,13 @@ TEST(ScanPreprocessing, AutoTakesAUnitUpToTheEdgesOfThePlausibleHeights) {
     EXPECT_EQ(prepared.scale, test.expected_unit);
     EXPECT_NEAR(prepared.summary.height, test.height * test.expected_unit, 1e-9);
   }
-  for (double height : {0.999, 2.301, 99.9, 230.1, 999.0, 2301.0}) {
+  for (double height : {0.299, 2.301, 230.1, 2301.0}) {
     SCOPED_TRACE(height);
     const Eigen::Vector3d size(0.3 * height / 1.7, height, 0.2 * height / 1.7);
     const PreparedScan prepared = preprocessScan(boxMesh(size, kTurned), reference_box);
     EXPECT_EQ(prepared.summary.scale_mode, ScaleMode::Area);
     EXPECT_NEAR(prepared.scale, std::sqrt(boxArea({0.4, 1.7, 0.25}) / boxArea(size)), 1e-12);
-    EXPECT_THAT(prepared.summary.scale_reason, ::testing::HasSubstr("no unit gives a height in [1.00, 2.30] m"));
+    EXPECT_THAT(prepared.summary.scale_reason, ::testing::HasSubstr("no unit gives a height in [0.30, 2.30] m"));
   }
 }
 

@@ -8,7 +8,11 @@
 //      it does not depend on the scan's orientation. Auto tries the unit factors
 //      1 (metres), 0.01 (centimetres), 0.001 (millimetres) and 0.0254 (inches): their
 //      plausible-height intervals [1.0, 2.3] m are disjoint, so at most one fits. If none
-//      fits, Auto falls back to Area for meshes and Height for point clouds:
+//      does, the same units in that order are tried for a compact extent in [0.3, 1.0) m
+//      (a deep squat is 0.9 m tall, a scan cropped at the waist 0.8 m); there the first
+//      fit wins, so a compact body measured in inches (raw 12 to 39) is read as
+//      centimetres when its raw extent is 30 or more. If none fits, Auto falls back to
+//      Area for meshes and Height for point clouds:
 //        Area    s = sqrt(A_reference / A_scan), A the total triangle area
 //        Height  s = H_reference / H_scan
 //      The scale is chosen on the raw scan (the duplicate tolerance needs it), then chosen
@@ -81,6 +85,7 @@ struct PreprocessOptions {
   // Plausible human heights (metres) for the Auto unit detection.
   double min_plausible_height = 1.0;
   double max_plausible_height = 2.3;
+  double min_compact_height = 0.3;  // then compact extents in [min_compact_height, min_plausible_height)
   // Points closer than this (metres, after scaling) are merged; 0 merges exact duplicates only.
   double duplicate_distance = 1e-4;
   // Components with fewer than this fraction of the (deduplicated) points are removed; 0 keeps all.
