@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "bench_support.h"
+#include "registration_template.h"
 #include "humanfit/fitting/pose_corpus.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/registration.h"
@@ -47,15 +48,10 @@
 namespace humanfit {
 namespace {
 
-int environmentInt(const char* name, int fallback, int minimum) {
-  const char* value = std::getenv(name);
-  return value ? std::max(minimum, std::atoi(value)) : fallback;
-}
-
-const RegistrationTemplate& sharedTemplate() {
-  static const RegistrationTemplate shared(bench::defaultModel());
-  return shared;
-}
+using bench::environmentInt;
+using bench::mean;
+using bench::percentile95;
+using bench::sharedTemplate;
 
 // MakeHuman's 15 poses and HUMANFIT_BENCH_CMU_FRAMES (default 5) frames of each CMU take,
 // retargeted (capturedPoses, pose_corpus.h), from the assets the build read.
@@ -63,16 +59,6 @@ std::vector<CorpusPose> motionCapturePoses(const BodyModel& model, uint64_t seed
   const std::string assets = HUMANFIT_BENCH_ASSETS;
   return capturedPoses(model, assets + "/poses/bvh", assets + "/../mocap/cmu",
                        environmentInt("HUMANFIT_BENCH_CMU_FRAMES", 5, 0), seed);
-}
-
-double percentile95(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(0.95 * (values.size() - 1))];
-}
-
-double mean(const std::vector<double>& values) {
-  return values.empty() ? 0.0 : std::accumulate(values.begin(), values.end(), 0.0) / values.size();
 }
 
 struct CaseResult {

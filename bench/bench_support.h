@@ -8,12 +8,15 @@
 // its own timings only.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <numeric>
 #include <string>
+#include <vector>
 
 #include "humanfit/bodymodel/model_io.h"
 
@@ -22,6 +25,23 @@ namespace humanfit::bench {
 inline const BodyModel& defaultModel() {
   static const BodyModel model = loadBodyModel(HUMANFIT_BENCH_DEFAULT_MODEL);
   return model;
+}
+
+// The integer in environment variable `name` (at least `minimum`), or `fallback` when unset.
+inline int environmentInt(const char* name, int fallback, int minimum) {
+  const char* value = std::getenv(name);
+  return value ? std::max(minimum, std::atoi(value)) : fallback;
+}
+
+inline double mean(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : std::accumulate(values.begin(), values.end(), 0.0) / values.size();
+}
+
+// The 95th percentile (nearest rank below); 0 for no values.
+inline double percentile95(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(0.95 * (values.size() - 1))];
 }
 
 // CPU seconds used by the process so far, all threads.

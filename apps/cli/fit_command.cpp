@@ -157,7 +157,7 @@ void addFitCommand(CLI::App& app) {
   fit->add_option("--landmarks", arguments->landmarks_file,
                   "Landmarks JSON: {\"MODEL_VERTEX_INDEX\": [x, y, z], ...}, positions in the scan's frame (metres)")
       ->check(CLI::ExistingFile);
-  fit->add_flag("--partial", arguments->partial, "Partial scan (single view, cropped): no model-to-scan term");
+  fit->add_flag("--partial", arguments->partial, "Partial scan (single view, cropped): the scan pulls the model, the model is not pulled to the scan (or, with the config key partial_support_distance, only where the scan is that near)");
   fit->add_flag("--outliers", arguments->outliers,
                 "Scan with gross outliers (scattered points): isolated points are set aside (counted as "
                 "isolated_points in report.json) and long pairs trimmed");

@@ -14,6 +14,7 @@
 #include "fit_config.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
+#include "humanfit/core/axis.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/registration/batch.h"
@@ -36,6 +37,9 @@ struct RegisterArguments {
   std::string config_file;
   std::string pose_prior_file;
   std::string initialisation;  // empty: the config's, else spectral
+  bool partial = false;
+  bool whole = false;
+  std::string up;  // empty: unknown
   bool no_refine = false;
   bool strict = false;
   int subdivide = 0;
@@ -59,6 +63,13 @@ RegistrationOptions registrationOptions(const RegisterArguments& arguments, cons
   RegistrationOptions options;
   if (!arguments.config_file.empty()) applyRegistrationConfig(readJsonFile(arguments.config_file), arguments.config_file, options);
   if (!arguments.initialisation.empty()) options.initialisation = parseInitialisation(arguments.initialisation);
+  if (arguments.partial) options.partial = PartialMode::Partial;
+  if (arguments.whole) options.partial = PartialMode::Whole;
+  if (!arguments.up.empty()) {
+    const std::optional<Eigen::Vector3d> up = namedAxis(arguments.up);
+    if (!up) throw Error("register: --up must be one of +X -X +Y -Y +Z -Z, not '" + arguments.up + "'");
+    options.hypothesis.up = *up;
+  }
   if (arguments.no_refine) options.refine = false;
   if (arguments.subdivide > 0) options.subdivision_levels = arguments.subdivide;
   options.num_threads = std::max(1, arguments.threads);
@@ -100,15 +111,7 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
     const TriangleMesh scan = readScan(item.scan_path);
     const RegistrationResult result = registerScan(model_template, scan, options);
     writeRegistrationOutputs(item.output_dir, model_template, scan, item.scan_path, result);
-    std::ostringstream mean, p95;
-    mean << result.registered_distances.mean;
-    p95 << result.registered_distances.p95;
-    std::string reasons;
-    for (const std::string& reason : result.check.reasons) reasons += (reasons.empty() ? "" : "; ") + reason;
-    return BatchFields{{"check", registrationStatusName(result.check.status)},
-                       {"check_reasons", reasons},
-                       {"mean_distance", mean.str()},
-                       {"p95_distance", p95.str()}};
+    return registrationFields(result);
   };
   // A skipped folder's check is read back from its report.json.
   const CompletionCheck complete = [](const BatchItem& item) { return registrationOutputsComplete(item.output_dir); };
@@ -195,6 +198,18 @@ void addRegisterCommand(CLI::App& app) {
                       "Initialisation: 'spectral' (FARM-style map, then canonical poses as further start hypotheses) or "
                       "'alignment' (canonical poses only, each placed by a rotation search); default: the --config "
                       "file's initialisation, else spectral");
+  CLI::Option* partial = command->add_flag(
+      "--partial", arguments->partial,
+      "The scan shows part of a body (one depth view, cropped at the knees or waist, the back missing): no "
+      "spectral map, and the body is pulled to the scan and judged only where the scan could have seen it. "
+      "Without it, a scan whose normals face one way is taken as partial, and so is one whose first fit explains "
+      "it while much of the body has no scan near it (report.json's partial says which and why)");
+  command->add_flag("--whole", arguments->whole, "The scan shows the whole body: never taken as partial")
+      ->excludes(partial);
+  command->add_option("--up", arguments->up,
+                      "The scan's up axis when known (+X -X +Y -Y +Z -Z; a depth camera held upright: its up): no "
+                      "start hypothesis is placed upside down. Helps partial scans, whose shape alone leaves head "
+                      "and feet ambiguous");
   command->add_flag("--no-refine", arguments->no_refine, "Stop after the model fit (registered.ply = fitted.ply)");
   command->add_flag("--strict", arguments->strict,
                     "Exit non-zero when the self-check calls a registration suspect or failed (the outputs are "

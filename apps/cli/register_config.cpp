@@ -86,7 +86,8 @@ const char* const kRegistrationConfigHelp =
     "zoomout_step, reliable_score}, correspondence_fit and fit (FitOptions keys, as for 'humanfit fit --config'), "
     "refinement {rounds, iterations_per_round, normal_threshold_degrees, arap_weight, laplacian_weight, edge_weight, "
     "stiffness_start, scan_to_model and model_to_scan: {weight, loss, sigma}}, and the values "
-    "max_map_correspondences, hypotheses (true/false), full_fits, retry_fits, refine (true/false), subdivision_levels (0-2), initialisation (spectral|alignment). "
+    "max_map_correspondences, hypotheses (true/false), full_fits, retry_fits, refine (true/false), subdivision_levels (0-2), initialisation (spectral|alignment), "
+    "partial (auto|partial|whole). "
     "An unknown key is an error.";
 
 void applyRegistrationConfig(const json& config, const std::string& where, RegistrationOptions& options) {
@@ -108,6 +109,10 @@ void applyRegistrationConfig(const json& config, const std::string& where, Regis
       std::string name;
       readField(value, at, name);
       options.initialisation = parseInitialisation(name);
+    } else if (key == "partial") {
+      std::string name;
+      readField(value, at, name);
+      options.partial = parsePartialMode(name);
     } else {
       throw Error(where + ": unknown key '" + key + "'; " + kRegistrationConfigHelp);
     }

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "humanfit/bodymodel/retarget.h"
+#include "humanfit/core/axis.h"
 #include "humanfit/core/error.h"
 
 namespace humanfit {
@@ -48,14 +49,9 @@ SkeletonMapJoint samePlace(const std::string& model, const std::string& bvh, con
 SkeletonMapJoint drivenBy(const std::string& model, const std::string& bvh) { return {model, bvh, "", false, false}; }
 
 Eigen::Vector3d axisFromName(const std::string& name, const std::string& source, const std::string& key) {
-  static const std::map<std::string, Eigen::Vector3d> axes = {
-      {"+X", Eigen::Vector3d::UnitX()}, {"-X", -Eigen::Vector3d::UnitX()}, {"+Y", Eigen::Vector3d::UnitY()},
-      {"-Y", -Eigen::Vector3d::UnitY()}, {"+Z", Eigen::Vector3d::UnitZ()}, {"-Z", -Eigen::Vector3d::UnitZ()}};
-  const auto found = axes.find(name);
-  if (found == axes.end()) {
-    throw Error(source + ": \"" + key + "\" must be one of +X -X +Y -Y +Z -Z, not \"" + name + "\"");
-  }
-  return found->second;
+  const std::optional<Eigen::Vector3d> axis = namedAxis(name);
+  if (!axis) throw Error(source + ": \"" + key + "\" must be one of +X -X +Y -Y +Z -Z, not \"" + name + "\"");
+  return *axis;
 }
 
 // The rotation taking the BVH's `up` to +Y and its `forward` to +Z.

@@ -217,6 +217,16 @@ void dropLongPairs(const FitOptions& options, std::vector<Correspondence>& pairs
               pairs.end());
 }
 
+// Partial scans: model vertices with no scan point within support_distance lie where the
+// scan could not see them, and are not pulled to it.
+void dropUnsupportedPairs(double support_distance, std::vector<Correspondence>& pairs) {
+  pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                             [&](const Correspondence& pair) {
+                               return pair.squared_distance > support_distance * support_distance;
+                             }),
+              pairs.end());
+}
+
 // What every run of the stages shares: the scan's k-d tree, the priors, the landmarks.
 struct FitSetup {
   const BodyModel& model;
@@ -243,7 +253,9 @@ struct FitSetup {
         joint_prior_weights(Eigen::VectorXd::Constant(model_in.numJoints(), options_in.pose_prior_weight)),
         joint_limits(defaultJointLimits(model_in)),
         cos_threshold(std::cos(options_in.normal_threshold_degrees * M_PI / 180.0)),
-        model_to_scan_weight(options_in.partial ? 0.0 : options_in.model_to_scan.weight),
+        model_to_scan_weight(options_in.partial && options_in.partial_support_distance <= 0.0
+                                 ? 0.0
+                                 : options_in.model_to_scan.weight),
         landmark_targets(input_in.landmarks.size(), 3),
         hand_regions(model_in, options_in.stiff_joint_prefixes) {
     for (int k = 1; k < model.numJoints(); ++k) {
@@ -337,6 +349,7 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
                                            input.normals, cos_threshold)
               : std::vector<Correspondence>();
       if (options.outliers) dropLongPairs(options, model_pairs);
+      if (options.partial) dropUnsupportedPairs(options.partial_support_distance, model_pairs);
       RoundProblem round(body, blocks);
       round.addPairs(scan_pairs, scan.points, options.scan_to_model, options.scan_to_model.weight,
                      options.distance_scale, options.scan_to_model.point_to_plane, scan.confidences);
@@ -496,6 +509,10 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
   for (double w : {options_.shape_prior_weight, options_.pose_prior_weight, options_.stiff_joint_prior_weight,
                    options_.joint_limits_weight}) {
     if (!(w >= 0.0) || !std::isfinite(w)) throw Error("fit options: prior weights must be finite values >= 0");
+  }
+  if (!(options_.partial_support_distance >= 0.0) || !std::isfinite(options_.partial_support_distance)) {
+    throw Error("fit options: partial_support_distance must be a finite distance >= 0 (metres), got " +
+                std::to_string(options_.partial_support_distance));
   }
 }
 

@@ -13,10 +13,15 @@
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/fit_correspondences.h"
 #include "trimmed_mean.h"
 
 namespace humanfit {
 namespace {
+
+// The squared distance (metres^2) a scan point counts with when its closest model face
+// faces the other way (scored with normals).
+constexpr double kOppositeSquared = 0.05 * 0.05;
 
 struct Similarity {  // x -> scale * rotation * x + translation
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
@@ -28,7 +33,7 @@ struct Similarity {  // x -> scale * rotation * x + translation
 // with `outliers`, on those within the robust cutoff. Returns the trimmed mean squared
 // scan -> model distance before the step.
 double icpStep(const MeshClosestPoint& model_surface, const Points& scan, const InitialAlignmentOptions& options,
-               Similarity& transform) {
+               Similarity& transform, const Points& scan_normals = Points(), const Points& face_normals = Points()) {
   const int count = static_cast<int>(scan.rows());
   Points in_model_frame(count, 3);
   for (int i = 0; i < count; ++i) {
@@ -39,6 +44,12 @@ double icpStep(const MeshClosestPoint& model_surface, const Points& scan, const 
   model_surface.closestAll(in_model_frame, closest);
   std::vector<double> squared(count);
   for (int i = 0; i < count; ++i) squared[i] = transform.scale * transform.scale * closest[i].squared_distance;
+  if (scan_normals.rows() == count) {  // a pair facing opposite ways counts as far
+    for (int i = 0; i < count; ++i) {
+      const Eigen::Vector3d normal = transform.rotation * face_normals.row(closest[i].face).transpose();
+      if (normal.dot(scan_normals.row(i).transpose()) < 0.0) squared[i] = std::max(squared[i], kOppositeSquared);
+    }
+  }
   double cutoff_squared = std::numeric_limits<double>::infinity();
   if (options.outliers) {
     std::vector<double> lengths(count);
@@ -77,12 +88,15 @@ double modelToScanScore(const Points& model_points, const KdTree& scan_tree, con
 }  // namespace
 
 InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, const BodyParameters& start,
-                                 const InitialAlignmentOptions& options) {
+                                 const InitialAlignmentOptions& options, const Points& scan_normals) {
   if (scan.rows() < 3) {
     throw Error("initial alignment: the scan has " + std::to_string(scan.rows()) + " points; at least 3 are needed");
   }
   if (options.num_rotations < 1 || options.icp_iterations < 1 || options.max_points < 3) {
     throw Error("initial alignment: num_rotations and icp_iterations must be >= 1 and max_points >= 3");
+  }
+  if (!options.up.allFinite() || !(options.min_up_cosine >= -1.0 && options.min_up_cosine <= 1.0)) {
+    throw Error("initial alignment: up must be finite (zero: unknown) and min_up_cosine in [-1, 1]");
   }
   ForwardOptions no_blend_shapes;
   no_blend_shapes.use_pose_blend_shapes = false;  // as the fit evaluates the model
@@ -91,7 +105,14 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
   start_mesh.vertices = start_state.vertices;
   start_mesh.faces = model.faces;
   const MeshClosestPoint model_surface(start_mesh);
+  if (scan_normals.rows() != 0 && scan_normals.rows() != scan.rows()) {
+    throw Error("initial alignment: " + std::to_string(scan_normals.rows()) + " normals for " +
+                std::to_string(scan.rows()) + " scan points");
+  }
   const Points scan_subset = evenlyStridedRows(scan, options.max_points);
+  const Points normal_subset = scan_normals.rows() > 0 ? evenlyStridedRows(scan_normals, options.max_points) : Points();
+  const Points face_normals =
+      scan_normals.rows() > 0 ? faceNormals(start_mesh.vertices, start_mesh.faces) : Points();
   const KdTree scan_tree(scan_subset);
   const Points model_subset = evenlyStridedRows(start_mesh.vertices, options.max_points);
 
@@ -120,6 +141,7 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
   best.height_ratio = scan_height / model_height;
   best.score = std::numeric_limits<double>::infinity();
 
+  const bool known_up = options.up.squaredNorm() > 0.0;
   std::vector<Similarity> candidates;
   std::vector<double> scores;
   for (double sign : {1.0, -1.0}) {
@@ -131,17 +153,22 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
       Eigen::Matrix3d scan_axes;
       scan_axes << model_up, facing, model_up.cross(facing);
       transform.rotation = scan_axes * model_axes.transpose();
+      if (known_up && transform.rotation.col(1).dot(options.up.normalized()) < options.min_up_cosine) continue;
       transform.scale = options.fit_scale ? best.height_ratio : 1.0;
       transform.translation = scan_centroid.transpose() - transform.scale * transform.rotation * model_centroid;
       for (int iteration = 0; iteration < options.icp_iterations; ++iteration) {
         icpStep(model_surface, scan_subset, options, transform);
       }
       Similarity scored = transform;
-      double score = icpStep(model_surface, scan_subset, options, scored);
+      double score = icpStep(model_surface, scan_subset, options, scored, normal_subset, face_normals);
       if (!options.partial) score += modelToScanScore(model_subset, scan_tree, transform);
       candidates.push_back(transform);
       scores.push_back(score);
     }
+  }
+  if (candidates.empty()) {
+    throw Error("initial alignment: no candidate orientation keeps the model's +Y within the allowed angle of the "
+                "given up direction; check the up direction");
   }
   const size_t best_index = static_cast<size_t>(std::min_element(scores.begin(), scores.end()) - scores.begin());
   // Facing (model +Z) of a candidate in the scan's frame.

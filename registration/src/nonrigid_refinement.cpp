@@ -151,6 +151,8 @@ void validateNonrigidOptions(const NonrigidOptions& options) {
     throw Error("non-rigid refinement: option normal_threshold_degrees must be in (0, 180], got " +
                 number(options.normal_threshold_degrees));
   }
+  requireNonNegative("max_model_to_scan_distance", options.max_model_to_scan_distance);
+  requireNonNegative("unpaired_anchor_weight", options.unpaired_anchor_weight);
   requireNonNegative("arap_weight", options.arap_weight);
   requireNonNegative("laplacian_weight", options.laplacian_weight);
   requireNonNegative("edge_weight", options.edge_weight);
@@ -207,6 +209,7 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
   const RobustLoss scan_to_model_loss = makeRobustLoss(options.scan_to_model.loss, options.scan_to_model.sigma);
   const RobustLoss model_to_scan_loss = makeRobustLoss(options.model_to_scan.loss, options.model_to_scan.sigma);
   const double cos_threshold = std::cos(options.normal_threshold_degrees * M_PI / 180.0);
+  const double max_support_squared = options.max_model_to_scan_distance * options.max_model_to_scan_distance;
   // Per-pair scales: the weights over the number of terms (dropped pairs count as zero).
   const double scan_to_model_scale = options.scan_to_model.weight / num_points;
   const double model_to_scan_scale = options.model_to_scan.weight / num_vertices;
@@ -251,6 +254,7 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
     const double edge_coefficient = report.regularizer_scale * options.edge_weight / num_edges;
     const double laplacian_coefficient = report.regularizer_scale * options.laplacian_weight / num_vertices;
     const double proximal_coefficient = options.proximal_weight / num_vertices;
+    const double anchor_coefficient = options.unpaired_anchor_weight / num_vertices;
 
     // Correspondences for the current mesh, with IRLS weights at the current residuals.
     if (round > 0) surface.update(x);
@@ -295,6 +299,7 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
             normal.squaredNorm() == 0.0) {
           continue;
         }
+        if (max_support_squared > 0.0 && (x.row(i).transpose() - point).squaredNorm() > max_support_squared) continue;
         model_pairs.index.push_back(i);
         model_pairs.plane_point.push_back(point);
         model_pairs.plane_normal.push_back(normal);
@@ -323,6 +328,21 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
     for (size_t k = 0; k < model_pairs.index.size(); ++k) {
       triplets.emplace_back(model_pairs.index[k], model_pairs.index[k], model_pairs.weight[k]);
     }
+    // Vertices in no data pair this round are held at their start (the fit) by the anchor.
+    std::vector<int> unpaired;
+    if (anchor_coefficient > 0.0) {
+      std::vector<bool> paired(num_vertices, false);
+      for (const auto& corners : scan_pairs.corners) {
+        for (int a = 0; a < 3; ++a) paired[corners[a]] = true;
+      }
+      for (int i : model_pairs.index) paired[i] = true;
+      for (int i = 0; i < num_vertices; ++i) {
+        if (!paired[i]) {
+          unpaired.push_back(i);
+          triplets.emplace_back(i, i, anchor_coefficient);
+        }
+      }
+    }
     SparseMatrix data_matrix(num_vertices, num_vertices);
     data_matrix.setFromTriplets(triplets.begin(), triplets.end());
     const SparseMatrix system = data_matrix + (2.0 * arap_coefficient + edge_coefficient) * graph.laplacian +
@@ -347,6 +367,7 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
     for (int iteration = 0; iteration < options.iterations_per_round; ++iteration) {
       // Local steps: plane projections, rotations, edge directions (all at the current x).
       b = proximal_coefficient * round_start + laplacian_coefficient * laplacian_rest;
+      for (int i : unpaired) b.row(i) += anchor_coefficient * start.vertices.row(i);
       for (size_t k = 0; k < scan_pairs.index.size(); ++k) {
         const Eigen::Vector3d y = modelPoint(scan_pairs, k, x);
         const Eigen::Vector3d target = y - scan_pairs.plane_normal[k] * pointToPlane(scan_pairs, k, y);

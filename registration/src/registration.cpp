@@ -19,6 +19,9 @@ using Clock = std::chrono::steady_clock;
 
 // The fewest reliable map correspondences the correspondence fit is started from.
 constexpr std::size_t kMinimumCorrespondences = 10;
+// Partial scans: refinement pulls a vertex to the scan only when its scan point is this near
+// (metres): the fit has placed it, so farther pairs are ones the scan did not see.
+constexpr double kPartialRefinementSupport = 0.03;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
@@ -72,6 +75,16 @@ FitOptions RegistrationOptions::defaultCorrespondenceFit() {
   return options;
 }
 
+RegistrationOptions partialRegistrationOptions(RegistrationOptions options) {
+  options.correspondence_fit.partial = true;
+  options.chamfer_fit.partial = true;
+  options.refinement.max_model_to_scan_distance = kPartialRefinementSupport;
+  options.refinement.unpaired_anchor_weight = 1.0;
+  options.self_check.partial = true;
+  options.hypothesis.score.partial = true;
+  return options;
+}
+
 DistanceStatistics distanceStatistics(const Eigen::VectorXd& distances) {
   DistanceStatistics statistics;
   statistics.count = static_cast<int>(distances.size());
@@ -108,7 +121,8 @@ std::string RegistrationResult::summary() const {
   }
   out << std::setprecision(2) << "scan to fitted mesh: mean " << fitted_distances.mean * scan.scale * 1000
       << " mm, scan to registered mesh: mean " << registered_distances.mean * scan.scale * 1000 << " mm, 95% "
-      << registered_distances.p95 * scan.scale * 1000 << " mm (" << std::setprecision(1) << seconds << " s)\n";
+      << registered_distances.p95 * scan.scale * 1000 << " mm over the " << registered_distances.count
+      << " points kept (" << set_aside_points << " set aside); " << std::setprecision(1) << seconds << " s\n";
   return out.str();
 }
 
@@ -144,14 +158,15 @@ FitResult fitToCorrespondences(const BodyModel& model, const PreparedScan& prepa
                                const std::map<int, Eigen::Vector3d>& correspondences, const FitOptions& options,
                                const ProgressCallback& progress) {
   if (correspondences.size() < 3) {
-    throw Error("fitToCorrespondences: " + std::to_string(correspondences.size()) +
-                " correspondences; at least 3 are needed to place the body");
+    throw Error("the body cannot be placed from " + std::to_string(correspondences.size()) +
+                " landmark correspondence(s): at least 3 are needed; give more landmarks (--landmarks), or none to "
+                "let the pipeline find its own start");
   }
   Points from(static_cast<Eigen::Index>(correspondences.size()), 3), to(from.rows(), 3);
   Eigen::Index row = 0;
   for (const auto& [vertex, position] : correspondences) {
     if (vertex < 0 || vertex >= model.numVertices()) {
-      throw Error("fitToCorrespondences: model vertex " + std::to_string(vertex) + " is outside 0.." +
+      throw Error("landmark model vertex " + std::to_string(vertex) + " is outside 0.." +
                   std::to_string(model.numVertices() - 1));
     }
     from.row(row) = model.template_vertices.row(vertex);
@@ -376,7 +391,11 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
   if (preprocess_detail.rfind("preprocess: ", 0) == 0) preprocess_detail.erase(0, 12);
   result.stages.push_back({"preprocess", secondsSince(stage_start), preprocess_detail});
   const PreparedScan& prepared = result.scan;
-  const Finisher finisher(model, options, prepared, progress);
+  result.partial = partialBeforeFit(prepared, options.partial, options.partial_detection);
+  result.stages.push_back({"coverage", 0.0, result.partial.reason});
+  const RegistrationOptions partial_options = partialRegistrationOptions(options);
+  const RegistrationOptions& used = result.partial.partial ? partial_options : options;
+  const Finisher finisher(model, used, prepared, progress);
 
   // The starts, best first: one when given (initial fit, landmarks) or without hypotheses.
   std::vector<StartHypothesis> starts;
@@ -386,26 +405,45 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
     single_start = options.initial_fit;
     single_name = "initial fit";
   } else if (!options.landmarks.empty()) {
-    single_start = landmarkStart(model, options, progress, result);
+    single_start = landmarkStart(model, used, progress, result);
     single_name = "landmarks";
   } else {
-    if (options.initialisation == Initialisation::Spectral) {
-      const std::optional<BodyParameters> spectral = spectralStart(model_template, options, progress, result);
+    if (options.initialisation == Initialisation::Spectral && result.partial.partial) {
+      result.stages.push_back({"spectral", 0.0, "skipped: the scan is partial, and the map needs a whole surface"});
+    } else if (options.initialisation == Initialisation::Spectral) {
+      std::optional<BodyParameters> spectral;
+      try {
+        spectral = spectralStart(model_template, options, progress, result);
+      } catch (const Error& error) {
+        if (!options.hypotheses) {
+          throw Error(std::string("the spectral stage could not map this scan (") + error.what() +
+                      "); if the scan shows only part of a body give --partial, else try --init alignment, "
+                      "--landmarks or --initial");
+        }
+        result.stages.push_back({"spectral", 0.0,
+                                 std::string("failed, so the canonical poses are the only starts: ") + error.what()});
+      }
       if (spectral) {
         starts.push_back({"spectral", *spectral, {}, 0.0});
       } else if (!options.hypotheses) {
-        throw Error("the spectral map found no reliable correspondences on this scan, so it cannot place the body; "
-                    "leave the start hypotheses on, or give --landmarks or --initial");
+        throw Error("the spectral map found too few reliable correspondences on this scan to place the body; if "
+                    "the scan shows only part of a body give --partial, else leave the start hypotheses on, or give "
+                    "--landmarks or --initial");
       }
+    }
+    if (!options.hypotheses && starts.empty() && result.partial.partial &&
+        options.initialisation == Initialisation::Spectral) {
+      throw Error("a partial scan has no spectral start and the start hypotheses are off; leave the hypotheses on, "
+                  "or give --landmarks, --initial or --init alignment");
     }
     if (options.hypotheses) {
       stage_start = Clock::now();
       const std::vector<StartHypothesis> canonical =
-          canonicalStarts(model, prepared.mesh.vertices, options.hypothesis);
+          canonicalStarts(model, prepared.mesh, used.hypothesis);
       starts.insert(starts.end(), canonical.begin(), canonical.end());
-      FitOptions coarse = options.chamfer_fit;
+      FitOptions coarse = used.chamfer_fit;
       coarse.num_threads = options.num_threads;
-      result.hypotheses = rankStarts(model, prepared.mesh, starts, coarse, options.hypothesis);
+      result.hypotheses = rankStarts(model, prepared.mesh, starts, coarse, used.hypothesis);
       std::string detail = std::to_string(result.hypotheses.size()) + " starts coarse-fitted; best:";
       for (std::size_t h = 0; h < std::min<std::size_t>(4, result.hypotheses.size()); ++h) {
         detail += (h == 0 ? " " : ", ") + result.hypotheses[h].name + " " + fixed(result.hypotheses[h].score, 3);
@@ -442,13 +480,27 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
   finisher.finish(chosen);
   recordFinish(chosen, options, "", result);
 
+  // A crop: found partial by its first self-check, refined and checked again as partial.
+  std::optional<Finisher> partial_finisher;
+  if (options.partial == PartialMode::Auto && !result.partial.partial) {
+    PartialScan found = partialAfterFit(chosen.check, options.self_check, result.partial.normal_mean);
+    if (found.partial) {
+      result.partial = std::move(found);
+      result.stages.push_back({"coverage", 0.0, result.partial.reason});
+      partial_finisher.emplace(model, partial_options, prepared, progress);
+      partial_finisher->finish(chosen);
+      recordFinish(chosen, partial_options, " (partial)", result);
+    }
+  }
+  const Finisher& finishing = partial_finisher ? *partial_finisher : finisher;
+
   // Not ok: the next hypotheses, each fitted, refined and checked; the best result is kept.
   std::size_t next = fitted.size();
   for (int retry = 0; retry < options.retry_fits && chosen.check.status != RegistrationStatus::Ok &&
                       next < result.hypotheses.size();
        ++retry, ++next) {
-    Registered candidate = finisher.fit(result.hypotheses[next].name, result.hypotheses[next].coarse);
-    finisher.finish(candidate);
+    Registered candidate = finishing.fit(result.hypotheses[next].name, result.hypotheses[next].coarse);
+    finishing.finish(candidate);
     const std::string suffix = " (retry " + std::to_string(retry + 1) + ")";
     result.stages.push_back({"chamfer fit" + suffix, candidate.fit_seconds, fitDetail(candidate)});
     recordFinish(candidate, options, suffix, result);
@@ -466,8 +518,12 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
   const double to_input = 1.0 / prepared.scale;
   result.fitted = scaled(result.fit.mesh, to_input);
   result.registered = scaled(chosen.registered, to_input);
-  result.fitted_distances = distanceStatistics(distancesToSurface(result.fitted, scan.vertices));
-  result.registered_distances = distanceStatistics(distancesToSurface(result.registered, scan.vertices));
+  Points kept(prepared.source_index.size(), 3);
+  for (Eigen::Index i = 0; i < kept.rows(); ++i) kept.row(i) = scan.vertices.row(prepared.source_index[i]);
+  result.fitted_distances = distanceStatistics(distancesToSurface(result.fitted, kept));
+  result.registered_distances = distanceStatistics(distancesToSurface(result.registered, kept));
+  result.registered_distances_all_input = distanceStatistics(distancesToSurface(result.registered, scan.vertices));
+  result.set_aside_points = static_cast<int>(scan.vertices.rows() - kept.rows());
   result.seconds = secondsSince(start);
   return result;
 }

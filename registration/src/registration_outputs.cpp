@@ -97,8 +97,14 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
     }
     report["refinement_rounds"] = rounds;
   }
+  report["partial"] = {{"partial", result.partial.partial},
+                       {"reason", result.partial.reason},
+                       {"normal_mean", result.partial.normal_mean}};
+  // Over the points preprocessing kept; the distances of every input point are named so.
   report["errors"] = {{"scan_to_fitted", statisticsJson(result.fitted_distances)},
-                      {"scan_to_registered", statisticsJson(result.registered_distances)}};
+                      {"scan_to_registered", statisticsJson(result.registered_distances)},
+                      {"set_aside_points", result.set_aside_points},
+                      {"all_input_points_to_registered", statisticsJson(result.registered_distances_all_input)}};
   report["outputs"] = registrationOutputFiles();
   return report;
 }
@@ -190,6 +196,27 @@ bool registrationOutputsComplete(const std::string& directory) {
   return true;
 }
 
+namespace {
+
+std::string number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+}  // namespace
+
+BatchFields registrationFields(const RegistrationResult& result) {
+  std::string reasons;
+  for (const std::string& reason : result.check.reasons) reasons += (reasons.empty() ? "" : "; ") + reason;
+  return {{"check", registrationStatusName(result.check.status)},
+          {"check_reasons", reasons},
+          {"mean_distance", number(result.registered_distances.mean)},
+          {"p95_distance", number(result.registered_distances.p95)},
+          {"set_aside_points", std::to_string(result.set_aside_points)},
+          {"partial", result.partial.partial ? "yes" : "no"}};
+}
+
 BatchFields registrationCheckFields(const std::string& directory) {
   const fs::path path = fs::path(directory) / "report.json";
   std::ifstream file(path);
@@ -205,11 +232,14 @@ BatchFields registrationCheckFields(const std::string& directory) {
   BatchFields fields = {{"check", report.value("status", "")}, {"check_reasons", reasons}};
   if (report.contains("errors") && report["errors"].contains("scan_to_registered")) {
     const json& errors = report["errors"]["scan_to_registered"];
-    std::ostringstream mean, p95;
-    mean << errors.value("mean", 0.0);
-    p95 << errors.value("p95", 0.0);
-    fields.push_back({"mean_distance", mean.str()});
-    fields.push_back({"p95_distance", p95.str()});
+    fields.push_back({"mean_distance", number(errors.value("mean", 0.0))});
+    fields.push_back({"p95_distance", number(errors.value("p95", 0.0))});
+    if (report["errors"].contains("set_aside_points")) {
+      fields.push_back({"set_aside_points", std::to_string(report["errors"].value("set_aside_points", 0))});
+    }
+  }
+  if (report.contains("partial") && report["partial"].is_object()) {
+    fields.push_back({"partial", report["partial"].value("partial", false) ? "yes" : "no"});
   }
   return fields;
 }

@@ -157,11 +157,44 @@ std::vector<PenetratingParts> penetrations(const BodyModel& model, const std::ve
   return found;
 }
 
-// Parts (fingers counted with their hand) most of whose vertices have no scan near them.
+// Partial scans: the vertices the scan could have seen, those whose nearest scan point is
+// within partial_reach_distance and faces their way (normals within acos(partial_normal_cosine)).
+// The back of a single view's body and the legs of a scan cropped at the waist are not.
+std::vector<bool> supportableVertices(const Points& vertices, const Triangles& faces, const TriangleMesh& scan,
+                                      const SelfCheckOptions& options) {
+  const KdTree tree(scan.vertices);
+  Eigen::VectorXd squared;
+  const Eigen::VectorXi nearest = tree.nearestIndices(vertices, &squared);
+  const Points normals = vertexNormals(vertices, faces);
+  const double reach_squared = options.partial_reach_distance * options.partial_reach_distance;
+  std::vector<bool> supportable(vertices.rows());
+  for (Eigen::Index v = 0; v < vertices.rows(); ++v) {
+    supportable[v] = squared[v] <= reach_squared &&
+                     (scan.normals.rows() == 0 ||
+                      normals.row(v).dot(scan.normals.row(nearest[v])) > options.partial_normal_cosine);
+  }
+  return supportable;
+}
+
+// The far fraction of the distances whose vertex is counted.
+double farFraction(const std::vector<double>& distances, const std::vector<bool>& counted, double far_distance) {
+  int total = 0, far = 0;
+  for (std::size_t v = 0; v < distances.size(); ++v) {
+    if (!counted[v]) continue;
+    ++total;
+    far += distances[v] > far_distance;
+  }
+  return total > 0 ? static_cast<double>(far) / total : 0.0;
+}
+
+// Parts (fingers counted with their hand) most of whose counted vertices have no scan near
+// them.
 std::vector<UnsupportedPart> unsupportedParts(const BodyModel& model, const std::vector<int>& part_of,
-                                              const std::vector<double>& distances, const SelfCheckOptions& options) {
+                                              const std::vector<double>& distances, const std::vector<bool>& counted,
+                                              const SelfCheckOptions& options) {
   std::vector<int> total(model.numJoints(), 0), far(model.numJoints(), 0);
   for (int v = 0; v < model.numVertices(); ++v) {
+    if (!counted[v]) continue;
     ++total[part_of[v]];
     far[part_of[v]] += distances[v] > options.far_distance;
   }
@@ -250,16 +283,22 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   m.scan_to_result_p95 = scan_side.p95;
   m.unexplained_scan_fraction = scan_side.far_fraction;
   const ScanDistances to_scan(scan);
-  const DistanceSummary result_side = summarise(to_scan.of(result.vertices), options.far_distance);
+  const std::vector<double> result_distances = to_scan.of(result.vertices);
+  const DistanceSummary result_side = summarise(result_distances, options.far_distance);
   m.result_to_scan_mean = result_side.mean;
   m.result_to_scan_p95 = result_side.p95;
-  m.unsupported_result_fraction = result_side.far_fraction;
+  m.unsupported_result_fraction =
+      options.partial ? farFraction(result_distances, supportableVertices(result.vertices, result.faces, scan, options),
+                                    options.far_distance)
+                      : result_side.far_fraction;
   ForwardOptions no_blend_shapes;
   no_blend_shapes.use_pose_blend_shapes = false;  // the body as the fit evaluated it
   const Points body = evaluateBody(model, parameters, no_blend_shapes).vertices;
   const std::vector<int> part_of = vertexParts(model, jointParts(model, options.finger_prefixes));
   m.penetrations = penetrations(model, part_of, body, options);
-  m.unsupported_parts = unsupportedParts(model, part_of, to_scan.of(body), options);
+  const std::vector<bool> counted = options.partial ? supportableVertices(body, model.faces, scan, options)
+                                                    : std::vector<bool>(body.rows(), true);
+  m.unsupported_parts = unsupportedParts(model, part_of, to_scan.of(body), counted, options);
   m.joints_at_limits = jointsAtLimits(model, parameters, options);
   m.prior_distance = priorDistance(model, parameters, options);
 
@@ -273,11 +312,13 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   flag(m.unexplained_scan_fraction > options.failed_unexplained_scan,
        m.unexplained_scan_fraction > options.suspect_unexplained_scan,
        percent(m.unexplained_scan_fraction) + " of the scan is farther than " + far + " from the result");
+  const std::string seen = options.partial ? " the scan could have seen" : "";
   flag(m.unsupported_result_fraction > options.failed_unsupported_result,
        m.unsupported_result_fraction > options.suspect_unsupported_result,
-       percent(m.unsupported_result_fraction) + " of the result is farther than " + far + " from the scan");
+       percent(m.unsupported_result_fraction) + " of the result" + seen + " is farther than " + far + " from the scan");
   for (const UnsupportedPart& part : m.unsupported_parts) {
-    flag(false, true, percent(part.fraction) + " of " + part.part + " is farther than " + far + " from the scan");
+    flag(false, true,
+         percent(part.fraction) + " of " + part.part + seen + " is farther than " + far + " from the scan");
   }
   for (const PenetratingParts& pair : m.penetrations) {
     flag(false, true,

@@ -30,6 +30,14 @@ ScoreSample::ScoreSample(const TriangleMesh& scan, int max_points)
       all_normals_(scan.hasNormals() ? scan.normals : Points()),
       tree_(scan.vertices) {}
 
+// Partial scans: a body vertex counts when its nearest scan point is within reach and
+// faces its way (a scan normal less than 90 degrees from the vertex normal).
+bool couldHaveBeenSeen(double squared_distance, const Eigen::RowVector3d& normal, int nearest,
+                       const ScoreSample& scan, const FitScoreOptions& options) {
+  if (squared_distance > options.partial_reach * options.partial_reach) return false;
+  return scan.allNormals().rows() == 0 || normal.dot(scan.allNormals().row(nearest)) > 0.0;
+}
+
 double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScoreOptions& options) {
   const MeshClosestPoint surface(body);
   std::vector<SurfacePoint> closest;
@@ -47,12 +55,17 @@ double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScor
     }
   }
   const Points body_sample = evenlyStridedRows(body.vertices, options.max_body_vertices);
+  const Points body_normals =
+      options.partial ? evenlyStridedRows(vertexNormals(body.vertices, body.faces), options.max_body_vertices) : Points();
   double body_side = 0.0;
+  int counted = 0;
   const bool planes = scan.allNormals().rows() == scan.tree().size();
   for (Eigen::Index j = 0; j < body_sample.rows(); ++j) {
     const Eigen::Vector3d vertex = body_sample.row(j).transpose();
     double squared = 0.0;
     const int nearest = scan.tree().nearest(vertex, &squared);
+    if (options.partial && !couldHaveBeenSeen(squared, body_normals.row(j), nearest, scan, options)) continue;
+    ++counted;
     if (planes && squared < options.plane_radius * options.plane_radius) {
       const double along_normal = (vertex - scan.tree().points().row(nearest).transpose()).dot(
           scan.allNormals().row(nearest).transpose());
@@ -60,10 +73,10 @@ double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScor
     }
     body_side += gemanMcClure(squared, options.sigma);
   }
-  return scan_side / scan.points().rows() + body_side / body_sample.rows();
+  return scan_side / scan.points().rows() + (counted > 0 ? body_side / counted : 0.0);
 }
 
-std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const Points& scan,
+std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const TriangleMesh& scan,
                                              const HypothesisOptions& options) {
   std::vector<StartHypothesis> starts;
   for (const CanonicalPose& canonical : canonicalPoses(model)) {
@@ -72,7 +85,10 @@ std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const Point
     InitialAlignmentOptions alignment_options;
     alignment_options.num_rotations = options.alignment_rotations;
     alignment_options.axes_from_start = true;
-    const InitialAlignment alignment = alignBodyToScan(model, scan, posed, alignment_options);
+    alignment_options.partial = options.score.partial;
+    alignment_options.up = options.up;
+    const InitialAlignment alignment = alignBodyToScan(model, scan.vertices, posed, alignment_options,
+                                                       options.score.partial ? scan.normals : Points());
     if (canonical.name == "standing" && (alignment.height_ratio > 3.0 || alignment.height_ratio < 1.0 / 3.0)) {
       throw Error("the scan is " + std::to_string(alignment.height_ratio) +
                   " times as tall as the model; give the scan in metres or let preprocessing scale it");

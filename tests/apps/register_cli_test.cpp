@@ -302,8 +302,8 @@ TEST_F(RegisterCliTest, InitAlignmentSkipsTheSpectralStagesAndStartsFromTheAlign
     EXPECT_EQ(report.at("chosen_start"), "alignment") << way;
     std::vector<std::string> stages;
     for (const nlohmann::json& stage : report.at("stages")) stages.push_back(stage.at("name").get<std::string>());
-    EXPECT_EQ(stages, (std::vector<std::string>{"preprocess", "chamfer fit", "self-check"})) << way;
-    EXPECT_THAT(report["stages"][1].at("detail").get<std::string>(), HasSubstr("start: alignment"));
+    EXPECT_EQ(stages, (std::vector<std::string>{"preprocess", "coverage", "chamfer fit", "self-check"})) << way;
+    EXPECT_THAT(report["stages"][2].at("detail").get<std::string>(), HasSubstr("start: alignment"));
     EXPECT_FALSE(report.contains("symmetry")) << way;  // no spectral map was made
     EXPECT_TRUE(report.at("hypotheses").empty()) << way;
   }

@@ -97,7 +97,7 @@ TEST(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
   truth.pose.segment<3>(0) = turned.angle() * turned.axis();
   const TriangleMesh scan = scanOf(truth);
 
-  std::vector<StartHypothesis> starts = canonicalStarts(model(), scan.vertices);
+  std::vector<StartHypothesis> starts = canonicalStarts(model(), scan);
   EXPECT_EQ(starts.size(), 12u);  // six poses, each facing both ways
   const std::vector<StartHypothesis> ranked = rankStarts(model(), scan, starts, FitOptions());
   ASSERT_EQ(ranked.size(), starts.size());
@@ -115,7 +115,7 @@ TEST(RankStartsTest, AScanOfTheWrongSizeIsRefused) {
   TriangleMesh tiny = scanOf(BodyParameters::restPose(model()));
   tiny.vertices *= 0.1;
   try {
-    canonicalStarts(model(), tiny.vertices);
+    canonicalStarts(model(), tiny);
     FAIL() << "expected an error";
   } catch (const Error& error) {
     EXPECT_THAT(error.what(), ::testing::HasSubstr("times as tall as the model"));

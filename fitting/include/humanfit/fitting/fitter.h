@@ -132,8 +132,14 @@ struct FitOptions {
   int finger_min_scan_points = 300;
   double joint_limits_weight = 1.0;
 
-  // Partial scans (single views, cropped scans): no model-to-scan term.
+  // Partial scans (single views, cropped scans): the scan pulls the model everywhere, but
+  // model vertices are pulled to the scan only where it could have seen them: where their
+  // nearest scan point is within partial_support_distance (metres) and its normal agrees
+  // with theirs. 0 (the default): no model-to-scan term at all. On a 240x180 single view
+  // of a random body (fit_cli_test) 0.03 left the seen vertices 7.0 mm from the truth, 0
+  // 2.9 mm: the silhouette's vertices pair with the view's edge.
   bool partial = false;
+  double partial_support_distance = 0.0;
   // Scans with many outliers (FitOptions::outliers):
   // 1. Before anything else (alignment included), isolated points are set aside: those
   //    whose outliers_isolation_k-th nearest scan neighbour is farther than

@@ -40,6 +40,11 @@ struct InitialAlignmentOptions {
   bool outliers = false;
   double outliers_cutoff_factor = 3.0;
   double outliers_min_cutoff = 0.1;
+  // The scan's up direction when known (a depth camera held upright; zero: unknown):
+  // candidates that turn the model's +Y more than acos(min_up_cosine) from it (upside
+  // down; the default still allows a lying body) are not considered.
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  double min_up_cosine = -0.3;
 };
 
 struct InitialAlignment {
@@ -54,7 +59,11 @@ struct InitialAlignment {
 //   model  the body model
 //   scan   #P by 3 scan points, #P >= 3
 //   start  parameters whose shape and non-root pose are kept (usually the rest pose)
+//   scan_normals  empty, or #P by 3 unit outward normals: then a scan point whose closest
+//          model face faces the other way scores as 5 cm away at least (a body turned so
+//          that a one-sided view lies on its surface the wrong way round)
+// Throws humanfit::Error on fewer than 3 points, invalid options, or normals of another count.
 InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, const BodyParameters& start,
-                                 const InitialAlignmentOptions& options = {});
+                                 const InitialAlignmentOptions& options = {}, const Points& scan_normals = Points());
 
 }  // namespace humanfit

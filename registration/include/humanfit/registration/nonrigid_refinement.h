@@ -61,6 +61,14 @@ struct NonrigidOptions {
   NonrigidDataTerm scan_to_model;  // scan point to the closest point of the mesh, face normal
   NonrigidDataTerm model_to_scan;  // model vertex to the nearest scan point, scan normal
   double normal_threshold_degrees = 60.0;  // in (0, 180]; pairs whose normals differ more are dropped
+  // Partial scans: model vertices farther than this (metres) from their scan point get no
+  // model-to-scan pair, so only the vertices the scan saw are pulled to it. 0: no limit.
+  double max_model_to_scan_distance = 0.0;
+  // Weight (>= 0, in units of the data weights) of a term mean_i ||x_i - p_i||^2 over the
+  // vertices in no data pair of the round, holding what the scan did not see where the
+  // start (the model fit) put it rather than letting it drift with the seen side; not part
+  // of the reported costs.
+  double unpaired_anchor_weight = 0.0;
   // Regulariser weights (>= 0), relative to the data weights. The defaults were chosen on
   // simulated scans (2 mm noise) of a body whose start differs in shape (bench_nonrigid.cpp,
   // nonrigid_refinement_test.cpp); softer values follow finer scan detail and more noise.

@@ -15,6 +15,12 @@
 //                   ok, up to retry_fits further hypotheses go through 4-6 and the best
 //                   result (status, then score) is kept
 //
+// Partial scans (partial_scan.h): a scan given as partial or found one-sided after step 1
+// skips steps 2-3, and its fits, refinement and self-check pull and judge the body only
+// where the scan could have seen it. A scan found partial only by the first self-check (the
+// body explains the scan, but much of the body has no scan near it: a crop) is refined and
+// checked again that way.
+//
 // Each step is a library call of its own; registerScan chains them. Steps can be skipped
 // or replaced through RegistrationOptions: given landmarks replace steps 2-3 and the
 // hypotheses (the fit starts from the similarity that best maps the landmark vertices onto
@@ -40,6 +46,7 @@
 #include "humanfit/fitting/fitter.h"
 #include "humanfit/registration/extremities.h"
 #include "humanfit/registration/nonrigid_refinement.h"
+#include "humanfit/registration/partial_scan.h"
 #include "humanfit/registration/scan_preprocessing.h"
 #include "humanfit/registration/self_check.h"
 #include "humanfit/registration/spectral_initialisation.h"
@@ -57,6 +64,8 @@ std::string initialisationName(Initialisation initialisation);
 
 struct RegistrationOptions {
   PreprocessOptions preprocess;
+  PartialMode partial = PartialMode::Auto;
+  PartialDetectionOptions partial_detection;
   ExtremityOptions extremities;
   SpectralInitialisationOptions spectral;
   Initialisation initialisation = Initialisation::Spectral;
@@ -119,6 +128,11 @@ struct StageTiming {
   std::string detail;  // one line of what the stage did
 };
 
+// The options a partial scan is registered with: the fits' partial mode, refinement that
+// pulls only vertices within 3 cm of the scan and holds the
+// unpaired ones at the fit (unpaired_anchor_weight 1), the partial self-check and score.
+RegistrationOptions partialRegistrationOptions(RegistrationOptions options);
+
 // Distances of the scan's points to a surface: input units.
 struct DistanceStatistics {
   double mean = 0, median = 0, p95 = 0, max = 0;
@@ -128,6 +142,7 @@ DistanceStatistics distanceStatistics(const Eigen::VectorXd& distances);
 
 struct RegistrationResult {
   PreparedScan scan;  // the preprocessed scan every stage worked on
+  PartialScan partial;  // whether the scan was treated as partial, and why
   std::optional<ExtremityResult> scan_extremities;
   std::optional<SpectralCorrespondences> spectral;
   std::optional<FitResult> correspondence_fit;
@@ -139,8 +154,13 @@ struct RegistrationResult {
   BodyParameters parameters;                 // of the fit, metres
   TriangleMesh fitted;                       // the fitted model, input coordinates
   TriangleMesh registered;                   // the refined mesh (model topology, or subdivided), input coordinates
-  DistanceStatistics fitted_distances;       // input scan points to `fitted`
-  DistanceStatistics registered_distances;   // input scan points to `registered`
+  // Distances to `fitted` and `registered` of the input points preprocessing kept (the
+  // others, set aside as duplicates or small components, count in set_aside_points), and
+  // of every input point.
+  DistanceStatistics fitted_distances;
+  DistanceStatistics registered_distances;
+  DistanceStatistics registered_distances_all_input;
+  int set_aside_points = 0;
   SelfCheck check;                           // on the preprocessed scan (metres)
   std::vector<StageTiming> stages;
   double seconds = 0;

@@ -12,8 +12,10 @@
 //                        more, in metres of the preprocessed scan); point clouds also carry
 //                        it as a "distance" vertex property
 //   report.json          status (the self-check's: ok, suspect or failed) and self_check
-//                        (reasons and measures), timings and details per stage, the
-//                        ranked start hypotheses, error statistics
+//                        (reasons and measures), whether the scan was taken as partial
+//                        and why, timings and details per stage, the ranked start
+//                        hypotheses, error statistics over the points preprocessing kept
+//                        (with the count set aside) and over every input point
 //
 // Every file is written atomically (core/atomic_file.h), report.json last, after an old
 // report.json is removed: a folder whose report.json exists and has a status is complete
@@ -43,9 +45,13 @@ void writeRegistrationOutputs(const std::string& directory, const RegistrationTe
 // that ran to the end, whatever its self-check said) and every output file exists.
 bool registrationOutputsComplete(const std::string& directory);
 
-// The batch summary's fields of a complete folder, read back from its report.json: check
-// (the status), check_reasons, mean_distance and p95_distance (scan units), as a fresh
-// registration's job returns them. Throws humanfit::Error when report.json cannot be read.
+// The batch summary's fields of a registration: check (the status), check_reasons,
+// mean_distance and p95_distance (scan units, over the points preprocessing kept),
+// set_aside_points, partial ("yes" or "no").
+BatchFields registrationFields(const RegistrationResult& result);
+
+// The same fields of a complete folder, read back from its report.json (those it has).
+// Throws humanfit::Error when report.json cannot be read.
 BatchFields registrationCheckFields(const std::string& directory);
 
 }  // namespace humanfit

@@ -59,6 +59,13 @@ struct SelfCheckOptions {
   int min_tree_distance = 3;
   int suspect_penetrating_vertices = 150;
   std::vector<std::string> finger_prefixes = {"thumb_", "index_", "middle_", "ring_", "pinky_"};
+  // Partial scans (single views, cropped scans): the result-to-scan measures (whole body
+  // and per part) count only the vertices the scan could have seen, those whose nearest
+  // scan point is within partial_reach_distance (metres) and whose normal agrees with that
+  // point's (less than 60 degrees apart); the scan-to-result measure is unchanged.
+  bool partial = false;
+  double partial_reach_distance = 0.1;
+  double partial_normal_cosine = 0.5;
   // Joints past their limits by more than this (radians) are reported.
   double limit_tolerance = 0.1;
   int suspect_joints_at_limits = 1;
@@ -81,7 +88,7 @@ struct SelfCheckMeasures {
   double scan_to_result_mean = 0, scan_to_result_p95 = 0;
   double unexplained_scan_fraction = 0;
   double result_to_scan_mean = 0, result_to_scan_p95 = 0;
-  double unsupported_result_fraction = 0;
+  double unsupported_result_fraction = 0;  // partial: of the vertices the scan could have seen
   std::vector<UnsupportedPart> unsupported_parts;  // past suspect_unsupported_part, worst first
   std::vector<PenetratingParts> penetrations;  // worst first
   std::vector<std::string> joints_at_limits;

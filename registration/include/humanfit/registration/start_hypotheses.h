@@ -15,7 +15,9 @@
 // from its normal counting as far), plus that of the body's vertices to the whole scan
 // (to the nearest scan point's tangent plane when the scan has normals and that point is
 // within plane_radius, so the spacing of a cloud's points does not count as distance;
-// without normals it does, and the score of a true body rises as the scan thins).
+// without normals it does, and the score of a true body rises as the scan thins). For a
+// partial scan the body's side is limited to what the scan could have seen
+// (FitScoreOptions::partial).
 
 #include <Eigen/Core>
 #include <string>
@@ -51,6 +53,12 @@ struct FitScoreOptions {
   int max_body_vertices = 3000;        // an evenly strided subset of the body's vertices
   double max_normal_angle_degrees = 90;
   double plane_radius = 0.02;          // metres
+  // Partial scans: the body's side counts only the vertices the scan could have seen, those
+  // whose nearest scan point is within partial_reach (metres) and faces their way (normals
+  // less than 90 degrees apart), and is their mean (0 when none is); canonicalStarts then
+  // places the poses by the scan-to-body distance alone.
+  bool partial = false;
+  double partial_reach = 0.1;
 };
 
 // Lower is better; 0 for a body on every scan point and every scan point on the body, at
@@ -84,15 +92,19 @@ struct HypothesisOptions {
                                                 {"pose", true, false, 20, 4, 10.0, 3.0, 1000}};
   int coarse_model_vertices = 1500;  // FitOptions::model_to_scan_max_vertices of the coarse fit
   int alignment_rotations = 8;       // headings tried per canonical pose
+  // The scan's up direction when known (zero: unknown): no canonical pose is placed upside
+  // down (InitialAlignmentOptions::up).
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
   FitScoreOptions score;
   int score_points = 3000;
 };
 
 // The canonical poses placed on the scan, each facing the best way and the best way
 // facing away ("<pose>" and "<pose>, reversed"), as starts (not yet coarse-fitted).
-// scan: points in metres. Throws humanfit::Error when the scan is more than 3 times (or
-// less than a third) as tall as the standing model.
-std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const Points& scan,
+// scan: points in metres, and normals (used by a partial score: options.score.partial).
+// Throws humanfit::Error when the scan is more than 3 times (or less than a third) as tall
+// as the standing model.
+std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const TriangleMesh& scan,
                                              const HypothesisOptions& options = {});
 
 // Coarse-fits every start (fit_options with options.coarse_stages) and scores it; returns
