@@ -11,6 +11,7 @@
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/core/mesh.h"
+#include "humanfit/core/mesh_normals.h"  // faceNormals, vertexNormals
 #include "humanfit/fitting/correspondence_costs.h"
 
 namespace humanfit {
@@ -21,10 +22,6 @@ struct Correspondence {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // plane normal for point-to-plane
   double squared_distance = 0.0;                     // |model point - scan point|^2 when paired
 };
-
-// Per-face unit normals (#F by 3) and area-weighted unit vertex normals (#V by 3).
-Points faceNormals(const Points& vertices, const Triangles& faces);
-Points vertexNormals(const Points& vertices, const Triangles& faces);
 
 // Inputs: model_surface (already updated to vertices), scan points #P by 3, scan normals
 // (#P by 3 or empty), cos_threshold = cos(normal threshold). The pair normal is the model
