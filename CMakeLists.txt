@@ -62,6 +62,7 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(assimp REQUIRED)
+find_package(PNG REQUIRED)
 
 # Adds a library target humanfit_<folder> from <folder>/src/*.cpp with public headers
 # under <folder>/include/humanfit/<folder>/.
@@ -76,6 +77,7 @@ endfunction()
 
 set(HUMANFIT_DEFAULT_MODEL "${PROJECT_BINARY_DIR}/models/humanfit-default.npz")
 add_subdirectory(core)
+add_subdirectory(render)
 add_subdirectory(bodymodel)
 add_subdirectory(fitting)
 add_subdirectory(spectral)

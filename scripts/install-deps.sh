@@ -9,7 +9,7 @@ packages=(
   build-essential cmake git pkg-config ca-certificates
   # libraries
   libceres-dev libeigen3-dev libopenmesh-dev libnanoflann-dev libspectra-dev
-  libcli11-dev nlohmann-json3-dev libzip-dev zlib1g-dev libassimp-dev
+  libcli11-dev nlohmann-json3-dev libzip-dev zlib1g-dev libassimp-dev libpng-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # scripts/smpl_pkl_to_npz.py and its test
