@@ -1,12 +1,12 @@
 #pragma once
-// The built-in bitmap font of the picture text (text.h): fixed cells of 6 by 10 pixels.
+// The built-in bitmap font of the picture text (text.h): fixed cells of 6 by 12 pixels.
 
 #include <cstdint>
 
 namespace humanfit::bitmap_font {
 
 constexpr int kGlyphWidth = 6;
-constexpr int kGlyphHeight = 10;
+constexpr int kGlyphHeight = 12;
 constexpr int kFirstCharacter = 32;  // ' '
 constexpr int kGlyphCount = 95;      // ' ' to '~'
 

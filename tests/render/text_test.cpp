@@ -23,13 +23,13 @@ std::vector<std::pair<int, int>> inkOf(const std::string& text, int scale) {
 }
 
 TEST(Text, GlyphsLandInTheirCells) {
-  // '|' is one column of the cell, '-' one row; the font's cells are 6 by 10.
+  // '|' is one column of its cell; the font's cells are 6 by 12.
   const auto bar = inkOf("|", 1);
   ASSERT_FALSE(bar.empty());
   for (const auto& [x, y] : bar) {
     EXPECT_EQ(x, bar.front().first);
     EXPECT_GE(y, 3);
-    EXPECT_LT(y, 13);
+    EXPECT_LT(y, 3 + 12);
   }
   EXPECT_GE(bar.size(), 7u);
   // The second character starts one cell (6 pixels, 12 at scale 2) to the right.

@@ -1,6 +1,6 @@
 #pragma once
-// Text in pictures, in a built-in bitmap font (X11 misc-fixed 6x10, public domain): each
-// character is a cell of 6 by 10 pixels, drawn `scale` times larger. Printable ASCII only;
+// Text in pictures, in a built-in bitmap font (X11 misc-fixed 6x12, public domain): each
+// character is a cell of 6 by 12 pixels, drawn `scale` times larger. Printable ASCII only;
 // any other byte is drawn as '?'.
 
 #include <string>
@@ -10,7 +10,7 @@
 namespace humanfit {
 
 constexpr int kTextCellWidth = 6;
-constexpr int kTextCellHeight = 10;
+constexpr int kTextCellHeight = 12;
 
 // Width in pixels of `text` at `scale` (kTextCellWidth * scale per byte).
 int textWidth(const std::string& text, int scale = 1);
