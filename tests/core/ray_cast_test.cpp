@@ -9,22 +9,14 @@
 
 #include "test_support/error_message.h"
 #include "test_support/random_points.h"
+#include "test_support/unit_square.h"
 
 namespace humanfit {
 namespace {
 
 using ::testing::HasSubstr;
 using testing::errorMessage;
-
-// Two triangles covering the unit square [0,1]^2 in the plane z = 0.
-TriangleMesh unitSquare() {
-  TriangleMesh mesh;
-  mesh.vertices.resize(4, 3);
-  mesh.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
-  mesh.faces.resize(2, 3);
-  mesh.faces << 0, 1, 2, 0, 2, 3;
-  return mesh;
-}
+using testing::unitSquare;
 
 TEST(RayTriangleIntersection, HitPointAndBarycentricCoordinates) {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);

@@ -7,20 +7,12 @@
 #include <gtest/gtest.h>
 
 #include "test_support/error_message.h"
+#include "test_support/unit_square.h"
 
 namespace humanfit {
 namespace {
 
-// The unit square in the z = 0 plane as two triangles, and as a 3 x 3 grid of points.
-TriangleMesh square() {
-  TriangleMesh mesh;
-  mesh.vertices.resize(4, 3);
-  mesh.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
-  mesh.faces.resize(2, 3);
-  mesh.faces << 0, 1, 2, 0, 2, 3;
-  return mesh;
-}
-
+// The unit square in the z = 0 plane as a 3 x 3 grid of points.
 TriangleMesh grid(bool with_normals) {
   TriangleMesh cloud;
   cloud.vertices.resize(9, 3);
@@ -34,7 +26,7 @@ TEST(ShapeDistance, ToAMeshIsToItsSurface) {
   queries << 0.3, 0.6, 0.2,  // above the square
       2.0, 0.5, 0.0,        // beside it, 1 from the edge x = 1
       0.5, 0.5, -0.4;
-  const Eigen::VectorXd distances = distancesToShape(queries, square());
+  const Eigen::VectorXd distances = distancesToShape(queries, testing::unitSquare());
   EXPECT_NEAR(distances[0], 0.2, 1e-12);
   EXPECT_NEAR(distances[1], 1.0, 1e-12);
   EXPECT_NEAR(distances[2], 0.4, 1e-12);
