@@ -11,6 +11,8 @@
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
+#include "humanfit/registration/registration_preview.h"
+#include "humanfit/render/color_map.h"
 
 namespace humanfit {
 namespace {
@@ -19,6 +21,7 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 constexpr double kRedDistanceMetres = 0.01;
+constexpr const char* kPreviewFile = "preview.png";
 
 json statisticsJson(const DistanceStatistics& statistics) {
   return {{"unit", "scan units"}, {"points", statistics.count}, {"mean", statistics.mean},
@@ -49,7 +52,7 @@ json selfCheckJson(const SelfCheck& check) {
 }
 
 json reportJson(const RegistrationTemplate& model_template, const std::string& scan_path,
-                const RegistrationResult& result) {
+                const RegistrationResult& result, const json& preview) {
   json report;
   report["status"] = registrationStatusName(result.check.status);
   report["self_check"] = selfCheckJson(result.check);
@@ -99,6 +102,7 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
   }
   report["errors"] = {{"scan_to_fitted", statisticsJson(result.fitted_distances)},
                       {"scan_to_registered", statisticsJson(result.registered_distances)}};
+  report["preview"] = preview;
   report["outputs"] = registrationOutputFiles();
   return report;
 }
@@ -123,14 +127,12 @@ void writeCorrespondences(const std::string& path, const TriangleMesh& registere
   });
 }
 
-Colors distanceColors(const Eigen::VectorXd& distances, double red_distance) {
-  Colors colors(distances.size(), 3);
-  for (Eigen::Index i = 0; i < distances.size(); ++i) {
-    const double t = std::min(1.0, distances[i] / red_distance);
-    colors.row(i) << static_cast<unsigned char>(std::lround(255.0 * t)), 0,
-        static_cast<unsigned char>(std::lround(255.0 * (1.0 - t)));
-  }
-  return colors;
+// report.json's "preview": the file and its cost, or why there is none.
+json previewJson(const RegistrationOutputOptions& options, const RegistrationPreviewOutcome& outcome) {
+  if (!options.preview) return {{"file", nullptr}, {"reason", "turned off"}};
+  if (!outcome.written) return {{"file", nullptr}, {"error", outcome.error}};
+  return {{"file", kPreviewFile}, {"width", outcome.file.width}, {"height", outcome.file.height},
+          {"bytes", outcome.file.bytes}, {"seconds", outcome.file.seconds}};
 }
 
 void writeJson(const std::string& path, const json& value) {
@@ -145,13 +147,16 @@ const std::vector<std::string>& registrationOutputFiles() {
   return files;
 }
 
-void writeRegistrationOutputs(const std::string& directory, const RegistrationTemplate& model_template,
-                              const TriangleMesh& scan, const std::string& scan_path, const RegistrationResult& result) {
+RegistrationPreviewOutcome writeRegistrationOutputs(const std::string& directory,
+                                                    const RegistrationTemplate& model_template, const TriangleMesh& scan,
+                                                    const std::string& scan_path, const RegistrationResult& result,
+                                                    const RegistrationOutputOptions& options) {
   const fs::path folder(directory);
   std::error_code error;
   fs::create_directories(folder, error);
   if (error) throw Error("cannot create the output folder '" + directory + "': " + error.message());
   fs::remove(folder / "report.json", error);  // the folder is incomplete until the new report lands
+  fs::remove(folder / kPreviewFile, error);   // an older run's picture, whether or not this run draws one
 
   writeMesh(result.registered, (folder / "registered.ply").string());
   writeMesh(result.fitted, (folder / "fitted.ply").string());
@@ -172,7 +177,18 @@ void writeRegistrationOutputs(const std::string& directory, const RegistrationTe
     coloured.scalars["distance"] = distances;
     writePointCloud(coloured, (folder / "error.ply").string());
   }
-  writeJson((folder / "report.json").string(), reportJson(model_template, scan_path, result));
+  RegistrationPreviewOutcome preview;
+  if (options.preview) {
+    try {
+      preview.file = writeRegistrationPreview((folder / kPreviewFile).string(), result, scan_path, options.preview_options);
+      preview.written = true;
+    } catch (const Error& failure) {
+      preview.error = failure.what();
+    }
+  }
+  writeJson((folder / "report.json").string(),
+            reportJson(model_template, scan_path, result, previewJson(options, preview)));
+  return preview;
 }
 
 bool registrationOutputsComplete(const std::string& directory) {

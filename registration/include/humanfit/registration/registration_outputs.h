@@ -11,9 +11,13 @@
 //   error.ply            the scan coloured by that distance, blue (0) to red (1 cm and
 //                        more, in metres of the preprocessed scan); point clouds also carry
 //                        it as a "distance" vertex property
+//   preview.png          the scan and the result side by side from the front, the side
+//                        and the back (registration_preview.h); optional, so not among
+//                        registrationOutputFiles()
 //   report.json          status (the self-check's: ok, suspect or failed) and self_check
 //                        (reasons and measures), timings and details per stage, the
-//                        ranked start hypotheses, error statistics
+//                        ranked start hypotheses, error statistics, and "preview": the
+//                        picture's file, size, bytes and seconds, or why there is none
 //
 // Every file is written atomically (core/atomic_file.h), report.json last, after an old
 // report.json is removed: a folder whose report.json exists and has a status is complete
@@ -25,19 +29,38 @@
 #include "humanfit/core/mesh.h"
 #include "humanfit/registration/batch.h"
 #include "humanfit/registration/registration.h"
+#include "humanfit/render/preview.h"
 
 namespace humanfit {
 
 // The output file names, report.json last.
 const std::vector<std::string>& registrationOutputFiles();
 
+struct RegistrationOutputOptions {
+  // Write preview.png (report.json states what it took). An older preview.png in the folder
+  // is removed first either way, so the folder never shows another run's picture.
+  bool preview = true;
+  PreviewOptions preview_options;
+};
+
+// What the preview cost, or why there is none.
+struct RegistrationPreviewOutcome {
+  bool written = false;
+  PreviewFile file;   // when written
+  std::string error;  // when drawing it failed (the other outputs are written all the same)
+};
+
 // Writes the outputs into `directory` (created if missing).
 // Inputs:
 //   scan        the input scan, as given to registerScan (input coordinates)
 //   scan_path   recorded in report.json
+// A preview that cannot be drawn or written is reported (the outcome's error, report.json's
+// preview.error) rather than thrown, so the registration's outputs are kept.
 // Throws humanfit::Error when a file cannot be written.
-void writeRegistrationOutputs(const std::string& directory, const RegistrationTemplate& model_template,
-                              const TriangleMesh& scan, const std::string& scan_path, const RegistrationResult& result);
+RegistrationPreviewOutcome writeRegistrationOutputs(const std::string& directory,
+                                                    const RegistrationTemplate& model_template, const TriangleMesh& scan,
+                                                    const std::string& scan_path, const RegistrationResult& result,
+                                                    const RegistrationOutputOptions& options = {});
 
 // True when directory/report.json parses, has "status" ok, suspect or failed (a registration
 // that ran to the end, whatever its self-check said) and every output file exists.
