@@ -1,6 +1,7 @@
 #include "humanfit/core/shape_distance.h"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "humanfit/core/closest_point.h"
@@ -20,9 +21,11 @@ Eigen::VectorXd distancesToSurface(const Points& points, const TriangleMesh& sha
   return distances;
 }
 
-Eigen::VectorXd distancesToCloud(const Points& points, const TriangleMesh& shape, double plane_radius) {
+Eigen::VectorXd distancesToCloud(const Points& points, const TriangleMesh& shape, double plane_radius,
+                                 const Points& point_normals) {
   const KdTree tree(shape.vertices);
-  const bool planes = shape.normals.rows() == shape.vertices.rows() && plane_radius > 0.0;
+  const bool cloud_normals = shape.normals.rows() == shape.vertices.rows();
+  const bool planes = plane_radius > 0.0 && (cloud_normals || point_normals.rows() == points.rows());
   Eigen::VectorXd distances(points.rows());
   parallelFor(static_cast<int>(points.rows()), 2048, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
@@ -30,7 +33,9 @@ Eigen::VectorXd distancesToCloud(const Points& points, const TriangleMesh& shape
       double squared = 0.0;
       const int nearest = tree.nearest(point, &squared);
       if (planes && squared < plane_radius * plane_radius) {
-        distances[i] = std::abs((point - shape.vertices.row(nearest).transpose()).dot(shape.normals.row(nearest).transpose()));
+        const Eigen::Vector3d normal =
+            cloud_normals ? shape.normals.row(nearest).transpose() : point_normals.row(i).transpose();
+        distances[i] = std::abs((point - shape.vertices.row(nearest).transpose()).dot(normal));
       } else {
         distances[i] = std::sqrt(squared);
       }
@@ -41,10 +46,15 @@ Eigen::VectorXd distancesToCloud(const Points& points, const TriangleMesh& shape
 
 }  // namespace
 
-Eigen::VectorXd distancesToShape(const Points& points, const TriangleMesh& shape, const ShapeDistanceOptions& options) {
+Eigen::VectorXd distancesToShape(const Points& points, const TriangleMesh& shape, const ShapeDistanceOptions& options,
+                                 const Points& point_normals) {
   if (shape.numVertices() == 0) throw Error("distances to a shape: the shape has no vertices");
+  if (point_normals.rows() > 0 && point_normals.rows() != points.rows()) {
+    throw Error("distances to a shape: " + std::to_string(point_normals.rows()) + " normals for " +
+                std::to_string(points.rows()) + " points");
+  }
   if (shape.numFaces() > 0) return distancesToSurface(points, shape);
-  return distancesToCloud(points, shape, options.plane_radius);
+  return distancesToCloud(points, shape, options.plane_radius, point_normals);
 }
 
 }  // namespace humanfit

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/core/shape_distance.h"
 #include "humanfit/render/color_map.h"
 #include "humanfit/render/png_io.h"
@@ -44,7 +45,8 @@ PreviewInput fittedBodyPreview(const TriangleMesh& scan, const TriangleMesh& res
   PreviewInput input;
   input.scan = scan;
   input.result = result;
-  input.result_distances = distancesToShape(result.vertices, scan);
+  input.result_distances =
+      distancesToShape(result.vertices, scan, {}, vertexNormals(result.vertices, result.faces));
   input.landmarks = landmarks;
   input.frame = ViewFrame::ofRotation(body_rotation);
   input.title = title;

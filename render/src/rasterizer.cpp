@@ -158,13 +158,17 @@ void DepthCanvas::drawMarker(const OrthographicCamera& camera, const Eigen::Vect
   if (!p.allFinite()) return;
   const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
   if (!viewport_.contains(cx, cy)) return;
-  if (depthAt(cx, cy) > p.z() + depth_tolerance) return;  // hidden behind a surface
+  const bool hidden = depthAt(cx, cy) > p.z() + depth_tolerance;
   const int outer = half_size + 1;
   for (int y = cy - outer; y <= cy + outer; ++y) {
     for (int x = cx - outer; x <= cx + outer; ++x) {
       if (!viewport_.contains(x, y)) continue;
-      const bool outline = std::abs(x - cx) == outer || std::abs(y - cy) == outer;
-      image_.set(x, y, outline ? Rgb{0, 0, 0} : colour);
+      const int ring = std::max(std::abs(x - cx), std::abs(y - cy));
+      if (ring == outer) {
+        image_.set(x, y, {0, 0, 0});
+      } else if (!hidden || ring == half_size) {
+        image_.set(x, y, colour);
+      }
     }
   }
 }

@@ -1,6 +1,7 @@
 // Distances to a shape: exact to a mesh's surface; to a cloud, the nearest point's tangent
-// plane within the plane radius (so a point on the surface between samples is at 0) and
-// the nearest point beyond it or without normals.
+// plane within the plane radius (so a point on the surface between samples is at 0), or
+// the distance along the query's own normal when the cloud has none, and the nearest point
+// beyond the radius or without any normals.
 #include "humanfit/core/shape_distance.h"
 
 #include <gmock/gmock.h>
@@ -46,13 +47,23 @@ TEST(ShapeDistance, ToACloudUsesTheTangentPlaneNearItsPoints) {
   // Without normals, or with the planes turned off, the nearest point counts.
   const Eigen::VectorXd points = distancesToShape(queries, grid(false), options);
   EXPECT_NEAR(points[1], std::sqrt(0.125), 1e-12);
+  // A cloud without normals measured along the query points' own normals: a surface's
+  // distance to the cloud along its normal.
+  const Points up = Points::Zero(3, 3).rowwise() + Eigen::RowVector3d(0, 0, 1);
+  const Eigen::VectorXd along = distancesToShape(queries, grid(false), options, up);
+  EXPECT_NEAR(along[0], 0.01, 1e-12);
+  EXPECT_NEAR(along[1], 0.0, 1e-12);
+  EXPECT_NEAR(along[2], 2.0, 1e-12);
   options.plane_radius = 0.0;
   EXPECT_NEAR(distancesToShape(queries, grid(true), options)[1], std::sqrt(0.125), 1e-12);
+  EXPECT_NEAR(distancesToShape(queries, grid(false), options, up)[1], std::sqrt(0.125), 1e-12);
 }
 
-TEST(ShapeDistance, RefusesAnEmptyShape) {
+TEST(ShapeDistance, RefusesAnEmptyShapeAndMismatchedNormals) {
   EXPECT_THAT(testing::errorMessage([] { distancesToShape(Points::Zero(1, 3), TriangleMesh()); }),
               ::testing::HasSubstr("the shape has no vertices"));
+  EXPECT_THAT(testing::errorMessage([] { distancesToShape(Points::Zero(2, 3), grid(false), {}, Points::Zero(1, 3)); }),
+              ::testing::HasSubstr("1 normals for 2 points"));
 }
 
 }  // namespace

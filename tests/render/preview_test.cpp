@@ -1,6 +1,6 @@
 // The preview of a fit: the scan and the result side by side per view, the result coloured
 // blue where it lies on the scan and red where it is 1 cm or more away, landmarks marked
-// where the scan does not hide them.
+// (filled where the scan does not hide them).
 #include "humanfit/render/preview.h"
 
 #include <gmock/gmock.h>

@@ -1,7 +1,7 @@
 // The rasteriser on spheres whose pictures are known: a red sphere covers the disc it
 // projects to and renders red there; the z-buffer shows the nearer of two spheres whatever
 // the drawing order; Phong shading is brightest where the normal faces the light; points
-// are discs at their depth; markers hide behind surfaces.
+// are discs at their depth; markers behind surfaces are drawn hollow.
 #include "humanfit/render/rasterizer.h"
 
 #include <gmock/gmock.h>
@@ -137,7 +137,7 @@ TEST(Rasterizer, PhongShadingIsBrightestWhereTheNormalFacesTheLight) {
   EXPECT_LT(image.at(100 + 79, 100).r, 200 * 0.75);
 }
 
-TEST(Rasterizer, PointsAreDiscsAtTheirOwnDepthAndMarkersHideBehindSurfaces) {
+TEST(Rasterizer, PointsAreDiscsAtTheirOwnDepthAndMarkersBehindSurfacesAreHollow) {
   Image image(200, 200, kWhite);
   DepthCanvas canvas(image, {0, 0, 200, 200});
   canvas.drawMesh(frontCamera(), sphere(0.5, Eigen::Vector3d::Zero()), kBlue, Shading::Flat);
@@ -152,12 +152,16 @@ TEST(Rasterizer, PointsAreDiscsAtTheirOwnDepthAndMarkersHideBehindSurfaces) {
   EXPECT_NE(image.at(74, 100), (Rgb{217, 0, 0}));
   // The point behind is hidden.
   EXPECT_EQ(image.at(130, 100).r, 0);
-  // A marker on the sphere's front shows, one on its back does not.
+  // A marker on the sphere's front is filled, one on its back hollow.
   canvas.drawMarker(frontCamera(), Eigen::Vector3d(0, 0.3, 0.4), {0, 200, 0}, 2, 0.02);
   canvas.drawMarker(frontCamera(), Eigen::Vector3d(0, -0.3, -0.4), {0, 200, 0}, 2, 0.02);
   EXPECT_EQ(image.at(100, 70), (Rgb{0, 200, 0}));
+  EXPECT_EQ(image.at(100 + 1, 70), (Rgb{0, 200, 0}));
   EXPECT_EQ(image.at(100 + 3, 70), (Rgb{0, 0, 0}));  // its outline
   EXPECT_NE(image.at(100, 130), (Rgb{0, 200, 0}));
+  EXPECT_NE(image.at(100 + 1, 130), (Rgb{0, 200, 0}));
+  EXPECT_EQ(image.at(100 + 2, 130), (Rgb{0, 200, 0}));  // the hollow marker's edge
+  EXPECT_EQ(image.at(100 + 3, 130), (Rgb{0, 0, 0}));
 }
 
 TEST(Rasterizer, RefusesViewportsOutsideTheImageAndMalformedShapes) {

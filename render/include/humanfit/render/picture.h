@@ -46,7 +46,7 @@ struct PictureMarker {
 struct PicturePanel {
   ViewDirection view = ViewDirection::Front;
   std::vector<int> shapes;              // indices into PictureSpec::shapes, drawn in this order
-  std::vector<PictureMarker> markers;   // drawn over the shapes where not hidden by them
+  std::vector<PictureMarker> markers;   // drawn over the shapes, hollow where they hide them
   std::string label;                    // drawn above the panel ("" for none)
 };
 
@@ -68,9 +68,11 @@ struct PictureSpec {
   std::vector<PicturePanel> panels;  // one row, left to right, of equal widths
   std::optional<ColorBar> color_bar;
   // Markers' half size in pixels and how far (world units) a surface may lie in front of a
-  // marker before it hides it.
+  // marker before it is drawn hollow (DepthCanvas::drawMarker): 5 cm, less than the depth of
+  // a limb, more than a landmark on a silhouette's edge lies behind the surface its pixel
+  // shows (about 2 cm for the top of a head seen from the front at 200 pixels per metre).
   int marker_half_size = 3;
-  double marker_depth_tolerance = 0.02;
+  double marker_depth_tolerance = 0.05;
 };
 
 // Where each panel went, for tests and for callers that draw more on the image.

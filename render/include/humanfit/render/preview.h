@@ -5,7 +5,8 @@
 // the landmarks marked on the scan, and a title line.
 //
 // Panels, left to right, per view: "scan, <view>" then "result, <view>". The scan is drawn
-// grey; landmarks are green squares, hidden where the scan is in front of them.
+// grey; landmarks are green squares, hollow where the scan is in front of them (the head
+// extremity often lies inside the mouth: extremities.h).
 
 #include <string>
 #include <vector>
@@ -36,8 +37,9 @@ struct PreviewOptions {
 Picture renderPreview(const PreviewInput& input, const PreviewOptions& options = {});
 
 // The preview's input for a body fitted to a scan: the result's distances to the scan
-// (core/shape_distance.h: to a mesh's surface; to a cloud's tangent planes within 2 cm)
-// and the frame of the body's root rotation (ViewFrame::ofRotation).
+// (core/shape_distance.h: to a mesh's surface; to a cloud within 2 cm along the cloud's
+// normals, or the result's own vertex normals when the cloud has none) and the frame of
+// the body's root rotation (ViewFrame::ofRotation).
 // Inputs: scan and result in metres; landmarks on the scan in metres.
 PreviewInput fittedBodyPreview(const TriangleMesh& scan, const TriangleMesh& result,
                                const Eigen::Matrix3d& body_rotation, const std::vector<Eigen::Vector3d>& landmarks,

@@ -53,8 +53,9 @@ class DepthCanvas {
   void drawPoints(const OrthographicCamera& camera, const TriangleMesh& cloud, Rgb colour, double radius);
 
   // A square marker of side 2 * half_size + 1 pixels with a one-pixel black outline around
-  // the projection of `position`, drawn unless a surface drawn so far lies more than
-  // depth_tolerance (world units) in front of it. Markers do not write depth.
+  // the projection of `position`: filled with `colour`, or only its edge in `colour` (hollow)
+  // when a surface drawn so far lies more than depth_tolerance (world units) in front of it.
+  // Markers do not write depth.
   void drawMarker(const OrthographicCamera& camera, const Eigen::Vector3d& position, Rgb colour, int half_size,
                   double depth_tolerance);
 
