@@ -121,8 +121,12 @@ void writeRow(std::ostream& out, const BatchIndexRow& row, int position, const f
   }
   out << "</td>\n<td>" << escaped(row.item.scan_path) << "</td>\n<td>" << escaped(statusText(row)) << "</td>\n<td>"
       << millimetres(row.mean_mm) << "</td>\n<td>" << millimetres(row.p95_mm) << "</td>\n<td>";
-  if (row.has_preview) out << "<a href=\"" << escaped(linkTo(index_folder, row.item.output_dir, kPreview)) << "\">preview</a> ";
-  if (row.has_report) out << "<a href=\"" << escaped(linkTo(index_folder, row.item.output_dir, kReport)) << "\">report</a>";
+  const auto link = [&](const char* file, const char* text) {
+    out << "<a href=\"" << escaped(linkTo(index_folder, row.item.output_dir, file)) << "\">" << text << "</a>";
+  };
+  if (row.has_preview) link(kPreview, "preview");
+  if (row.has_preview && row.has_report) out << " ";
+  if (row.has_report) link(kReport, "report");
   out << "</td>\n</tr>\n";
 }
 
@@ -180,7 +184,9 @@ void writeBatchIndexHtml(const std::string& path, std::vector<BatchIndexRow> row
   if (!index_folder.empty()) {
     std::error_code error;
     fs::create_directories(index_folder, error);
-    if (error) throw Error("cannot create the folder '" + index_folder.string() + "' for '" + path + "': " + error.message());
+    if (error) {
+      throw Error("cannot create the folder '" + index_folder.string() + "' for '" + path + "': " + error.message());
+    }
   }
   writeFileAtomically(path, [&](std::ostream& out) {
     out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n";

@@ -51,7 +51,8 @@ Layout layoutOf(const PictureSpec& spec) {
   if (first.width < kMinPanelSide || first.height < kMinPanelSide) {
     const int min_width = count * (kMinPanelSide + 2 * kPanelPadding);
     const int min_height = layout.title_height + layout.bar_height + layout.label_height + kMinPanelSide + kPanelPadding;
-    throw Error("a picture of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels is too small for " +
+    throw Error("a picture of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                " pixels is too small for " +
                 std::to_string(count) + " panels" + (spec.title.empty() ? "" : " with a title") +
                 (spec.color_bar ? " and a colour bar" : "") + ": make it at least " + std::to_string(min_width) + "x" +
                 std::to_string(min_height));
@@ -167,8 +168,8 @@ Picture renderPicture(const PictureSpec& spec) {
   for (std::size_t s = 0; s < spec.shapes.size(); ++s) {
     const PictureShape& shape = spec.shapes[s];
     if (shape.geometry.numFaces() > 0) continue;
-    point_radii[s] = shape.point_radius > 0.0 ? shape.point_radius
-                                              : std::max(0.75, 0.6 * pointSpacing(shape.geometry.vertices) * pixels_per_unit);
+    const double touching = 0.6 * pointSpacing(shape.geometry.vertices) * pixels_per_unit;
+    point_radii[s] = shape.point_radius > 0.0 ? shape.point_radius : std::max(0.75, touching);
   }
 
   for (std::size_t p = 0; p < spec.panels.size(); ++p) {
@@ -176,7 +177,8 @@ Picture renderPicture(const PictureSpec& spec) {
     const Viewport& viewport = layout.panels[p];
     OrthographicCamera camera;
     camera.rotation = rotations[p];
-    const Eigen::Vector2d middle = bounds[p].empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(0.5 * (bounds[p].min + bounds[p].max));
+    const Eigen::Vector2d middle =
+        bounds[p].empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(0.5 * (bounds[p].min + bounds[p].max));
     camera.centre = rotations[p].transpose() * Eigen::Vector3d(middle.x(), middle.y(), 0.0);
     camera.pixel_x = viewport.x + 0.5 * viewport.width;
     camera.pixel_y = viewport.y + 0.5 * viewport.height;

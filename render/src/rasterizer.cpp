@@ -75,7 +75,9 @@ void DepthCanvas::drawMesh(const OrthographicCamera& camera, const TriangleMesh&
     }
   }
   Points projected(num_vertices, 3);
-  for (Eigen::Index v = 0; v < num_vertices; ++v) projected.row(v) = camera.project(mesh.vertices.row(v).transpose()).transpose();
+  for (Eigen::Index v = 0; v < num_vertices; ++v) {
+    projected.row(v) = camera.project(mesh.vertices.row(v).transpose()).transpose();
+  }
   // Normals in camera coordinates: per face for Flat, per vertex for Phong.
   const Points world_normals = shading == Shading::Flat
                                    ? faceNormals(mesh.vertices, mesh.faces)

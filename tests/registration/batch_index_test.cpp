@@ -145,7 +145,8 @@ TEST_F(BatchIndexTest, ListsEveryScanOnceWorstFirstAndEveryLinkResolves) {
   for (auto match = std::sregex_iterator(page.begin(), page.end(), scan_cell); match != std::sregex_iterator(); ++match) {
     order.push_back((*match)[1]);
   }
-  EXPECT_EQ(order, (std::vector<std::string>{"broken", "bad", "odd name &amp; &lt;more&gt;", "millimetres", "good", "later"}));
+  EXPECT_EQ(order, (std::vector<std::string>{"broken", "bad", "odd name &amp; &lt;more&gt;", "millimetres", "good",
+                                              "later"}));
   // Every link and thumbnail resolves: the four finished folders' preview (link and image)
   // and report.
   const std::vector<std::string> targets = links(page);

@@ -50,8 +50,9 @@ TEST(ViewDirections, FollowARotatedFrame) {
 }
 
 TEST(ViewDirections, ParseListsAndRefuseUnknownNamesAndDegenerateFrames) {
-  EXPECT_EQ(parseViewDirections("front, side,back ,top"),
-            (std::vector<ViewDirection>{ViewDirection::Front, ViewDirection::Side, ViewDirection::Back, ViewDirection::Top}));
+  const std::vector<ViewDirection> all = {ViewDirection::Front, ViewDirection::Side, ViewDirection::Back,
+                                          ViewDirection::Top};
+  EXPECT_EQ(parseViewDirections("front, side,back ,top"), all);
   EXPECT_EQ(viewDirectionName(parseViewDirection("side")), "side");
   EXPECT_THAT(testing::errorMessage([] { parseViewDirections("front,left"); }),
               ::testing::HasSubstr("unknown view 'left': use front, side, back or top"));

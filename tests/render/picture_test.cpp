@@ -139,7 +139,8 @@ TEST(Picture, RefusesPicturesTooSmallAndPanelsWithoutShapes) {
   spec.width = 30;
   spec.height = 30;
   EXPECT_THAT(testing::errorMessage([&] { renderPicture(spec); }),
-              ::testing::HasSubstr("a picture of 30x30 pixels is too small for 2 panels with a title: make it at least 24x"));
+              ::testing::HasSubstr("a picture of 30x30 pixels is too small for 2 panels with a title: make it at "
+                                   "least 24x"));
   spec = bodyPicture({ViewDirection::Front});
   spec.panels[0].shapes = {1};
   EXPECT_THAT(testing::errorMessage([&] { renderPicture(spec); }),

@@ -63,10 +63,11 @@ class DepthCanvas {
   bool covered(int x, int y) const;
 
  private:
-  float& depthAt(int x, int y) { return depth_[static_cast<std::size_t>(y - viewport_.y) * viewport_.width + (x - viewport_.x)]; }
-  float depthAt(int x, int y) const {
-    return depth_[static_cast<std::size_t>(y - viewport_.y) * viewport_.width + (x - viewport_.x)];
+  std::size_t depthIndex(int x, int y) const {
+    return static_cast<std::size_t>(y - viewport_.y) * viewport_.width + (x - viewport_.x);
   }
+  float& depthAt(int x, int y) { return depth_[depthIndex(x, y)]; }
+  float depthAt(int x, int y) const { return depth_[depthIndex(x, y)]; }
 
   Image& image_;
   Viewport viewport_;
