@@ -1,7 +1,7 @@
 file(GLOB _cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
 add_executable(humanfit ${_cli_sources})
 target_link_libraries(humanfit PRIVATE humanfit_bodymodel humanfit_fitting CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_link_libraries(humanfit PRIVATE humanfit_spectral humanfit_registration)
+target_link_libraries(humanfit PRIVATE humanfit_spectral humanfit_registration humanfit_render)
 
 # Build-time tool that writes the default model; kept apart from the CLI so that editing
 # the CLI does not rebuild the model.

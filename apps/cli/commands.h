@@ -12,5 +12,6 @@ void addFitCommand(CLI::App& app);
 void addSpectrumCommand(CLI::App& app);
 void addMatchCommand(CLI::App& app);
 void addRegisterCommand(CLI::App& app);
+void addRenderCommand(CLI::App& app);
 
 }  // namespace humanfit::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   humanfit::cli::addSpectrumCommand(app);
   humanfit::cli::addMatchCommand(app);
   humanfit::cli::addRegisterCommand(app);
+  humanfit::cli::addRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
