@@ -5,15 +5,19 @@
 //   residuals.ply  the scan points coloured by their distance to the fitted surface (blue at
 //                  0, through purple, red at 2 cm or more), the distance in metres also as
 //                  the scalar vertex property "distance"
+//   preview.png    the scan and the fit side by side from the front, the side and the
+//                  back, the fit coloured by its distance to the scan (blue 0, red 1 cm or
+//                  more), given landmarks marked (render/preview.h); not with --no-preview
 //   report.json    per stage: name, initial and final cost, iterations, correspondence
 //                  updates, seconds; the initial alignment's seconds; scan-to-fit distance
-//                  statistics (metres)
+//                  statistics (metres); the preview's size, bytes and seconds
 // Every input is read and the whole fit runs before OUTDIR is created, so bad input leaves
 // no files (an empty scan or one with NaNs is refused by readPointCloud, an unknown landmark
 // vertex or config key here, a scan in the wrong units by the fitter); each file is written
 // atomically.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -26,10 +30,14 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/bodymodel/pose_prior.h"
+#include "humanfit/bodymodel/rotation.h"
 #include "humanfit/core/atomic_file.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/fitting/fitter.h"
+#include "humanfit/registration/registration.h"
+#include "humanfit/render/color_map.h"
+#include "humanfit/render/preview.h"
 #include "fit_config.h"
 #include "progress_printer.h"
 #include "scan_file.h"
@@ -51,9 +59,11 @@ struct FitArguments {
   std::string pose_prior_file;
   bool partial = false;
   bool outliers = false;
+  bool no_preview = false;
 };
 
-json reportJson(const FitArguments& arguments, const std::string& model_path, const FitResult& fit) {
+json reportJson(const FitArguments& arguments, const std::string& model_path, const FitResult& fit,
+                const json& preview) {
   json report;
   report["scan"] = arguments.scan;
   report["model"] = model_path;
@@ -79,8 +89,10 @@ json reportJson(const FitArguments& arguments, const std::string& model_path, co
                          {"rms", std::sqrt(d.squaredNorm() / d.size())},
                          {"median", quantile(0.5)},
                          {"p90", quantile(0.9)},
+                         {"p95", distanceStatistics(d).p95},  // as the preview's title
                          {"p99", quantile(0.99)},
                          {"max", sorted.back()}};
+  report["preview"] = preview;
   return report;
 }
 
@@ -88,14 +100,27 @@ json reportJson(const FitArguments& arguments, const std::string& model_path, co
 PointCloud residualCloud(const Points& points, const Eigen::VectorXd& distances) {
   PointCloud cloud;
   cloud.points = points;
-  cloud.colors.resize(points.rows(), 3);
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const double t = std::min(1.0, distances[i] / kRedDistance);
-    cloud.colors.row(i) << static_cast<unsigned char>(std::lround(255.0 * t)), 0,
-        static_cast<unsigned char>(std::lround(255.0 * (1.0 - t)));
-  }
+  cloud.colors = distanceColors(distances, kRedDistance);
   cloud.scalars["distance"] = distances;
   return cloud;
+}
+
+// Writes preview.png and returns report.json's "preview": its size, bytes and seconds.
+json writeFitPreview(const std::string& path, const FitArguments& arguments, const PointCloud& scan,
+                     const Triangles& faces, const FitInput& input, const FitResult& fit) {
+  TriangleMesh shape;
+  shape.vertices = scan.points;
+  shape.faces = faces;
+  shape.normals = scan.normals;
+  std::vector<Eigen::Vector3d> landmarks;
+  for (const auto& [vertex, position] : input.landmarks) landmarks.push_back(position);
+  const DistanceStatistics residuals = distanceStatistics(fit.residual_distances);
+  const std::string title = previewTitle("fit", residuals.mean, residuals.p95,
+                                         std::filesystem::path(arguments.scan).filename().string());
+  const PreviewFile file = writeFittedBodyPreview(path, shape, fit.mesh, axisAngleToRotation(fit.parameters.pose.data()),
+                                                  landmarks, title);
+  return {{"file", "preview.png"}, {"width", file.width}, {"height", file.height}, {"bytes", file.bytes},
+          {"seconds", file.seconds}};
 }
 
 void writeJson(const std::string& path, const json& value) {
@@ -132,8 +157,23 @@ void fitScan(const FitArguments& arguments) {
   writeJson((directory / "params.json").string(), bodyParametersToJson(model, fit.parameters));
   writeMesh(fit.mesh, (directory / "fitted.ply").string());
   writePointCloud(residualCloud(scan.points, fit.residual_distances), (directory / "residuals.ply").string());
-  writeJson((directory / "report.json").string(), reportJson(arguments, model_path, fit));
-  std::cout << fit.summary() << "wrote params.json, fitted.ply, residuals.ply and report.json to "
+  // A preview that fails is reported, not fatal: the fit's outputs are kept.
+  json preview = {{"file", nullptr}, {"reason", "turned off (--no-preview)"}};
+  std::filesystem::remove(directory / "preview.png");  // an older run's picture
+  if (!arguments.no_preview) {
+    try {
+      preview = writeFitPreview((directory / "preview.png").string(), arguments, scan, faces, input, fit);
+    } catch (const Error& error) {
+      preview = {{"file", nullptr}, {"error", error.what()}};
+      std::cerr << "humanfit: warning: no preview.png: " << error.what() << "\n";
+    }
+  }
+  writeJson((directory / "report.json").string(), reportJson(arguments, model_path, fit, preview));
+  char preview_note[64] = "";
+  if (preview["file"].is_string()) {
+    std::snprintf(preview_note, sizeof preview_note, "preview.png (%.2f s), ", preview["seconds"].get<double>());
+  }
+  std::cout << fit.summary() << "wrote params.json, fitted.ply, residuals.ply, " << preview_note << "report.json to "
             << arguments.output_directory << "\n";
 }
 
@@ -145,7 +185,8 @@ void addFitCommand(CLI::App& app) {
       "fit",
       "Fit the body model (shape, pose, translation) to a scan; writes OUTDIR/params.json, fitted.ply, "
       "residuals.ply (scan points coloured blue 0 -> red >= 2 cm by distance to the fit, with a 'distance' "
-      "property) and report.json (per-stage cost, iterations, seconds; distance statistics)");
+      "property), preview.png (scan and fit side by side) and report.json (per-stage cost, iterations, seconds; "
+      "distance statistics)");
   fit->footer(kConfigHelp);
   fit->add_option("SCAN", arguments->scan,
                   std::string("Scan in metres (points; normals used if present): ") + kReadFormats +
@@ -158,6 +199,9 @@ void addFitCommand(CLI::App& app) {
                   "Landmarks JSON: {\"MODEL_VERTEX_INDEX\": [x, y, z], ...}, positions in the scan's frame (metres)")
       ->check(CLI::ExistingFile);
   fit->add_flag("--partial", arguments->partial, "Partial scan (single view, cropped): no model-to-scan term");
+  fit->add_flag("--no-preview", arguments->no_preview,
+                "Do not draw OUTDIR/preview.png (the scan and the fit from the front, side and back, the fit "
+                "coloured blue 0 -> red >= 1 cm by distance to the scan)");
   fit->add_flag("--outliers", arguments->outliers,
                 "Scan with gross outliers (scattered points): isolated points are set aside (counted as "
                 "isolated_points in report.json) and long pairs trimmed");

@@ -2,6 +2,7 @@
 // or on every scan of a manifest (registration/batch.h), writing the output folder of
 // registration_outputs.h per scan.
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -17,6 +18,7 @@
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/registration/batch.h"
+#include "humanfit/registration/batch_index.h"
 #include "humanfit/registration/registration.h"
 #include "humanfit/registration/registration_outputs.h"
 #include "progress_printer.h"
@@ -38,6 +40,7 @@ struct RegisterArguments {
   std::string initialisation;  // empty: the config's, else spectral
   bool no_refine = false;
   bool strict = false;
+  bool no_preview = false;
   int subdivide = 0;
   int threads = 2;
   int jobs = 1;
@@ -72,14 +75,24 @@ RegistrationOptions registrationOptions(const RegisterArguments& arguments, cons
   return options;
 }
 
+RegistrationOutputOptions outputOptions(const RegisterArguments& arguments) {
+  RegistrationOutputOptions options;
+  options.preview = !arguments.no_preview;
+  return options;
+}
+
 void registerOne(const RegisterArguments& arguments, const RegistrationTemplate& model_template,
                  const RegistrationOptions& options) {
   const TriangleMesh scan = readScan(arguments.scan);
   ProgressPrinter printer;
   const RegistrationResult result = registerScan(model_template, scan, options, printer.callback());
-  writeRegistrationOutputs(arguments.output_directory, model_template, scan, arguments.scan, result);
-  std::cout << result.summary() << "wrote registered.ply, fitted.ply, params.json, correspondences.txt, error.ply and "
-            << "report.json to " << arguments.output_directory << "\n";
+  const RegistrationPreviewOutcome preview = writeRegistrationOutputs(arguments.output_directory, model_template, scan,
+                                                                      arguments.scan, result, outputOptions(arguments));
+  char preview_note[64] = "";
+  if (preview.written) std::snprintf(preview_note, sizeof preview_note, "preview.png (%.2f s), ", preview.file.seconds);
+  if (!preview.error.empty()) std::cerr << "humanfit: warning: no preview.png: " << preview.error << "\n";
+  std::cout << result.summary() << "wrote registered.ply, fitted.ply, params.json, correspondences.txt, error.ply, "
+            << preview_note << "report.json to " << arguments.output_directory << "\n";
   if (result.check.status != RegistrationStatus::Ok) {
     std::cerr << "humanfit: warning: the registration is " << result.check.oneLine() << "\n";
     if (arguments.strict) {
@@ -99,7 +112,7 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
   const BatchJob job = [&](const BatchItem& item) {
     const TriangleMesh scan = readScan(item.scan_path);
     const RegistrationResult result = registerScan(model_template, scan, options);
-    writeRegistrationOutputs(item.output_dir, model_template, scan, item.scan_path, result);
+    writeRegistrationOutputs(item.output_dir, model_template, scan, item.scan_path, result, outputOptions(arguments));
     std::ostringstream mean, p95;
     mean << result.registered_distances.mean;
     p95 << result.registered_distances.p95;
@@ -112,7 +125,18 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
   };
   // A skipped folder's check is read back from its report.json.
   const CompletionCheck complete = [](const BatchItem& item) { return registrationOutputsComplete(item.output_dir); };
-  const BatchItemCallback report = [](const BatchItemResult& result, int done, int total) {
+  // OUTDIR/index.html, rewritten as each scan finishes (the callback runs one call at a time).
+  const std::string index_path = batchIndexPath(arguments.output_directory, shard);
+  const std::string index_title = "humanfit register: " + arguments.manifest +
+                                  (shard.count > 1 ? " (shard " + arguments.shard + ")" : "");
+  std::vector<BatchIndexRow> index_rows;
+  for (const BatchItem& item : items) index_rows.push_back(pendingIndexRow(item));
+  writeBatchIndexHtml(index_path, index_rows, index_title);
+  const BatchItemCallback report = [&](const BatchItemResult& result, int done, int total) {
+    for (BatchIndexRow& row : index_rows) {
+      if (row.item.index == result.item.index) row = finishedIndexRow(result);
+    }
+    writeBatchIndexHtml(index_path, index_rows, index_title);
     std::cerr << "[" << done << "/" << total << "] " << batchStatusName(result.status) << " " << result.item.scan_path;
     if (result.status == BatchStatus::Failed) std::cerr << ": " << result.message;
     for (const auto& [key, value] : result.fields) {
@@ -132,7 +156,8 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
   writeBatchSummaryCsv(summary_path, summary);
   std::cout << summary.registered << " registered, " << summary.skipped << " skipped (already complete), "
             << summary.failed << " failed; self-check: " << checks["ok"] << " ok, " << checks["suspect"]
-            << " suspect, " << checks["failed"] << " failed; summary in " << summary_path << "\n";
+            << " suspect, " << checks["failed"] << " failed; summary in " << summary_path << ", pictures in "
+            << index_path << "\n";
   if (summary.failed > 0) {
     throw Error(std::to_string(summary.failed) + " of " + std::to_string(items.size()) +
                 " scans failed; their messages are in " + summary_path);
@@ -171,12 +196,14 @@ void addRegisterCommand(CLI::App& app) {
       "Register a scan (mesh or point cloud, any orientation, metres/cm/mm/inches detected) to the body model: "
       "preprocess, find head/hands/feet, spectral map with a left/right check, fit the model, refine non-rigidly. "
       "Writes OUTDIR/registered.ply (model topology), fitted.ply, params.json, correspondences.txt (per scan "
-      "vertex: face, barycentric coordinates, distance), error.ply (scan coloured blue 0 -> red >= 1 cm) and "
-      "report.json (status ok/suspect/failed from a self-check with its reasons, timings, error statistics per "
-      "stage; written last). With --manifest, every scan of LIST.txt "
+      "vertex: face, barycentric coordinates, distance), error.ply (scan coloured blue 0 -> red >= 1 cm), "
+      "preview.png (scan and registration side by side) and report.json (status ok/suspect/failed from a "
+      "self-check with its reasons, timings, error statistics per stage; written last). With --manifest, every "
+      "scan of LIST.txt "
       "(one path per line, # comments) into OUTDIR/<scan name>/, --jobs at once; complete folders are skipped, "
       "so a rerun resumes; failures are listed in OUTDIR/summary.csv and make the exit status non-zero, the "
-      "self-check of each scan is its check column.");
+      "self-check of each scan is its check column; OUTDIR/index.html shows every scan's preview, worst first, "
+      "rewritten as scans finish.");
   command->footer(std::string("--config FILE.json: ") + kRegistrationConfigHelp);
   command->add_option("SCAN", arguments->scan,
                       std::string("Scan, a mesh or (a file without faces) a point cloud: ") + kReadFormats)
@@ -196,6 +223,10 @@ void addRegisterCommand(CLI::App& app) {
                       "'alignment' (canonical poses only, each placed by a rotation search); default: the --config "
                       "file's initialisation, else spectral");
   command->add_flag("--no-refine", arguments->no_refine, "Stop after the model fit (registered.ply = fitted.ply)");
+  command->add_flag("--no-preview", arguments->no_preview,
+                    "Do not draw OUTDIR/preview.png (the scan and the registration from the front, side and back, the "
+                    "registration coloured blue 0 -> red >= 1 cm by distance to the scan, landmarks marked; its cost is "
+                    "in report.json)");
   command->add_flag("--strict", arguments->strict,
                     "Exit non-zero when the self-check calls a registration suspect or failed (the outputs are "
                     "still written; without --strict it is a warning)");

@@ -2,8 +2,9 @@
 // plausible body (randomPlausibleBody seed 11; 3000 uniform surface samples, 2 mm noise,
 // scanner seed 11) fitted from the rest pose; the output files, the accuracy against the
 // ground truth (the vertex and residual bounds of tests/fitting/fitter_test.cpp), --config
-// (wrong JSON types included), --landmarks and --partial (a single depth view),
-// and bad input that is refused with a clear message and no output folder.
+// (wrong JSON types included), --landmarks and --partial (a single depth view), the
+// preview and --no-preview, and bad input that is refused with a clear message and no
+// output folder.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -19,6 +20,7 @@
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "preview_pixels.h"
 #include "run_command.h"
 #include "test_support/temporary_directory.h"
 
@@ -116,7 +118,7 @@ TEST(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(output)) names.push_back(entry.path().filename().string());
   std::sort(names.begin(), names.end());
-  EXPECT_THAT(names, ElementsAre("fitted.ply", "params.json", "report.json", "residuals.ply"));
+  EXPECT_THAT(names, ElementsAre("fitted.ply", "params.json", "preview.png", "report.json", "residuals.ply"));
 
   // params.json: 52 joints by name, in the model's order; 10 betas; scale 1 (not fitted).
   const nlohmann::json params = readJson(output + "/params.json");
@@ -175,6 +177,22 @@ TEST(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
   EXPECT_EQ(report.at("residuals").at("points").get<int>(), residuals.numPoints());
   EXPECT_LE(report["residuals"]["median"].get<double>(), report["residuals"]["p90"].get<double>());
   EXPECT_NEAR(report["residuals"]["max"].get<double>(), distance.maxCoeff(), 1e-6);
+
+  // preview.png: the picture report.json describes; the scan grey, the fit (3.5 mm from the
+  // truth) mostly blue in every view (measured 86% on a 3000-point cloud: where its points
+  // lie more than 2 cm apart the fit is measured to the nearest one and shows red), no
+  // landmarks given so none marked.
+  const Image preview = readPng(output + "/preview.png");
+  EXPECT_EQ(preview.width(), 960);
+  EXPECT_EQ(preview.height(), 440);
+  const nlohmann::json& cost = report.at("preview");
+  EXPECT_EQ(cost.at("file"), "preview.png");
+  EXPECT_EQ(cost.at("width"), 960);
+  EXPECT_EQ(cost.at("bytes").get<std::uintmax_t>(), std::filesystem::file_size(output + "/preview.png"));
+  EXPECT_GT(cost.at("seconds").get<double>(), 0.0);
+  std::cout << "preview " << cost.at("bytes") << " bytes in " << cost.at("seconds") << " s\n";
+  EXPECT_EQ(expectGreyScanAndBlueResult(preview, 0.8), (std::vector<int>{0, 0, 0}));
+  EXPECT_THAT(result.output, ::testing::ContainsRegex("preview.png \\([0-9.]+ s\\)"));
 }
 
 TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
@@ -189,11 +207,14 @@ TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
     landmarks[std::to_string(vertex)] = {truth_vertices(vertex, 0), truth_vertices(vertex, 1), truth_vertices(vertex, 2)};
   }
   writeText(folder.file("landmarks.json"), landmarks.dump());
-  const CommandResult result =
-      run(fitCommand(folder.file("scan.ply"), folder.file("out"),
-                     "--config '" + folder.file("config.json") + "' --landmarks '" + folder.file("landmarks.json") + "'"));
+  const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file("out"),
+                                              "--config '" + folder.file("config.json") + "' --landmarks '" +
+                                                  folder.file("landmarks.json") + "' --no-preview"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json report = readJson(folder.file("out/report.json"));
+  EXPECT_FALSE(std::filesystem::exists(folder.file("out/preview.png")));
+  EXPECT_TRUE(report.at("preview").at("file").is_null());
+  EXPECT_THAT(report["preview"].at("reason").get<std::string>(), HasSubstr("--no-preview"));
   ASSERT_EQ(report.at("stages").size(), 1u);
   EXPECT_EQ(report["stages"][0].at("name"), "only-rigid");
   EXPECT_LE(report["stages"][0].at("iterations").get<int>(), 2);

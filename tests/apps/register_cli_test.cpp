@@ -1,7 +1,8 @@
 // End-to-end tests of `humanfit register`: one remeshed scan written in millimetres (the
-// unit is detected), its output folder checked file by file against the ground truth; a
-// batch whose manifest holds a corrupt file (the others register, the failure is reported,
-// a rerun skips what is complete); --shard, --init, --initial, --subdivide and --config; the
+// unit is detected), its output folder checked file by file against the ground truth
+// (preview.png included); a batch whose manifest holds a corrupt file (the others
+// register, the failure is reported, index.html lists all three, a rerun skips what is
+// complete); --no-preview; --shard, --init, --initial, --subdivide and --config; the
 // register_scan example; and bad arguments refused with a clear message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,6 +25,7 @@
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "preview_pixels.h"
 #include "run_command.h"
 #include "test_support/file_contents.h"
 
@@ -105,6 +108,20 @@ TEST_F(RegisterCliTest, RegistersAMillimetreScanAndWritesEveryOutput) {
   EXPECT_NEAR(b0 + b1 + b2, 1.0, 1e-6);
   EXPECT_LT(distance, 10.0);  // millimetres
   EXPECT_EQ(readMesh(path("out/error.ply")).numVertices(), scan.numPoints());
+  // preview.png, as report.json describes it: the scan grey with the detected extremities
+  // marked (the head, hands and feet face the front camera), the registration blue (it lies
+  // on the scan) from every view, the status and distances in the title.
+  const Image preview = readPng(path("out/preview.png"));
+  EXPECT_EQ(preview.width(), 960);
+  EXPECT_EQ(preview.height(), 440);
+  const nlohmann::json& cost = report.at("preview");
+  EXPECT_EQ(cost.at("bytes").get<std::uintmax_t>(), fs::file_size(path("out/preview.png")));
+  std::printf("preview %d bytes in %.3f s of %.1f s\n", cost.at("bytes").get<int>(), cost.at("seconds").get<double>(),
+              report.at("seconds").get<double>());
+  EXPECT_GT(cost.at("seconds").get<double>(), 0.0);
+  EXPECT_THAT(result.output, ::testing::ContainsRegex("preview.png \\([0-9.]+ s\\)"));
+  const std::vector<int> landmarks = expectGreyScanAndBlueResult(preview, 0.9);
+  EXPECT_GE(landmarks[0], 4 * 7 * 7);  // at least four of the five 7x7 markers from the front
 }
 
 TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes) {
@@ -138,6 +155,24 @@ TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes
   EXPECT_TRUE(fs::exists(path("batch/body31/report.json")));
   EXPECT_TRUE(fs::exists(path("batch/body32/registered.ply")));
   EXPECT_FALSE(fs::exists(path("batch/broken/report.json")));
+  // index.html: each scan once (its cell; the broken file's path is in its message too),
+  // the failed one first, every link to a file that exists.
+  const std::string index = testing::readFileBytes(path("batch/index.html"));
+  for (const char* scan : {"body31.ply", "broken.ply", "body32.ply"}) {
+    const std::string cell = std::string(scan) + "</td>";
+    const std::size_t first = index.find(cell);
+    EXPECT_NE(first, std::string::npos) << scan;
+    EXPECT_EQ(index.find(cell, first + 1), std::string::npos) << scan;
+  }
+  EXPECT_LT(index.find("broken.ply</td>"), index.find("body31.ply</td>"));
+  EXPECT_THAT(index, HasSubstr("job failed: "));
+  int links = 0;
+  const std::regex link("(href|src)=\"([^\"]*)\"");
+  for (auto match = std::sregex_iterator(index.begin(), index.end(), link); match != std::sregex_iterator(); ++match) {
+    ++links;
+    EXPECT_TRUE(fs::exists(path("batch/") + (*match)[2].str())) << (*match)[2];
+  }
+  EXPECT_EQ(links, 2 * 4);  // two registered scans: thumbnail (link and image), preview and report
 
   EXPECT_THAT(summary, HasSubstr(",check,check_reasons,"));
   const std::string checks = selfCheckCounts(first.output);
@@ -265,9 +300,11 @@ TEST_F(RegisterCliTest, SubdivideRefinesALoopSubdividedTemplate) {
   writeInitialFitScenario(path("scan.ply"), path("initial.json"));
   writeText("config.json", R"({"refinement": {"rounds": 1, "iterations_per_round": 1}})");
   const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "' --initial '" +
-                                                   path("initial.json") + "' --subdivide --config '" +
+                                                   path("initial.json") + "' --subdivide --no-preview --config '" +
                                                    path("config.json") + "'"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_FALSE(fs::exists(path("out/preview.png")));
+  EXPECT_EQ(readJson(path("out/report.json")).at("preview").at("reason"), "turned off");
   // One Loop step: a vertex per template vertex and per edge (a closed mesh has 3F/2
   // edges), four faces per face; fitted.ply keeps the model's topology.
   const BodyModel& model = defaultModel();
