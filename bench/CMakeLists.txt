@@ -4,7 +4,7 @@ file(GLOB _bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 foreach(_source ${_bench_sources})
   get_filename_component(_name ${_source} NAME_WE)
   add_executable(${_name} ${_source})
-  target_link_libraries(${_name} PRIVATE humanfit_bodymodel humanfit_fitting humanfit_spectral humanfit_registration benchmark::benchmark)
+  target_link_libraries(${_name} PRIVATE humanfit_bodymodel humanfit_fitting humanfit_spectral humanfit_registration humanfit_render benchmark::benchmark)
   target_compile_definitions(${_name} PRIVATE HUMANFIT_BENCH_DEFAULT_MODEL="${HUMANFIT_DEFAULT_MODEL}"
                                                      HUMANFIT_BENCH_ASSETS="${HUMANFIT_ASSETS}")
 endforeach()
