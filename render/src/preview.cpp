@@ -10,6 +10,14 @@
 #include "humanfit/render/png_io.h"
 
 namespace humanfit {
+namespace {
+
+// A cloud's points drawn at most: a body covers about 9,000 pixels of one of the default
+// preview's views, so more points draw the same picture (bench_preview: drawing 200k points
+// took 0.19 s, an evenly strided 50k of them 0.03 s).
+constexpr int kMaxDrawnCloudPoints = 50000;
+
+}  // namespace
 
 Picture renderPreview(const PreviewInput& input, const PreviewOptions& options) {
   if (input.result_distances.size() != input.result.numVertices()) {
@@ -23,8 +31,13 @@ Picture renderPreview(const PreviewInput& input, const PreviewOptions& options) 
   spec.title = input.title;
   spec.frame = input.frame;
   PictureShape scan;
-  scan.geometry = input.scan;
-  scan.geometry.colors.resize(0, 3);
+  if (input.scan.numFaces() == 0 && input.scan.numVertices() > kMaxDrawnCloudPoints) {
+    scan.geometry.vertices = evenlyStridedRows(input.scan.vertices, kMaxDrawnCloudPoints);
+    if (input.scan.hasNormals()) scan.geometry.normals = evenlyStridedRows(input.scan.normals, kMaxDrawnCloudPoints);
+  } else {
+    scan.geometry = input.scan;
+    scan.geometry.colors.resize(0, 3);
+  }
   PictureShape result;
   result.geometry = input.result;
   result.geometry.colors = distanceColors(input.result_distances, options.red_distance);

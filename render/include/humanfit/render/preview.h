@@ -5,7 +5,8 @@
 // the landmarks marked on the scan, and a title line.
 //
 // Panels, left to right, per view: "scan, <view>" then "result, <view>". The scan is drawn
-// grey; landmarks are green squares, hollow where the scan is in front of them (the head
+// grey (a cloud of more than 50,000 points as an evenly strided 50,000 of them, which look
+// the same at this size); landmarks are green squares, hollow where the scan is in front of them (the head
 // extremity often lies inside the mouth: extremities.h).
 
 #include <string>
