@@ -168,7 +168,7 @@ Picture renderPicture(const PictureSpec& spec) {
   for (std::size_t s = 0; s < spec.shapes.size(); ++s) {
     const PictureShape& shape = spec.shapes[s];
     if (shape.geometry.numFaces() > 0) continue;
-    const double touching = 0.6 * pointSpacing(shape.geometry.vertices) * pixels_per_unit;
+    const double touching = 1.5 * pointSpacing(shape.geometry.vertices) * pixels_per_unit;
     point_radii[s] = shape.point_radius > 0.0 ? shape.point_radius : std::max(0.75, touching);
   }
 

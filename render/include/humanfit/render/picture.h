@@ -32,9 +32,10 @@ struct PictureShape {
   TriangleMesh geometry;
   Rgb colour = {200, 200, 200};
   Shading shading = Shading::Phong;
-  // Point clouds: disc radius in pixels; 0 sizes the discs from the cloud's point spacing
-  // so that neighbouring discs touch (0.6 times the median nearest-neighbour distance of a
-  // sample of the points, at least 0.75 pixels).
+  // Point clouds: disc radius in pixels; 0 sizes the discs from the cloud's point spacing:
+  // 1.5 times the median nearest-neighbour distance of a sample of the points, at least
+  // 0.75 pixels (randomly placed samples leave holes between discs of 0.6 times it, which
+  // would merely touch on a regular grid, and still some at 1.0).
   double point_radius = 0.0;
 };
 
