@@ -119,8 +119,9 @@ void writeRow(std::ostream& out, const BatchIndexRow& row, int position, const f
     out << "<a href=\"" << preview << "\"><img src=\"" << preview << "\" width=\"" << kThumbnailWidth
         << "\" loading=\"lazy\" alt=\"" << escaped("preview of " + name) << "\"/></a>";
   }
-  out << "</td>\n<td>" << escaped(row.item.scan_path) << "</td>\n<td>" << escaped(statusText(row)) << "</td>\n<td>"
-      << millimetres(row.mean_mm) << "</td>\n<td>" << millimetres(row.p95_mm) << "</td>\n<td>";
+  out << "</td>\n<td>" << escaped(row.item.scan_path) << "</td>\n<td>" << escaped(statusText(row))
+      << "</td>\n<td class=\"number\">"
+      << millimetres(row.mean_mm) << "</td>\n<td class=\"number\">" << millimetres(row.p95_mm) << "</td>\n<td>";
   const auto link = [&](const char* file, const char* text) {
     out << "<a href=\"" << escaped(linkTo(index_folder, row.item.output_dir, file)) << "\">" << text << "</a>";
   };
@@ -195,7 +196,8 @@ void writeBatchIndexHtml(const std::string& path, std::vector<BatchIndexRow> row
         << "<style>\nbody { font-family: sans-serif; margin: 1em; }\ntable { border-collapse: collapse; }\n"
            "td, th { border-bottom: 1px solid #ccc; padding: 4px 8px; text-align: left; vertical-align: middle; }\n"
            "tr.job-failed td, tr.failed td { background: #fdd; }\ntr.suspect td { background: #ffd; }\n"
-           "tr.pending td { color: #888; }\n</style>\n</head>\n<body>\n"
+           "tr.pending td { color: #888; }\ntd.number { white-space: nowrap; text-align: right; }\n"
+           "</style>\n</head>\n<body>\n"
         << "<h1>" << escaped(title) << "</h1>\n<p>" << rows.size() << " scans, worst first: " << counts[0]
         << " job failed, " << counts[1] << " self-check failed, " << counts[2] << " without a self-check, " << counts[3]
         << " suspect, " << counts[4] << " ok, " << counts[5] << " pending"
