@@ -11,8 +11,13 @@
 // distances_s, draw_s and encode_s, the wall seconds of those parts, run once more apart;
 // bytes, the PNG's size.
 //
-// Measured (shared 2-core machine, load about 7, Release): see the report of issue 22 and
-// README.md's status table.
+// Measured (shared 2-core machine, load about 6, Release; CPU time, then wall time, of one
+// preview; its PNG 77 to 117 kB):
+//   cloud 20k points                   0.05 s CPU, 0.06-0.08 s wall
+//   cloud 200k points (50k drawn)      0.10-0.13 s CPU, 0.12-0.22 s wall
+//   mesh 54k vertices, 107k faces      0.09-0.14 s CPU, 0.14-0.23 s wall
+//   mesh 214k vertices, 428k faces     0.39-0.51 s CPU, 0.46-0.80 s wall (distances: the
+//                                      closest-point hierarchy of 428k faces, 0.3-0.5 s)
 #include <benchmark/benchmark.h>
 
 #include <chrono>
