@@ -158,7 +158,7 @@ void fitScan(const FitArguments& arguments) {
   writeMesh(fit.mesh, (directory / "fitted.ply").string());
   writePointCloud(residualCloud(scan.points, fit.residual_distances), (directory / "residuals.ply").string());
   // A preview that fails is reported, not fatal: the fit's outputs are kept.
-  json preview = {{"file", nullptr}, {"reason", "turned off (--no-preview)"}};
+  json preview = {{"file", nullptr}, {"reason", "turned off"}};
   std::filesystem::remove(directory / "preview.png");  // an older run's picture
   if (!arguments.no_preview) {
     try {

@@ -214,7 +214,7 @@ TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
   const nlohmann::json report = readJson(folder.file("out/report.json"));
   EXPECT_FALSE(std::filesystem::exists(folder.file("out/preview.png")));
   EXPECT_TRUE(report.at("preview").at("file").is_null());
-  EXPECT_THAT(report["preview"].at("reason").get<std::string>(), HasSubstr("--no-preview"));
+  EXPECT_EQ(report["preview"].at("reason"), "turned off");
   ASSERT_EQ(report.at("stages").size(), 1u);
   EXPECT_EQ(report["stages"][0].at("name"), "only-rigid");
   EXPECT_LE(report["stages"][0].at("iterations").get<int>(), 2);
