@@ -62,7 +62,9 @@ TEST(Preview, ShowsScanAndResultPerViewWithTheResultColouredByDistance) {
     const PanelCounts result = countPanel(image, picture.panels[2 * view + 1].viewport);
     EXPECT_EQ(scan.red + scan.blue, 0) << view;  // the scan is grey
     EXPECT_GT(scan.drawn, 1000) << view;
-    EXPECT_NEAR(result.drawn, scan.drawn, 0.1 * scan.drawn) << view;
+    // The same ball; the cloud's discs reach past its outline by their radius (4 pixels).
+    EXPECT_GT(result.drawn, 0.75 * scan.drawn) << view;
+    EXPECT_LE(result.drawn, scan.drawn) << view;
     if (view == 1) {
       // From the side (its left, +X, toward the viewer) only the far half is seen: red.
       EXPECT_GT(result.red, 0.9 * result.drawn);
