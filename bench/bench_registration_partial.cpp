@@ -159,6 +159,7 @@ ScanResult registerPartial(const CorpusCase& c, const CorpusOptions& corpus, Par
     result.start = registration.chosen_start;
     result.status = registration.check.status;
     result.check = registration.check.oneLine();
+    if (registration.partial.partial) result.check += " [taken as partial: " + registration.partial.reason + "]";
     const Eigen::VectorXd errors = (registration.registered.vertices - scan.surface.vertices).rowwise().norm();
     result.all.assign(errors.data(), errors.data() + errors.size());
     for (int v : scan.seenSurfaceVertices()) result.visible.push_back(errors[v]);

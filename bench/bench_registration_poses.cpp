@@ -142,6 +142,7 @@ CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options, const
     result.start = registration.chosen_start;
     result.status = registration.check.status;
     result.check = registration.check.oneLine();
+    if (registration.partial.partial) result.check += " [taken as partial: " + registration.partial.reason + "]";
     for (int v : measured) {
       const double error = (registration.registered.vertices.row(v) - scan.surface.vertices.row(v)).norm();
       result.errors.push_back(error);
