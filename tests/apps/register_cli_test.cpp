@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli_test_fixture.h"
+#include "register_cli_support.h"
 #include <Eigen/Geometry>
 
 #include "humanfit/bodymodel/forward.h"
@@ -35,19 +36,9 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-const BodyModel& defaultModel() {
-  static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-  return model;
-}
-
-std::string registerCommand(const std::string& arguments) {
-  return std::string("'") + HUMANFIT_TEST_CLI + "' register --model '" + HUMANFIT_TEST_DEFAULT_MODEL + "' " + arguments;
-}
-
-nlohmann::json readJson(const std::string& path) {
-  std::ifstream file(path);
-  return nlohmann::json::parse(file);
-}
+using testing::readJson;
+using testing::registerCommand;
+const BodyModel& defaultModel() { return testing::registerTestModel(); }
 
 int countLines(const std::string& path) {
   std::ifstream file(path);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli_test_fixture.h"
+#include "register_cli_support.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/fitting/random_body.h"
@@ -21,19 +22,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const BodyModel& defaultModel() {
-  static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-  return model;
-}
-
-std::string registerCommand(const std::string& arguments) {
-  return std::string("'") + HUMANFIT_TEST_CLI + "' register --model '" + HUMANFIT_TEST_DEFAULT_MODEL + "' " + arguments;
-}
-
-nlohmann::json readJson(const std::string& path) {
-  std::ifstream file(path);
-  return nlohmann::json::parse(file);
-}
+using testing::readJson;
+using testing::registerCommand;
+const BodyModel& defaultModel() { return testing::registerTestModel(); }
 
 // One 640x480 depth view from the front of a random body, 2 mm noise: the scan of
 // `humanfit simulate --random-pose 4 --partial --noise-mm 2` (12,206 points).
