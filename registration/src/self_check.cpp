@@ -160,11 +160,11 @@ std::vector<PenetratingParts> penetrations(const BodyModel& model, const std::ve
 // Partial scans: the vertices the scan could have seen, those whose nearest scan point is
 // within partial_reach_distance and faces their way (normals within acos(partial_normal_cosine)).
 // The back of a single view's body and the legs of a scan cropped at the waist are not.
+// scan_tree: over scan.vertices.
 std::vector<bool> supportableVertices(const Points& vertices, const Triangles& faces, const TriangleMesh& scan,
-                                      const SelfCheckOptions& options) {
-  const KdTree tree(scan.vertices);
+                                      const KdTree& scan_tree, const SelfCheckOptions& options) {
   Eigen::VectorXd squared;
-  const Eigen::VectorXi nearest = tree.nearestIndices(vertices, &squared);
+  const Eigen::VectorXi nearest = scan_tree.nearestIndices(vertices, &squared);
   const Points normals = vertexNormals(vertices, faces);
   const double reach_squared = options.partial_reach_distance * options.partial_reach_distance;
   std::vector<bool> supportable(vertices.rows());
@@ -287,17 +287,21 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   const DistanceSummary result_side = summarise(result_distances, options.far_distance);
   m.result_to_scan_mean = result_side.mean;
   m.result_to_scan_p95 = result_side.p95;
+  // Partial: one k-d tree of the scan serves the result's and the body's supportable vertices.
+  const std::unique_ptr<KdTree> scan_tree = options.partial ? std::make_unique<KdTree>(scan.vertices) : nullptr;
   m.unsupported_result_fraction =
-      options.partial ? farFraction(result_distances, supportableVertices(result.vertices, result.faces, scan, options),
-                                    options.far_distance)
-                      : result_side.far_fraction;
+      options.partial
+          ? farFraction(result_distances, supportableVertices(result.vertices, result.faces, scan, *scan_tree, options),
+                        options.far_distance)
+          : result_side.far_fraction;
   ForwardOptions no_blend_shapes;
   no_blend_shapes.use_pose_blend_shapes = false;  // the body as the fit evaluated it
   const Points body = evaluateBody(model, parameters, no_blend_shapes).vertices;
   const std::vector<int> part_of = vertexParts(model, jointParts(model, options.finger_prefixes));
   m.penetrations = penetrations(model, part_of, body, options);
-  const std::vector<bool> counted = options.partial ? supportableVertices(body, model.faces, scan, options)
-                                                    : std::vector<bool>(body.rows(), true);
+  const std::vector<bool> counted = options.partial
+                                        ? supportableVertices(body, model.faces, scan, *scan_tree, options)
+                                        : std::vector<bool>(body.rows(), true);
   m.unsupported_parts = unsupportedParts(model, part_of, to_scan.of(body), counted, options);
   m.joints_at_limits = jointsAtLimits(model, parameters, options);
   m.prior_distance = priorDistance(model, parameters, options);
