@@ -9,7 +9,7 @@
 #include <numeric>
 
 #include "humanfit/bodymodel/model_io.h"
-#include "humanfit/fitting/body_evaluation_callback.h"
+#include "humanfit/fitting/internal/body_evaluation_callback.h"
 #include "bench_support.h"
 #include "synthetic_model.h"
 

@@ -1,5 +1,5 @@
 // Analytic LBS derivatives of the posed vertices; the formulas are in the header.
-#include "humanfit/fitting/body_evaluation_callback.h"
+#include "humanfit/fitting/internal/body_evaluation_callback.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Point-to-point and point-to-plane residuals read from the evaluated body.
-#include "humanfit/fitting/correspondence_costs.h"
+#include "humanfit/fitting/internal/correspondence_costs.h"
 
 #include <algorithm>
 

@@ -20,12 +20,12 @@
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
-#include "humanfit/fitting/body_evaluation_callback.h"
-#include "humanfit/fitting/correspondence_costs.h"
+#include "humanfit/fitting/internal/body_evaluation_callback.h"
+#include "humanfit/fitting/internal/correspondence_costs.h"
 #include "humanfit/fitting/fit_correspondences.h"
 #include "humanfit/fitting/initial_alignment.h"
 #include "humanfit/fitting/isolated_points.h"
-#include "humanfit/fitting/prior_costs.h"
+#include "humanfit/fitting/internal/prior_costs.h"
 #include "humanfit/fitting/robust_loss.h"
 
 namespace humanfit {

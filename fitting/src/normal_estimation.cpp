@@ -11,9 +11,9 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/fitting/internal/spatial_order.h"
 #include "humanfit/fitting/lms_plane_fit.h"
 #include "humanfit/fitting/plane_fit.h"
-#include "humanfit/fitting/spatial_order.h"
 
 #ifdef _OPENMP
 #include <omp.h>

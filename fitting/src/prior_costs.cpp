@@ -1,5 +1,5 @@
 // Shape prior, pose prior and joint-limit residual blocks (formulas in the header).
-#include "humanfit/fitting/prior_costs.h"
+#include "humanfit/fitting/internal/prior_costs.h"
 
 #include <ceres/autodiff_cost_function.h>
 

@@ -1,4 +1,4 @@
-#include "humanfit/fitting/spatial_order.h"
+#include "humanfit/fitting/internal/spatial_order.h"
 
 #include <algorithm>
 #include <cstdint>

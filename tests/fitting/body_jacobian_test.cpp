@@ -7,8 +7,8 @@
 #include <random>
 
 #include "humanfit/bodymodel/model_io.h"
-#include "humanfit/fitting/body_evaluation_callback.h"
-#include "humanfit/fitting/correspondence_costs.h"
+#include "humanfit/fitting/internal/body_evaluation_callback.h"
+#include "humanfit/fitting/internal/correspondence_costs.h"
 
 namespace humanfit {
 namespace {

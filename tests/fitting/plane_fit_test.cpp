@@ -9,9 +9,9 @@
 #include <random>
 #include <vector>
 
+#include "humanfit/fitting/internal/spatial_order.h"
 #include "humanfit/fitting/lms_plane_fit.h"
 #include "humanfit/fitting/plane_fit.h"
-#include "humanfit/fitting/spatial_order.h"
 
 namespace humanfit {
 namespace {

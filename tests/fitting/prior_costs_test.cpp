@@ -1,6 +1,6 @@
 // The regulariser residual blocks (prior_costs.h) on hand-made priors and limits: residuals
 // against the header's formulas, computed here, and Jacobians against central differences.
-#include "humanfit/fitting/prior_costs.h"
+#include "humanfit/fitting/internal/prior_costs.h"
 
 #include <ceres/cost_function.h>
 #include <gmock/gmock.h>

@@ -1,4 +1,6 @@
 #pragma once
+// Internal: the fitter's Ceres plumbing, not part of humanfit's API (docs/library.md).
+//
 // Residual blocks of the fit that read the body model evaluated by a
 // BodyEvaluationCallback: one block per correspondence, so a robust loss applies per point.
 //
@@ -15,7 +17,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "humanfit/fitting/body_evaluation_callback.h"
+#include "humanfit/fitting/internal/body_evaluation_callback.h"
 
 namespace humanfit {
 

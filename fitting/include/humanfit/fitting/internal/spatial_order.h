@@ -1,4 +1,6 @@
 #pragma once
+// Internal: a helper of normal estimation, not part of humanfit's API (docs/library.md).
+//
 // A cache-friendly visiting order for point queries.
 
 #include <vector>

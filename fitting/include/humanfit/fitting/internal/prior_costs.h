@@ -1,4 +1,6 @@
 #pragma once
+// Internal: the fitter's Ceres plumbing, not part of humanfit's API (docs/library.md).
+//
 // Regulariser residual blocks of the fit over BodyParameterBlocks (one block per joint):
 //   shape prior   r = sqrt(w) b                          (betas ~ N(0, I))
 //   pose prior    r = sqrt(w) L (p - mu)                 (GaussianPosePrior, root excluded)
