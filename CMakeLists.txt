@@ -58,21 +58,45 @@ find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
+# libzip through pkg-config: the CMake config of Debian's libzip-dev needs the zip tools
+# (zipcmp, zipmerge, ziptool) installed too.
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(assimp REQUIRED)
 find_package(PNG REQUIRED)
 
+# Install layout (GNUInstallDirs: bin/, lib/, include/, share/): the default model goes to
+# <prefix>/share/humanfit/, the CMake package to <prefix>/lib/cmake/humanfit/.
+include(GNUInstallDirs)
+set(HUMANFIT_INSTALL_MODEL_DIR "${CMAKE_INSTALL_DATADIR}/humanfit")
+set(HUMANFIT_INSTALL_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/humanfit")
+
+# The version, for the CLI's --version and library users (humanfit/version.h), from
+# project() above, as is the package's version file.
+configure_file(cmake/version.h.in "${PROJECT_BINARY_DIR}/generated/include/humanfit/version.h" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/generated/include/humanfit/version.h"
+        DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/humanfit")
+
 # Adds a library target humanfit_<folder> from <folder>/src/*.cpp with public headers
-# under <folder>/include/humanfit/<folder>/.
+# under <folder>/include/humanfit/<folder>/, exported as humanfit::<folder>, and installs
+# both (headers under <prefix>/include/humanfit/<folder>/, internal/ included: the public
+# headers include it).
 function(humanfit_add_library folder)
   file(GLOB _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
   add_library(humanfit_${folder} ${_sources})
   add_library(humanfit::${folder} ALIAS humanfit_${folder})
+  set_target_properties(humanfit_${folder} PROPERTIES EXPORT_NAME ${folder})
+  target_compile_features(humanfit_${folder} PUBLIC cxx_std_17)
   target_include_directories(humanfit_${folder} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:include>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  install(TARGETS humanfit_${folder} EXPORT humanfitTargets
+          ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+          LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+          RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  install(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/include/" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
+          FILES_MATCHING PATTERN "*.h")
 endfunction()
 
 set(HUMANFIT_DEFAULT_MODEL "${PROJECT_BINARY_DIR}/models/humanfit-default.npz")
@@ -83,6 +107,18 @@ add_subdirectory(fitting)
 add_subdirectory(spectral)
 add_subdirectory(registration)
 add_subdirectory(apps)
+
+# humanfit::humanfit: every library, and the umbrella header humanfit/humanfit.h.
+add_library(humanfit_all INTERFACE)
+add_library(humanfit::humanfit ALIAS humanfit_all)
+set_target_properties(humanfit_all PROPERTIES EXPORT_NAME humanfit)
+target_link_libraries(humanfit_all INTERFACE
+  humanfit_core humanfit_bodymodel humanfit_spectral humanfit_fitting humanfit_registration)
+target_include_directories(humanfit_all INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS humanfit_all EXPORT humanfitTargets)
+install(FILES include/humanfit/humanfit.h DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/humanfit")
 
 if(HUMANFIT_BUILD_DEFAULT_MODEL)
   if(NOT EXISTS "${HUMANFIT_ASSETS}/3dobjs/base.obj")
@@ -106,6 +142,31 @@ if(HUMANFIT_BUILD_DEFAULT_MODEL)
   file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/models")
   add_custom_target(default_model ALL DEPENDS "${HUMANFIT_DEFAULT_MODEL}")
 endif()
+
+# The default model and its build report go to <prefix>/share/humanfit/, where the installed
+# CLI finds the model (defaultModelLocations in bodymodel/body_model.h). Without
+# HUMANFIT_BUILD_DEFAULT_MODEL, a model placed in the build tree is installed if present.
+if(HUMANFIT_BUILD_DEFAULT_MODEL)
+  set(_humanfit_model_optional "")
+else()
+  set(_humanfit_model_optional OPTIONAL)
+endif()
+install(FILES "${HUMANFIT_DEFAULT_MODEL}" "${PROJECT_BINARY_DIR}/models/humanfit-default.report.json"
+        DESTINATION "${HUMANFIT_INSTALL_MODEL_DIR}" ${_humanfit_model_optional})
+
+# The CMake package: find_package(humanfit) gives the exported targets humanfit::core,
+# ::bodymodel, ::spectral, ::fitting, ::registration and ::humanfit (cmake/humanfitConfig.cmake.in).
+include(CMakePackageConfigHelpers)
+set(HUMANFIT_INSTALL_MODEL "${HUMANFIT_INSTALL_MODEL_DIR}/humanfit-default.npz")
+configure_package_config_file(cmake/humanfitConfig.cmake.in "${PROJECT_BINARY_DIR}/humanfitConfig.cmake"
+  INSTALL_DESTINATION "${HUMANFIT_INSTALL_CMAKE_DIR}"
+  PATH_VARS HUMANFIT_INSTALL_MODEL)
+# 0.x: a new minor version may change the API.
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/humanfitConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(EXPORT humanfitTargets NAMESPACE humanfit:: DESTINATION "${HUMANFIT_INSTALL_CMAKE_DIR}")
+install(FILES "${PROJECT_BINARY_DIR}/humanfitConfig.cmake" "${PROJECT_BINARY_DIR}/humanfitConfigVersion.cmake"
+        DESTINATION "${HUMANFIT_INSTALL_CMAKE_DIR}")
 
 if(HUMANFIT_BUILD_EXAMPLES)
   add_subdirectory(examples)

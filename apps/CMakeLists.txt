@@ -7,3 +7,5 @@ target_link_libraries(humanfit PRIVATE humanfit_spectral humanfit_registration h
 # the CLI does not rebuild the model.
 add_executable(humanfit-build-default-model build_default_model.cpp)
 target_link_libraries(humanfit-build-default-model PRIVATE humanfit_bodymodel nlohmann_json::nlohmann_json)
+
+install(TARGETS humanfit RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

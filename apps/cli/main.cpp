@@ -5,13 +5,14 @@
 #include <iostream>
 
 #include "commands.h"
+#include "humanfit/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "humanfit: fit a parametric human body model (SMPL formulation) to 3D scans and register\n"
       "scans to the model's topology. Units are metres, +Y up, the body faces +Z."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "humanfit 0.1.0");
+  app.set_version_flag("--version", "humanfit " HUMANFIT_VERSION);
   humanfit::cli::addModelCommand(app);
   humanfit::cli::addNormalsCommand(app);
   humanfit::cli::addSimulateCommand(app);

@@ -2,8 +2,10 @@
 
 #include "humanfit/bodymodel/body_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -278,22 +280,47 @@ std::vector<int> dominantJoints(const BodyModel& model) {
   return joints;
 }
 
-std::string defaultModelPath() {
+namespace {
+
+const char* modelFromEnvironment() {
   const char* from_environment = std::getenv("HUMANFIT_MODEL");
-  if (from_environment != nullptr && from_environment[0] != '\0') return from_environment;
-  return HUMANFIT_DEFAULT_MODEL_PATH;
+  return from_environment != nullptr && from_environment[0] != '\0' ? from_environment : nullptr;
+}
+
+}  // namespace
+
+std::vector<std::string> defaultModelLocations() {
+  std::vector<std::string> locations;
+  std::error_code error;
+  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) locations.push_back((program.parent_path() / HUMANFIT_MODEL_FROM_PROGRAM).lexically_normal().string());
+  for (const std::string location : {HUMANFIT_BUILD_TREE_MODEL, HUMANFIT_INSTALLED_MODEL}) {
+    if (std::find(locations.begin(), locations.end(), location) == locations.end()) locations.push_back(location);
+  }
+  return locations;
+}
+
+std::string defaultModelPath() {
+  if (const char* from_environment = modelFromEnvironment()) return from_environment;
+  const std::vector<std::string> locations = defaultModelLocations();
+  std::string looked;
+  for (const std::string& location : locations) {
+    std::error_code error;
+    if (std::filesystem::is_regular_file(location, error)) return location;
+    looked += "\n  " + location;
+  }
+  throw Error("no default model: HUMANFIT_MODEL is not set and none of these exists:" + looked +
+              "\nBuild it with `cmake --build build` (target default_model) and install it with "
+              "`cmake --install build`, set HUMANFIT_MODEL, or name a model file");
 }
 
 std::string modelPathOrDefault(const std::string& path) {
   if (!path.empty()) return path;
   const std::string default_path = defaultModelPath();
-  if (std::ifstream(default_path)) return default_path;
-  const char* from_environment = std::getenv("HUMANFIT_MODEL");
-  if (from_environment != nullptr && from_environment[0] != '\0') {
+  if (modelFromEnvironment() != nullptr && !std::ifstream(default_path)) {
     throw Error("the model named by HUMANFIT_MODEL, '" + default_path + "', does not exist");
   }
-  throw Error("the default model '" + default_path + "' does not exist: build it with "
-              "`cmake --build build` (target default_model), set HUMANFIT_MODEL, or name a model file");
+  return default_path;
 }
 
 }  // namespace humanfit

@@ -76,8 +76,20 @@ bool isFingerJoint(const std::string& joint_name);
 // with), -1 for a vertex without weights.
 std::vector<int> dominantJoints(const BodyModel& model);
 
-// Path of the default model: $HUMANFIT_MODEL if set, else the model the build wrote to
-// <build>/models/humanfit-default.npz.
+// Where the default model is looked for, in order (the names of the files, whether they
+// exist or not):
+//  1. beside the running program, as an installed program finds it: <program folder>/
+//     ../share/humanfit/humanfit-default.npz for a program in <prefix>/bin (the humanfit
+//     CLI after `cmake --install`, wherever the prefix is);
+//  2. the model the build wrote into its build tree, <build>/models/humanfit-default.npz;
+//  3. the install prefix the build was configured with, <CMAKE_INSTALL_PREFIX>/share/
+//     humanfit/humanfit-default.npz (a program elsewhere, linked against the libraries
+//     installed there).
+std::vector<std::string> defaultModelLocations();
+
+// Path of the default model: $HUMANFIT_MODEL if set (not checked to exist), else the first
+// of defaultModelLocations() that exists. Throws humanfit::Error listing the locations and
+// how to build or name a model if none does.
 std::string defaultModelPath();
 
 // `path` itself when not empty; else defaultModelPath(), checked to exist (throws
