@@ -3,38 +3,85 @@ include(GoogleTest)
 
 # One GoogleTest executable per library folder: tests/<folder>/*.cpp -> humanfit_<folder>_tests.
 # Tests find the default model, the assets and the humanfit program through these definitions.
+#
+# CTest labels: every test has its folder's label and one of
+#   unit  quick tests on small, made-up or shipped data: no default model, no MakeHuman
+#         assets, no CLI, a few seconds at most (`ctest -L unit` runs them all in seconds);
+#   e2e   the rest: end-to-end runs, the default model (tests skip without it,
+#         test_support/default_model_test.h), the assets, the CLI, the installed package.
+# humanfit_add_test_suite(folder LIBRARIES lib... [E2E pattern...]) labels unit every test
+# but those matching an E2E pattern (gtest filter patterns: Suite.* or Suite.Test; "*"
+# for all). A unit test that needs the default model fails, naming this list.
 function(humanfit_add_test_suite folder)
+  cmake_parse_arguments(PARSE_ARGV 1 _suite "" "" "LIBRARIES;E2E")
   file(GLOB _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
   if(NOT _sources)
     return()
   endif()
-  add_executable(humanfit_${folder}_tests ${_sources})
-  target_link_libraries(humanfit_${folder}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
-  target_include_directories(humanfit_${folder}_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(humanfit_${folder}_tests PRIVATE
+  set(_target humanfit_${folder}_tests)
+  add_executable(${_target} ${_sources})
+  target_link_libraries(${_target} PRIVATE ${_suite_LIBRARIES} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${_target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(${_target} PRIVATE
     HUMANFIT_TEST_DEFAULT_MODEL="${HUMANFIT_DEFAULT_MODEL}"
     HUMANFIT_TEST_ASSETS="${HUMANFIT_ASSETS}"
     HUMANFIT_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}"
     HUMANFIT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(TARGET default_model)
-    add_dependencies(humanfit_${folder}_tests default_model)
+    add_dependencies(${_target} default_model)
   endif()
   # HUMANFIT_MODEL would replace the default model the tests expect (body_model.h): unset.
   # A test that hangs (batch_test's waits for two jobs at once, with a serial runner) fails
   # after TIMEOUT seconds; the slowest tests take one to two minutes on two loaded cores.
-  gtest_discover_tests(humanfit_${folder}_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "HUMANFIT_BINARY_DIR=${PROJECT_BINARY_DIR}"
-               ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:"
-               TIMEOUT 600)
+  # Labels and the environment are set by the script written below: gtest_discover_tests
+  # splits list-valued properties apart.
+  list(JOIN _suite_E2E ":" _e2e_filter)
+  set(_unit_filter "")
+  if(_e2e_filter)
+    set(_unit_filter "-${_e2e_filter}")
+  endif()
+  set(_labels_script "${CMAKE_CURRENT_BINARY_DIR}/${_target}_labels.cmake")
+  set(_environment "HUMANFIT_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  file(WRITE "${_labels_script}" "# Written by tests/CMakeLists.txt: labels of ${_target}'s tests.\n")
+  if(NOT _e2e_filter STREQUAL "*")
+    gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60 TEST_LIST ${_target}_unit
+      TEST_FILTER "${_unit_filter}"
+      PROPERTIES ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:" TIMEOUT 600)
+    file(APPEND "${_labels_script}" "if(${_target}_unit)
+  set_tests_properties(\${${_target}_unit} PROPERTIES LABELS \"unit;${folder}\"
+                       ENVIRONMENT \"${_environment};HUMANFIT_TEST_UNIT=1\")
+endif()
+")
+  endif()
+  if(_e2e_filter)
+    gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60 TEST_LIST ${_target}_e2e
+      TEST_FILTER "${_e2e_filter}"
+      PROPERTIES ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:" TIMEOUT 600)
+    file(APPEND "${_labels_script}" "if(${_target}_e2e)
+  set_tests_properties(\${${_target}_e2e} PROPERTIES LABELS \"e2e;${folder}\" ENVIRONMENT \"${_environment}\")
+endif()
+")
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_labels_script}")
 endfunction()
 
-humanfit_add_test_suite(core humanfit_core PkgConfig::LIBZIP)
-humanfit_add_test_suite(render humanfit_render humanfit_bodymodel)
-humanfit_add_test_suite(bodymodel humanfit_bodymodel nlohmann_json::nlohmann_json ZLIB::ZLIB)
-humanfit_add_test_suite(fitting humanfit_fitting)
-humanfit_add_test_suite(spectral humanfit_spectral humanfit_bodymodel)
-humanfit_add_test_suite(registration humanfit_registration)
-humanfit_add_test_suite(apps humanfit_bodymodel humanfit_fitting humanfit_spectral humanfit_render nlohmann_json::nlohmann_json)
+humanfit_add_test_suite(core LIBRARIES humanfit_core PkgConfig::LIBZIP)
+humanfit_add_test_suite(render LIBRARIES humanfit_render humanfit_bodymodel
+  E2E Picture.TheBodysSilhouetteCoversThePixelsWhoseRaysHitIt Picture.RefusesPicturesTooSmallAndPanelsWithoutShapes)
+humanfit_add_test_suite(bodymodel LIBRARIES humanfit_bodymodel nlohmann_json::nlohmann_json ZLIB::ZLIB
+  E2E DefaultModelForward.* BodyTransformTest.* MakeHumanModelTest.* MakeHumanAssets.* MakeHumanRigModel.*
+      PoseIoTest.* PosePriorJson.* DefaultPoseLimits.* RetargetTest.* RetargetSkinned.* BvhRealFiles.*)
+humanfit_add_test_suite(fitting LIBRARIES humanfit_fitting
+  E2E BodyJacobianTest.* FitterTest.* FitterModesTest.* FitterFingers.* RandomBody.* InitialAlignment.*
+      IsolatedPointsTest.* NormalOrientationTest.* PoseCorpusTest.* VirtualScannerTest.*)
+humanfit_add_test_suite(spectral LIBRARIES humanfit_spectral humanfit_bodymodel
+  E2E BodyMatching.* PointCloudMatching.* LaplacianEigenpairs.ThreeHundredPairsInSlicesMatchOneRun)
+humanfit_add_test_suite(registration LIBRARIES humanfit_registration
+  E2E Extremities.* LoopSubdivision.* NonrigidRefinement.* RegistrationTest.* SymmetryCheckTest.*
+      ScanPreprocessing.* ScanPreprocessing/PointCloudNormals.* SelfCheckTest.* SpectralInitialisation.*
+      CanonicalPosesTest.* FitScoreTest.* RankStartsTest.* PartialScanTest.*)
+humanfit_add_test_suite(apps LIBRARIES humanfit_bodymodel humanfit_fitting humanfit_spectral humanfit_render nlohmann_json::nlohmann_json
+  E2E *)
 if(TARGET humanfit_apps_tests)
   if(NOT TARGET pose_body)
     message(FATAL_ERROR "the CLI tests run the examples: configure with HUMANFIT_BUILD_EXAMPLES=ON or HUMANFIT_BUILD_TESTS=OFF")
@@ -61,3 +108,21 @@ add_test(NAME smpl_pkl_to_npz_script
 # The asset fetch script, against a git repository made by the test (no network needed).
 add_test(NAME fetch_assets_script
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fetch_assets.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(smpl_pkl_to_npz_script fetch_assets_script PROPERTIES LABELS "e2e;scripts")
+
+# The umbrella header lists every public header; the README's library program is the example.
+add_test(NAME umbrella_header_lists_every_public_header
+  COMMAND ${HUMANFIT_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_layout.py" umbrella "${PROJECT_SOURCE_DIR}")
+add_test(NAME readme_library_program_is_the_example
+  COMMAND ${HUMANFIT_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_layout.py" readme "${PROJECT_SOURCE_DIR}")
+set_tests_properties(umbrella_header_lists_every_public_header readme_library_program_is_the_example
+  PROPERTIES LABELS "unit;scripts")
+
+# The installed package: cmake --install into a temporary prefix, examples/standalone built
+# against it and run (tests/scripts/test_installed_package.sh; skipped without a default
+# model). It compiles four programs, two at a time.
+add_test(NAME installed_package
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_installed_package.sh"
+          "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}" "${CMAKE_COMMAND}")
+set_tests_properties(installed_package PROPERTIES LABELS "e2e;package" SKIP_RETURN_CODE 77 PROCESSORS 2
+  TIMEOUT 1200 ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:")

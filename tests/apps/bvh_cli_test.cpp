@@ -15,6 +15,7 @@
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/core/mesh_io.h"
 #include "run_command.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -24,7 +25,10 @@ using ::testing::HasSubstr;
 
 class BvhCliTest : public CliTestFixture {
  protected:
-  static void SetUpTestSuite() { model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL)); }
+  static void SetUpTestSuite() {
+    if (testing::haveDefaultModel()) model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
+  }
+  void SetUp() override { HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL(); }
   static void TearDownTestSuite() {
     delete model_;
     model_ = nullptr;

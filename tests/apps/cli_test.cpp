@@ -15,8 +15,10 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/core/mesh_io.h"
+#include "humanfit/version.h"
 #include "cli_test_fixture.h"
 #include "run_command.h"
+#include "test_support/default_model_test.h"
 #include "test_support/random_body_model.h"
 
 namespace humanfit {
@@ -27,6 +29,7 @@ using ::testing::HasSubstr;
 
 class CliTest : public CliTestFixture {
  protected:
+  void SetUp() override { HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL(); }
   static std::string cli() { return std::string("'") + HUMANFIT_TEST_CLI + "'"; }
 };
 
@@ -47,6 +50,14 @@ std::vector<std::string> subcommandsInHelp(const std::string& help) {
     }
   }
   return names;
+}
+
+// --version is project()'s version (the top CMakeLists.txt), as humanfit/version.h has it.
+TEST(CliVersionTest, IsTheProjectVersion) {
+  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_CLI + "' --version");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_EQ(result.output, std::string("humanfit ") + HUMANFIT_VERSION + "\n");
+  EXPECT_THAT(HUMANFIT_VERSION, ::testing::MatchesRegex("[0-9]+\\.[0-9]+\\.[0-9]+"));
 }
 
 TEST_F(CliTest, HelpListsSubcommands) {

@@ -22,6 +22,7 @@
 #include "humanfit/fitting/virtual_scanner.h"
 #include "preview_pixels.h"
 #include "run_command.h"
+#include "test_support/default_model_test.h"
 #include "test_support/temporary_directory.h"
 
 namespace humanfit {
@@ -108,7 +109,9 @@ BodyParameters parametersFromJson(const nlohmann::json& params) {
   return parameters;
 }
 
-TEST(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
+using FitCliTest = testing::DefaultModelTest;
+
+TEST_F(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writeScan(folder.file("scan.ply"));
   const std::string output = folder.file("out/nested");  // created with its parent
@@ -195,7 +198,7 @@ TEST(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
   EXPECT_THAT(result.output, ::testing::ContainsRegex("preview.png \\([0-9.]+ s\\)"));
 }
 
-TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
+TEST_F(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writeScan(folder.file("scan.ply"));
   writeText(folder.file("config.json"),
@@ -221,7 +224,7 @@ TEST(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
   EXPECT_EQ(readJson(folder.file("out/params.json")).at("shape").size(), 4u);
 }
 
-TEST(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
+TEST_F(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
   // The scan 8% larger than the body, with 10% outliers; a short rigid-only schedule.
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writeScanWithOutliers(folder.file("scan.ply"), 2000, 12, 1.08);
@@ -255,7 +258,7 @@ TEST(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
   }
 }
 
-TEST(FitCliTest, ConfigOutliersIsolationFactorTakesEffect) {
+TEST_F(FitCliTest, ConfigOutliersIsolationFactorTakesEffect) {
   // The 10% outlier scan of the test above, one short rigid stage: a point is isolated when
   // its neighbours lie farther than the factor times the scan's median spacing.
   testing::TemporaryDirectory folder("humanfit_fit_cli");
@@ -277,7 +280,7 @@ TEST(FitCliTest, ConfigOutliersIsolationFactorTakesEffect) {
   EXPECT_LT(isolated["lenient"], 10);
 }
 
-TEST(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
+TEST_F(FitCliTest, OutliersFlagSetsIsolatedPointsAsideAndReportsThem) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writeScanWithOutliers(folder.file("scan.ply"), 3000, 11);
   const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file("out"), "--outliers"));
@@ -307,7 +310,7 @@ VirtualScan partialScan() {
   return virtualScanOfBody(defaultModel(), simulatedScan().truth, options);
 }
 
-TEST(FitCliTest, PartialFitsASingleDepthViewOnTheSurfaceItSees) {
+TEST_F(FitCliTest, PartialFitsASingleDepthViewOnTheSurfaceItSees) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   const VirtualScan scan = partialScan();
   writePointCloud(scan.cloud, folder.file("scan.ply"));
@@ -331,7 +334,7 @@ TEST(FitCliTest, PartialFitsASingleDepthViewOnTheSurfaceItSees) {
   EXPECT_EQ(report.at("residuals").at("points").get<int>(), scan.numPoints());
 }
 
-TEST(FitCliTest, PartialDropsTheModelToScanTerm) {
+TEST_F(FitCliTest, PartialDropsTheModelToScanTerm) {
   // One short rigid stage without --partial, with it, and with the config key "partial"
   // instead: the back of the body, which the view does not see, adds a model-to-scan cost
   // only without them.
@@ -367,7 +370,7 @@ std::string refusedFitOutput(const testing::TemporaryDirectory& folder, const st
   return result.output;
 }
 
-TEST(FitCliTest, RefusesBadInputWithAClearMessageAndWritesNothing) {
+TEST_F(FitCliTest, RefusesBadInputWithAClearMessageAndWritesNothing) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writeText(folder.file("empty.ply"), "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
                                       "property float z\nend_header\n");
@@ -393,7 +396,7 @@ TEST(FitCliTest, RefusesBadInputWithAClearMessageAndWritesNothing) {
               HasSubstr("scan_to_model: unknown key 'sigma'"));
 }
 
-TEST(FitCliTest, ConfigValuesOfTheWrongJsonTypeAreRefusedNamingTheKey) {
+TEST_F(FitCliTest, ConfigValuesOfTheWrongJsonTypeAreRefusedNamingTheKey) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
   writeScan(folder.file("scan.ply"));
   const std::vector<std::pair<std::string, std::string>> cases = {
@@ -419,7 +422,9 @@ TEST(FitCliTest, ConfigValuesOfTheWrongJsonTypeAreRefusedNamingTheKey) {
   }
 }
 
-TEST(FitScanExampleTest, FitsItsRandomBodyWithinTheFittersBound) {
+using FitScanExampleTest = testing::DefaultModelTest;
+
+TEST_F(FitScanExampleTest, FitsItsRandomBodyWithinTheFittersBound) {
   testing::TemporaryDirectory folder("humanfit_fit_scan");
   const std::string fitted_path = folder.file("fitted.ply");
   const CommandResult result = run(std::string("'") + HUMANFIT_TEST_FIT_SCAN + "' '" + HUMANFIT_TEST_DEFAULT_MODEL +

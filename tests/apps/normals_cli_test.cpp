@@ -13,6 +13,7 @@
 #include "humanfit/core/mesh_io.h"
 #include "cli_test_fixture.h"
 #include "run_command.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -124,6 +125,7 @@ TEST_F(NormalsCliTest, ConsensusPassesImproveNormalsAmongNearSurfaceOutliers) {
 // touch, the nearest-neighbour graph leaves 232 of the well-estimated normals inward
 // (normal_orientation_test), the mesh's edges none.
 TEST_F(NormalsCliTest, MeshInputIsOrientedOverItsEdges) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   const TriangleMesh body = posedMesh(model, BodyParameters::restPose(model));
   writeMesh(body, path("body.ply"));

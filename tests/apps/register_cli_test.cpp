@@ -27,6 +27,7 @@
 #include "humanfit/fitting/virtual_scanner.h"
 #include "preview_pixels.h"
 #include "run_command.h"
+#include "test_support/default_model_test.h"
 #include "test_support/file_contents.h"
 
 namespace humanfit {
@@ -64,7 +65,10 @@ std::string selfCheckCounts(const std::string& output) {
   return output.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
-using RegisterCliTest = CliTestFixture;
+class RegisterCliTest : public CliTestFixture {
+ protected:
+  void SetUp() override { HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL(); }
+};
 
 TEST_F(RegisterCliTest, RegistersAMillimetreScanAndWritesEveryOutput) {
   VirtualScanOptions options;

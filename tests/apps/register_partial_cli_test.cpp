@@ -15,6 +15,7 @@
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "run_command.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -55,7 +56,10 @@ double seenVertexError(const VirtualScan& scan, const std::string& registered_pa
   return sum / static_cast<double>(seen.size());
 }
 
-using RegisterPartialCliTest = CliTestFixture;
+class RegisterPartialCliTest : public CliTestFixture {
+ protected:
+  void SetUp() override { HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL(); }
+};
 
 TEST_F(RegisterPartialCliTest, ASingleViewIsFoundPartialAndRegisteredWhereItSees) {
   const VirtualScan scan = frontView();

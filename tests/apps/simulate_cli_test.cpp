@@ -15,6 +15,7 @@
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/core/mesh_io.h"
 #include "run_command.h"
+#include "test_support/default_model_test.h"
 #include "test_support/temporary_directory.h"
 
 namespace humanfit {
@@ -67,9 +68,11 @@ Eigen::Vector3d pointOn(const TriangleMesh& mesh, const Correspondence& row) {
   return point;
 }
 
-class SimulateCliTest : public ::testing::Test {
+class SimulateCliTest : public testing::DefaultModelTest {
  protected:
-  static void SetUpTestSuite() { model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL)); }
+  static void SetUpTestSuite() {
+    if (testing::haveDefaultModel()) model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
+  }
   static void TearDownTestSuite() { delete model_; }
   testing::TemporaryDirectory directory_{"humanfit_simulate_cli_test"};
   static BodyModel* model_;

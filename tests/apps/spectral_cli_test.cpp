@@ -17,6 +17,7 @@
 #include "cli_test_fixture.h"
 #include "spectral/test_meshes.h"
 #include "run_command.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -110,6 +111,7 @@ TEST_F(SpectralCliTest, SpectrumErrors) {
 }
 
 TEST_F(SpectralCliTest, MatchTemplateToPosedBody) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   BodyParameters parameters = BodyParameters::restPose(model);
   parameters.pose.segment<3>(3 * model.jointIndex("lowerarm_l")) = Eigen::Vector3d(0, 0, 0.7);

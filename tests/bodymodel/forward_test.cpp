@@ -10,6 +10,7 @@
 #include "humanfit/bodymodel/body_transform.h"
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -245,9 +246,11 @@ TEST(ForwardDerivatives, JetsMatchFiniteDifferencesAtZeroPose) {
 }
 
 // The default model built from the MakeHuman assets.
-class DefaultModelForward : public ::testing::Test {
+class DefaultModelForward : public testing::DefaultModelTest {
  protected:
-  static void SetUpTestSuite() { model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL)); }
+  static void SetUpTestSuite() {
+    if (testing::haveDefaultModel()) model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
+  }
   static void TearDownTestSuite() { delete model_; model_ = nullptr; }
   static BodyModel* model_;
 };
@@ -301,7 +304,9 @@ TEST_F(DefaultModelForward, JetsMatchFiniteDifferences) {
 namespace humanfit {
 namespace {
 
-TEST(BodyTransformTest, TransformedParametersPoseTheTransformedBody) {
+using BodyTransformTest = testing::DefaultModelTest;
+
+TEST_F(BodyTransformTest, TransformedParametersPoseTheTransformedBody) {
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   BodyParameters parameters = BodyParameters::restPose(model);
   parameters.shape = Eigen::VectorXd::LinSpaced(4, -1.0, 1.0);

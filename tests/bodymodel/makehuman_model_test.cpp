@@ -27,6 +27,7 @@
 #include "humanfit/bodymodel/makehuman_model.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/error.h"
+#include "test_support/default_model_test.h"
 #include "test_support/temporary_directory.h"
 
 namespace humanfit {
@@ -39,9 +40,10 @@ const std::string kAssets = HUMANFIT_TEST_ASSETS;
 
 // The model under test is the default model exactly as the build wrote it (default
 // options: 1500 training and 200 held-out bodies, 20 components), with its report.
-class MakeHumanModelTest : public ::testing::Test {
+class MakeHumanModelTest : public testing::DefaultModelTest {
  protected:
   static void SetUpTestSuite() {
+    if (!testing::haveDefaultModel()) return;
     built_ = std::make_unique<MakeHumanModel>();
     built_->model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
     built_->report = readMakeHumanReport(std::string(HUMANFIT_TEST_BINARY_DIR) + "/models/humanfit-default.report.json");

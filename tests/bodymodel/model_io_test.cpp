@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -216,10 +217,30 @@ TEST(ModelIo, TemplateMeshJointIndexAndDefaultPath) {
   const bool had_value = original != nullptr;
   ::setenv("HUMANFIT_MODEL", "/data/my_smpl.npz", 1);
   EXPECT_EQ(defaultModelPath(), "/data/my_smpl.npz");
-  ::setenv("HUMANFIT_MODEL", "", 1);
-  EXPECT_EQ(defaultModelPath(), HUMANFIT_TEST_DEFAULT_MODEL);
-  ::unsetenv("HUMANFIT_MODEL");
-  EXPECT_EQ(defaultModelPath(), HUMANFIT_TEST_DEFAULT_MODEL);
+  EXPECT_EQ(modelPathOrDefault("given.npz"), "given.npz");
+  EXPECT_THAT(errorMessage([] { modelPathOrDefault(""); }),
+              HasSubstr("the model named by HUMANFIT_MODEL, '/data/my_smpl.npz', does not exist"));
+  // Unset or empty: the first of the locations that exists. This test program is not
+  // installed, so nothing is beside it, and the build tree's model comes first after that.
+  const std::vector<std::string> locations = defaultModelLocations();
+  ASSERT_EQ(locations.size(), 3u);
+  EXPECT_THAT(locations[0], HasSubstr("share/humanfit/humanfit-default.npz"));
+  EXPECT_FALSE(std::filesystem::exists(locations[0])) << locations[0];
+  EXPECT_EQ(locations[1], HUMANFIT_TEST_DEFAULT_MODEL);
+  EXPECT_THAT(locations[2], HasSubstr("share/humanfit/humanfit-default.npz"));
+  for (const char* value : std::array<const char*, 2>{"", nullptr}) {
+    if (value != nullptr) {
+      ::setenv("HUMANFIT_MODEL", value, 1);
+    } else {
+      ::unsetenv("HUMANFIT_MODEL");
+    }
+    if (std::filesystem::exists(HUMANFIT_TEST_DEFAULT_MODEL)) {
+      EXPECT_EQ(defaultModelPath(), HUMANFIT_TEST_DEFAULT_MODEL);
+    } else if (!std::filesystem::exists(locations[2])) {
+      const std::string message = errorMessage([] { defaultModelPath(); });
+      for (const std::string& location : locations) EXPECT_THAT(message, HasSubstr(location));
+    }
+  }
   if (had_value) ::setenv("HUMANFIT_MODEL", saved.c_str(), 1);
 }
 

@@ -4,6 +4,7 @@
 
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 
 namespace humanfit {
@@ -11,9 +12,11 @@ namespace {
 
 using ::testing::HasSubstr;
 
-class PoseIoTest : public ::testing::Test {
+class PoseIoTest : public testing::DefaultModelTest {
  protected:
-  static void SetUpTestSuite() { model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL)); }
+  static void SetUpTestSuite() {
+    if (testing::haveDefaultModel()) model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
+  }
   static void TearDownTestSuite() { delete model_; model_ = nullptr; }
   static BodyModel* model_;
 };

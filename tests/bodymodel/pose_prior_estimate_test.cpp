@@ -9,6 +9,7 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/error.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 #include "test_support/temporary_directory.h"
 
@@ -54,7 +55,9 @@ TEST(EstimatePosePrior, RefusesTooFewOrUnequalPoses) {
               HasSubstr("must be positive"));
 }
 
-TEST(PosePriorJson, RoundTripKeepsMeanAndSpread) {
+using PosePriorJson = testing::DefaultModelTest;
+
+TEST_F(PosePriorJson, RoundTripKeepsMeanAndSpread) {
   const BodyModel& model = defaultModel();
   std::vector<Eigen::VectorXd> poses;
   for (int i = 0; i < 5; ++i) poses.push_back(Eigen::VectorXd::LinSpaced(3 * model.numJoints(), 0.01 * i, 0.3 * i * i));
@@ -73,7 +76,7 @@ TEST(PosePriorJson, RoundTripKeepsMeanAndSpread) {
             1e-9);
 }
 
-TEST(PosePriorJson, RefusesMalformedFiles) {
+TEST_F(PosePriorJson, RefusesMalformedFiles) {
   const BodyModel& model = defaultModel();
   testing::TemporaryDirectory directory;
   const std::string path = (directory.path() / "prior.json").string();

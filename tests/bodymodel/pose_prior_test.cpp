@@ -9,6 +9,7 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/error.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -119,7 +120,9 @@ TEST(JointLimits, RefusesInvertedBoundsAndBadFrames) {
 
 // The hand-set defaults on the default model: flexing a knee or an elbow the anatomical
 // way is allowed and moves the limb the right way; bending it backwards is not.
-TEST(DefaultPoseLimits, HingesBendTheAnatomicalWayOnly) {
+using DefaultPoseLimits = testing::DefaultModelTest;
+
+TEST_F(DefaultPoseLimits, HingesBendTheAnatomicalWayOnly) {
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   const JointLimits limits = defaultJointLimits(model);
   const GaussianPosePrior prior = defaultPosePrior(model);

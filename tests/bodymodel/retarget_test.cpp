@@ -17,6 +17,7 @@
 #include "humanfit/bodymodel/retarget.h"
 #include "humanfit/core/error.h"
 #include "../../bench/synthetic_model.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 #include "test_support/temporary_directory.h"
 
@@ -29,9 +30,11 @@ const std::string kAssets = HUMANFIT_TEST_ASSETS;
 const std::string kMakeHumanPoses = kAssets + "/poses/bvh";
 const std::string kCmu = kAssets + "/../mocap/cmu";
 
-class RetargetTest : public ::testing::Test {
+class RetargetTest : public testing::DefaultModelTest {
  protected:
-  static void SetUpTestSuite() { model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL)); }
+  static void SetUpTestSuite() {
+    if (testing::haveDefaultModel()) model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
+  }
   static void TearDownTestSuite() {
     delete model_;
     model_ = nullptr;

@@ -9,6 +9,7 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/fitting/internal/body_evaluation_callback.h"
 #include "humanfit/fitting/internal/correspondence_costs.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -71,7 +72,9 @@ double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& reference)
   return (a - reference).lpNorm<Eigen::Infinity>() / std::max(1.0, reference.lpNorm<Eigen::Infinity>());
 }
 
-TEST(BodyJacobianTest, AnalyticMatchesJetsAndFiniteDifferences) {
+using BodyJacobianTest = testing::DefaultModelTest;
+
+TEST_F(BodyJacobianTest, AnalyticMatchesJetsAndFiniteDifferences) {
   const BodyModel& model = defaultModel();
   BodyParameterBlocks blocks = randomBlocks(model, 11);
   BodyEvaluationCallback body(model, blocks);
@@ -127,7 +130,7 @@ TEST(BodyJacobianTest, AnalyticMatchesJetsAndFiniteDifferences) {
 
 // A triangle point, point-to-plane and point-to-point: the cost's Jacobian blocks against
 // central differences of its residuals (the callback re-evaluated at each step).
-TEST(BodyJacobianTest, CorrespondenceCostMatchesFiniteDifferences) {
+TEST_F(BodyJacobianTest, CorrespondenceCostMatchesFiniteDifferences) {
   const BodyModel& model = defaultModel();
   BodyParameterBlocks blocks = randomBlocks(model, 21);
   BodyEvaluationCallback body(model, blocks);

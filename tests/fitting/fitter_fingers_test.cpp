@@ -11,6 +11,7 @@
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "test_support/default_model_body.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 
 namespace humanfit {
@@ -61,7 +62,9 @@ FitResult fitFingersOnly(const BodyParameters& truth, const BodyParameters& star
   return Fitter(defaultModel(), options).fit(input);
 }
 
-TEST(FitterFingers, RecoversPosedFingersFromADenseScan) {
+using FitterFingers = testing::DefaultModelTest;
+
+TEST_F(FitterFingers, RecoversPosedFingersFromADenseScan) {
   const BodyParameters truth = bodyWithPosedFingers(1);
   const BodyParameters start = withFingersAtRest(truth);
   const TriangleMesh true_mesh = defaultModelMesh(truth);
@@ -77,7 +80,7 @@ TEST(FitterFingers, RecoversPosedFingersFromADenseScan) {
   EXPECT_LT(meanHandError(fit.mesh, true_mesh), 0.004);
 }
 
-TEST(FitterFingers, HoldsTheFingersOnACoarseScan) {
+TEST_F(FitterFingers, HoldsTheFingersOnACoarseScan) {
   const BodyParameters truth = bodyWithPosedFingers(3);
   const BodyParameters start = withFingersAtRest(truth);
   const FitResult fit = fitFingersOnly(truth, start, 4000);
@@ -88,14 +91,16 @@ TEST(FitterFingers, HoldsTheFingersOnACoarseScan) {
   EXPECT_EQ(fit.parameters.pose, start.pose);
 }
 
-TEST(FitterFingers, RefusesANegativePointThreshold) {
+TEST_F(FitterFingers, RefusesANegativePointThreshold) {
   FitOptions options;
   options.finger_min_scan_points = -1;
   EXPECT_THAT(testing::errorMessage([&] { Fitter(defaultModel(), options); }),
               HasSubstr("finger_min_scan_points must be >= 0"));
 }
 
-TEST(RandomBody, FingerDeviationPosesOnlyTheFingers) {
+using RandomBody = testing::DefaultModelTest;
+
+TEST_F(RandomBody, FingerDeviationPosesOnlyTheFingers) {
   RandomBodyOptions options;
   const BodyParameters plain = randomPlausibleBody(defaultModel(), 3, options);
   const BodyParameters fingers = bodyWithPosedFingers(3);

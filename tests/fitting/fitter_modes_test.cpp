@@ -16,6 +16,7 @@
 #include "humanfit/fitting/fitter.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -54,7 +55,9 @@ double vertexError(const BodyParameters& truth, const FitResult& fit, const std:
   return sum / static_cast<double>(vertices.size());
 }
 
-TEST(FitterModesTest, FourDepthViewsWithHolesFitTheSeenSurfaceWithinOneCentimetre) {
+using FitterModesTest = testing::DefaultModelTest;
+
+TEST_F(FitterModesTest, FourDepthViewsWithHolesFitTheSeenSurfaceWithinOneCentimetre) {
   const BodyParameters truth = randomPlausibleBody(defaultModel(), 31);
   VirtualScanOptions options = scanOptions(ScanMode::DepthViews, 31);
   options.num_views = 4;
@@ -70,7 +73,7 @@ TEST(FitterModesTest, FourDepthViewsWithHolesFitTheSeenSurfaceWithinOneCentimetr
   EXPECT_LT(error, 0.010);
 }
 
-TEST(FitterModesTest, ASinglePartialViewFitsTheSeenSideWithinTwoCentimetres) {
+TEST_F(FitterModesTest, ASinglePartialViewFitsTheSeenSideWithinTwoCentimetres) {
   RandomBodyOptions body_options;
   body_options.random_heading = false;  // facing the camera (view 0 looks at the front)
   const BodyParameters truth = randomPlausibleBody(defaultModel(), 32, body_options);
@@ -90,7 +93,7 @@ TEST(FitterModesTest, ASinglePartialViewFitsTheSeenSideWithinTwoCentimetres) {
   EXPECT_LT(error, 0.020);
 }
 
-TEST(FitterModesTest, LandmarksRescueAFitStartedFacingSideways) {
+TEST_F(FitterModesTest, LandmarksRescueAFitStartedFacingSideways) {
   const BodyModel& model = defaultModel();
   const BodyParameters truth = randomPlausibleBody(model, 33);
   VirtualScanOptions options = scanOptions(ScanMode::SurfaceSamples, 33);
@@ -121,7 +124,7 @@ TEST(FitterModesTest, LandmarksRescueAFitStartedFacingSideways) {
   EXPECT_LT(error_with, 0.010);
 }
 
-TEST(FitterModesTest, TwentyPercentOutliersCostAtMostHalfAgainTheCleanError) {
+TEST_F(FitterModesTest, TwentyPercentOutliersCostAtMostHalfAgainTheCleanError) {
   const BodyParameters truth = randomPlausibleBody(defaultModel(), 34);
   VirtualScanOptions options = scanOptions(ScanMode::SurfaceSamples, 34);
   const VirtualScan clean = virtualScanOfBody(defaultModel(), truth, options);
@@ -143,7 +146,7 @@ TEST(FitterModesTest, TwentyPercentOutliersCostAtMostHalfAgainTheCleanError) {
   EXPECT_LT(noisy_error, 0.005);
 }
 
-TEST(FitterModesTest, RepeatedFitsWithTheSameThreadsGiveTheSameBody) {
+TEST_F(FitterModesTest, RepeatedFitsWithTheSameThreadsGiveTheSameBody) {
   // Ceres on several threads need not be deterministic; with the fitter's default two
   // threads the fits came out bit-identical (on 1500 points and one thread as well), so
   // the test asks for exact equality. A short schedule on 1000 points from the true

@@ -13,6 +13,7 @@
 #include "humanfit/core/error.h"
 #include "humanfit/fitting/fitter.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -86,7 +87,9 @@ Errors fitErrors(const BodyParameters& truth, const FitResult& fit) {
   return errors;
 }
 
-TEST(FitterTest, FitsAUniformScanOfARandomBodyWithinTheIssuesBounds) {
+using FitterTest = testing::DefaultModelTest;
+
+TEST_F(FitterTest, FitsAUniformScanOfARandomBodyWithinTheIssuesBounds) {
   const Scan scan = syntheticScan(101, 0.0);
   const Fitter fitter(defaultModel());
   const FitResult fit = fitter.fit(scan.input);
@@ -113,7 +116,7 @@ TEST(FitterTest, FitsAUniformScanOfARandomBodyWithinTheIssuesBounds) {
   EXPECT_THAT(fit.stages[3].detail, HasSubstr("hand_r held"));
 }
 
-TEST(FitterTest, TenPercentOutliersCostAtMostHalfAgainTheError) {
+TEST_F(FitterTest, TenPercentOutliersCostAtMostHalfAgainTheError) {
   FitOptions options;
   options.outliers = true;
   const Fitter fitter(defaultModel(), options);
@@ -151,7 +154,7 @@ std::string optionsError(const FitOptions& options) {
   return "no error";
 }
 
-TEST(FitterTest, RejectsBadInput) {
+TEST_F(FitterTest, RejectsBadInput) {
   FitInput empty;
   EXPECT_THAT(fitError(empty), HasSubstr("the scan has no points"));
   FitInput with_nan;

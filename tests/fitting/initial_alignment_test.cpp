@@ -12,6 +12,7 @@
 
 #include "humanfit/bodymodel/rotation.h"
 #include "test_support/default_model_body.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -38,6 +39,7 @@ BodyParameters turnedBody(double scale) {
 }
 
 TEST(InitialAlignment, RecoversATiltedTurnAndTheTranslationAndNamesTheReversedCandidate) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   const BodyModel& model = defaultModel();
   const BodyParameters truth = turnedBody(1.0);
   const Points scan = posedMesh(model, truth).vertices;
@@ -65,6 +67,7 @@ TEST(InitialAlignment, RecoversATiltedTurnAndTheTranslationAndNamesTheReversedCa
 }
 
 TEST(InitialAlignment, FitScaleRecoversTheScale) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   const BodyModel& model = defaultModel();
   const BodyParameters truth = turnedBody(1.08);
   const Points scan = posedMesh(model, truth).vertices;

@@ -8,13 +8,16 @@
 #include "humanfit/fitting/isolated_points.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 #include "test_support/random_points.h"
 
 namespace humanfit {
 namespace {
 
-TEST(IsolatedPointsTest, FlagsScatteredOutliersAndKeepsTheSurface) {
+using IsolatedPointsTest = testing::DefaultModelTest;
+
+TEST_F(IsolatedPointsTest, FlagsScatteredOutliersAndKeepsTheSurface) {
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   VirtualScanOptions options;
   options.num_points = 4400;
@@ -37,7 +40,7 @@ TEST(IsolatedPointsTest, FlagsScatteredOutliersAndKeepsTheSurface) {
   EXPECT_LT(surface_flagged, 0.005 * (scan.numPoints() - scan.num_outliers));
 }
 
-TEST(IsolatedPointsTest, SmallSetsHaveNoneAndBadArgumentsAreRefused) {
+TEST_F(IsolatedPointsTest, SmallSetsHaveNoneAndBadArgumentsAreRefused) {
   const Points three = testing::randomPoints(3, 5);
   EXPECT_EQ(isolatedPoints(three, 8, 3.0), std::vector<char>(3, 0));
   EXPECT_THAT(testing::errorMessage([&] { isolatedPoints(three, 0, 3.0); }), ::testing::HasSubstr("k must be >= 1"));

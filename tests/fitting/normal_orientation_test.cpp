@@ -14,6 +14,7 @@
 #include "humanfit/fitting/normal_estimation.h"
 #include "humanfit/fitting/normal_orientation.h"
 #include "synthetic_surfaces.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -38,7 +39,9 @@ std::pair<int, int> wellEstimatedAndOutward(const Points& normals, const Points&
   return {good, outward};
 }
 
-TEST(NormalOrientationTest, MinimumSpanningTreeOrientsANoisySphereOutward) {
+using NormalOrientationTest = testing::DefaultModelTest;
+
+TEST_F(NormalOrientationTest, MinimumSpanningTreeOrientsANoisySphereOutward) {
   testing::SyntheticScan sphere = testing::sampleSphere(5000, Eigen::Vector3d(3.0, -1.0, 2.0));
   testing::addNoise(sphere, 0.005);
   NormalEstimationOptions options;
@@ -53,7 +56,7 @@ TEST(NormalOrientationTest, MinimumSpanningTreeOrientsANoisySphereOutward) {
   EXPECT_TRUE((flipped.array() == normals.array()).all());
 }
 
-TEST(NormalOrientationTest, OneTreePerConnectedComponent) {
+TEST_F(NormalOrientationTest, OneTreePerConnectedComponent) {
   const testing::SyntheticScan first = testing::sampleSphere(1000);
   const testing::SyntheticScan second = testing::sampleSphere(1000, Eigen::Vector3d(10.0, 0.0, 0.0));
   Points points(2000, 3), truth(2000, 3);
@@ -89,7 +92,7 @@ BodyWithPcaNormals defaultBodyWithPcaNormals() {
   return result;
 }
 
-TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutward) {
+TEST_F(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutward) {
   auto [body, truth, normals] = defaultBodyWithPcaNormals();
   const double error = testing::mean(testing::angleErrorsDegrees(
       testing::SyntheticScan{body.vertices, truth, std::vector<char>(body.numVertices(), 1), 1.7}, normals));
@@ -141,7 +144,7 @@ TEST(NormalOrientationTest, MinimumSpanningTreeOrientsTheClosedDefaultBodyOutwar
 // Over the mesh's edges the tree orients the normal lines of the mesh's vertices and each
 // estimated normal takes its vertex's side: signs follow the surface, never crossing
 // between parts that touch, and the faces' winding does not matter.
-TEST(NormalOrientationTest, MeshEdgesOrientTheClosedDefaultBodyOutward) {
+TEST_F(NormalOrientationTest, MeshEdgesOrientTheClosedDefaultBodyOutward) {
   const auto [body, truth, estimated] = defaultBodyWithPcaNormals();
   NormalOrientationOptions options;
   options.faces = body.faces;
@@ -172,7 +175,7 @@ TEST(NormalOrientationTest, MeshEdgesOrientTheClosedDefaultBodyOutward) {
   }
 }
 
-TEST(NormalOrientationTest, ConsistentWindingTurnsNeighboursThatRunAnEdgeTheSameWay) {
+TEST_F(NormalOrientationTest, ConsistentWindingTurnsNeighboursThatRunAnEdgeTheSameWay) {
   // Two triangles on edge 1-2, the second running it the same way as the first.
   Triangles faces(2, 3);
   faces << 0, 1, 2,  //
@@ -190,7 +193,7 @@ TEST(NormalOrientationTest, ConsistentWindingTurnsNeighboursThatRunAnEdgeTheSame
   EXPECT_TRUE(consistentlyWoundFaces(fan) == fan);
 }
 
-TEST(NormalOrientationTest, ViewpointSensorsAndKeep) {
+TEST_F(NormalOrientationTest, ViewpointSensorsAndKeep) {
   const testing::SyntheticScan sphere = testing::sampleSphere(500);
   // Toward the centre (a viewpoint inside): every normal points inward.
   Points normals = sphere.true_normals;

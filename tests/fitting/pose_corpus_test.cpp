@@ -19,6 +19,7 @@
 #include "humanfit/bodymodel/rotation.h"
 #include "humanfit/core/error.h"
 #include "humanfit/fitting/pose_corpus.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -96,7 +97,9 @@ std::vector<std::pair<int, Eigen::VectorXd>> familyPoses(const std::string& fami
 
 bool startsWith(const std::string& name, const char* prefix) { return name.rfind(prefix, 0) == 0; }
 
-TEST(PoseCorpusTest, ElevenFamiliesNamedAndOrdered) {
+using PoseCorpusTest = testing::DefaultModelTest;
+
+TEST_F(PoseCorpusTest, ElevenFamiliesNamedAndOrdered) {
   const std::vector<std::string> expected = {"arms_overhead", "deep_squat", "sitting",  "kneeling",
                                              "crouching",     "twisting",   "one_leg_raised", "lying_down",
                                              "reaching",      "t_pose",     "jumping"};
@@ -112,7 +115,7 @@ TEST(PoseCorpusTest, ElevenFamiliesNamedAndOrdered) {
   EXPECT_THROW(wideRandomPoses(defaultModel(), -1, 1), Error);
 }
 
-TEST(PoseCorpusTest, EveryPoseInsideTheJointLimits) {
+TEST_F(PoseCorpusTest, EveryPoseInsideTheJointLimits) {
   const JointLimits limits = defaultJointLimits(defaultModel());
   for (uint64_t seed : {1, 2, 3}) {
     for (const CorpusPose& pose : wideRandomPoses(defaultModel(), 20, seed)) {
@@ -121,7 +124,7 @@ TEST(PoseCorpusTest, EveryPoseInsideTheJointLimits) {
   }
 }
 
-TEST(PoseCorpusTest, PosesDeterministicForASeed) {
+TEST_F(PoseCorpusTest, PosesDeterministicForASeed) {
   const std::vector<CorpusPose> a = wideRandomPoses(defaultModel(), 2, 11);
   const std::vector<CorpusPose> b = wideRandomPoses(defaultModel(), 2, 11);
   const std::vector<CorpusPose> c = wideRandomPoses(defaultModel(), 2, 12);
@@ -133,14 +136,14 @@ TEST(PoseCorpusTest, PosesDeterministicForASeed) {
   }
 }
 
-TEST(PoseCorpusTest, ArmsOverheadHasBothWristsAboveTheHead) {
+TEST_F(PoseCorpusTest, ArmsOverheadHasBothWristsAboveTheHead) {
   for (const auto& [index, pose] : familyPoses("arms_overhead")) {
     const Posed body(defaultModel(), pose);
     EXPECT_GT(std::min(body.y("hand_l"), body.y("hand_r")) - body.y("head"), 0.15) << index;
   }
 }
 
-TEST(PoseCorpusTest, DeepSquatIsLowWithKneesBentAndHeelsDown) {
+TEST_F(PoseCorpusTest, DeepSquatIsLowWithKneesBentAndHeelsDown) {
   const Reference ref = reference(defaultModel());
   for (const auto& [index, pose] : familyPoses("deep_squat")) {
     const Posed body(defaultModel(), pose);
@@ -154,7 +157,7 @@ TEST(PoseCorpusTest, DeepSquatIsLowWithKneesBentAndHeelsDown) {
   }
 }
 
-TEST(PoseCorpusTest, SittingHasThighsHorizontalAndShinsUpright) {
+TEST_F(PoseCorpusTest, SittingHasThighsHorizontalAndShinsUpright) {
   for (const auto& [index, pose] : familyPoses("sitting")) {
     const Posed body(defaultModel(), pose);
     for (const std::string s : {"_l", "_r"}) {
@@ -166,7 +169,7 @@ TEST(PoseCorpusTest, SittingHasThighsHorizontalAndShinsUpright) {
   }
 }
 
-TEST(PoseCorpusTest, KneelingHasTheKneesOnTheFloor) {
+TEST_F(PoseCorpusTest, KneelingHasTheKneesOnTheFloor) {
   for (const auto& [index, pose] : familyPoses("kneeling")) {
     const Posed body(defaultModel(), pose);
     const std::string lowest = defaultModel().joint_names[body.lowest()];
@@ -178,7 +181,7 @@ TEST(PoseCorpusTest, KneelingHasTheKneesOnTheFloor) {
   }
 }
 
-TEST(PoseCorpusTest, CrouchingIsLowOnTheBallsOfTheFeetLeaningForwards) {
+TEST_F(PoseCorpusTest, CrouchingIsLowOnTheBallsOfTheFeetLeaningForwards) {
   const Reference ref = reference(defaultModel());
   for (const auto& [index, pose] : familyPoses("crouching")) {
     const Posed body(defaultModel(), pose);
@@ -191,7 +194,7 @@ TEST(PoseCorpusTest, CrouchingIsLowOnTheBallsOfTheFeetLeaningForwards) {
   }
 }
 
-TEST(PoseCorpusTest, TwistingTurnsTheShouldersAgainstTheHips) {
+TEST_F(PoseCorpusTest, TwistingTurnsTheShouldersAgainstTheHips) {
   for (const auto& [index, pose] : familyPoses("twisting")) {
     const Posed body(defaultModel(), pose);
     Eigen::Vector3d shoulders = body.at("upperarm_l") - body.at("upperarm_r");
@@ -201,7 +204,7 @@ TEST(PoseCorpusTest, TwistingTurnsTheShouldersAgainstTheHips) {
   }
 }
 
-TEST(PoseCorpusTest, OneLegRaisedStandsOnAStraightLeg) {
+TEST_F(PoseCorpusTest, OneLegRaisedStandsOnAStraightLeg) {
   for (const auto& [index, pose] : familyPoses("one_leg_raised")) {
     const Posed body(defaultModel(), pose);
     const double difference = body.y("foot_l") - body.y("foot_r");
@@ -210,7 +213,7 @@ TEST(PoseCorpusTest, OneLegRaisedStandsOnAStraightLeg) {
   }
 }
 
-TEST(PoseCorpusTest, LyingDownIsHorizontalOnTheBackFrontAndSides) {
+TEST_F(PoseCorpusTest, LyingDownIsHorizontalOnTheBackFrontAndSides) {
   for (const auto& [index, pose] : familyPoses("lying_down")) {
     const Posed body(defaultModel(), pose);
     EXPECT_LT(std::abs(Posed::elevation(body.at("head") - body.at("pelvis"))), 30.0) << index;
@@ -224,7 +227,7 @@ TEST(PoseCorpusTest, LyingDownIsHorizontalOnTheBackFrontAndSides) {
   }
 }
 
-TEST(PoseCorpusTest, ReachingStretchesOneArmUp) {
+TEST_F(PoseCorpusTest, ReachingStretchesOneArmUp) {
   const Reference ref = reference(defaultModel());
   for (const auto& [index, pose] : familyPoses("reaching")) {
     const Posed body(defaultModel(), pose);
@@ -234,7 +237,7 @@ TEST(PoseCorpusTest, ReachingStretchesOneArmUp) {
   }
 }
 
-TEST(PoseCorpusTest, TPoseHasStraightArmsOutAtShoulderHeight) {
+TEST_F(PoseCorpusTest, TPoseHasStraightArmsOutAtShoulderHeight) {
   const Reference ref = reference(defaultModel());
   for (const auto& [index, pose] : familyPoses("t_pose")) {
     const Posed body(defaultModel(), pose);
@@ -246,7 +249,7 @@ TEST(PoseCorpusTest, TPoseHasStraightArmsOutAtShoulderHeight) {
   }
 }
 
-TEST(PoseCorpusTest, JumpingTucksTheLegsAndRaisesTheArms) {
+TEST_F(PoseCorpusTest, JumpingTucksTheLegsAndRaisesTheArms) {
   for (const auto& [index, pose] : familyPoses("jumping")) {
     const Posed body(defaultModel(), pose);
     for (const std::string s : {"_l", "_r"}) {
@@ -257,7 +260,7 @@ TEST(PoseCorpusTest, JumpingTucksTheLegsAndRaisesTheArms) {
   }
 }
 
-TEST(PoseCorpusTest, CasesDeterministicWithKindsCycled) {
+TEST_F(PoseCorpusTest, CasesDeterministicWithKindsCycled) {
   const BodyModel& model = defaultModel();
   const std::vector<CorpusPose> poses = wideRandomPoses(model, 2, 3);
   CorpusOptions options;
@@ -313,7 +316,7 @@ TEST(PoseCorpusTest, CasesDeterministicWithKindsCycled) {
 
 // Depth views of a lying body (the rig looks down on it) and a crouching one: every view
 // keeps the whole body in its image, and together they see most of the surface.
-TEST(PoseCorpusTest, DepthViewsSeeLyingAndCrouchingBodies) {
+TEST_F(PoseCorpusTest, DepthViewsSeeLyingAndCrouchingBodies) {
   const BodyModel& model = defaultModel();
   std::vector<CorpusPose> poses;
   for (const CorpusPose& pose : wideRandomPoses(model, 2, 1)) {
@@ -362,7 +365,7 @@ TEST(PoseCorpusTest, DepthViewsSeeLyingAndCrouchingBodies) {
   }
 }
 
-TEST(PoseCorpusTest, FingerVerticesAreTheHandsSmallShare) {
+TEST_F(PoseCorpusTest, FingerVerticesAreTheHandsSmallShare) {
   const BodyModel& model = defaultModel();
   const std::vector<bool> fingers = fingerVertices(model);
   ASSERT_EQ(static_cast<int>(fingers.size()), model.numVertices());
@@ -384,7 +387,7 @@ TEST(PoseCorpusTest, FingerVerticesAreTheHandsSmallShare) {
   EXPECT_EQ(left, right);
 }
 
-TEST(PoseCorpusTest, HandVerticesAreTheFingersAndThePalms) {
+TEST_F(PoseCorpusTest, HandVerticesAreTheFingersAndThePalms) {
   const BodyModel& model = defaultModel();
   const std::vector<bool> fingers = fingerVertices(model);
   const std::vector<bool> hands = handVertices(model);
@@ -400,7 +403,7 @@ TEST(PoseCorpusTest, HandVerticesAreTheFingersAndThePalms) {
   EXPECT_LT(count, 0.28 * model.numVertices());
 }
 
-TEST(PoseCorpusTest, CapturedPosesAreMakeHumansAndCmuFramesWithoutHeading) {
+TEST_F(PoseCorpusTest, CapturedPosesAreMakeHumansAndCmuFramesWithoutHeading) {
   const std::string assets = HUMANFIT_TEST_ASSETS;
   if (!std::filesystem::exists(assets + "/poses/bvh") || !std::filesystem::exists(assets + "/../mocap/cmu")) {
     GTEST_SKIP() << "no motion capture beside " << assets;

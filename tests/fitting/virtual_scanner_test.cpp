@@ -19,6 +19,7 @@
 #include "humanfit/core/ray_cast.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 
 namespace humanfit {
@@ -27,9 +28,10 @@ namespace {
 using ::testing::HasSubstr;
 using testing::errorMessage;
 
-class VirtualScannerTest : public ::testing::Test {
+class VirtualScannerTest : public testing::DefaultModelTest {
  protected:
   static void SetUpTestSuite() {
+    if (!testing::haveDefaultModel()) return;
     model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
     body_ = new BodyParameters(randomPlausibleBody(*model_, 3));
   }

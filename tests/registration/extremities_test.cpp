@@ -13,6 +13,7 @@
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/extremities.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 #include "test_support/random_points.h"
 
@@ -99,6 +100,7 @@ void expectNearJoints(const char* what, const Points& vertices, const Extremitie
 }
 
 TEST(Extremities, DefaultTemplateExtremitiesAreLabelledAndOrdered) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   const TriangleMesh mesh = templateMesh(model());
   const ExtremityResult result = findExtremitiesWithDetails(mesh);
   EXPECT_EQ(result.component_vertices, mesh.numVertices());
@@ -141,6 +143,7 @@ VirtualScan posedScan(ScanMode mode) {
 }
 
 TEST(Extremities, RemeshedPosedBody) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   const VirtualScan scan = posedScan(ScanMode::RemeshedSurface);
   const TriangleMesh mesh = scan.mesh();
   ASSERT_GT(mesh.numFaces(), 0);
@@ -150,6 +153,7 @@ TEST(Extremities, RemeshedPosedBody) {
 }
 
 TEST(Extremities, PointCloudOfPosedBody) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   const VirtualScan scan = posedScan(ScanMode::SurfaceSamples);
   TriangleMesh cloud;
   cloud.vertices = scan.cloud.points;
@@ -159,6 +163,7 @@ TEST(Extremities, PointCloudOfPosedBody) {
 }
 
 TEST(Extremities, FailsCleanlyOnTooSmallShapes) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   TriangleMesh tiny;
   tiny.vertices = testing::randomPoints(4, 5);
   EXPECT_EQ(testing::errorMessage([&] { findExtremities(tiny); }),

@@ -17,6 +17,7 @@
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/nonrigid_refinement.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 
 namespace humanfit {
@@ -56,7 +57,9 @@ double radialSpread(const TriangleMesh& mesh) {
   return (radii.maxCoeff() - radii.minCoeff()) / radii.mean();
 }
 
-TEST(LoopSubdivision, CountsFollowVPlusEAndFourF) {
+using LoopSubdivision = testing::DefaultModelTest;
+
+TEST_F(LoopSubdivision, CountsFollowVPlusEAndFourF) {
   TriangleMesh mesh = icosahedron();
   for (int level = 1; level <= 3; ++level) {
     const TriangleMesh finer = loopSubdivide(mesh, 1);
@@ -92,7 +95,7 @@ Eigen::RowVector3d limitPosition(const TriangleMesh& mesh, int v) {
   return (1.0 - n * chi) * mesh.vertices.row(v) + chi * sum;
 }
 
-TEST(LoopSubdivision, SubdividedIcosahedronApproachesASphere) {
+TEST_F(LoopSubdivision, SubdividedIcosahedronApproachesASphere) {
   const TriangleMesh base = icosahedron();
   // The limit point of an original vertex is the same whichever level it is computed from,
   // and the subdivided vertex converges to it: 0.7078 of the control radius.
@@ -124,7 +127,7 @@ TEST(LoopSubdivision, SubdividedIcosahedronApproachesASphere) {
   EXPECT_LT(radii.maxCoeff(), 1.015 * limit.norm());
 }
 
-TEST(LoopSubdivision, KeepsAPlaneFlatAndOriginalVerticesFirst) {
+TEST_F(LoopSubdivision, KeepsAPlaneFlatAndOriginalVerticesFirst) {
   // A 4 x 4 grid of squares in the plane z = 0.
   TriangleMesh grid;
   const int n = 5;
@@ -151,13 +154,13 @@ TEST(LoopSubdivision, KeepsAPlaneFlatAndOriginalVerticesFirst) {
   EXPECT_NEAR(fine.normals(12, 2), 1.0, 1e-12);
 }
 
-TEST(LoopSubdivision, ZeroLevelsCopiesTheMesh) {
+TEST_F(LoopSubdivision, ZeroLevelsCopiesTheMesh) {
   const TriangleMesh mesh = loopSubdivide(icosahedron(), 0);
   EXPECT_EQ(mesh.vertices, icosahedron().vertices);
   EXPECT_EQ(mesh.faces, icosahedron().faces);
 }
 
-TEST(LoopSubdivision, RejectsInvalidMeshes) {
+TEST_F(LoopSubdivision, RejectsInvalidMeshes) {
   EXPECT_THAT(errorMessage([] { loopSubdivide(icosahedron(), -1); }), HasSubstr("levels must be >= 0, got -1"));
   EXPECT_THAT(errorMessage([] { loopSubdivide(TriangleMesh{}); }), HasSubstr("needs at least 3 vertices, it has 0"));
   TriangleMesh bad = icosahedron();
@@ -181,7 +184,7 @@ TEST(LoopSubdivision, RejectsInvalidMeshes) {
 // The refinement on a once-subdivided model mesh (4 times the faces) against a 2 mm-noise
 // point cloud (20k points; 3 rounds of 3 iterations to keep the test short). Measured: the
 // subdivided start's vertices are a mean 2.9 mm from the true surface, the refined ones 0.8 mm.
-TEST(LoopSubdivision, RefinementWorksOnASubdividedStart) {
+TEST_F(LoopSubdivision, RefinementWorksOnASubdividedStart) {
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   const BodyParameters truth_parameters = randomPlausibleBody(model, 21);
   const TriangleMesh truth = posedMesh(model, truth_parameters);

@@ -20,6 +20,7 @@
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/loop_subdivision.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 
 namespace humanfit {
@@ -103,7 +104,9 @@ double meanDisplacementMm(const TriangleMesh& start, const Points& vertices) {
 }
 
 // Measured (default options): start 8.46 mm, refined 1.45 mm, no face flipped, 2.7 s CPU.
-TEST(NonrigidRefinement, PointCloudScanBringsTheMeshToTheTruth) {
+using NonrigidRefinement = testing::DefaultModelTest;
+
+TEST_F(NonrigidRefinement, PointCloudScanBringsTheMeshToTheTruth) {
   const Scenario& s = scenario();
   const double start_error = meanVertexErrorMm(s.start.vertices, s.truth.vertices);
   const double cpu = cpuSeconds();
@@ -127,7 +130,7 @@ TEST(NonrigidRefinement, PointCloudScanBringsTheMeshToTheTruth) {
 }
 
 // Measured: start 8.46 mm, refined 1.15 mm, no face flipped, 1.8 s CPU.
-TEST(NonrigidRefinement, RemeshedScanBringsTheMeshToTheTruth) {
+TEST_F(NonrigidRefinement, RemeshedScanBringsTheMeshToTheTruth) {
   const Scenario& s = scenario();
   const double start_error = meanVertexErrorMm(s.start.vertices, s.truth.vertices);
   const NonrigidResult result = refineNonrigid(s.start, s.remeshed_scan);
@@ -140,7 +143,7 @@ TEST(NonrigidRefinement, RemeshedScanBringsTheMeshToTheTruth) {
 // Four depth views (the body's sides seen obliquely, the top of the head and the soles
 // unseen), six holes and 1% outliers: the robust losses and normal test keep the outliers
 // out, the regularisers carry the mesh across the holes. Measured: 8.46 mm to 1.36 mm.
-TEST(NonrigidRefinement, DepthScanWithHolesAndOutliers) {
+TEST_F(NonrigidRefinement, DepthScanWithHolesAndOutliers) {
   const Scenario& s = scenario();
   VirtualScanOptions depth;
   depth.mode = ScanMode::DepthViews;
@@ -160,7 +163,7 @@ TEST(NonrigidRefinement, DepthScanWithHolesAndOutliers) {
 // The remeshed scan as a mesh: model vertices pair with the closest points of its faces.
 // Measured: 8.46 mm to 1.30 mm (1.15 mm with its vertices only: the flat faces of the 2 mm
 // noise scan are no better targets than its vertices here).
-TEST(NonrigidRefinement, ScanMeshPairsModelVerticesWithItsSurface) {
+TEST_F(NonrigidRefinement, ScanMeshPairsModelVerticesWithItsSurface) {
   const Scenario& s = scenario();
   const NonrigidResult result = refineNonrigid(s.start, s.remeshed_mesh);
   const double error = meanVertexErrorMm(result.mesh.vertices, s.truth.vertices);
@@ -183,7 +186,7 @@ TEST(NonrigidRefinement, ScanMeshPairsModelVerticesWithItsSurface) {
   EXPECT_LT(none.rounds[0].model_to_scan_pairs, 0.1 * outward.rounds[0].model_to_scan_pairs);
 }
 
-TEST(NonrigidRefinement, HugeRegularisersKeepTheStartShape) {
+TEST_F(NonrigidRefinement, HugeRegularisersKeepTheStartShape) {
   const Scenario& s = scenario();
   NonrigidOptions options;
   options.rounds = 3;
@@ -213,7 +216,7 @@ TEST(NonrigidRefinement, HugeRegularisersKeepTheStartShape) {
   EXPECT_LT(worst_edge_change, 1e-5);
 }
 
-TEST(NonrigidRefinement, ZeroDataWeightsMoveNothing) {
+TEST_F(NonrigidRefinement, ZeroDataWeightsMoveNothing) {
   const Scenario& s = scenario();
   NonrigidOptions options;
   options.rounds = 2;
@@ -227,7 +230,7 @@ TEST(NonrigidRefinement, ZeroDataWeightsMoveNothing) {
   EXPECT_NEAR(result.rounds[0].cost, 0.0, 1e-15);
 }
 
-TEST(NonrigidRefinement, ScheduleRelaxesTheRegularisersAndReportsProgress) {
+TEST_F(NonrigidRefinement, ScheduleRelaxesTheRegularisersAndReportsProgress) {
   const Scenario& s = scenario();
   NonrigidOptions options;
   options.rounds = 3;
@@ -279,7 +282,7 @@ TriangleMesh displacedTetrahedron() {
   return mesh;
 }
 
-TEST(NonrigidRefinement, RefinesADisplacedTetrahedronOntoTheScan) {
+TEST_F(NonrigidRefinement, RefinesADisplacedTetrahedronOntoTheScan) {
   const TriangleMesh start = displacedTetrahedron();
   ASSERT_GT((start.vertices - tetrahedron().vertices).rowwise().norm().minCoeff(), 0.005);
   const NonrigidResult result = refineNonrigid(start, tetrahedronScan());
@@ -288,7 +291,7 @@ TEST(NonrigidRefinement, RefinesADisplacedTetrahedronOntoTheScan) {
   EXPECT_LT((result.mesh.vertices - tetrahedron().vertices).rowwise().norm().maxCoeff(), 5e-5);
 }
 
-TEST(NonrigidRefinement, RejectsInvalidInputs) {
+TEST_F(NonrigidRefinement, RejectsInvalidInputs) {
   const TriangleMesh mesh = tetrahedron();
   const PointCloud scan = tetrahedronScan();
   EXPECT_THAT(errorMessage([&] { refineNonrigid(TriangleMesh{}, scan); }),
@@ -319,7 +322,7 @@ TEST(NonrigidRefinement, RejectsInvalidInputs) {
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, nan_point); }), HasSubstr("scan point 2 is not finite"));
 }
 
-TEST(NonrigidRefinement, RejectsInvalidScanMeshes) {
+TEST_F(NonrigidRefinement, RejectsInvalidScanMeshes) {
   const TriangleMesh mesh = tetrahedron();
   TriangleMesh scan = tetrahedron();
   scan.faces(1, 2) = 7;
@@ -339,7 +342,7 @@ TEST(NonrigidRefinement, RejectsInvalidScanMeshes) {
   EXPECT_LT((result.mesh.vertices - mesh.vertices).rowwise().norm().maxCoeff(), 3e-4);
 }
 
-TEST(NonrigidRefinement, RejectsInvalidOptions) {
+TEST_F(NonrigidRefinement, RejectsInvalidOptions) {
   const TriangleMesh mesh = tetrahedron();
   const PointCloud scan = tetrahedronScan();
   auto message = [&](const std::function<void(NonrigidOptions&)>& change) {

@@ -15,6 +15,7 @@
 #include "humanfit/registration/partial_scan.h"
 #include "humanfit/registration/self_check.h"
 #include "test_support/default_model_body.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -41,7 +42,9 @@ PreparedScan prepared(const TriangleMesh& mesh) {
   return scan;
 }
 
-TEST(PartialScanTest, MeanNormalOfAClosedMeshIsZeroAndOfAHemisphereOneHalf) {
+using PartialScanTest = testing::DefaultModelTest;
+
+TEST_F(PartialScanTest, MeanNormalOfAClosedMeshIsZeroAndOfAHemisphereOneHalf) {
   // Area-weighted face normals of a closed surface sum to zero (divergence theorem).
   TriangleMesh body = testing::defaultModelMesh(BodyParameters::restPose(testing::defaultModel()));
   body.normals = vertexNormals(body.vertices, body.faces);
@@ -55,7 +58,7 @@ TEST(PartialScanTest, MeanNormalOfAClosedMeshIsZeroAndOfAHemisphereOneHalf) {
   EXPECT_THROW(normalMeanLength(no_normals), Error);
 }
 
-TEST(PartialScanTest, OneSidedScansAreTakenAsPartialUnlessTheUserSaysOtherwise) {
+TEST_F(PartialScanTest, OneSidedScansAreTakenAsPartialUnlessTheUserSaysOtherwise) {
   const PreparedScan hemisphere = prepared(sphereCap(5000, 0.0, 4));
   const PreparedScan sphere = prepared(sphereCap(5000, -1.0, 5));
 
@@ -74,7 +77,7 @@ TEST(PartialScanTest, OneSidedScansAreTakenAsPartialUnlessTheUserSaysOtherwise) 
   EXPECT_THAT(given.reason, HasSubstr("given as partial"));
 }
 
-TEST(PartialScanTest, ACropIsFoundWhenTheBodyExplainsTheScanButLacksScanItself) {
+TEST_F(PartialScanTest, ACropIsFoundWhenTheBodyExplainsTheScanButLacksScanItself) {
   SelfCheck check;
   check.measures.unexplained_scan_fraction = 0.01;
   check.measures.unsupported_result_fraction = 0.35;
@@ -91,7 +94,7 @@ TEST(PartialScanTest, ACropIsFoundWhenTheBodyExplainsTheScanButLacksScanItself) 
   EXPECT_FALSE(partialAfterFit(check, SelfCheckOptions{}, 0.1).partial);
 }
 
-TEST(PartialScanTest, ModeNamesRoundTripAndUnknownOnesAreRefused) {
+TEST_F(PartialScanTest, ModeNamesRoundTripAndUnknownOnesAreRefused) {
   for (PartialMode mode : {PartialMode::Auto, PartialMode::Partial, PartialMode::Whole}) {
     EXPECT_EQ(parsePartialMode(partialModeName(mode)), mode);
   }
@@ -120,7 +123,7 @@ TriangleMesh frontOf(const TriangleMesh& body) {
   return front;
 }
 
-TEST(PartialScanTest, TheSelfCheckJudgesAViewByWhatItCouldHaveSeen) {
+TEST_F(PartialScanTest, TheSelfCheckJudgesAViewByWhatItCouldHaveSeen) {
   const BodyModel& model = testing::defaultModel();
   const BodyParameters truth = BodyParameters::restPose(model);
   const TriangleMesh body = testing::defaultModelMesh(truth);
@@ -181,7 +184,7 @@ TriangleMesh unitSphere(int levels) {
   return mesh;
 }
 
-TEST(PartialScanTest, RefinementWithASupportLimitAndAnAnchorLeavesTheUnseenSideWhereItWas) {
+TEST_F(PartialScanTest, RefinementWithASupportLimitAndAnAnchorLeavesTheUnseenSideWhereItWas) {
   // The scan: the upper half (z > 0) of a sphere 3 cm larger; the start: the unit sphere.
   const TriangleMesh start = unitSphere(4);
   PointCloud scan;

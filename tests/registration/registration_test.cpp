@@ -21,6 +21,7 @@
 #include "humanfit/registration/loop_subdivision.h"
 #include "humanfit/registration/registration.h"
 #include "humanfit/registration/symmetry_check.h"
+#include "test_support/default_model_test.h"
 #include "test_support/registration_template.h"
 
 namespace humanfit {
@@ -67,7 +68,9 @@ VirtualScanOptions remeshedScan(uint64_t seed) {
   return options;
 }
 
-TEST(RegistrationTest, RemeshedScanWithNoiseRegistersUnderFiveMillimetres) {
+using RegistrationTest = testing::DefaultModelTest;
+
+TEST_F(RegistrationTest, RemeshedScanWithNoiseRegistersUnderFiveMillimetres) {
   const SimulatedScan simulated = simulate(11, remeshedScan(11));
   const RegistrationResult result = registerScan(registrationTemplate(), simulated.scan);
   const double fitted = meanVertexError(result.fitted, simulated.truth);
@@ -77,7 +80,7 @@ TEST(RegistrationTest, RemeshedScanWithNoiseRegistersUnderFiveMillimetres) {
   EXPECT_LT(registered, fitted);
 }
 
-TEST(RegistrationTest, PointCloudScanRegistersUnderEightMillimetres) {
+TEST_F(RegistrationTest, PointCloudScanRegistersUnderEightMillimetres) {
   VirtualScanOptions options;
   options.num_points = 10000;
   options.noise_mm = 2.0;
@@ -93,7 +96,7 @@ TEST(RegistrationTest, PointCloudScanRegistersUnderEightMillimetres) {
 // A deep squat of the pose corpus (random shape and heading): far from the rest pose, it
 // needs a start from the canonical poses (without them: 624 mm on bench_registration_poses'
 // deep_squat-0, a case like this one).
-TEST(RegistrationTest, ADeepSquatRegistersFromTheCanonicalStartsAndChecksOk) {
+TEST_F(RegistrationTest, ADeepSquatRegistersFromTheCanonicalStartsAndChecksOk) {
   CorpusOptions corpus;
   corpus.seed = 1;
   corpus.scan_points = 8000;
@@ -124,7 +127,7 @@ TEST(RegistrationTest, ADeepSquatRegistersFromTheCanonicalStartsAndChecksOk) {
 // Registrations started on purpose from wrong fits (arms swapped, legs swapped, the body
 // turned round) and kept there (a rigid-only fit, no refinement) are flagged; the same from
 // the right fit is ok.
-TEST(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
+TEST_F(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
   const auto set = [](BodyParameters& body, const std::string& joint, const Eigen::Vector3d& value) {
     body.pose.segment<3>(3 * model().jointIndex(joint)) = value;
   };
@@ -163,7 +166,7 @@ TEST(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
   }
 }
 
-TEST(RegistrationTest, RefusesFitCountsThatCannotWork) {
+TEST_F(RegistrationTest, RefusesFitCountsThatCannotWork) {
   const TriangleMesh scan = simulate(19, remeshedScan(19), false).scan;
   for (const auto& [full_fits, retry_fits] : {std::pair<int, int>{0, 2}, {2, -1}}) {
     RegistrationOptions options;
@@ -178,7 +181,7 @@ TEST(RegistrationTest, RefusesFitCountsThatCannotWork) {
   }
 }
 
-TEST(RegistrationTest, GivenLandmarksReplaceTheSpectralStage) {
+TEST_F(RegistrationTest, GivenLandmarksReplaceTheSpectralStage) {
   const SimulatedScan simulated = simulate(18, remeshedScan(18));
   RegistrationOptions options;
   const Extremities& ordered = registrationTemplate().extremities();
@@ -193,7 +196,7 @@ TEST(RegistrationTest, GivenLandmarksReplaceTheSpectralStage) {
   EXPECT_LT(registered, 0.005);
 }
 
-TEST(RegistrationTest, SubdividedRefinementFollowsTheScanCloserThanTheTemplateCan) {
+TEST_F(RegistrationTest, SubdividedRefinementFollowsTheScanCloserThanTheTemplateCan) {
   VirtualScanOptions options = remeshedScan(19);
   options.remesh_vertices = 20000;
   options.noise_mm = 0.5;
@@ -214,7 +217,7 @@ TEST(RegistrationTest, SubdividedRefinementFollowsTheScanCloserThanTheTemplateCa
 
 // "Seen" true vertices: within 1 cm of a scan point (the depth views miss the sides they
 // do not face and the holes).
-TEST(RegistrationTest, FourViewDepthScanWithHolesRegistersUnderOneCentimetreOnTheSeenSurface) {
+TEST_F(RegistrationTest, FourViewDepthScanWithHolesRegistersUnderOneCentimetreOnTheSeenSurface) {
   VirtualScanOptions options;
   options.mode = ScanMode::DepthViews;
   options.num_views = 4;
@@ -263,7 +266,7 @@ ImpliedCorrespondences impliedCorrespondences(const SimulatedScan& simulated, co
   return implied;
 }
 
-TEST(RegistrationTest, TwoPosesOfOneBodyImplyTheSameCorrespondences) {
+TEST_F(RegistrationTest, TwoPosesOfOneBodyImplyTheSameCorrespondences) {
   VirtualScanOptions options_a = remeshedScan(14), options_b = remeshedScan(15);
   const BodyParameters body_a = randomPlausibleBody(model(), 14);
   BodyParameters body_b = randomPlausibleBody(model(), 15);
@@ -297,7 +300,9 @@ TEST(RegistrationTest, TwoPosesOfOneBodyImplyTheSameCorrespondences) {
 // The symmetry check on a map with known truth: the template's own posed mesh (same
 // vertices, so the true map is the identity) with the arms' map swapped, and with the
 // whole map mirrored.
-TEST(SymmetryCheckTest, DetectsAndFixesSwappedArmsAndAMirroredBody) {
+using SymmetryCheckTest = testing::DefaultModelTest;
+
+TEST_F(SymmetryCheckTest, DetectsAndFixesSwappedArmsAndAMirroredBody) {
   const OrientationTriples& triples = registrationTemplate().triples();
   const TriangleMesh posed = posedMesh(model(), randomPlausibleBody(model(), 16));
   const Points normals = vertexNormals(posed.vertices, posed.faces);
@@ -334,7 +339,7 @@ TEST(SymmetryCheckTest, DetectsAndFixesSwappedArmsAndAMirroredBody) {
 
 // The spectral stage given the scan's hands and feet in the wrong order (left and right
 // swapped) still maps the template's left hand to the scan's left hand.
-TEST(SymmetryCheckTest, SpectralStageResolvesSwappedHandAndFootLabels) {
+TEST_F(SymmetryCheckTest, SpectralStageResolvesSwappedHandAndFootLabels) {
   const SimulatedScan simulated = simulate(17, remeshedScan(17));
   const PreparedScan prepared = preprocessScan(simulated.scan, registrationTemplate().mesh());
   const ExtremityResult found = scanExtremities(prepared);

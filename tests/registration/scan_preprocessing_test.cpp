@@ -20,6 +20,7 @@
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/scan_preprocessing.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 
 namespace humanfit {
@@ -85,7 +86,9 @@ void expectConsistentIndexMaps(const TriangleMesh& scan, const PreparedScan& pre
   }
 }
 
-TEST(ScanPreprocessing, MillimetreScanGetsTheExactUnitFactor) {
+using ScanPreprocessing = testing::DefaultModelTest;
+
+TEST_F(ScanPreprocessing, MillimetreScanGetsTheExactUnitFactor) {
   const TriangleMesh scan = scaled(reference(), 1000.0);
   const PreparedScan prepared = preprocessScan(scan, reference());
   std::printf("%s\n", prepared.summary.oneLine().c_str());
@@ -100,7 +103,7 @@ TEST(ScanPreprocessing, MillimetreScanGetsTheExactUnitFactor) {
   expectConsistentIndexMaps(scan, prepared);
 }
 
-TEST(ScanPreprocessing, CentimetreAndInchScansGetTheirUnitFactors) {
+TEST_F(ScanPreprocessing, CentimetreAndInchScansGetTheirUnitFactors) {
   PreprocessOptions options;
   options.working_vertices = 100000;  // no decimation: only the scale matters here
   EXPECT_EQ(preprocessScan(scaled(reference(), 100.0), reference(), options).scale, 0.01);
@@ -170,7 +173,7 @@ double boxArea(const Eigen::Vector3d& size) {
   return 2 * (size.x() * size.y() + size.y() * size.z() + size.z() * size.x());
 }
 
-TEST(ScanPreprocessing, PrincipalHeightIsTheLongestEdgeOfATurnedBox) {
+TEST_F(ScanPreprocessing, PrincipalHeightIsTheLongestEdgeOfATurnedBox) {
   EXPECT_NEAR(principalHeight(boxMesh({0.4, 1.7, 0.25}, kTurned).vertices), 1.7, 1e-12);
   EXPECT_NEAR(principalHeight(boxMesh({2.9, 0.3, 0.8}, kTurned).vertices), 2.9, 1e-12);
   // The cloud's cell centres on the long sides stop short of the ends, its end caps do not.
@@ -178,7 +181,7 @@ TEST(ScanPreprocessing, PrincipalHeightIsTheLongestEdgeOfATurnedBox) {
   EXPECT_THROW(principalHeight(Points(0, 3)), Error);
 }
 
-TEST(ScanPreprocessing, AutoTakesAUnitUpToTheEdgesOfThePlausibleHeights) {
+TEST_F(ScanPreprocessing, AutoTakesAUnitUpToTheEdgesOfThePlausibleHeights) {
   // Plausible heights are [1.0, 2.3] m, then compact ones [0.3, 1.0) m (a deep squat, a
   // crop): a millimetre inside each edge takes the unit, a millimetre outside the whole
   // range falls back to area scaling (a mesh).
@@ -207,7 +210,7 @@ TEST(ScanPreprocessing, AutoTakesAUnitUpToTheEdgesOfThePlausibleHeights) {
   }
 }
 
-TEST(ScanPreprocessing, ExplicitNoneAreaAndHeightScaleByTheirRules) {
+TEST_F(ScanPreprocessing, ExplicitNoneAreaAndHeightScaleByTheirRules) {
   const Eigen::Vector3d reference_size(0.4, 1.7, 0.25), scan_size(1.0, 3.0, 2.0);
   const TriangleMesh reference_box = boxMesh(reference_size);
   const TriangleMesh scan = boxMesh(scan_size, kTurned);
@@ -230,7 +233,7 @@ TEST(ScanPreprocessing, ExplicitNoneAreaAndHeightScaleByTheirRules) {
   EXPECT_LT((height.mesh.vertices - (1.7 / 3.0) * scan.vertices).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST(ScanPreprocessing, ImplausibleSizeFallsBackToAreaForMeshesAndHeightForClouds) {
+TEST_F(ScanPreprocessing, ImplausibleSizeFallsBackToAreaForMeshesAndHeightForClouds) {
   const PreparedScan mesh = preprocessScan(scaled(reference(), 3.7), reference());
   EXPECT_EQ(mesh.summary.scale_mode, ScaleMode::Area);
   EXPECT_NEAR(mesh.scale, 1.0 / 3.7, 1e-9);
@@ -244,7 +247,7 @@ TEST(ScanPreprocessing, ImplausibleSizeFallsBackToAreaForMeshesAndHeightForCloud
   EXPECT_TRUE(points.mesh.faces.rows() == 0);
 }
 
-TEST(ScanPreprocessing, MeshNormalsPointOutwardEvenWhenFacesWindInward) {
+TEST_F(ScanPreprocessing, MeshNormalsPointOutwardEvenWhenFacesWindInward) {
   PreprocessOptions options;
   options.working_vertices = 100000;  // no decimation needed here
   const PreparedScan outward = preprocessScan(reference(), reference(), options);
@@ -274,7 +277,7 @@ TEST(ScanPreprocessing, MeshNormalsPointOutwardEvenWhenFacesWindInward) {
 
 // A vertex whose only face has no area has no normal of its own (the refinement refuses
 // such normals): it takes its nearest neighbour's, and the summary counts it.
-TEST(ScanPreprocessing, VerticesOfZeroAreaFacesBorrowANeighboursNormal) {
+TEST_F(ScanPreprocessing, VerticesOfZeroAreaFacesBorrowANeighboursNormal) {
   TriangleMesh scan = reference();
   const int base = scan.numVertices();
   const Eigen::RowVector3d anchor = scan.vertices.row(0);
@@ -292,7 +295,7 @@ TEST(ScanPreprocessing, VerticesOfZeroAreaFacesBorrowANeighboursNormal) {
   EXPECT_LT((lengths.array() - 1.0).abs().maxCoeff(), 1e-12);
 }
 
-TEST(ScanPreprocessing, DuplicatesAreMergedAndFacesReindexed) {
+TEST_F(ScanPreprocessing, DuplicatesAreMergedAndFacesReindexed) {
   // A triangle soup: every face has its own three corners (3 #F vertices), some of them
   // moved by 20 micrometres (under the 0.1 mm tolerance).
   const TriangleMesh& mesh = reference();
@@ -339,7 +342,7 @@ TEST(ScanPreprocessing, DuplicatesAreMergedAndFacesReindexed) {
   expectConsistentIndexMaps(cloud, points);
 }
 
-TEST(ScanPreprocessing, TinyFloatingComponentsAreRemoved) {
+TEST_F(ScanPreprocessing, TinyFloatingComponentsAreRemoved) {
   // The template plus an octahedron of 6 vertices half a metre in front of it.
   const TriangleMesh& mesh = reference();
   TriangleMesh scan;
@@ -387,7 +390,7 @@ TEST(ScanPreprocessing, TinyFloatingComponentsAreRemoved) {
 }
 
 // Seed 4: the spanning tree alone turns every normal inward; the flux test turns them back.
-class PointCloudNormals : public ::testing::TestWithParam<int> {};
+class PointCloudNormals : public testing::DefaultModelTest, public ::testing::WithParamInterface<int> {};
 
 TEST_P(PointCloudNormals, AreOutward) {
   const VirtualScan scan = restCloudScan(GetParam());
@@ -428,7 +431,7 @@ TEST_P(PointCloudNormals, AreOutward) {
 
 INSTANTIATE_TEST_SUITE_P(ScanPreprocessing, PointCloudNormals, ::testing::Values(7, 4));
 
-TEST(ScanPreprocessing, WorkingMeshIsDecimatedAndStaysOnTheScan) {
+TEST_F(ScanPreprocessing, WorkingMeshIsDecimatedAndStaysOnTheScan) {
   const TriangleMesh& scan = reference();
   PreprocessOptions options;
   options.working_vertices = 6000;
@@ -455,7 +458,7 @@ TEST(ScanPreprocessing, WorkingMeshIsDecimatedAndStaysOnTheScan) {
   }
 }
 
-TEST(ScanPreprocessing, WorkingCloudIsAnEvenSubsample) {
+TEST_F(ScanPreprocessing, WorkingCloudIsAnEvenSubsample) {
   const VirtualScan& scan = cloudScan();
   TriangleMesh cloud;
   cloud.vertices = scan.cloud.points;
@@ -479,7 +482,7 @@ TEST(ScanPreprocessing, WorkingCloudIsAnEvenSubsample) {
   EXPECT_EQ(whole.working.numVertices(), whole.mesh.numVertices());
 }
 
-TEST(ScanPreprocessing, InvalidScansAreRejectedNamingTheElement) {
+TEST_F(ScanPreprocessing, InvalidScansAreRejectedNamingTheElement) {
   using testing::errorMessage;
   EXPECT_EQ(errorMessage([] { preprocessScan(TriangleMesh(), reference()); }), "preprocessScan: the scan has no points");
   TriangleMesh bad = reference();

@@ -13,6 +13,7 @@
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/self_check.h"
 #include "test_support/default_model_body.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -39,7 +40,9 @@ TriangleMesh scanOf(const BodyParameters& body) {
   return virtualScanOfBody(model(), body, options).mesh();
 }
 
-TEST(SelfCheckTest, TheTrueBodyOfAScanIsOk) {
+using SelfCheckTest = testing::DefaultModelTest;
+
+TEST_F(SelfCheckTest, TheTrueBodyOfAScanIsOk) {
   const BodyParameters truth = leftArmRaised();
   const SelfCheck check = checkRegistration(model(), scanOf(truth), bodyMesh(truth), truth);
   EXPECT_EQ(check.status, RegistrationStatus::Ok) << check.oneLine();
@@ -53,7 +56,7 @@ TEST(SelfCheckTest, TheTrueBodyOfAScanIsOk) {
   EXPECT_EQ(check.oneLine(), "ok");
 }
 
-TEST(SelfCheckTest, ArmsSwappedLeaveScanAndBodyUnexplained) {
+TEST_F(SelfCheckTest, ArmsSwappedLeaveScanAndBodyUnexplained) {
   const BodyParameters truth = leftArmRaised();
   BodyParameters swapped = BodyParameters::restPose(model());
   swapped.pose.segment<3>(3 * model().jointIndex("upperarm_r")) = Eigen::Vector3d(0.0, 0.0, -1.2);
@@ -64,7 +67,7 @@ TEST(SelfCheckTest, ArmsSwappedLeaveScanAndBodyUnexplained) {
   EXPECT_THAT(check.oneLine(), HasSubstr("of the scan is farther than 20.0 mm from the result"));
 }
 
-TEST(SelfCheckTest, ABodyTurnedRoundIsFlagged) {
+TEST_F(SelfCheckTest, ABodyTurnedRoundIsFlagged) {
   const BodyParameters truth = leftArmRaised();
   BodyParameters turned = truth;
   turned.pose.segment<3>(0) = Eigen::Vector3d(0.0, M_PI, 0.0);  // about +Y through the root
@@ -73,7 +76,7 @@ TEST(SelfCheckTest, ABodyTurnedRoundIsFlagged) {
   EXPECT_GT(check.measures.unexplained_scan_fraction, 0.03);
 }
 
-TEST(SelfCheckTest, AHandOffTheScanIsReportedByItsPart) {
+TEST_F(SelfCheckTest, AHandOffTheScanIsReportedByItsPart) {
   // The scan's left elbow is bent, the result's straight: the hand (a fifth of the model's
   // vertices with its fingers, but a small part of the scan) lies off the scan.
   const JointLimits limits = defaultJointLimits(model());
@@ -92,7 +95,7 @@ TEST(SelfCheckTest, AHandOffTheScanIsReportedByItsPart) {
   EXPECT_TRUE(checkRegistration(model(), scanOf(truth), bodyMesh(truth), truth).measures.unsupported_parts.empty());
 }
 
-TEST(SelfCheckTest, AScanFarFromTheResultFails) {
+TEST_F(SelfCheckTest, AScanFarFromTheResultFails) {
   const BodyParameters truth = leftArmRaised();
   TriangleMesh scan = scanOf(truth);
   scan.vertices.col(0).array() += 0.5;  // the result half a metre away
@@ -102,7 +105,7 @@ TEST(SelfCheckTest, AScanFarFromTheResultFails) {
   EXPECT_THAT(check.oneLine(), HasSubstr("failed: "));
 }
 
-TEST(SelfCheckTest, AForearmInsideTheTorsoIsReported) {
+TEST_F(SelfCheckTest, AForearmInsideTheTorsoIsReported) {
   // The left upper arm forwards and the elbow folded back: the forearm and hand go into the
   // chest. The scan is of that same body, so only the interpenetration can flag it.
   BodyParameters body = BodyParameters::restPose(model());
@@ -121,7 +124,7 @@ TEST(SelfCheckTest, AForearmInsideTheTorsoIsReported) {
   EXPECT_THAT(check.oneLine(), HasSubstr("passes through"));
 }
 
-TEST(SelfCheckTest, AJointPastItsLimitIsReported) {
+TEST_F(SelfCheckTest, AJointPastItsLimitIsReported) {
   BodyParameters body = BodyParameters::restPose(model());
   const int knee = model().jointIndex("calf_l");
   const JointLimits limits = defaultJointLimits(model());
@@ -134,7 +137,7 @@ TEST(SelfCheckTest, AJointPastItsLimitIsReported) {
   EXPECT_THAT(check.oneLine(), HasSubstr("past their limits: calf_l"));
 }
 
-TEST(SelfCheckTest, RefusesEmptyInputsAndParametersOfAnotherModel) {
+TEST_F(SelfCheckTest, RefusesEmptyInputsAndParametersOfAnotherModel) {
   const BodyParameters truth = BodyParameters::restPose(model());
   const TriangleMesh body = bodyMesh(truth);
   EXPECT_THROW(checkRegistration(model(), TriangleMesh{}, body, truth), Error);
@@ -149,7 +152,7 @@ TEST(SelfCheckTest, RefusesEmptyInputsAndParametersOfAnotherModel) {
   }
 }
 
-TEST(SelfCheckTest, StatusNames) {
+TEST_F(SelfCheckTest, StatusNames) {
   EXPECT_EQ(registrationStatusName(RegistrationStatus::Ok), "ok");
   EXPECT_EQ(registrationStatusName(RegistrationStatus::Suspect), "suspect");
   EXPECT_EQ(registrationStatusName(RegistrationStatus::Failed), "failed");

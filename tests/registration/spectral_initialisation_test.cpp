@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "humanfit/fitting/fit_correspondences.h"
 #include "humanfit/registration/registration.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 #include "test_support/registration_template.h"
 
@@ -28,9 +30,9 @@ ExtremityVertices landmarksOf(const Extremities& e) {
 }
 
 // The template as its own scan: mesh, normals, ordered landmarks, and as the scan's
-// spectral shape the template's own (its cached eigenbasis saves computing it twice).
-class SpectralInitialisation : public ::testing::Test {
- protected:
+// spectral shape the template's own (its cached eigenbasis saves computing it twice). Built
+// in SetUp, once the default model is known to be there.
+struct TemplateAsScan {
   const RegistrationTemplate& shared = defaultRegistrationTemplate();
   const TriangleMesh& mesh = shared.mesh();
   const Points normals = vertexNormals(mesh.vertices, mesh.faces);
@@ -38,7 +40,21 @@ class SpectralInitialisation : public ::testing::Test {
   const ExtremityVertices ordered = landmarksOf(shared.extremities());
 };
 
+class SpectralInitialisation : public testing::DefaultModelTest {
+ protected:
+  void SetUp() override {
+    DefaultModelTest::SetUp();
+    if (!IsSkipped() && !HasFailure()) template_as_scan_ = std::make_unique<TemplateAsScan>();
+  }
+  std::unique_ptr<TemplateAsScan> template_as_scan_;
+};
+
 TEST_F(SpectralInitialisation, TheTemplateMatchedToItselfWithSwappedLabelsIsRelabelledAndNearTheIdentity) {
+  const RegistrationTemplate& shared = template_as_scan_->shared;
+  const TriangleMesh& mesh = template_as_scan_->mesh;
+  const Points& normals = template_as_scan_->normals;
+  SpectralShape& scan_shape = template_as_scan_->scan_shape;
+  const ExtremityVertices& ordered = template_as_scan_->ordered;
   ExtremityVertices swapped = ordered;
   std::swap(swapped[1], swapped[2]);
   std::swap(swapped[3], swapped[4]);
@@ -75,6 +91,11 @@ TEST_F(SpectralInitialisation, TheTemplateMatchedToItselfWithSwappedLabelsIsRela
 }
 
 TEST_F(SpectralInitialisation, RefusesLandmarksOutOfRangeAndMismatchedSizes) {
+  const RegistrationTemplate& shared = template_as_scan_->shared;
+  const TriangleMesh& mesh = template_as_scan_->mesh;
+  const Points& normals = template_as_scan_->normals;
+  SpectralShape& scan_shape = template_as_scan_->scan_shape;
+  const ExtremityVertices& ordered = template_as_scan_->ordered;
   ExtremityVertices bad = ordered;
   bad[3] = mesh.numVertices();
   const std::string n = std::to_string(mesh.numVertices());

@@ -14,6 +14,7 @@
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/start_hypotheses.h"
 #include "test_support/default_model_body.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -36,7 +37,9 @@ TriangleMesh scanOf(const BodyParameters& body) {
   return mesh;
 }
 
-TEST(FitScoreTest, LowOnTheTrueBodyHighTurnedRoundNearTwoFarAway) {
+using FitScoreTest = testing::DefaultModelTest;
+
+TEST_F(FitScoreTest, LowOnTheTrueBodyHighTurnedRoundNearTwoFarAway) {
   const BodyParameters truth = BodyParameters::restPose(model());
   const ScoreSample sample(scanOf(truth));
   const double on_truth = fitScore(sample, bodyMesh(truth));
@@ -53,12 +56,14 @@ TEST(FitScoreTest, LowOnTheTrueBodyHighTurnedRoundNearTwoFarAway) {
   EXPECT_LE(far_away, 2.0);
 }
 
-TEST(FitScoreTest, RefusesAnEmptyScan) {
+TEST_F(FitScoreTest, RefusesAnEmptyScan) {
   EXPECT_THROW(ScoreSample(TriangleMesh{}), Error);
   EXPECT_THROW(ScoreSample(bodyMesh(BodyParameters::restPose(model())), 0), Error);
 }
 
-TEST(CanonicalPosesTest, SixPosesInsideTheLimitsForTheDefaultRigStandingForOthers) {
+using CanonicalPosesTest = testing::DefaultModelTest;
+
+TEST_F(CanonicalPosesTest, SixPosesInsideTheLimitsForTheDefaultRigStandingForOthers) {
   const std::vector<CanonicalPose> poses = canonicalPoses(model());
   std::vector<std::string> names;
   const JointLimits limits = defaultJointLimits(model());
@@ -83,7 +88,9 @@ TEST(CanonicalPosesTest, SixPosesInsideTheLimitsForTheDefaultRigStandingForOther
   EXPECT_EQ(other[0].name, "standing");
 }
 
-TEST(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
+using RankStartsTest = testing::DefaultModelTest;
+
+TEST_F(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
   // A deep squat of the pose corpus, turned to a heading away from the rest pose's.
   const std::vector<CorpusPose> squats = wideRandomPoses(model(), 1, 3);
   const auto squat = std::find_if(squats.begin(), squats.end(),
@@ -111,7 +118,7 @@ TEST(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
   EXPECT_LT(ranked.front().score, standing->score - 0.3);
 }
 
-TEST(RankStartsTest, AScanOfTheWrongSizeIsRefused) {
+TEST_F(RankStartsTest, AScanOfTheWrongSizeIsRefused) {
   TriangleMesh tiny = scanOf(BodyParameters::restPose(model()));
   tiny.vertices *= 0.1;
   try {

@@ -11,6 +11,7 @@
 #include "humanfit/render/png_io.h"
 #include "spectral/test_meshes.h"
 #include "test_support/default_model_body.h"
+#include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
 #include "test_support/temporary_directory.h"
 
@@ -40,6 +41,7 @@ Image writtenAndRead(const Picture& picture) {
 }
 
 TEST(Picture, TheBodysSilhouetteCoversThePixelsWhoseRaysHitIt) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   const std::vector<ViewDirection> views = {ViewDirection::Front, ViewDirection::Side, ViewDirection::Back,
                                             ViewDirection::Top};
   const PictureSpec spec = bodyPicture(views);
@@ -135,6 +137,7 @@ TEST(Picture, PanelsShareOneScaleSoEqualShapesDrawEqual) {
 }
 
 TEST(Picture, RefusesPicturesTooSmallAndPanelsWithoutShapes) {
+  HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL();
   PictureSpec spec = bodyPicture({ViewDirection::Front, ViewDirection::Side});
   spec.width = 30;
   spec.height = 30;

@@ -20,6 +20,7 @@
 #include "humanfit/spectral/map_quality.h"
 #include "humanfit/spectral/shape_matching.h"
 #include "spectral/body_pair.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -123,7 +124,9 @@ MatchOptions testOptions() {
   return options;
 }
 
-TEST(BodyMatching, SameConnectivityOtherPoseAndShape) {
+using BodyMatching = testing::DefaultModelTest;
+
+TEST_F(BodyMatching, SameConnectivityOtherPoseAndShape) {
   const TriangleMesh source_mesh = templateMesh(model());
   const TriangleMesh target_mesh = posedMesh(model(), otherPoseAndShape());
   SpectralShape source(source_mesh), target(target_mesh);
@@ -145,7 +148,7 @@ TEST(BodyMatching, SameConnectivityOtherPoseAndShape) {
   EXPECT_GT(same_side, 0.97);
 }
 
-TEST(BodyMatching, RemeshedTargetOtherPoseAndShape) {
+TEST_F(BodyMatching, RemeshedTargetOtherPoseAndShape) {
   const TriangleMesh source_mesh = templateMesh(model());
   Points target_rest_points;
   const TriangleMesh target_mesh = remeshed(posedMesh(model(), otherPoseAndShape()), target_rest_points);

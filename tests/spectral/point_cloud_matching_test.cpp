@@ -19,6 +19,7 @@
 #include "humanfit/spectral/map_quality.h"
 #include "humanfit/spectral/shape_matching.h"
 #include "spectral/body_pair.h"
+#include "test_support/default_model_test.h"
 
 namespace humanfit {
 namespace {
@@ -64,7 +65,9 @@ PointCloud sampleSurface(const TriangleMesh& mesh, int count, unsigned seed, Poi
   return cloud;
 }
 
-TEST(PointCloudMatching, TemplateToPosedBodyPointCloud) {
+using PointCloudMatching = testing::DefaultModelTest;
+
+TEST_F(PointCloudMatching, TemplateToPosedBodyPointCloud) {
   const TriangleMesh source_mesh = templateMesh(model());
   const TriangleMesh posed = posedMesh(model(), otherPoseAndShape());
   Points rest_points;
