@@ -7,6 +7,7 @@
 #include "humanfit/version.h"
 
 #include "humanfit/core/atomic_file.h"
+#include "humanfit/core/axis.h"
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
@@ -62,6 +63,7 @@
 #include "humanfit/registration/extremities.h"
 #include "humanfit/registration/loop_subdivision.h"
 #include "humanfit/registration/nonrigid_refinement.h"
+#include "humanfit/registration/partial_scan.h"
 #include "humanfit/registration/registration.h"
 #include "humanfit/registration/registration_outputs.h"
 #include "humanfit/registration/scan_preprocessing.h"
