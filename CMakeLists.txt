@@ -113,7 +113,7 @@ add_library(humanfit_all INTERFACE)
 add_library(humanfit::humanfit ALIAS humanfit_all)
 set_target_properties(humanfit_all PROPERTIES EXPORT_NAME humanfit)
 target_link_libraries(humanfit_all INTERFACE
-  humanfit_core humanfit_bodymodel humanfit_spectral humanfit_fitting humanfit_registration)
+  humanfit_core humanfit_render humanfit_bodymodel humanfit_spectral humanfit_fitting humanfit_registration)
 target_include_directories(humanfit_all INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -155,7 +155,7 @@ install(FILES "${HUMANFIT_DEFAULT_MODEL}" "${PROJECT_BINARY_DIR}/models/humanfit
         DESTINATION "${HUMANFIT_INSTALL_MODEL_DIR}" ${_humanfit_model_optional})
 
 # The CMake package: find_package(humanfit) gives the exported targets humanfit::core,
-# ::bodymodel, ::spectral, ::fitting, ::registration and ::humanfit (cmake/humanfitConfig.cmake.in).
+# ::render, ::bodymodel, ::spectral, ::fitting, ::registration and ::humanfit (cmake/humanfitConfig.cmake.in).
 include(CMakePackageConfigHelpers)
 set(HUMANFIT_INSTALL_MODEL "${HUMANFIT_INSTALL_MODEL_DIR}/humanfit-default.npz")
 configure_package_config_file(cmake/humanfitConfig.cmake.in "${PROJECT_BINARY_DIR}/humanfitConfig.cmake"

@@ -44,7 +44,7 @@ for file in bin/humanfit include/humanfit/humanfit.h include/humanfit/version.h 
             include/humanfit/bodymodel/internal/forward_kernels.h share/humanfit/humanfit-default.report.json; do
   [ -e "$prefix/$file" ] || fail "not installed: $file"
 done
-for library in core bodymodel spectral fitting registration; do
+for library in core render bodymodel spectral fitting registration; do
   [ -n "$(find "$prefix" -name "libhumanfit_$library.*")" ] || fail "not installed: libhumanfit_$library"
 done
 echo "ok: installed and moved to $prefix"

@@ -10,7 +10,7 @@ import pathlib
 import re
 import sys
 
-MODULES = ["core", "bodymodel", "spectral", "fitting", "registration"]
+MODULES = ["core", "render", "bodymodel", "spectral", "fitting", "registration"]
 
 
 def check_umbrella(source):
