@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/statistics.h"
 
 namespace humanfit::bench {
 
@@ -37,12 +38,8 @@ inline double mean(const std::vector<double>& values) {
   return values.empty() ? 0.0 : std::accumulate(values.begin(), values.end(), 0.0) / values.size();
 }
 
-// The 95th percentile (nearest rank below); 0 for no values.
-inline double percentile95(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(0.95 * (values.size() - 1))];
-}
+// The 95th percentile (core/statistics.h); 0 for no values.
+inline double percentile95(std::vector<double> values) { return values.empty() ? 0.0 : quantile(values, 0.95); }
 
 // CPU seconds used by the process so far, all threads.
 inline double processCpuSeconds() {

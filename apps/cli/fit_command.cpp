@@ -31,13 +31,13 @@
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/bodymodel/rotation.h"
-#include "humanfit/core/atomic_file.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/fitting/fitter.h"
 #include "humanfit/registration/registration.h"
 #include "humanfit/render/color_map.h"
 #include "humanfit/render/preview.h"
+#include "humanfit/core/json_file.h"
 #include "fit_config.h"
 #include "progress_printer.h"
 #include "scan_file.h"
@@ -123,10 +123,6 @@ json writeFitPreview(const std::string& path, const FitArguments& arguments, con
           {"seconds", file.seconds}};
 }
 
-void writeJson(const std::string& path, const json& value) {
-  writeFileAtomically(path, [&](std::ostream& out) { out << value.dump(2) << "\n"; });
-}
-
 void fitScan(const FitArguments& arguments) {
   Triangles faces;
   const PointCloud scan = readScanFile(arguments.scan, faces);
@@ -154,7 +150,7 @@ void fitScan(const FitArguments& arguments) {
 
   const std::filesystem::path directory(arguments.output_directory);
   std::filesystem::create_directories(directory);
-  writeJson((directory / "params.json").string(), bodyParametersToJson(model, fit.parameters));
+  writeJsonFile((directory / "params.json").string(), bodyParametersToJson(model, fit.parameters));
   writeMesh(fit.mesh, (directory / "fitted.ply").string());
   writePointCloud(residualCloud(scan.points, fit.residual_distances), (directory / "residuals.ply").string());
   // A preview that fails is reported, not fatal: the fit's outputs are kept.
@@ -168,7 +164,7 @@ void fitScan(const FitArguments& arguments) {
       std::cerr << "humanfit: warning: no preview.png: " << error.what() << "\n";
     }
   }
-  writeJson((directory / "report.json").string(), reportJson(arguments, model_path, fit, preview));
+  writeJsonFile((directory / "report.json").string(), reportJson(arguments, model_path, fit, preview));
   char preview_note[64] = "";
   if (preview["file"].is_string()) {
     std::snprintf(preview_note, sizeof preview_note, "preview.png (%.2f s), ", preview["seconds"].get<double>());

@@ -21,6 +21,7 @@
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "humanfit/core/json_file.h"
 
 namespace humanfit::cli {
 namespace {
@@ -144,9 +145,7 @@ void simulate(SimulateArguments arguments) {
   const std::string text_path = stem + ".truth.txt";
   const size_t slash = text_path.find_last_of('/');
   const std::string text_name = slash == std::string::npos ? text_path : text_path.substr(slash + 1);
-  writeFileAtomically(json_path, [&](std::ostream& out) {
-    out << truthJson(model, model_path, arguments, scan, text_name).dump(2) << "\n";
-  });
+  writeJsonFile(json_path, truthJson(model, model_path, arguments, scan, text_name));
   writeFileAtomically(text_path, [&](std::ostream& out) { writeCorrespondences(scan, arguments.output, out); });
   if (options.mode == ScanMode::RemeshedSurface) {
     writeMesh(scan.mesh(), arguments.output);

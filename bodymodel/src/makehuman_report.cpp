@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "humanfit/bodymodel/makehuman_model.h"
-#include "humanfit/core/atomic_file.h"
 #include "humanfit/core/error.h"
+#include "humanfit/core/json_file.h"
 
 namespace humanfit {
 namespace {
@@ -69,7 +69,7 @@ void writeMakeHumanReport(const MakeHumanModelReport& report, const std::string&
                       {"target_definition", error.target_definition}});
   }
   json["joint_errors"] = joints;
-  writeFileAtomically(path, [&](std::ostream& stream) { stream << json.dump(2) << "\n"; });
+  writeJsonFile(path, json);
 }
 
 MakeHumanModelReport readMakeHumanReport(const std::string& path) {

@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "humanfit/bodymodel/pose_prior.h"
-#include "humanfit/core/atomic_file.h"
 #include "humanfit/core/error.h"
+#include "humanfit/core/json_file.h"
 
 namespace humanfit {
 
@@ -47,7 +47,7 @@ void writePosePriorJson(const BodyModel& model, const GaussianPosePrior& prior, 
     deviation[model.joint_names[k]] = d;
   }
   const nlohmann::json document = {{"mean", mean}, {"standard_deviation", deviation}};
-  writeFileAtomically(path, [&](std::ostream& out) { out << document.dump(2) << "\n"; });
+  writeJsonFile(path, document);
 }
 
 GaussianPosePrior readPosePriorJson(const BodyModel& model, const std::string& path) {

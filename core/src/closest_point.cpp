@@ -9,6 +9,7 @@
 
 #include "aabb_tree.h"
 #include "humanfit/core/parallel_for.h"
+#include "humanfit/core/mesh_checks.h"
 
 namespace humanfit {
 namespace {
@@ -60,15 +61,6 @@ Eigen::Vector3d closestPointOnDegenerateTriangle(const Eigen::Vector3d& p, const
     }
   }
   return best_point;
-}
-
-void checkVertices(const Points& vertices) {
-  for (Eigen::Index v = 0; v < vertices.rows(); ++v) {
-    if (!vertices.row(v).allFinite()) {
-      throw Error("MeshClosestPoint: vertex " + std::to_string(v) + " " +
-                  formatPoint(vertices.row(v).transpose()) + " is not finite");
-    }
-  }
 }
 
 }  // namespace
@@ -152,18 +144,8 @@ MeshClosestPoint::MeshClosestPoint(const TriangleMesh& mesh) : impl_(std::make_u
                 " vertices, " + std::to_string(mesh.numFaces()) +
                 " faces); closest points need at least one triangle");
   }
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    for (int corner = 0; corner < 3; ++corner) {
-      const int v = mesh.faces(f, corner);
-      if (v < 0 || v >= mesh.numVertices()) {
-        throw Error("MeshClosestPoint: face " + std::to_string(f) + " corner " +
-                    std::to_string(corner) + " refers to vertex " + std::to_string(v) +
-                    ", but the mesh has " + std::to_string(mesh.numVertices()) +
-                    " vertices (valid indices 0.." + std::to_string(mesh.numVertices() - 1) + ")");
-      }
-    }
-  }
-  checkVertices(mesh.vertices);
+  requireFaceIndicesInRange(mesh.faces, mesh.numVertices(), "MeshClosestPoint: ");
+  requireFiniteRows(mesh.vertices, "MeshClosestPoint: ");
   impl_->num_vertices = mesh.numVertices();
   impl_->build(mesh.vertices, mesh.faces);
 }
@@ -182,7 +164,7 @@ void MeshClosestPoint::update(const Points& vertices) {
                 " vertex positions (the mesh's vertex count), got " +
                 std::to_string(vertices.rows()));
   }
-  checkVertices(vertices);
+  requireFiniteRows(vertices, "MeshClosestPoint::update: ");
   impl_->tree.refit(vertices);
   if (impl_->tree.looseness() > 1.5 * impl_->built_looseness) {
     const Triangles faces = impl_->tree.faces();  // build() overwrites the tree's copy

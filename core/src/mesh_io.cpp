@@ -4,10 +4,10 @@
 
 #include "humanfit/core/mesh_io.h"
 
-#include <sstream>
 
 #include "humanfit/core/atomic_file.h"
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 #include "mesh_formats.h"
 #include "text_parsing.h"
 
@@ -48,22 +48,6 @@ FileFormat formatOf(const std::string& path, const std::string& accepted, const 
   return FileFormat::Xyz;
 }
 
-std::string rowText(const Points& points, Eigen::Index row) {
-  std::ostringstream text;
-  text << points(row, 0) << ", " << points(row, 1) << ", " << points(row, 2);
-  return text.str();
-}
-
-// Throws `prefix` + "vertex 5 has a non-finite <what> (nan, 1, 2)" for the first bad row.
-void checkFinite(const std::string& prefix, const Points& points, const std::string& what) {
-  if (points.allFinite()) return;
-  for (Eigen::Index row = 0; row < points.rows(); ++row) {
-    if (!points.row(row).allFinite()) {
-      throw Error(prefix + "vertex " + std::to_string(row) + " has a non-finite " + what + " (" + rowText(points, row) + ")");
-    }
-  }
-}
-
 MeshFileData readMeshFile(const std::string& path, FileFormat format, MeshFileUnits* units) {
   detail::FileReader file(path);
   MeshFileData data;
@@ -77,8 +61,8 @@ MeshFileData readMeshFile(const std::string& path, FileFormat format, MeshFileUn
   }
   if (units != nullptr) *units = read_units;
   if (data.vertices.numPoints() == 0) throw Error(path + ": has no vertices");
-  checkFinite(path + ": ", data.vertices.points, "coordinate");
-  checkFinite(path + ": ", data.vertices.normals, "normal");
+  requireFiniteRows(data.vertices.points, path + ": ", "vertex", "coordinate");
+  requireFiniteRows(data.vertices.normals, path + ": ", "vertex", "normal");
   return data;
 }
 
@@ -113,17 +97,9 @@ void validateForWriting(const std::string& path, const MeshFileView& mesh, const
       if (name == reserved) throw Error(prefix + "scalar name '" + name + "' clashes with a standard vertex property");
     }
   }
-  checkFinite(prefix, mesh.vertices, "coordinate");
-  checkFinite(prefix, mesh.normals, "normal");
-  for (Eigen::Index face = 0; face < mesh.faces.rows(); ++face) {
-    for (int corner = 0; corner < 3; ++corner) {
-      const int vertex = mesh.faces(face, corner);
-      if (vertex < 0 || vertex >= count) {
-        throw Error(prefix + "face " + std::to_string(face) + " refers to vertex " + std::to_string(vertex) +
-                    " but there are " + std::to_string(count) + " vertices");
-      }
-    }
-  }
+  requireFiniteRows(mesh.vertices, prefix, "vertex", "coordinate");
+  requireFiniteRows(mesh.normals, prefix, "vertex", "normal");
+  requireFaceIndicesInRange(mesh.faces, count, prefix);
 }
 
 void writeMeshFile(const std::string& path, FileFormat format, const MeshFileView& mesh, const MeshWriteOptions& options) {

@@ -2,6 +2,7 @@
 
 #include <humanfit/core/error.h>
 #include <humanfit/core/parallel_for.h>
+#include "humanfit/core/mesh_checks.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -58,22 +59,8 @@ MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) : impl_(std::make_unique<
                 " vertices, " + std::to_string(mesh.numFaces()) +
                 " faces); ray casting needs at least one triangle");
   }
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    for (int corner = 0; corner < 3; ++corner) {
-      const int v = mesh.faces(f, corner);
-      if (v < 0 || v >= mesh.numVertices()) {
-        throw Error("MeshRayCaster: face " + std::to_string(f) + " corner " + std::to_string(corner) +
-                    " refers to vertex " + std::to_string(v) + ", but the mesh has " +
-                    std::to_string(mesh.numVertices()) + " vertices");
-      }
-    }
-  }
-  for (int v = 0; v < mesh.numVertices(); ++v) {
-    if (!mesh.vertices.row(v).allFinite()) {
-      throw Error("MeshRayCaster: vertex " + std::to_string(v) + " " +
-                  formatVector(mesh.vertices.row(v).transpose()) + " is not finite");
-    }
-  }
+  requireFaceIndicesInRange(mesh.faces, mesh.numVertices(), "MeshRayCaster: ");
+  requireFiniteRows(mesh.vertices, "MeshRayCaster: ");
   impl_->tree.build(mesh.vertices, mesh.faces);
 }
 

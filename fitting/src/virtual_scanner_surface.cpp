@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 #include "virtual_scanner_internal.h"
 
 namespace humanfit::virtual_scanner {
@@ -20,11 +21,7 @@ SurfaceGeometry surfaceGeometry(const TriangleMesh& surface) {
     throw Error("virtual scanner: the surface is empty (" + std::to_string(surface.numVertices()) + " vertices, " +
                 std::to_string(surface.numFaces()) + " faces)");
   }
-  for (int v = 0; v < surface.numVertices(); ++v) {
-    if (!surface.vertices.row(v).allFinite()) {
-      throw Error("virtual scanner: surface vertex " + std::to_string(v) + " is not finite");
-    }
-  }
+  requireValidMesh(surface, "virtual scanner: surface ");
   SurfaceGeometry geometry;
   geometry.face_normals.setZero(surface.numFaces(), 3);
   geometry.cumulative_area.resize(surface.numFaces());
@@ -34,13 +31,7 @@ SurfaceGeometry surfaceGeometry(const TriangleMesh& surface) {
   for (int f = 0; f < surface.numFaces(); ++f) {
     Eigen::Vector3d corners[3];
     for (int k = 0; k < 3; ++k) {
-      const int v = surface.faces(f, k);
-      if (v < 0 || v >= surface.numVertices()) {
-        throw Error("virtual scanner: surface face " + std::to_string(f) + " corner " + std::to_string(k) +
-                    " refers to vertex " + std::to_string(v) + ", but the surface has " +
-                    std::to_string(surface.numVertices()) + " vertices");
-      }
-      corners[k] = surface.vertices.row(v).transpose();
+      corners[k] = surface.vertices.row(surface.faces(f, k)).transpose();
       geometry.lower = geometry.lower.cwiseMin(corners[k]);
       geometry.upper = geometry.upper.cwiseMax(corners[k]);
     }

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/core/statistics.h"
 
 namespace humanfit {
 namespace {
@@ -70,10 +72,10 @@ Graph nearestNeighborGraph(const Points& points, const ExtremityOptions& options
   for (int i = 0; i < nearest.rows(); ++i) {
     for (int k = 1; k < nearest.cols(); ++k) lengths.push_back(squared(i, k));
   }
-  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-  const double limit = options.max_edge_factor * std::sqrt(lengths[lengths.size() / 2]);
+  const std::size_t num_lengths = lengths.size();
+  const double limit = options.max_edge_factor * std::sqrt(median(std::move(lengths)));
   std::vector<std::pair<int, int>> edges;
-  edges.reserve(2 * lengths.size());
+  edges.reserve(2 * num_lengths);
   for (int i = 0; i < nearest.rows(); ++i) {
     for (int k = 1; k < nearest.cols(); ++k) {
       const int j = nearest(i, k);
@@ -149,19 +151,7 @@ void validateShape(const TriangleMesh& shape, const ExtremityOptions& options) {
     throw Error("findExtremities: the shape has " + std::to_string(shape.numVertices()) +
                 " vertices; at least 5 are needed for head, hands and feet");
   }
-  for (int v = 0; v < shape.numVertices(); ++v) {
-    if (!shape.vertices.row(v).allFinite()) {
-      throw Error("findExtremities: vertex " + std::to_string(v) + " has a non-finite coordinate");
-    }
-  }
-  for (int f = 0; f < shape.numFaces(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      if (shape.faces(f, c) < 0 || shape.faces(f, c) >= shape.numVertices()) {
-        throw Error("findExtremities: face " + std::to_string(f) + " refers to vertex " +
-                    std::to_string(shape.faces(f, c)) + ", outside [0, " + std::to_string(shape.numVertices()) + ")");
-      }
-    }
-  }
+  requireValidMesh(shape, "findExtremities: ");
   if (options.graph_neighbors < 1) {
     throw Error("findExtremities: graph_neighbors must be >= 1, got " + std::to_string(options.graph_neighbors));
   }

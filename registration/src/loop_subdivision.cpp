@@ -10,7 +10,8 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_checks.h"
+#include "humanfit/core/mesh_normals.h"
 
 namespace humanfit {
 namespace {
@@ -27,17 +28,8 @@ void validateMesh(const TriangleMesh& mesh) {
     throw Error(where + "the mesh needs at least 3 vertices, it has " + std::to_string(mesh.numVertices()));
   }
   if (mesh.numFaces() < 1) throw Error(where + "the mesh has no faces");
-  for (int v = 0; v < mesh.numVertices(); ++v) {
-    if (!mesh.vertices.row(v).allFinite()) throw Error(where + "vertex " + std::to_string(v) + " is not finite");
-  }
+  requireValidMesh(mesh, where);
   for (int f = 0; f < mesh.numFaces(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int index = mesh.faces(f, k);
-      if (index < 0 || index >= mesh.numVertices()) {
-        throw Error(where + "face " + std::to_string(f) + " has vertex index " + std::to_string(index) +
-                    " outside [0, " + std::to_string(mesh.numVertices()) + ")");
-      }
-    }
     if (mesh.faces(f, 0) == mesh.faces(f, 1) || mesh.faces(f, 1) == mesh.faces(f, 2) ||
         mesh.faces(f, 0) == mesh.faces(f, 2)) {
       throw Error(where + "face " + std::to_string(f) + " repeats a corner");

@@ -13,6 +13,7 @@
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/registration/registration_preview.h"
 #include "humanfit/render/color_map.h"
+#include "humanfit/core/json_file.h"
 
 namespace humanfit {
 namespace {
@@ -141,10 +142,6 @@ json previewJson(const RegistrationOutputOptions& options, const RegistrationPre
           {"bytes", outcome.file.bytes}, {"seconds", outcome.file.seconds}};
 }
 
-void writeJson(const std::string& path, const json& value) {
-  writeFileAtomically(path, [&](std::ostream& out) { out << value.dump(2) << "\n"; });
-}
-
 }  // namespace
 
 const std::vector<std::string>& registrationOutputFiles() {
@@ -166,7 +163,7 @@ RegistrationPreviewOutcome writeRegistrationOutputs(const std::string& directory
 
   writeMesh(result.registered, (folder / "registered.ply").string());
   writeMesh(result.fitted, (folder / "fitted.ply").string());
-  writeJson((folder / "params.json").string(), bodyParametersToJson(model_template.model(), result.parameters));
+  writeJsonFile((folder / "params.json").string(), bodyParametersToJson(model_template.model(), result.parameters));
   Eigen::VectorXd distances;
   writeCorrespondences((folder / "correspondences.txt").string(), result.registered, scan.vertices, distances);
   const Colors colors = distanceColors(distances, kRedDistanceMetres / result.scan.scale);
@@ -192,7 +189,7 @@ RegistrationPreviewOutcome writeRegistrationOutputs(const std::string& directory
       preview.error = failure.what();
     }
   }
-  writeJson((folder / "report.json").string(),
+  writeJsonFile((folder / "report.json").string(),
             reportJson(model_template, scan_path, result, previewJson(options, preview)));
   return preview;
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/core/statistics.h"
 #include "scan_preprocessing_internal.h"
 
 namespace humanfit::preprocessing {
@@ -81,8 +82,7 @@ Components cloudComponents(const Points& points, double spacing_factor, int neig
     // Column 0 is the point itself (or an exact duplicate at distance 0, which is as near).
     std::vector<double> spacing(n);
     for (int i = 0; i < n; ++i) spacing[i] = squared(i, 1);
-    std::nth_element(spacing.begin(), spacing.begin() + n / 2, spacing.end());
-    const double median_spacing = std::sqrt(spacing[n / 2]);
+    const double median_spacing = std::sqrt(median(std::move(spacing)));
     const double limit = spacing_factor * median_spacing;
     const double squared_limit = limit * limit;
     for (int i = 0; i < n; ++i) {

@@ -16,7 +16,9 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_area.h"
+#include "humanfit/core/mesh_checks.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/normal_orientation.h"
 #include "humanfit/spectral/weld_vertices.h"
 #include "scan_preprocessing_internal.h"
@@ -34,11 +36,7 @@ bool allFinite(const Eigen::RowVector3d& row) { return row.allFinite(); }
 
 void validateScan(const TriangleMesh& scan) {
   if (scan.numVertices() == 0) throw Error("preprocessScan: the scan has no points");
-  for (int i = 0; i < scan.numVertices(); ++i) {
-    if (!allFinite(scan.vertices.row(i))) {
-      throw Error("preprocessScan: scan point " + std::to_string(i) + " has a non-finite coordinate");
-    }
-  }
+  requireFiniteRows(scan.vertices, "preprocessScan: ", "scan point");
   if (scan.hasNormals()) {
     if (scan.normals.rows() != scan.numVertices()) {
       throw Error("preprocessScan: the scan has " + std::to_string(scan.normals.rows()) + " normals for " +
@@ -50,26 +48,7 @@ void validateScan(const TriangleMesh& scan) {
       }
     }
   }
-  for (int f = 0; f < scan.numFaces(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      const int v = scan.faces(f, c);
-      if (v < 0 || v >= scan.numVertices()) {
-        throw Error("preprocessScan: scan face " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
-                    ", outside [0, " + std::to_string(scan.numVertices()) + ")");
-      }
-    }
-  }
-}
-
-double surfaceArea(const TriangleMesh& mesh) {
-  double area = 0.0;
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(f, 0));
-    const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(f, 1));
-    const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(f, 2));
-    area += 0.5 * (b - a).cross(c - a).norm();
-  }
-  return area;
+  requireFaceIndicesInRange(scan.faces, scan.numVertices(), "preprocessScan: scan ");
 }
 
 struct ScaleChoice {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 #include "humanfit/core/mesh_normals.h"
 
 namespace humanfit {
@@ -66,14 +67,7 @@ bool DepthCanvas::covered(int x, int y) const { return viewport_.contains(x, y) 
 void DepthCanvas::drawMesh(const OrthographicCamera& camera, const TriangleMesh& mesh, Rgb colour, Shading shading) {
   checkAttributes(mesh, "mesh");
   const Eigen::Index num_vertices = mesh.vertices.rows();
-  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
-    for (int corner = 0; corner < 3; ++corner) {
-      if (mesh.faces(f, corner) < 0 || mesh.faces(f, corner) >= num_vertices) {
-        throw Error("cannot draw the mesh: face " + std::to_string(f) + " refers to vertex " +
-                    std::to_string(mesh.faces(f, corner)) + " of " + std::to_string(num_vertices));
-      }
-    }
-  }
+  requireFaceIndicesInRange(mesh.faces, num_vertices, "cannot draw the mesh: ");
   Points projected(num_vertices, 3);
   for (Eigen::Index v = 0; v < num_vertices; ++v) {
     projected.row(v) = camera.project(mesh.vertices.row(v).transpose()).transpose();

@@ -6,27 +6,11 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_area.h"
+#include "humanfit/core/mesh_checks.h"
 
 namespace humanfit {
 namespace {
-
-void validateMesh(const TriangleMesh& mesh, const std::string& context) {
-  const int num_vertices = mesh.numVertices();
-  for (int v = 0; v < num_vertices; ++v) {
-    if (!mesh.vertices.row(v).allFinite()) {
-      throw Error(context + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
-    }
-  }
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      const int index = mesh.faces(f, c);
-      if (index < 0 || index >= num_vertices) {
-        throw Error(context + ": face " + std::to_string(f) + " refers to vertex " + std::to_string(index) +
-                    " but the mesh has " + std::to_string(num_vertices) + " vertices");
-      }
-    }
-  }
-}
 
 Eigen::Vector3d corner(const TriangleMesh& mesh, int face, int c) {
   return mesh.vertices.row(mesh.faces(face, c)).transpose();
@@ -37,21 +21,12 @@ Eigen::Vector3d corner(const TriangleMesh& mesh, int face, int c) {
 double triangleQuality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const double squared_lengths = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
   if (!(squared_lengths > 0)) return 0.0;
-  const double area = 0.5 * (b - a).cross(c - a).norm();
-  return 4.0 * std::sqrt(3.0) * area / squared_lengths;
-}
-
-double surfaceArea(const TriangleMesh& mesh) {
-  double area = 0;
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    area += 0.5 * (corner(mesh, f, 1) - corner(mesh, f, 0)).cross(corner(mesh, f, 2) - corner(mesh, f, 0)).norm();
-  }
-  return area;
+  return 4.0 * std::sqrt(3.0) * triangleArea(a, b, c) / squared_lengths;
 }
 
 SparseMatrix cotangentLaplacian(const TriangleMesh& mesh, const LaplacianOptions& options,
                                 LaplacianSummary* summary) {
-  validateMesh(mesh, "cotangentLaplacian");
+  requireValidMesh(mesh, "cotangentLaplacian: ");
   const int num_vertices = mesh.numVertices();
   LaplacianSummary local_summary;
   // Off-diagonal weights w_ij = (cot a + cot b) / 2, accumulated per edge (i < j).
@@ -108,14 +83,14 @@ SparseMatrix cotangentLaplacian(const TriangleMesh& mesh, const LaplacianOptions
 }
 
 SparseMatrix massMatrix(const TriangleMesh& mesh, MassType type, const LaplacianOptions& options) {
-  validateMesh(mesh, "massMatrix");
+  requireValidMesh(mesh, "massMatrix: ");
   const int num_vertices = mesh.numVertices();
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve((type == MassType::Full ? 9 : 3) * mesh.numFaces());
   for (int f = 0; f < mesh.numFaces(); ++f) {
     const Eigen::Vector3d p[3] = {corner(mesh, f, 0), corner(mesh, f, 1), corner(mesh, f, 2)};
     if (triangleQuality(p[0], p[1], p[2]) < options.minimum_face_quality) continue;
-    const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    const double area = triangleArea(p[0], p[1], p[2]);
     switch (type) {
       case MassType::Barycentric:
         for (int c = 0; c < 3; ++c) entries.emplace_back(mesh.faces(f, c), mesh.faces(f, c), area / 3.0);

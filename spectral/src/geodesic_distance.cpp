@@ -7,19 +7,18 @@
 #include <utility>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 
 namespace humanfit {
 
 EdgeGraph::EdgeGraph(const TriangleMesh& mesh) {
+  requireFaceIndicesInRange(mesh.faces, mesh.numVertices(), "EdgeGraph: ");
   const int n = mesh.numVertices();
   std::vector<std::pair<int, int>> edges;
   edges.reserve(6 * mesh.numFaces());
   for (int f = 0; f < mesh.numFaces(); ++f) {
     for (int c = 0; c < 3; ++c) {
       const int a = mesh.faces(f, c), b = mesh.faces(f, (c + 1) % 3);
-      if (a < 0 || a >= n || b < 0 || b >= n) {
-        throw Error("EdgeGraph: face " + std::to_string(f) + " refers to a vertex outside [0, " + std::to_string(n) + ")");
-      }
       if (a == b) continue;
       edges.emplace_back(a, b);
       edges.emplace_back(b, a);

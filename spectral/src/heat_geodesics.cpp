@@ -8,6 +8,7 @@
 #include <string>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 
 namespace humanfit {
 namespace {
@@ -51,21 +52,12 @@ HeatGeodesics::HeatGeodesics(const Points& vertices, const Triangles& triangles,
     throw Error("HeatGeodesics: " + std::to_string(triangles.rows()) + " triangles but " +
                 std::to_string(weights.size()) + " weights");
   }
-  for (int v = 0; v < n; ++v) {
-    if (!vertices.row(v).allFinite()) {
-      throw Error("HeatGeodesics: vertex " + std::to_string(v) + " has a non-finite coordinate");
-    }
-  }
+  requireFiniteRows(vertices, "HeatGeodesics: ");
+  requireFaceIndicesInRange(triangles, n, "HeatGeodesics: ");
   // Keep the well-shaped triangles; precompute grad psi_c = N x e_c / (2 A) per corner.
   std::vector<int> kept;
   double edge_sum = 0;
   for (int t = 0; t < triangles.rows(); ++t) {
-    for (int c = 0; c < 3; ++c) {
-      if (triangles(t, c) < 0 || triangles(t, c) >= n) {
-        throw Error("HeatGeodesics: triangle " + std::to_string(t) + " refers to vertex " +
-                    std::to_string(triangles(t, c)) + " but there are " + std::to_string(n) + " vertices");
-      }
-    }
     if (!(weights[t] > 0)) throw Error("HeatGeodesics: triangle " + std::to_string(t) + " has a weight <= 0");
     const Eigen::Vector3d a = vertices.row(triangles(t, 0)).transpose(), b = vertices.row(triangles(t, 1)).transpose(),
                           c = vertices.row(triangles(t, 2)).transpose();

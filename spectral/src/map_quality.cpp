@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_area.h"
 #include "humanfit/core/parallel_for.h"
+#include "humanfit/core/statistics.h"
 #include "humanfit/spectral/cotangent_laplacian.h"
 #include "humanfit/spectral/geodesic_distance.h"
 
@@ -50,8 +52,7 @@ MapQuality geodesicError(const EdgeGraph& graph, double target_area, const Eigen
   quality.mean_error = sum / n;
   quality.exact_fraction = static_cast<double>(exact) / n;
   quality.max_error = *std::max_element(errors.begin(), errors.end());
-  std::nth_element(errors.begin(), errors.begin() + n / 2, errors.end());
-  quality.median_error = errors[n / 2];
+  quality.median_error = median(std::move(errors));
   return quality;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/core/parallel_for.h"
 
@@ -98,14 +99,7 @@ void validateTriangles(const Points& vertices, const Triangles& triangles, const
     throw Error(std::string(context) + ": " + std::to_string(triangles.rows()) + " triangles but " +
                 std::to_string(weights.size()) + " weights");
   }
-  for (int t = 0; t < triangles.rows(); ++t) {
-    for (int c = 0; c < 3; ++c) {
-      if (triangles(t, c) < 0 || triangles(t, c) >= vertices.rows()) {
-        throw Error(std::string(context) + ": triangle " + std::to_string(t) + " refers to vertex " +
-                    std::to_string(triangles(t, c)) + " but there are " + std::to_string(vertices.rows()));
-      }
-    }
-  }
+  requireFaceIndicesInRange(triangles, vertices.rows(), std::string(context) + ": ");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 #include "humanfit/core/kd_tree.h"
 
 namespace humanfit {
@@ -13,6 +14,7 @@ WeldResult weldDuplicateVertices(const TriangleMesh& mesh, double tolerance) {
   if (!(tolerance >= 0) || !std::isfinite(tolerance)) {
     throw Error("weldDuplicateVertices: tolerance must be finite and >= 0, got " + std::to_string(tolerance));
   }
+  requireFaceIndicesInRange(mesh.faces, mesh.numVertices(), "weldDuplicateVertices: ");
   const int num_vertices = mesh.numVertices();
   WeldResult result;
   result.welded_index = Eigen::VectorXi::Constant(num_vertices, -1);
@@ -60,12 +62,7 @@ WeldResult weldDuplicateVertices(const TriangleMesh& mesh, double tolerance) {
   for (int f = 0; f < mesh.numFaces(); ++f) {
     Eigen::Vector3i face;
     for (int c = 0; c < 3; ++c) {
-      const int index = mesh.faces(f, c);
-      if (index < 0 || index >= num_vertices) {
-        throw Error("weldDuplicateVertices: face " + std::to_string(f) + " refers to vertex " +
-                    std::to_string(index) + " but the mesh has " + std::to_string(num_vertices) + " vertices");
-      }
-      face[c] = result.welded_index[index];
+      face[c] = result.welded_index[mesh.faces(f, c)];
     }
     if (face[0] == face[1] || face[1] == face[2] || face[2] == face[0]) {
       ++result.dropped_faces;

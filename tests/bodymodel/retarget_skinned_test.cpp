@@ -35,6 +35,7 @@
 #include "humanfit/bodymodel/makehuman_model.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/retarget.h"
+#include "humanfit/core/statistics.h"
 #include "test_support/error_message.h"
 
 namespace humanfit {
@@ -81,12 +82,6 @@ Eigen::VectorXd centredDistances(const Points& a, const Points& b) {
   const Points difference = a - b;
   const Eigen::RowVector3d mean = difference.colwise().mean();
   return (difference.rowwise() - mean).rowwise().norm();
-}
-
-double percentile(std::vector<double> values, double fraction) {
-  std::sort(values.begin(), values.end());
-  const std::size_t rank = static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(values.size())));
-  return values[std::max<std::size_t>(rank, 1) - 1];
 }
 
 double mean(const std::vector<double>& values) {
@@ -188,7 +183,7 @@ TEST(MakeHumanRigModel, CmuRigKeepsEveryBoneOnTheDefaultModelsMesh) {
   // The base mesh against the default model's template (its population's mean body).
   const Eigen::VectorXd offsets = (rig.template_vertices - body.template_vertices).rowwise().norm();
   const double mean_offset = offsets.mean();
-  const double p95_offset = percentile(std::vector<double>(offsets.data(), offsets.data() + offsets.size()), 0.95);
+  const double p95_offset = quantile(std::vector<double>(offsets.data(), offsets.data() + offsets.size()), 0.95);
   std::printf("base mesh vs default template: mean %.1f mm, p95 %.1f mm, max %.1f mm\n", 1000 * mean_offset,
               1000 * p95_offset, 1000 * offsets.maxCoeff());
   // Measured 26.9 mm mean, 50.3 mm p95, 58.8 mm max (the base mesh is 4.8 cm narrower
@@ -333,7 +328,7 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
     shaped.shape = onto_body.shape();
     const Eigen::VectorXd rest = centredDistances(rig.template_vertices, posedMesh(body, shaped).vertices);
     std::printf("%s at rest (shapes only): vertices mean %.1f p95 %.1f mm\n", take, 1000 * rest.mean(),
-                1000 * percentile(std::vector<double>(rest.data(), rest.data() + rest.size()), 0.95));
+                1000 * quantile(std::vector<double>(rest.data(), rest.data() + rest.size()), 0.95));
     EXPECT_LT(rest.mean(), 0.028) << take;  // measured 24.6 mm for every take (one subject)
     std::vector<double> take_errors;
     std::vector<double> take_body_errors;
@@ -365,9 +360,9 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
         ++part_errors[parts[v]].second;
       }
       const double frame_mean = mean(errors);
-      const double frame_p95 = percentile(errors, 0.95);
+      const double frame_p95 = quantile(errors, 0.95);
       const double frame_body_mean = mean(body_errors);
-      const double frame_body_p95 = percentile(body_errors, 0.95);
+      const double frame_body_p95 = quantile(body_errors, 0.95);
       std::printf("%s frame %4d: vertices mean %5.1f p95 %5.1f mm; without fingers mean %5.1f p95 %5.1f mm; "
                   "rig joints to BVH mean %4.1f max %4.1f mm; default model joints mean %4.1f max %4.1f mm\n",
                   take, frame, 1000 * frame_mean, 1000 * frame_p95, 1000 * frame_body_mean, 1000 * frame_body_p95,
@@ -386,15 +381,15 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
       take_body_errors.insert(take_body_errors.end(), body_errors.begin(), body_errors.end());
     }
     std::printf("%s: vertices mean %.1f p95 %.1f mm; without fingers mean %.1f p95 %.1f mm\n", take,
-                1000 * mean(take_errors), 1000 * percentile(take_errors, 0.95), 1000 * mean(take_body_errors),
-                1000 * percentile(take_body_errors, 0.95));
+                1000 * mean(take_errors), 1000 * quantile(take_errors, 0.95), 1000 * mean(take_body_errors),
+                1000 * quantile(take_body_errors, 0.95));
     all_errors.insert(all_errors.end(), take_errors.begin(), take_errors.end());
     all_body_errors.insert(all_body_errors.end(), take_body_errors.begin(), take_body_errors.end());
   }
   const double overall_mean = mean(all_errors);
-  const double overall_p95 = percentile(all_errors, 0.95);
+  const double overall_p95 = quantile(all_errors, 0.95);
   const double overall_body_mean = mean(all_body_errors);
-  const double overall_body_p95 = percentile(all_body_errors, 0.95);
+  const double overall_body_p95 = quantile(all_body_errors, 0.95);
   std::printf("all takes: vertices mean %.1f p95 %.1f mm; without fingers mean %.1f p95 %.1f mm; worst frame: "
               "mean %.1f p95 %.1f mm, without fingers mean %.1f p95 %.1f mm; rig joints to BVH max %.1f mm\n",
               1000 * overall_mean, 1000 * overall_p95, 1000 * overall_body_mean, 1000 * overall_body_p95,

@@ -247,12 +247,12 @@ TEST(MeshClosestPoint, ReportsInvalidInput) {
   mesh.faces << 0, 1, 2,  //
       3, 4, 7;
   EXPECT_THAT(errorMessage([&] { MeshClosestPoint closest(mesh); }),
-              HasSubstr("face 1 corner 2 refers to vertex 7, but the mesh has 7 vertices"));
+              HasSubstr("face 1 refers to vertex 7 but there are 7 vertices"));
   mesh.faces(1, 2) = -1;
   EXPECT_THAT(errorMessage([&] { MeshClosestPoint closest(mesh); }), HasSubstr("refers to vertex -1"));
   mesh.faces(1, 2) = 6;
   mesh.vertices(5, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(errorMessage([&] { MeshClosestPoint closest(mesh); }), HasSubstr("vertex 5 ("));
+  EXPECT_THAT(errorMessage([&] { MeshClosestPoint closest(mesh); }), HasSubstr("vertex 5 has a non-finite coordinate ("));
   mesh.vertices(5, 2) = 0.0;
 
   MeshClosestPoint closest(mesh);
@@ -260,7 +260,7 @@ TEST(MeshClosestPoint, ReportsInvalidInput) {
               HasSubstr("expected 7 vertex positions (the mesh's vertex count), got 6"));
   Points moved = mesh.vertices;
   moved(2, 0) = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(errorMessage([&] { closest.update(moved); }), HasSubstr("vertex 2 (inf"));
+  EXPECT_THAT(errorMessage([&] { closest.update(moved); }), HasSubstr("vertex 2 has a non-finite coordinate (inf"));
   EXPECT_THAT(errorMessage([&] { closest.closest(Eigen::Vector3d(0, std::nan(""), 0)); }),
               HasSubstr("query point (0, nan, 0) is not finite"));
   Points queries = randomPoints(4, 53, 1.0);

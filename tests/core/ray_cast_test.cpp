@@ -115,7 +115,7 @@ TEST(MeshRayCaster, ClearErrors) {
   EXPECT_THAT(errorMessage([] { MeshRayCaster caster{TriangleMesh()}; }), HasSubstr("the mesh is empty"));
   TriangleMesh bad = unitSquare();
   bad.faces(1, 2) = 9;
-  EXPECT_THAT(errorMessage([&] { MeshRayCaster caster(bad); }), HasSubstr("face 1 corner 2 refers to vertex 9"));
+  EXPECT_THAT(errorMessage([&] { MeshRayCaster caster(bad); }), HasSubstr("face 1 refers to vertex 9 but there are"));
   bad = unitSquare();
   bad.vertices(2, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT(errorMessage([&] { MeshRayCaster caster(bad); }), HasSubstr("vertex 2"));

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "humanfit/core/mesh.h"
+#include "humanfit/core/statistics.h"
 
 namespace humanfit::testing {
 
@@ -148,11 +149,6 @@ inline double mean(const std::vector<double>& values) {
   return values.empty() ? 0.0 : total / values.size();
 }
 
-inline double percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  const std::size_t index = std::min(values.size() - 1, static_cast<std::size_t>(p * values.size()));
-  std::nth_element(values.begin(), values.begin() + index, values.end());
-  return values[index];
-}
+inline double percentile(std::vector<double> values, double p) { return values.empty() ? 0.0 : quantile(values, p); }
 
 }  // namespace humanfit::testing

@@ -13,7 +13,7 @@
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/core/closest_point.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/nonrigid_refinement.h"
@@ -165,13 +165,13 @@ TEST_F(LoopSubdivision, RejectsInvalidMeshes) {
   EXPECT_THAT(errorMessage([] { loopSubdivide(TriangleMesh{}); }), HasSubstr("needs at least 3 vertices, it has 0"));
   TriangleMesh bad = icosahedron();
   bad.faces(4, 2) = 12;
-  EXPECT_THAT(errorMessage([&] { loopSubdivide(bad); }), HasSubstr("face 4 has vertex index 12 outside [0, 12)"));
+  EXPECT_THAT(errorMessage([&] { loopSubdivide(bad); }), HasSubstr("face 4 refers to vertex 12 but there are 12 vertices"));
   bad = icosahedron();
   bad.faces(3, 1) = bad.faces(3, 0);
   EXPECT_THAT(errorMessage([&] { loopSubdivide(bad); }), HasSubstr("face 3 repeats a corner"));
   bad = icosahedron();
   bad.vertices(5, 1) = std::nan("");
-  EXPECT_THAT(errorMessage([&] { loopSubdivide(bad); }), HasSubstr("vertex 5 is not finite"));
+  EXPECT_THAT(errorMessage([&] { loopSubdivide(bad); }), HasSubstr("vertex 5 has a non-finite coordinate"));
   // Three triangles on one edge (0, 1): not a manifold.
   TriangleMesh fan;
   fan.vertices.resize(5, 3);

@@ -487,13 +487,13 @@ TEST_F(ScanPreprocessing, InvalidScansAreRejectedNamingTheElement) {
   EXPECT_EQ(errorMessage([] { preprocessScan(TriangleMesh(), reference()); }), "preprocessScan: the scan has no points");
   TriangleMesh bad = reference();
   bad.vertices(3, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(errorMessage([&] { preprocessScan(bad, reference()); }),
-            "preprocessScan: scan point 3 has a non-finite coordinate");
+  EXPECT_THAT(errorMessage([&] { preprocessScan(bad, reference()); }),
+              ::testing::StartsWith("preprocessScan: scan point 3 has a non-finite coordinate ("));
   bad = reference();
   bad.faces(5, 2) = bad.numVertices();
   EXPECT_EQ(errorMessage([&] { preprocessScan(bad, reference()); }),
-            "preprocessScan: scan face 5 refers to vertex " + std::to_string(bad.numVertices()) + ", outside [0, " +
-                std::to_string(bad.numVertices()) + ")");
+            "preprocessScan: scan face 5 refers to vertex " + std::to_string(bad.numVertices()) + " but there are " +
+                std::to_string(bad.numVertices()) + " vertices");
   PreprocessOptions options;
   options.working_vertices = 3;
   EXPECT_EQ(errorMessage([&] { preprocessScan(reference(), reference(), options); }),

@@ -172,7 +172,7 @@ TEST(Rasterizer, RefusesViewportsOutsideTheImageAndMalformedShapes) {
   TriangleMesh mesh = sphere(0.1, Eigen::Vector3d::Zero());
   mesh.faces(3, 1) = mesh.numVertices();
   EXPECT_THAT(testing::errorMessage([&] { canvas.drawMesh(frontCamera(), mesh, kRed, Shading::Phong); }),
-              ::testing::HasSubstr("face 3 refers to vertex 2562 of 2562"));
+              ::testing::HasSubstr("face 3 refers to vertex 2562 but there are 2562 vertices"));
   mesh = sphere(0.1, Eigen::Vector3d::Zero());
   mesh.colors = Colors::Zero(3, 3);
   EXPECT_THAT(testing::errorMessage([&] { canvas.drawMesh(frontCamera(), mesh, kRed, Shading::Phong); }),

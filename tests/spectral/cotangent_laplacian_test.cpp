@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_area.h"
 #include "humanfit/spectral/weld_vertices.h"
 #include "test_meshes.h"
 
@@ -208,7 +209,7 @@ TEST(CotangentLaplacian, RejectsBadFaceIndexAndNonFiniteVertex) {
     cotangentLaplacian(mesh);
     FAIL();
   } catch (const Error& error) {
-    EXPECT_THAT(error.what(), HasSubstr("face 1 refers to vertex 7 but the mesh has 4 vertices"));
+    EXPECT_THAT(error.what(), HasSubstr("face 1 refers to vertex 7 but there are 4 vertices"));
   }
   mesh = test::rectangle(1.0, 1.0, 1, 1);
   mesh.vertices(2, 1) = std::nan("");

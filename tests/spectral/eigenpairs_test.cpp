@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_area.h"
 #include "humanfit/spectral/spectral_shape.h"
 #include "test_meshes.h"
 

@@ -165,7 +165,7 @@ TEST(HeatGeodesics, RefusesBadInput) {
   TriangleMesh out_of_range = sphere;
   out_of_range.faces(7, 2) = 99;
   EXPECT_THAT(errorMessage([&] { HeatGeodesics bad(out_of_range); }),
-              HasSubstr("triangle 7 refers to vertex 99 but there are 42 vertices"));
+              HasSubstr("face 7 refers to vertex 99 but there are 42 vertices"));
 }
 
 }  // namespace

@@ -80,7 +80,4 @@ SparseMatrix massMatrix(const TriangleMesh& mesh, MassType type = MassType::Voro
 // Quality 4 sqrt(3) area / (l0^2 + l1^2 + l2^2) of one triangle (1 equilateral, 0 degenerate).
 double triangleQuality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
-// Total area of a mesh's faces (square metres).
-double surfaceArea(const TriangleMesh& mesh);
-
 }  // namespace humanfit
