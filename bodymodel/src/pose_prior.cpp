@@ -20,30 +20,6 @@ void checkMean(const Eigen::VectorXd& mean) {
   }
 }
 
-// Prior with residuals r = L (p - mean) for the 3#J pose values.
-class PosePriorCost : public ceres::CostFunction {
- public:
-  PosePriorCost(const GaussianPosePrior& prior, double weight) : prior_(prior), weight_(weight) {
-    set_num_residuals(prior.numPoseValues());
-    mutable_parameter_block_sizes()->push_back(prior.numPoseValues());
-  }
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const int n = prior_.numPoseValues();
-    const Eigen::Map<const Eigen::VectorXd> pose(parameters[0], n);
-    Eigen::Map<Eigen::VectorXd>(residuals, n) =
-        weight_ * (prior_.squareRootInformation() * (pose - prior_.mean()));
-    if (jacobians != nullptr && jacobians[0] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[0], n, n) =
-          weight_ * prior_.squareRootInformation();
-    }
-    return true;
-  }
-
- private:
-  GaussianPosePrior prior_;
-  double weight_;
-};
-
 }  // namespace
 
 GaussianPosePrior GaussianPosePrior::fromVariances(const Eigen::VectorXd& mean,
@@ -98,11 +74,6 @@ double GaussianPosePrior::mahalanobisSquared(const Eigen::VectorXd& pose) const 
                 std::to_string(mean_.size()));
   }
   return (square_root_information_ * (pose - mean_)).squaredNorm();
-}
-
-ceres::CostFunction* GaussianPosePrior::makeCostFunction(double weight) const {
-  if (mean_.size() == 0) throw Error("pose prior: empty prior");
-  return new PosePriorCost(*this, weight);
 }
 
 JointLimits::JointLimits(std::vector<Eigen::Matrix3d> frames, Eigen::VectorXd lower, Eigen::VectorXd upper)

@@ -1,8 +1,8 @@
-// Gaussian pose prior (Mahalanobis residuals and their Ceres cost) and joint limits.
-#include <ceres/gradient_checker.h>
+// Gaussian pose prior (Mahalanobis residuals) and joint limits.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <random>
 
 #include "humanfit/bodymodel/forward.h"
@@ -61,23 +61,6 @@ TEST(GaussianPosePrior, RefusesBadInput) {
   } catch (const Error& error) {
     EXPECT_THAT(error.what(), HasSubstr("not positive definite"));
   }
-}
-
-TEST(GaussianPosePrior, CeresCostHasExactJacobian) {
-  const int n = 9;
-  const GaussianPosePrior prior =
-      GaussianPosePrior::fromCovariance(Eigen::VectorXd::Constant(n, 0.1), randomCovariance(n, 2));
-  std::unique_ptr<ceres::CostFunction> cost(prior.makeCostFunction(2.0));
-  Eigen::VectorXd pose = Eigen::VectorXd::LinSpaced(n, -1, 1);
-  const double* parameters[] = {pose.data()};
-  ceres::NumericDiffOptions numeric_options;
-  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-  ceres::GradientChecker checker(cost.get(), no_manifolds, numeric_options);
-  ceres::GradientChecker::ProbeResults results;
-  EXPECT_TRUE(checker.Probe(parameters, 1e-8, &results)) << results.error_log;
-  Eigen::VectorXd residuals(n);
-  cost->Evaluate(parameters, residuals.data(), nullptr);
-  EXPECT_NEAR(residuals.squaredNorm(), 4.0 * prior.mahalanobisSquared(pose), 1e-10);
 }
 
 TEST(JointLimits, ResidualIsDistanceOutsideTheBoxInTheJointFrame) {

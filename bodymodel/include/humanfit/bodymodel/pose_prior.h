@@ -4,13 +4,14 @@
 // GaussianPosePrior: E(p) = (p - mu)^T Sigma^-1 (p - mu) over the 3#J axis-angle pose
 // values, written as residuals r = L (p - mu) with L^T L = Sigma^-1, so a Ceres problem
 // minimises |r|^2 = the Mahalanobis distance squared. The root (joint 0) carries no prior.
+// The fitter's Ceres cost of it, with a weight w: r = sqrt(w) L (p - mu)
+// (fitting/internal/prior_costs.h).
 //
 // JointLimits: per joint, the axis-angle vector expressed in a joint frame F_k (columns:
 // anatomical axes; identity = the world-aligned rest frame) must lie in a box
 // [lower, upper]; the soft-limit residual is the distance outside the box per component.
 
 #include <Eigen/Core>
-#include <ceres/cost_function.h>
 #include <string>
 #include <vector>
 
@@ -48,11 +49,6 @@ class GaussianPosePrior {
       out[r] = sum;
     }
   }
-
-  // A Ceres cost function of one parameter block (the 3#J pose) with 3#J residuals and its
-  // exact Jacobian L; `weight` scales the residuals. The caller owns the result (or hands it
-  // to a ceres::Problem).
-  ceres::CostFunction* makeCostFunction(double weight = 1.0) const;
 
  private:
   Eigen::VectorXd mean_;
