@@ -12,6 +12,7 @@
 #include "humanfit/bodymodel/body_model.h"
 #include "humanfit/core/error.h"
 #include "humanfit/fitting/fitter.h"
+#include "humanfit/fitting/robust_loss.h"
 
 namespace humanfit::cli {
 
@@ -50,6 +51,17 @@ void readField(const nlohmann::json& value, const std::string& where, T& field) 
     throw humanfit::Error(where + ": expected " + expected + ", got " + value.dump());
   }
   field = value.get<T>();
+  }
+}
+
+// A loss name of robust_loss.h's zoo at `where` into `field`, or throws naming `where`.
+inline void readField(const nlohmann::json& value, const std::string& where, LossType& field) {
+  std::string name;
+  readField(value, where, name);
+  try {
+    field = parseLossType(name);
+  } catch (const humanfit::Error& error) {
+    throw humanfit::Error(where + ": " + error.what());
   }
 }
 

@@ -14,6 +14,7 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "humanfit/bodymodel/pose_prior.h"
@@ -41,7 +42,7 @@ void validateTerm(const DataTermOptions& term, const std::string& name) {
   if (!(term.weight >= 0.0) || !std::isfinite(term.weight)) {
     throw Error("fit options: " + name + ".weight must be a finite value >= 0, got " + std::to_string(term.weight));
   }
-  makeRobustLoss(term.loss, term.loss_sigma);  // throws on an unknown name or a bad sigma
+  makeRobustLoss(term.loss, term.loss_sigma);  // throws on a bad sigma
 }
 
 void validateInput(const BodyModel& model, const FitInput& input) {
@@ -276,22 +277,111 @@ struct FitSetup {
 
 // Runs `stages` from `start`; appends one report per stage to *reports (if given) and
 // returns the fitted parameters.
+// A stage's data: the scan points it uses, the model vertices of its model-to-scan term
+// and the per-joint pose prior weights (a fingers stage frees the resolved hands' fingers).
+struct StageData {
+  StagePoints scan;
+  std::vector<int> model_vertices;
+  Eigen::VectorXd prior_weights;
+};
+
+// The data of `stage` at the current body, or nothing for a fingers stage when the scan
+// resolves no hand (report.detail says which hands were resolved, and why).
+std::optional<StageData> stageData(const FitSetup& setup, const FitStageOptions& stage, BodyEvaluationCallback& body,
+                                   FitStageReport& report) {
+  StageData data;
+  data.model_vertices = setup.model_to_scan_vertices;
+  data.prior_weights = setup.joint_prior_weights;
+  if (!stage.fit_fingers) {
+    data.scan = stagePoints(setup.input, stage.max_points);
+    return data;
+  }
+  body.evaluate(false);
+  const ResolvedHands hands = resolvedHands(setup.model, setup.hand_regions, body.vertices(), setup.scan_tree,
+                                            setup.options.finger_min_scan_points);
+  report.detail = hands.detail;
+  if (hands.vertices.empty()) return std::nullopt;
+  data.scan = selectRows(setup.input, sortedUnion(stridedRows(setup.input.points.rows(), stage.max_points), hands.scan_rows));
+  data.model_vertices = sortedUnion(setup.model_to_scan_vertices, hands.vertices);
+  for (int k = 1; k < setup.model.numJoints(); ++k) {
+    if (hands.free_joint[k]) data.prior_weights[k] = std::min(data.prior_weights[k], setup.options.pose_prior_weight);
+  }
+  return data;
+}
+
+// The round's data terms: scan -> model, model -> scan and landmark pairs at the current body.
+void addDataTerms(const FitSetup& setup, const StageData& data, BodyEvaluationCallback& body,
+                  MeshClosestPoint& model_surface, RoundProblem& round) {
+  const FitOptions& options = setup.options;
+  const FitInput& input = setup.input;
+  body.evaluate(false);
+  model_surface.update(body.vertices());
+  std::vector<Correspondence> scan_pairs = scanToModelCorrespondences(
+      model_surface, body.vertices(), setup.model.faces, data.scan.points, data.scan.normals, setup.cos_threshold);
+  if (options.outliers) dropLongPairs(options, scan_pairs);
+  std::vector<Correspondence> model_pairs =
+      setup.model_to_scan_weight > 0.0
+          ? modelToScanCorrespondences(body.vertices(), setup.model.faces, data.model_vertices, setup.scan_tree,
+                                       input.normals, setup.cos_threshold)
+          : std::vector<Correspondence>();
+  if (options.outliers) dropLongPairs(options, model_pairs);
+  if (options.partial) dropUnsupportedPairs(options.partial_support_distance, model_pairs);
+  round.addPairs(scan_pairs, data.scan.points, options.scan_to_model, options.scan_to_model.weight,
+                 options.distance_scale, options.scan_to_model.point_to_plane, data.scan.confidences);
+  round.addPairs(model_pairs, input.points, options.model_to_scan, setup.model_to_scan_weight, options.distance_scale,
+                 options.model_to_scan.point_to_plane && input.normals.rows() > 0, Eigen::VectorXd());
+  round.addPairs(setup.landmark_pairs, setup.landmark_targets, options.landmarks, options.landmarks.weight,
+                 options.distance_scale, false, Eigen::VectorXd());
+}
+
+// The stage's priors, their weights times prior_scale: shape prior, pose prior, joint limits.
+void addPriorTerms(const FitSetup& setup, const FitStageOptions& stage, const StageData& data, double prior_scale,
+                   BodyParameterBlocks& blocks, ceres::Problem& problem) {
+  const FitOptions& options = setup.options;
+  const int num_joints = setup.model.numJoints();
+  if (stage.fit_shape && options.num_shape > 0 && options.shape_prior_weight > 0.0) {
+    problem.AddResidualBlock(makeShapePriorCost(options.num_shape, prior_scale * options.shape_prior_weight), nullptr,
+                             blocks.shape.data());
+  }
+  if (stage.fit_pose && data.prior_weights.tail(num_joints - 1).maxCoeff() > 0.0) {
+    std::vector<double*> joint_blocks;
+    for (int k = 0; k < num_joints; ++k) joint_blocks.push_back(blocks.jointBlock(k));
+    problem.AddResidualBlock(makePosePriorCost(setup.pose_prior, prior_scale * data.prior_weights), nullptr,
+                             joint_blocks);
+  }
+  if (stage.fit_pose && options.joint_limits_weight > 0.0) {
+    for (int k = 1; k < num_joints; ++k) {
+      problem.AddResidualBlock(makeJointLimitCost(setup.joint_limits, k, options.joint_limits_weight), nullptr,
+                               blocks.jointBlock(k));
+    }
+  }
+}
+
+// Free blocks: the global rotation and translation always, the rest per stage.
+void holdStageConstants(const FitSetup& setup, const FitStageOptions& stage, BodyParameterBlocks& blocks,
+                        ceres::Problem& problem) {
+  for (int k = 1; k < setup.model.numJoints(); ++k) {
+    if (!stage.fit_pose && problem.HasParameterBlock(blocks.jointBlock(k))) {
+      problem.SetParameterBlockConstant(blocks.jointBlock(k));
+    }
+  }
+  if (setup.options.num_shape > 0 && !stage.fit_shape && problem.HasParameterBlock(blocks.shape.data())) {
+    problem.SetParameterBlockConstant(blocks.shape.data());
+  }
+  if (!setup.options.fit_scale && problem.HasParameterBlock(&blocks.scale)) {
+    problem.SetParameterBlockConstant(&blocks.scale);
+  }
+}
+
+int numRounds(const FitStageOptions& stage) { return (stage.iterations + stage.refresh_every - 1) / stage.refresh_every; }
+
+// The stages in order from `start`, each a series of Ceres solves of refresh_every
+// iterations with fresh correspondences; reports (when given) get one entry per stage.
 BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOptions>& stages,
                          const BodyParameters& start, const ProgressCallback& progress,
                          const std::string& progress_prefix, std::vector<FitStageReport>* reports) {
   const BodyModel& model = setup.model;
   const FitOptions& options = setup.options;
-  const FitInput& input = setup.input;
-  const KdTree& scan_tree = setup.scan_tree;
-  const std::vector<int>& model_to_scan_vertices = setup.model_to_scan_vertices;
-  const GaussianPosePrior& pose_prior = setup.pose_prior;
-  const Eigen::VectorXd& joint_prior_weights = setup.joint_prior_weights;
-  const JointLimits& joint_limits = setup.joint_limits;
-  const double cos_threshold = setup.cos_threshold;
-  const double model_to_scan_weight = setup.model_to_scan_weight;
-  const Points& landmark_targets = setup.landmark_targets;
-  const std::vector<Correspondence>& landmark_pairs = setup.landmark_pairs;
-
   BodyParameterBlocks blocks = BodyParameterBlocks::fromParameters(model, start, options.num_shape);
   BodyEvaluationCallback body(model, blocks);
   body.evaluate(false);
@@ -301,36 +391,19 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
   MeshClosestPoint model_surface(posed);
 
   int total_rounds = 0;
-  for (const FitStageOptions& stage : stages) {
-    total_rounds += (stage.iterations + stage.refresh_every - 1) / stage.refresh_every;
-  }
+  for (const FitStageOptions& stage : stages) total_rounds += numRounds(stage);
   int rounds_done = 0;
   for (const FitStageOptions& stage : stages) {
     const Clock::time_point stage_start = Clock::now();
     FitStageReport report;
     report.name = stage.name;
-    const int num_rounds = (stage.iterations + stage.refresh_every - 1) / stage.refresh_every;
-    StagePoints scan;
-    std::vector<int> stage_model_vertices = model_to_scan_vertices;
-    Eigen::VectorXd stage_prior_weights = joint_prior_weights;
-    if (stage.fit_fingers) {
-      body.evaluate(false);
-      const ResolvedHands hands =
-          resolvedHands(model, setup.hand_regions, body.vertices(), scan_tree, options.finger_min_scan_points);
-      report.detail = hands.detail;
-      if (hands.vertices.empty()) {
-        rounds_done += num_rounds;
-        report.seconds = secondsSince(stage_start);
-        if (reports) reports->push_back(report);
-        continue;
-      }
-      scan = selectRows(input, sortedUnion(stridedRows(input.points.rows(), stage.max_points), hands.scan_rows));
-      stage_model_vertices = sortedUnion(model_to_scan_vertices, hands.vertices);
-      for (int k = 1; k < model.numJoints(); ++k) {
-        if (hands.free_joint[k]) stage_prior_weights[k] = std::min(stage_prior_weights[k], options.pose_prior_weight);
-      }
-    } else {
-      scan = stagePoints(input, stage.max_points);
+    const int num_rounds = numRounds(stage);
+    const std::optional<StageData> data = stageData(setup, stage, body, report);
+    if (!data) {
+      rounds_done += num_rounds;
+      report.seconds = secondsSince(stage_start);
+      if (reports) reports->push_back(report);
+      continue;
     }
     const int annealing_rounds = stage.prior_scale == stage.final_prior_scale ? 0 : std::max(1, num_rounds / 2);
     int iterations_left = stage.iterations;
@@ -338,59 +411,16 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
       const double prior_scale =
           stage.prior_scale * std::pow(stage.final_prior_scale / stage.prior_scale,
                                        annealing_rounds == 0 ? 0.0 : std::min(1.0, double(round_index) / annealing_rounds));
-      body.evaluate(false);
-      model_surface.update(body.vertices());
-      std::vector<Correspondence> scan_pairs = scanToModelCorrespondences(
-          model_surface, body.vertices(), model.faces, scan.points, scan.normals, cos_threshold);
-      if (options.outliers) dropLongPairs(options, scan_pairs);
-      std::vector<Correspondence> model_pairs =
-          model_to_scan_weight > 0.0
-              ? modelToScanCorrespondences(body.vertices(), model.faces, stage_model_vertices, scan_tree,
-                                           input.normals, cos_threshold)
-              : std::vector<Correspondence>();
-      if (options.outliers) dropLongPairs(options, model_pairs);
-      if (options.partial) dropUnsupportedPairs(options.partial_support_distance, model_pairs);
       RoundProblem round(body, blocks);
-      round.addPairs(scan_pairs, scan.points, options.scan_to_model, options.scan_to_model.weight,
-                     options.distance_scale, options.scan_to_model.point_to_plane, scan.confidences);
-      round.addPairs(model_pairs, input.points, options.model_to_scan, model_to_scan_weight, options.distance_scale,
-                     options.model_to_scan.point_to_plane && input.normals.rows() > 0, Eigen::VectorXd());
-      round.addPairs(landmark_pairs, landmark_targets, options.landmarks, options.landmarks.weight,
-                     options.distance_scale, false, Eigen::VectorXd());
+      addDataTerms(setup, *data, body, model_surface, round);
       ceres::Problem& problem = round.problem();
-      if (stage.fit_shape && options.num_shape > 0 && options.shape_prior_weight > 0.0) {
-        problem.AddResidualBlock(makeShapePriorCost(options.num_shape, prior_scale * options.shape_prior_weight), nullptr,
-                                 blocks.shape.data());
-      }
-      if (stage.fit_pose && stage_prior_weights.tail(model.numJoints() - 1).maxCoeff() > 0.0) {
-        std::vector<double*> joint_blocks;
-        for (int k = 0; k < model.numJoints(); ++k) joint_blocks.push_back(blocks.jointBlock(k));
-        problem.AddResidualBlock(makePosePriorCost(pose_prior, prior_scale * stage_prior_weights), nullptr,
-                                 joint_blocks);
-      }
-      if (stage.fit_pose && options.joint_limits_weight > 0.0) {
-        for (int k = 1; k < model.numJoints(); ++k) {
-          problem.AddResidualBlock(makeJointLimitCost(joint_limits, k, options.joint_limits_weight), nullptr,
-                                   blocks.jointBlock(k));
-        }
-      }
+      addPriorTerms(setup, stage, *data, prior_scale, blocks, problem);
       if (problem.NumResidualBlocks() == 0) throw Error("fit: no correspondences (every pair was rejected)");
       std::vector<int>& used = round.usedVertices();
       std::sort(used.begin(), used.end());
       used.erase(std::unique(used.begin(), used.end()), used.end());
       body.setJacobianVertices(used);
-      // Free blocks: the global rotation and translation always, the rest per stage.
-      for (int k = 1; k < model.numJoints(); ++k) {
-        if (!stage.fit_pose && problem.HasParameterBlock(blocks.jointBlock(k))) {
-          problem.SetParameterBlockConstant(blocks.jointBlock(k));
-        }
-      }
-      if (options.num_shape > 0 && !stage.fit_shape && problem.HasParameterBlock(blocks.shape.data())) {
-        problem.SetParameterBlockConstant(blocks.shape.data());
-      }
-      if (!options.fit_scale && problem.HasParameterBlock(&blocks.scale)) {
-        problem.SetParameterBlockConstant(&blocks.scale);
-      }
+      holdStageConstants(setup, stage, blocks, problem);
 
       ceres::Solver::Options solver_options;
       solver_options.max_num_iterations = std::min(stage.refresh_every, iterations_left);
@@ -409,16 +439,33 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
       // Converged before the budget with these correspondences and hardly better than
       // the last ones: the next rounds would only repeat them; stop the stage.
       if (round_index >= annealing_rounds && iterations < solver_options.max_num_iterations &&
-          summary.initial_cost - summary.final_cost <=
-              1e-6 * std::max(summary.initial_cost, 1e-12)) {
+          summary.initial_cost - summary.final_cost <= 1e-6 * std::max(summary.initial_cost, 1e-12)) {
         break;
       }
     }
     report.seconds = secondsSince(stage_start);
     if (reports) reports->push_back(report);
   }
-
   return blocks.toParameters();
+}
+
+// The short fits that settle the initial alignment's front/back ambiguity
+// (FitOptions::alignment_trial_points).
+std::vector<FitStageOptions> alignmentTrialStages(int points) {
+  FitStageOptions rigid;
+  rigid.name = "rigid";
+  rigid.iterations = 6;
+  rigid.refresh_every = 3;
+  rigid.max_points = points;
+  FitStageOptions pose;
+  pose.name = "pose";
+  pose.fit_pose = true;
+  pose.iterations = 10;
+  pose.refresh_every = 5;
+  pose.prior_scale = 30.0;
+  pose.final_prior_scale = 30.0;
+  pose.max_points = points;
+  return {rigid, pose};
 }
 
 // How far the body of `parameters` lies from the scan: 90% trimmed mean squared distance
@@ -471,27 +518,27 @@ std::string FitResult::summary() const {
   return out.str();
 }
 
-Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), options_(std::move(options)) {
-  if (options_.num_shape < 0 || options_.num_shape > model.numShapeComponents()) {
-    throw Error("fit options: num_shape is " + std::to_string(options_.num_shape) + " but the model has " +
+void validateFitOptions(const FitOptions& options, const BodyModel& model) {
+  if (options.num_shape < 0 || options.num_shape > model.numShapeComponents()) {
+    throw Error("fit options: num_shape is " + std::to_string(options.num_shape) + " but the model has " +
                 std::to_string(model.numShapeComponents()) + " shape components");
   }
-  if (!(options_.distance_scale > 0.0)) throw Error("fit options: distance_scale must be positive");
-  if (options_.pose_prior && options_.pose_prior->numPoseValues() != 3 * model.numJoints()) {
-    throw Error("fit options: the pose prior has " + std::to_string(options_.pose_prior->numPoseValues()) +
+  if (!(options.distance_scale > 0.0)) throw Error("fit options: distance_scale must be positive");
+  if (options.pose_prior && options.pose_prior->numPoseValues() != 3 * model.numJoints()) {
+    throw Error("fit options: the pose prior has " + std::to_string(options.pose_prior->numPoseValues()) +
                 " values but the model's pose has " + std::to_string(3 * model.numJoints()));
   }
-  if (options_.outliers_isolation_k < 0 || !(options_.outliers_isolation_factor >= 0.0)) {
+  if (options.outliers_isolation_k < 0 || !(options.outliers_isolation_factor >= 0.0)) {
     throw Error("fit options: outliers_isolation_k and outliers_isolation_factor must be >= 0 (0: keep every point)");
   }
-  if (!(options_.outliers_cutoff_factor > 0.0) || !(options_.outliers_min_cutoff >= 0.0)) {
+  if (!(options.outliers_cutoff_factor > 0.0) || !(options.outliers_min_cutoff >= 0.0)) {
     throw Error("fit options: outliers_cutoff_factor must be positive and outliers_min_cutoff >= 0");
   }
-  if (options_.stages.empty()) throw Error("fit options: no stages");
-  if (options_.finger_min_scan_points < 0) {
-    throw Error("fit options: finger_min_scan_points must be >= 0, got " + std::to_string(options_.finger_min_scan_points));
+  if (options.stages.empty()) throw Error("fit options: no stages");
+  if (options.finger_min_scan_points < 0) {
+    throw Error("fit options: finger_min_scan_points must be >= 0, got " + std::to_string(options.finger_min_scan_points));
   }
-  for (const FitStageOptions& stage : options_.stages) {
+  for (const FitStageOptions& stage : options.stages) {
     if (stage.iterations < 1 || stage.refresh_every < 1 || stage.max_points < 0) {
       throw Error("fit options: stage '" + stage.name +
                   "' needs iterations >= 1, refresh_every >= 1 and max_points >= 0 (0: every point)");
@@ -503,17 +550,21 @@ Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), opti
       }
     }
   }
-  validateTerm(options_.scan_to_model, "scan_to_model");
-  validateTerm(options_.model_to_scan, "model_to_scan");
-  validateTerm(options_.landmarks, "landmarks");
-  for (double w : {options_.shape_prior_weight, options_.pose_prior_weight, options_.stiff_joint_prior_weight,
-                   options_.joint_limits_weight}) {
+  validateTerm(options.scan_to_model, "scan_to_model");
+  validateTerm(options.model_to_scan, "model_to_scan");
+  validateTerm(options.landmarks, "landmarks");
+  for (double w : {options.shape_prior_weight, options.pose_prior_weight, options.stiff_joint_prior_weight,
+                   options.joint_limits_weight}) {
     if (!(w >= 0.0) || !std::isfinite(w)) throw Error("fit options: prior weights must be finite values >= 0");
   }
-  if (!(options_.partial_support_distance >= 0.0) || !std::isfinite(options_.partial_support_distance)) {
+  if (!(options.partial_support_distance >= 0.0) || !std::isfinite(options.partial_support_distance)) {
     throw Error("fit options: partial_support_distance must be a finite distance >= 0 (metres), got " +
-                std::to_string(options_.partial_support_distance));
+                std::to_string(options.partial_support_distance));
   }
+}
+
+Fitter::Fitter(const BodyModel& model, FitOptions options) : model_(model), options_(std::move(options)) {
+  validateFitOptions(options_, model_);
 }
 
 FitResult Fitter::fit(const FitInput& scan_input, const ProgressCallback& progress) const {
@@ -548,8 +599,7 @@ FitResult Fitter::fit(const FitInput& scan_input, const ProgressCallback& progre
   const FitSetup setup(model_, options_, input);
   if (!input.initial && options_.alignment_trial_points > 0 && std::isfinite(alignment.reversed_score)) {
     const int points = options_.alignment_trial_points;
-    const std::vector<FitStageOptions> trial = {{"rigid", false, false, 6, 3, 1.0, 1.0, points},
-                                                {"pose", true, false, 10, 5, 30.0, 30.0, points}};
+    const std::vector<FitStageOptions> trial = alignmentTrialStages(points);
     double best_score = std::numeric_limits<double>::infinity();
     for (const BodyParameters& candidate : {alignment.parameters, alignment.reversed}) {
       const double score = distanceScore(setup, runStages(setup, trial, candidate, {}, "", nullptr), points);

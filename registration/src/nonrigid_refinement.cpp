@@ -8,11 +8,8 @@
 // pulls y to t. Every term is then isotropic, the three coordinates share one #V by #V
 // matrix, and each local/global iteration lowers the (IRLS-weighted) energy.
 //
-// Why not Ceres: the same energy as a Ceres problem (positions and per-vertex angle-axis
-// rotations, autodiff, SPARSE_NORMAL_CHOLESKY with SuiteSparse, 2 threads) took 8.6 s CPU
-// (14 s wall on a shared machine) for ONE round of fixed correspondences (6 Levenberg-
-// Marquardt iterations) on the 13.4k-vertex default model and a 50k-point scan; this scheme
-// does all 8 rounds in 2.2 s CPU (bench_nonrigid).
+// Not a Ceres problem: local/global iterations reuse one factorisation per round, which a
+// Levenberg-Marquardt solve over positions and rotations cannot (docs/performance.md).
 #include "humanfit/registration/nonrigid_refinement.h"
 
 #include <Eigen/SparseCholesky>
@@ -24,8 +21,9 @@
 
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 #include "humanfit/core/kd_tree.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/robust_loss.h"
 #include "nonrigid_regularizers.h"
 
@@ -54,11 +52,6 @@ void requireNonNegative(const std::string& name, double value) {
 
 void validateDataTerm(const std::string& name, const NonrigidDataTerm& term) {
   requireNonNegative(name + ".weight", term.weight);
-  try {
-    parseLossType(term.loss);
-  } catch (const Error& error) {
-    throw Error("non-rigid refinement: option " + name + ".loss: " + error.what());
-  }
   if (!std::isfinite(term.sigma) || term.sigma <= 0.0) {
     throw Error("non-rigid refinement: option " + name + ".sigma must be a positive number of metres, got " +
                 number(term.sigma));
@@ -71,22 +64,9 @@ void validateInputs(const TriangleMesh& start, const PointCloud& scan) {
     throw Error(where + "the start mesh needs at least 3 vertices, it has " + std::to_string(start.numVertices()));
   }
   if (start.numFaces() < 1) throw Error(where + "the start mesh has no faces");
-  for (int v = 0; v < start.numVertices(); ++v) {
-    if (!start.vertices.row(v).allFinite()) throw Error(where + "start mesh vertex " + std::to_string(v) + " is not finite");
-  }
-  for (int f = 0; f < start.numFaces(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int index = start.faces(f, k);
-      if (index < 0 || index >= start.numVertices()) {
-        throw Error(where + "start mesh face " + std::to_string(f) + " has vertex index " + std::to_string(index) +
-                    " outside [0, " + std::to_string(start.numVertices()) + ")");
-      }
-    }
-  }
+  requireValidMesh(start, where + "start mesh ");
   if (scan.numPoints() < 1) throw Error(where + "the scan has no points");
-  for (int i = 0; i < scan.numPoints(); ++i) {
-    if (!scan.points.row(i).allFinite()) throw Error(where + "scan point " + std::to_string(i) + " is not finite");
-  }
+  requireFiniteRows(scan.points, where, "scan point");
   if (!scan.hasNormals()) {
     throw Error(where + "the scan has no normals; estimate and orient them (out of the body) first "
                 "(fitting/normal_estimation.h, normal_orientation.h)");
@@ -192,6 +172,221 @@ std::string NonrigidResult::summary() const {
 
 namespace {
 
+// What every round of a refinement reads: the scan, its search structure, the losses, the
+// per-pair scales and the template's graph.
+struct RefinementSetup {
+  RefinementSetup(const TriangleMesh& start, const PointCloud& scan, const Triangles& scan_faces,
+                  const Points& scan_face_normals, const NonrigidOptions& options)
+      : start(start),
+        scan(scan),
+        scan_face_normals(scan_face_normals),
+        options(options),
+        num_vertices(start.numVertices()),
+        num_points(scan.numPoints()),
+        scan_normals(scan.normals.rowwise().normalized()),
+        scan_to_model_loss(makeRobustLoss(options.scan_to_model.loss, options.scan_to_model.sigma)),
+        model_to_scan_loss(makeRobustLoss(options.model_to_scan.loss, options.model_to_scan.sigma)),
+        cos_threshold(std::cos(options.normal_threshold_degrees * M_PI / 180.0)),
+        max_support_squared(options.max_model_to_scan_distance * options.max_model_to_scan_distance),
+        // The weights over the number of terms (dropped pairs count as zero).
+        scan_to_model_scale(options.scan_to_model.weight / num_points),
+        model_to_scan_scale(options.model_to_scan.weight / num_vertices),
+        graph(nonrigid::buildMeshGraph(start)),
+        laplacian_rest(graph.umbrella_gram * graph.rest) {
+    if (scan_faces.rows() > 0) {
+      TriangleMesh scan_mesh;
+      scan_mesh.vertices = scan.points;
+      scan_mesh.faces = scan_faces;
+      scan_surface = std::make_unique<MeshClosestPoint>(scan_mesh);
+    } else {
+      scan_tree = std::make_unique<KdTree>(scan.points);
+    }
+  }
+
+  const TriangleMesh& start;
+  const PointCloud& scan;
+  const Points& scan_face_normals;
+  const NonrigidOptions& options;
+  const int num_vertices, num_points;
+  const Points scan_normals;
+  const RobustLoss scan_to_model_loss, model_to_scan_loss;
+  const double cos_threshold, max_support_squared;
+  const double scan_to_model_scale, model_to_scan_scale;
+  const MeshGraph graph;
+  const Points laplacian_rest;
+  // Model-to-scan targets: the scan's surface when it has faces, else its points.
+  std::unique_ptr<MeshClosestPoint> scan_surface;
+  std::unique_ptr<KdTree> scan_tree;
+};
+
+// A round's term weights: the regularisers' annealed from stiffness_start times their
+// weight (first round) to their weight (last), each over its number of terms.
+struct RoundCoefficients {
+  RoundCoefficients(const RefinementSetup& setup, int round) {
+    const NonrigidOptions& options = setup.options;
+    const double t = options.rounds > 1 ? static_cast<double>(round) / (options.rounds - 1) : 1.0;
+    regularizer_scale = std::pow(options.stiffness_start, 1.0 - t);
+    arap = regularizer_scale * options.arap_weight / std::max(1, setup.graph.numHalfEdges());
+    edge = regularizer_scale * options.edge_weight / std::max(1, static_cast<int>(setup.graph.edges.size()));
+    laplacian = regularizer_scale * options.laplacian_weight / setup.num_vertices;
+    proximal = options.proximal_weight / setup.num_vertices;
+    anchor = options.unpaired_anchor_weight / setup.num_vertices;
+  }
+  double regularizer_scale, arap, edge, laplacian, proximal, anchor;
+};
+
+// Scan point -> closest point of the mesh x, kept where the normals agree; IRLS weights at
+// the current residuals.
+PlanePairs scanToModelPairs(const RefinementSetup& setup, const Points& x, const std::vector<SurfacePoint>& closest) {
+  PlanePairs pairs;
+  const Triangles& faces = setup.start.faces;
+  const Points face_normals = faceNormals(x, faces);
+  double out[3];
+  for (int s = 0; s < setup.num_points; ++s) {
+    const int face = closest[s].face;
+    const Eigen::Vector3d normal = face_normals.row(face).transpose();
+    if (normal.dot(setup.scan_normals.row(s).transpose()) < setup.cos_threshold || normal.squaredNorm() == 0.0) continue;
+    pairs.index.push_back(s);
+    pairs.plane_point.push_back(setup.scan.points.row(s).transpose());
+    pairs.plane_normal.push_back(normal);
+    pairs.corners.push_back(faces.row(face).transpose());
+    pairs.barycentric.push_back(closest[s].barycentric);
+    const double r = normal.dot(closest[s].point - setup.scan.points.row(s).transpose());
+    setup.scan_to_model_loss.evaluateSquared(r * r, out);
+    pairs.weight.push_back(setup.scan_to_model_scale * out[1]);
+  }
+  return pairs;
+}
+
+// Vertex of x -> closest scan point (or surface point), kept where the normals agree and,
+// with max_model_to_scan_distance, where it is near enough.
+PlanePairs modelToScanPairs(const RefinementSetup& setup, const Points& x) {
+  PlanePairs pairs;
+  const Points normals = vertexNormals(x, setup.start.faces);
+  Eigen::VectorXi nearest;
+  std::vector<SurfacePoint> on_scan;
+  if (setup.scan_surface) {
+    setup.scan_surface->closestAll(x, on_scan);
+  } else {
+    nearest = setup.scan_tree->nearestIndices(x);
+  }
+  double out[3];
+  for (int i = 0; i < setup.num_vertices; ++i) {
+    const Eigen::Vector3d point =
+        setup.scan_surface ? on_scan[i].point : Eigen::Vector3d(setup.scan.points.row(nearest[i]).transpose());
+    const Eigen::Vector3d normal = setup.scan_surface
+                                       ? Eigen::Vector3d(setup.scan_face_normals.row(on_scan[i].face).transpose())
+                                       : Eigen::Vector3d(setup.scan_normals.row(nearest[i]).transpose());
+    if (normals.row(i).dot(normal.transpose()) < setup.cos_threshold || normals.row(i).squaredNorm() == 0.0 ||
+        normal.squaredNorm() == 0.0) {
+      continue;
+    }
+    if (setup.max_support_squared > 0.0 && (x.row(i).transpose() - point).squaredNorm() > setup.max_support_squared) {
+      continue;
+    }
+    pairs.index.push_back(i);
+    pairs.plane_point.push_back(point);
+    pairs.plane_normal.push_back(normal);
+    const double r = normal.dot(x.row(i).transpose() - point);
+    setup.model_to_scan_loss.evaluateSquared(r * r, out);
+    pairs.weight.push_back(setup.model_to_scan_scale * out[1]);
+  }
+  return pairs;
+}
+
+// The vertices in no data pair of the round.
+std::vector<int> unpairedVertices(int num_vertices, const PlanePairs& scan_pairs, const PlanePairs& model_pairs) {
+  std::vector<bool> paired(num_vertices, false);
+  for (const auto& corners : scan_pairs.corners) {
+    for (int a = 0; a < 3; ++a) paired[corners[a]] = true;
+  }
+  for (int i : model_pairs.index) paired[i] = true;
+  std::vector<int> unpaired;
+  for (int i = 0; i < num_vertices; ++i) {
+    if (!paired[i]) unpaired.push_back(i);
+  }
+  return unpaired;
+}
+
+// The round's system matrix: data + regularisers + proximal term, and the anchor of the
+// unpaired vertices.
+SparseMatrix systemMatrix(const RefinementSetup& setup, const RoundCoefficients& c, const PlanePairs& scan_pairs,
+                          const PlanePairs& model_pairs, const std::vector<int>& unpaired) {
+  const int n = setup.num_vertices;
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(9 * scan_pairs.index.size() + model_pairs.index.size() + unpaired.size());
+  for (size_t k = 0; k < scan_pairs.index.size(); ++k) {
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) {
+        triplets.emplace_back(scan_pairs.corners[k][a], scan_pairs.corners[k][b],
+                              scan_pairs.weight[k] * scan_pairs.barycentric[k][a] * scan_pairs.barycentric[k][b]);
+      }
+    }
+  }
+  for (size_t k = 0; k < model_pairs.index.size(); ++k) {
+    triplets.emplace_back(model_pairs.index[k], model_pairs.index[k], model_pairs.weight[k]);
+  }
+  for (int i : unpaired) triplets.emplace_back(i, i, c.anchor);
+  SparseMatrix data_matrix(n, n);
+  data_matrix.setFromTriplets(triplets.begin(), triplets.end());
+  SparseMatrix identity(n, n);
+  identity.setIdentity();
+  return data_matrix + (2.0 * c.arap + c.edge) * setup.graph.laplacian + c.laplacian * setup.graph.umbrella_gram +
+         c.proximal * identity;
+}
+
+// The local step at x: the right-hand side of the global step (plane projections of the
+// data pairs, best rotations, edge directions, the proximal and anchor targets).
+void localStep(const RefinementSetup& setup, const RoundCoefficients& c, const PlanePairs& scan_pairs,
+               const PlanePairs& model_pairs, const std::vector<int>& unpaired, const Points& round_start,
+               const Points& x, std::vector<Eigen::Matrix3d>& rotations, Points& b) {
+  const int threads = setup.options.num_threads;
+  b = c.proximal * round_start + c.laplacian * setup.laplacian_rest;
+  for (int i : unpaired) b.row(i) += c.anchor * setup.start.vertices.row(i);
+  for (size_t k = 0; k < scan_pairs.index.size(); ++k) {
+    const Eigen::Vector3d y = modelPoint(scan_pairs, k, x);
+    const Eigen::Vector3d target = y - scan_pairs.plane_normal[k] * pointToPlane(scan_pairs, k, y);
+    for (int a = 0; a < 3; ++a) {
+      b.row(scan_pairs.corners[k][a]) += (scan_pairs.weight[k] * scan_pairs.barycentric[k][a]) * target.transpose();
+    }
+  }
+  for (size_t k = 0; k < model_pairs.index.size(); ++k) {
+    const Eigen::Vector3d y = x.row(model_pairs.index[k]).transpose();
+    const Eigen::Vector3d target = y - model_pairs.plane_normal[k] * pointToPlane(model_pairs, k, y);
+    b.row(model_pairs.index[k]) += model_pairs.weight[k] * target.transpose();
+  }
+  if (c.arap > 0.0) {
+    Points arap_b;
+    nonrigid::fitRotations(setup.graph, x, rotations, threads);
+    nonrigid::arapRightHandSide(setup.graph, rotations, arap_b, threads);
+    b += c.arap * arap_b;
+  }
+  if (c.edge > 0.0) {
+    Points edge_b;
+    nonrigid::edgeRightHandSide(setup.graph, x, edge_b, threads);
+    b += c.edge * edge_b;
+  }
+}
+
+// The regularisers' energy at x, with the best rotations.
+double regularizerEnergy(const RefinementSetup& setup, const RoundCoefficients& c, const Points& x,
+                         std::vector<Eigen::Matrix3d>& rotations) {
+  double energy = 0.0;
+  if (c.arap > 0.0) {
+    nonrigid::fitRotations(setup.graph, x, rotations, setup.options.num_threads);
+    energy += c.arap * nonrigid::arapEnergy(setup.graph, x, rotations);
+  }
+  if (c.edge > 0.0) energy += c.edge * nonrigid::edgeEnergy(setup.graph, x);
+  if (c.laplacian > 0.0) energy += c.laplacian * nonrigid::laplacianEnergy(setup.graph, x);
+  return energy;
+}
+
+double meanDistance(const std::vector<SurfacePoint>& closest) {
+  double sum = 0.0;
+  for (const SurfacePoint& point : closest) sum += std::sqrt(point.squared_distance);
+  return sum / static_cast<double>(closest.size());
+}
+
 // The refinement against scan points with normals and, when scan_faces is not empty, the
 // scan's surface (model-to-scan pairs then go to its closest points, with the given
 // per-face unit normals scan_face_normals). Inputs are validated by the callers.
@@ -200,153 +395,37 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
                       const ProgressCallback& progress, Clock::time_point begin) {
   const std::string stage = "non-rigid refinement";
   if (progress) progress(stage, 0.0);
-
-  const int num_vertices = start.numVertices(), num_points = scan.numPoints();
-  const int threads = options.num_threads;
-  const Triangles& faces = start.faces;
-  Points scan_normals = scan.normals;
-  scan_normals.rowwise().normalize();
-  const RobustLoss scan_to_model_loss = makeRobustLoss(options.scan_to_model.loss, options.scan_to_model.sigma);
-  const RobustLoss model_to_scan_loss = makeRobustLoss(options.model_to_scan.loss, options.model_to_scan.sigma);
-  const double cos_threshold = std::cos(options.normal_threshold_degrees * M_PI / 180.0);
-  const double max_support_squared = options.max_model_to_scan_distance * options.max_model_to_scan_distance;
-  // Per-pair scales: the weights over the number of terms (dropped pairs count as zero).
-  const double scan_to_model_scale = options.scan_to_model.weight / num_points;
-  const double model_to_scan_scale = options.model_to_scan.weight / num_vertices;
-
-  const MeshGraph graph = nonrigid::buildMeshGraph(start);
-  const int num_half_edges = std::max(1, graph.numHalfEdges());
-  const int num_edges = std::max(1, static_cast<int>(graph.edges.size()));
-  const SparseMatrix identity = [&] {
-    SparseMatrix matrix(num_vertices, num_vertices);
-    matrix.setIdentity();
-    return matrix;
-  }();
-  const Points laplacian_rest = graph.umbrella_gram * graph.rest;
-
-  std::unique_ptr<KdTree> scan_tree;
-  std::unique_ptr<MeshClosestPoint> scan_surface;
-  if (scan_faces.rows() > 0) {
-    TriangleMesh scan_mesh;
-    scan_mesh.vertices = scan.points;
-    scan_mesh.faces = scan_faces;
-    scan_surface = std::make_unique<MeshClosestPoint>(scan_mesh);
-  } else {
-    scan_tree = std::make_unique<KdTree>(scan.points);
-  }
+  const RefinementSetup setup(start, scan, scan_faces, scan_face_normals, options);
   MeshClosestPoint surface(start);
   Points x = start.vertices;
-  std::vector<Eigen::Matrix3d> rotations(num_vertices, Eigen::Matrix3d::Identity());
+  std::vector<Eigen::Matrix3d> rotations(setup.num_vertices, Eigen::Matrix3d::Identity());
   std::vector<SurfacePoint> closest;
-
-  NonrigidResult result;
-  const bool need_scan_to_model = options.scan_to_model.weight > 0.0;
-  const bool need_model_to_scan = options.model_to_scan.weight > 0.0;
-  Points b(num_vertices, 3), arap_b, edge_b;
+  Points b(setup.num_vertices, 3);
   Eigen::SimplicialLLT<SparseMatrix> cholesky;
   Eigen::Index analysed_non_zeros = 0;
+  NonrigidResult result;
   for (int round = 0; round < options.rounds; ++round) {
     const Clock::time_point round_begin = Clock::now();
     NonrigidRoundReport report;
-    const double t = options.rounds > 1 ? static_cast<double>(round) / (options.rounds - 1) : 1.0;
-    report.regularizer_scale = std::pow(options.stiffness_start, 1.0 - t);
-    const double arap_coefficient = report.regularizer_scale * options.arap_weight / num_half_edges;
-    const double edge_coefficient = report.regularizer_scale * options.edge_weight / num_edges;
-    const double laplacian_coefficient = report.regularizer_scale * options.laplacian_weight / num_vertices;
-    const double proximal_coefficient = options.proximal_weight / num_vertices;
-    const double anchor_coefficient = options.unpaired_anchor_weight / num_vertices;
+    const RoundCoefficients coefficients(setup, round);
+    report.regularizer_scale = coefficients.regularizer_scale;
 
     // Correspondences for the current mesh, with IRLS weights at the current residuals.
     if (round > 0) surface.update(x);
     surface.closestAll(scan.points, closest);
-    double distance_sum = 0.0;
-    for (const SurfacePoint& point : closest) distance_sum += std::sqrt(point.squared_distance);
-    report.mean_scan_to_model_distance = distance_sum / num_points;
-
-    PlanePairs scan_pairs, model_pairs;
-    double out[3];
-    if (need_scan_to_model) {
-      const Points face_normals = faceNormals(x, faces);
-      for (int s = 0; s < num_points; ++s) {
-        const int face = closest[s].face;
-        const Eigen::Vector3d normal = face_normals.row(face).transpose();
-        if (normal.dot(scan_normals.row(s).transpose()) < cos_threshold || normal.squaredNorm() == 0.0) continue;
-        scan_pairs.index.push_back(s);
-        scan_pairs.plane_point.push_back(scan.points.row(s).transpose());
-        scan_pairs.plane_normal.push_back(normal);
-        scan_pairs.corners.push_back(faces.row(face).transpose());
-        scan_pairs.barycentric.push_back(closest[s].barycentric);
-        const double r = normal.dot(closest[s].point - scan.points.row(s).transpose());
-        scan_to_model_loss.evaluateSquared(r * r, out);
-        scan_pairs.weight.push_back(scan_to_model_scale * out[1]);
-      }
-    }
-    if (need_model_to_scan) {
-      const Points normals = vertexNormals(x, faces);
-      Eigen::VectorXi nearest;
-      std::vector<SurfacePoint> on_scan;
-      if (scan_surface) {
-        scan_surface->closestAll(x, on_scan);
-      } else {
-        nearest = scan_tree->nearestIndices(x);
-      }
-      for (int i = 0; i < num_vertices; ++i) {
-        const Eigen::Vector3d point =
-            scan_surface ? on_scan[i].point : Eigen::Vector3d(scan.points.row(nearest[i]).transpose());
-        const Eigen::Vector3d normal = scan_surface ? Eigen::Vector3d(scan_face_normals.row(on_scan[i].face).transpose())
-                                                    : Eigen::Vector3d(scan_normals.row(nearest[i]).transpose());
-        if (normals.row(i).dot(normal.transpose()) < cos_threshold || normals.row(i).squaredNorm() == 0.0 ||
-            normal.squaredNorm() == 0.0) {
-          continue;
-        }
-        if (max_support_squared > 0.0 && (x.row(i).transpose() - point).squaredNorm() > max_support_squared) continue;
-        model_pairs.index.push_back(i);
-        model_pairs.plane_point.push_back(point);
-        model_pairs.plane_normal.push_back(normal);
-        const double r = normal.dot(x.row(i).transpose() - point);
-        model_to_scan_loss.evaluateSquared(r * r, out);
-        model_pairs.weight.push_back(model_to_scan_scale * out[1]);
-      }
-    }
+    report.mean_scan_to_model_distance = meanDistance(closest);
+    const PlanePairs scan_pairs = options.scan_to_model.weight > 0.0 ? scanToModelPairs(setup, x, closest) : PlanePairs();
+    const PlanePairs model_pairs = options.model_to_scan.weight > 0.0 ? modelToScanPairs(setup, x) : PlanePairs();
     report.scan_to_model_pairs = static_cast<int>(scan_pairs.index.size());
     report.model_to_scan_pairs = static_cast<int>(model_pairs.index.size());
-
     report.correspondence_seconds = secondsSince(round_begin);
-    const Clock::time_point factorization_begin = Clock::now();
 
-    // The round's system matrix: data + regularisers + proximal term.
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(9 * scan_pairs.index.size() + model_pairs.index.size());
-    for (size_t k = 0; k < scan_pairs.index.size(); ++k) {
-      for (int a = 0; a < 3; ++a) {
-        for (int c = 0; c < 3; ++c) {
-          triplets.emplace_back(scan_pairs.corners[k][a], scan_pairs.corners[k][c],
-                                scan_pairs.weight[k] * scan_pairs.barycentric[k][a] * scan_pairs.barycentric[k][c]);
-        }
-      }
-    }
-    for (size_t k = 0; k < model_pairs.index.size(); ++k) {
-      triplets.emplace_back(model_pairs.index[k], model_pairs.index[k], model_pairs.weight[k]);
-    }
+    const Clock::time_point factorization_begin = Clock::now();
     // Vertices in no data pair this round are held at their start (the fit) by the anchor.
-    std::vector<int> unpaired;
-    if (anchor_coefficient > 0.0) {
-      std::vector<bool> paired(num_vertices, false);
-      for (const auto& corners : scan_pairs.corners) {
-        for (int a = 0; a < 3; ++a) paired[corners[a]] = true;
-      }
-      for (int i : model_pairs.index) paired[i] = true;
-      for (int i = 0; i < num_vertices; ++i) {
-        if (!paired[i]) {
-          unpaired.push_back(i);
-          triplets.emplace_back(i, i, anchor_coefficient);
-        }
-      }
-    }
-    SparseMatrix data_matrix(num_vertices, num_vertices);
-    data_matrix.setFromTriplets(triplets.begin(), triplets.end());
-    const SparseMatrix system = data_matrix + (2.0 * arap_coefficient + edge_coefficient) * graph.laplacian +
-                                laplacian_coefficient * graph.umbrella_gram + proximal_coefficient * identity;
+    const std::vector<int> unpaired = coefficients.anchor > 0.0
+                                          ? unpairedVertices(setup.num_vertices, scan_pairs, model_pairs)
+                                          : std::vector<int>();
+    const SparseMatrix system = systemMatrix(setup, coefficients, scan_pairs, model_pairs, unpaired);
     // The pattern is the same every round (the data couple only neighbours, which L holds),
     // so the fill-reducing ordering and symbolic factorisation are computed once.
     // (The non-zero count guards that assumption: a changed pattern is analysed afresh.)
@@ -360,37 +439,13 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
                   " is not positive definite (vertices the data and regularisers leave free); "
                   "raise proximal_weight (now " + number(options.proximal_weight) + ")");
     }
-
     report.factorization_seconds = secondsSince(factorization_begin);
+
     const Clock::time_point iterations_begin = Clock::now();
     const Points round_start = x;
     for (int iteration = 0; iteration < options.iterations_per_round; ++iteration) {
-      // Local steps: plane projections, rotations, edge directions (all at the current x).
-      b = proximal_coefficient * round_start + laplacian_coefficient * laplacian_rest;
-      for (int i : unpaired) b.row(i) += anchor_coefficient * start.vertices.row(i);
-      for (size_t k = 0; k < scan_pairs.index.size(); ++k) {
-        const Eigen::Vector3d y = modelPoint(scan_pairs, k, x);
-        const Eigen::Vector3d target = y - scan_pairs.plane_normal[k] * pointToPlane(scan_pairs, k, y);
-        for (int a = 0; a < 3; ++a) {
-          b.row(scan_pairs.corners[k][a]) += (scan_pairs.weight[k] * scan_pairs.barycentric[k][a]) * target.transpose();
-        }
-      }
-      for (size_t k = 0; k < model_pairs.index.size(); ++k) {
-        const Eigen::Vector3d y = x.row(model_pairs.index[k]).transpose();
-        const Eigen::Vector3d target = y - model_pairs.plane_normal[k] * pointToPlane(model_pairs, k, y);
-        b.row(model_pairs.index[k]) += model_pairs.weight[k] * target.transpose();
-      }
-      if (arap_coefficient > 0.0) {
-        nonrigid::fitRotations(graph, x, rotations, threads);
-        nonrigid::arapRightHandSide(graph, rotations, arap_b, threads);
-        b += arap_coefficient * arap_b;
-      }
-      if (edge_coefficient > 0.0) {
-        nonrigid::edgeRightHandSide(graph, x, edge_b, threads);
-        b += edge_coefficient * edge_b;
-      }
-      // Global step.
-      const Eigen::MatrixXd solution = cholesky.solve(Eigen::MatrixXd(b));
+      localStep(setup, coefficients, scan_pairs, model_pairs, unpaired, round_start, x, rotations, b);
+      const Eigen::MatrixXd solution = cholesky.solve(Eigen::MatrixXd(b));  // the global step
       if (!solution.allFinite()) {
         throw Error("non-rigid refinement: the solve of round " + std::to_string(round + 1) +
                     " gave non-finite positions; raise proximal_weight (now " + number(options.proximal_weight) + ")");
@@ -400,16 +455,9 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
     report.iteration_seconds = secondsSince(iterations_begin);
 
     // The energy reached, with this round's correspondences and the best rotations.
-    report.data_cost = dataEnergy(scan_pairs, true, x, scan_to_model_loss, scan_to_model_scale) +
-                       dataEnergy(model_pairs, false, x, model_to_scan_loss, model_to_scan_scale);
-    double regularizer = 0.0;
-    if (arap_coefficient > 0.0) {
-      nonrigid::fitRotations(graph, x, rotations, threads);
-      regularizer += arap_coefficient * nonrigid::arapEnergy(graph, x, rotations);
-    }
-    if (edge_coefficient > 0.0) regularizer += edge_coefficient * nonrigid::edgeEnergy(graph, x);
-    if (laplacian_coefficient > 0.0) regularizer += laplacian_coefficient * nonrigid::laplacianEnergy(graph, x);
-    report.regularizer_cost = regularizer;
+    report.data_cost = dataEnergy(scan_pairs, true, x, setup.scan_to_model_loss, setup.scan_to_model_scale) +
+                       dataEnergy(model_pairs, false, x, setup.model_to_scan_loss, setup.model_to_scan_scale);
+    report.regularizer_cost = regularizerEnergy(setup, coefficients, x, rotations);
     report.cost = report.data_cost + report.regularizer_cost;
     report.seconds = secondsSince(round_begin);
     result.rounds.push_back(report);
@@ -418,12 +466,10 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
 
   surface.update(x);
   surface.closestAll(scan.points, closest);
-  double distance_sum = 0.0;
-  for (const SurfacePoint& point : closest) distance_sum += std::sqrt(point.squared_distance);
-  result.final_mean_scan_to_model_distance = distance_sum / num_points;
+  result.final_mean_scan_to_model_distance = meanDistance(closest);
   result.mesh.vertices = x;
-  result.mesh.faces = faces;
-  result.mesh.normals = vertexNormals(x, faces);
+  result.mesh.faces = start.faces;
+  result.mesh.normals = vertexNormals(x, start.faces);
   result.seconds = secondsSince(begin);
   return result;
 }
@@ -444,20 +490,10 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const TriangleMesh& sca
   validateNonrigidOptions(options);
   const std::string where = "non-rigid refinement: ";
   if (scan_mesh.numFaces() < 1) throw Error(where + "the scan mesh has no faces (pass a PointCloud for a point scan)");
-  for (int f = 0; f < scan_mesh.numFaces(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int index = scan_mesh.faces(f, k);
-      if (index < 0 || index >= scan_mesh.numVertices()) {
-        throw Error(where + "scan mesh face " + std::to_string(f) + " has vertex index " + std::to_string(index) +
-                    " outside [0, " + std::to_string(scan_mesh.numVertices()) + ")");
-      }
-    }
-  }
+  requireFaceIndicesInRange(scan_mesh.faces, scan_mesh.numVertices(), where + "scan mesh ");
+  requireFiniteRows(scan_mesh.vertices, where, "scan point");
   PointCloud scan;
   scan.points = scan_mesh.vertices;
-  for (int i = 0; i < scan.numPoints(); ++i) {
-    if (!scan.points.row(i).allFinite()) throw Error(where + "scan point " + std::to_string(i) + " is not finite");
-  }
   Points face_normals = faceNormals(scan_mesh.vertices, scan_mesh.faces);
   if (scan_mesh.hasNormals()) {
     scan.normals = scan_mesh.normals;

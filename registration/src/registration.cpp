@@ -10,6 +10,7 @@
 #include "humanfit/bodymodel/body_transform.h"
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
+#include "humanfit/core/statistics.h"
 #include "humanfit/registration/loop_subdivision.h"
 
 namespace humanfit {
@@ -66,10 +67,23 @@ FitOptions RegistrationOptions::defaultCorrespondenceFit() {
   FitOptions options;
   // The map's correspondences carry this fit; 3000 scan points are plenty for the chamfer
   // terms' supporting role (the chamfer fit that follows uses more).
-  options.stages = {{"rigid", false, false, 8, 4, 1.0, 1.0, 3000},
-                    {"pose", true, false, 20, 5, 1.0, 1.0, 3000},
-                    {"pose+shape", true, true, 15, 5, 1.0, 1.0, 3000}};
-  options.landmarks = {1.0, "cauchy", 0.03, false};
+  FitStageOptions rigid;
+  rigid.name = "rigid";
+  rigid.iterations = 8;
+  rigid.refresh_every = 4;
+  rigid.max_points = 3000;
+  FitStageOptions pose;
+  pose.name = "pose";
+  pose.fit_pose = true;
+  pose.iterations = 20;
+  pose.refresh_every = 5;
+  pose.max_points = 3000;
+  FitStageOptions pose_shape = pose;
+  pose_shape.name = "pose+shape";
+  pose_shape.fit_shape = true;
+  pose_shape.iterations = 15;
+  options.stages = {rigid, pose, pose_shape};
+  options.landmarks = {1.0, LossType::Cauchy, 0.03, false};
   options.scan_to_model.weight = 0.3;
   options.model_to_scan.weight = 0.03;
   return options;
@@ -89,12 +103,11 @@ DistanceStatistics distanceStatistics(const Eigen::VectorXd& distances) {
   DistanceStatistics statistics;
   statistics.count = static_cast<int>(distances.size());
   if (distances.size() == 0) return statistics;
-  std::vector<double> sorted(distances.data(), distances.data() + distances.size());
-  std::sort(sorted.begin(), sorted.end());
+  const std::vector<double> values(distances.data(), distances.data() + distances.size());
   statistics.mean = distances.mean();
-  statistics.median = sorted[sorted.size() / 2];
-  statistics.p95 = sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(0.95 * sorted.size()))];
-  statistics.max = sorted.back();
+  statistics.median = median(values);
+  statistics.p95 = quantile(values, 0.95);
+  statistics.max = distances.maxCoeff();
   return statistics;
 }
 
@@ -370,12 +383,126 @@ void recordFinish(const Registered& candidate, const RegistrationOptions& option
   result.stages.push_back({"self-check" + suffix, candidate.check_seconds, candidate.check.oneLine()});
 }
 
+// The starts of the chamfer fit: ranked hypotheses, or a single start (given, or the only
+// one when the hypotheses are off; absent: the fitter's own alignment of the rest pose).
+struct Starts {
+  std::optional<BodyParameters> single;
+  std::string single_name;
+};
+
+// The spectral start, or nothing when the scan is partial or the map fails and the
+// hypotheses can stand in (the stage notes say why); throws when nothing could.
+std::optional<StartHypothesis> spectralHypothesis(const RegistrationTemplate& model_template,
+                                                  const RegistrationOptions& options, const ProgressCallback& progress,
+                                                  RegistrationResult& result) {
+  if (result.partial.partial) {
+    result.stages.push_back({"spectral", 0.0, "skipped: the scan is partial, and the map needs a whole surface"});
+    if (!options.hypotheses) {
+      throw Error("a partial scan has no spectral start and the start hypotheses are off; leave the hypotheses on, "
+                  "or give --landmarks, --initial or --init alignment");
+    }
+    return std::nullopt;
+  }
+  std::optional<BodyParameters> spectral;
+  try {
+    spectral = spectralStart(model_template, options, progress, result);
+  } catch (const Error& error) {
+    if (!options.hypotheses) {
+      throw Error(std::string("the spectral stage could not map this scan (") + error.what() +
+                  "); if the scan shows only part of a body give --partial, else try --init alignment, "
+                  "--landmarks or --initial");
+    }
+    result.stages.push_back({"spectral", 0.0,
+                             std::string("failed, so the canonical poses are the only starts: ") + error.what()});
+    return std::nullopt;
+  }
+  if (!spectral && !options.hypotheses) {
+    throw Error("the spectral map found too few reliable correspondences on this scan to place the body; if "
+                "the scan shows only part of a body give --partial, else leave the start hypotheses on, or give "
+                "--landmarks or --initial");
+  }
+  if (!spectral) return std::nullopt;
+  return StartHypothesis{"spectral", *spectral, {}, 0.0};
+}
+
+// The given start, or the hypotheses coarse-fitted and ranked into result.hypotheses.
+Starts chooseStarts(const RegistrationTemplate& model_template, const RegistrationOptions& options,
+                    const RegistrationOptions& used, const ProgressCallback& progress, RegistrationResult& result) {
+  const BodyModel& model = model_template.model();
+  if (options.initial_fit) return {options.initial_fit, "initial fit"};
+  if (!options.landmarks.empty()) return {landmarkStart(model, used, progress, result), "landmarks"};
+  std::vector<StartHypothesis> starts;
+  if (options.initialisation == Initialisation::Spectral) {
+    if (std::optional<StartHypothesis> spectral = spectralHypothesis(model_template, options, progress, result)) {
+      starts.push_back(std::move(*spectral));
+    }
+  }
+  if (!options.hypotheses) {
+    if (starts.empty()) return {std::nullopt, "alignment"};
+    return {starts.front().start, starts.front().name};
+  }
+  const auto stage_start = Clock::now();
+  const std::vector<StartHypothesis> canonical = canonicalStarts(model, result.scan.mesh, used.hypothesis);
+  starts.insert(starts.end(), canonical.begin(), canonical.end());
+  FitOptions coarse = used.chamfer_fit;
+  coarse.num_threads = options.num_threads;
+  result.hypotheses = rankStarts(model, result.scan.mesh, starts, coarse, used.hypothesis);
+  std::string detail = std::to_string(result.hypotheses.size()) + " starts coarse-fitted; best:";
+  for (std::size_t h = 0; h < std::min<std::size_t>(4, result.hypotheses.size()); ++h) {
+    detail += (h == 0 ? " " : ", ") + result.hypotheses[h].name + " " + fixed(result.hypotheses[h].score, 3);
+  }
+  result.stages.push_back({"hypotheses", secondsSince(stage_start), detail});
+  return {};
+}
+
+// The chamfer fits of the best full_fits hypotheses within full_fit_margin of the best (or
+// of the single start), in the order tried.
+std::vector<Registered> chamferFits(const Finisher& finisher, const RegistrationOptions& options, const Starts& starts,
+                                    const RegistrationResult& result) {
+  std::vector<Registered> fitted;
+  if (result.hypotheses.empty()) {
+    fitted.push_back(finisher.fit(starts.single_name, starts.single));
+    return fitted;
+  }
+  const std::size_t count = std::min<std::size_t>(options.full_fits, result.hypotheses.size());
+  for (std::size_t h = 0; h < count; ++h) {
+    if (h > 0 && result.hypotheses[h].score > result.hypotheses[0].score + options.full_fit_margin) break;
+    fitted.push_back(finisher.fit(result.hypotheses[h].name, result.hypotheses[h].coarse));
+  }
+  return fitted;
+}
+
+// The fit of the lowest score among `fitted`, noted in the stages.
+Registered lowestScore(std::vector<Registered> fitted, double seconds, RegistrationResult& result) {
+  std::size_t best = 0;
+  std::string detail;
+  for (std::size_t f = 0; f < fitted.size(); ++f) {
+    if (fitted[f].score < fitted[best].score) best = f;
+    detail += (f == 0 ? "" : "; ") + fitDetail(fitted[f]);
+  }
+  result.stages.push_back({"chamfer fit", seconds, detail + "; kept " + fitted[best].start});
+  return std::move(fitted[best]);
+}
+
+// Not ok: the hypotheses from `next` on, each fitted, refined and checked, up to
+// retry_fits of them; the best result is kept in `chosen`.
+void retryHypotheses(const Finisher& finishing, const RegistrationOptions& options, std::size_t next,
+                     Registered& chosen, RegistrationResult& result) {
+  for (int retry = 0; retry < options.retry_fits && chosen.check.status != RegistrationStatus::Ok &&
+                      next < result.hypotheses.size();
+       ++retry, ++next) {
+    Registered candidate = finishing.fit(result.hypotheses[next].name, result.hypotheses[next].coarse);
+    finishing.finish(candidate);
+    const std::string suffix = " (retry " + std::to_string(retry + 1) + ")";
+    result.stages.push_back({"chamfer fit" + suffix, candidate.fit_seconds, fitDetail(candidate)});
+    recordFinish(candidate, options, suffix, result);
+    if (better(candidate, chosen)) chosen = std::move(candidate);
+  }
+}
+
 }  // namespace
 
-RegistrationResult registerScan(const RegistrationTemplate& model_template, const TriangleMesh& scan,
-                                const RegistrationOptions& options, const ProgressCallback& progress) {
-  const auto start = Clock::now();
-  const BodyModel& model = model_template.model();
+void validateRegistrationOptions(const RegistrationOptions& options) {
   if (options.subdivision_levels < 0 || options.subdivision_levels > 2) {
     throw Error("subdivision_levels must be 0, 1 or 2 (got " + std::to_string(options.subdivision_levels) + ")");
   }
@@ -383,6 +510,13 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
     throw Error("full_fits must be >= 1 and retry_fits >= 0 (got " + std::to_string(options.full_fits) + " and " +
                 std::to_string(options.retry_fits) + ")");
   }
+}
+
+RegistrationResult registerScan(const RegistrationTemplate& model_template, const TriangleMesh& scan,
+                                const RegistrationOptions& options, const ProgressCallback& progress) {
+  const auto start = Clock::now();
+  const BodyModel& model = model_template.model();
+  validateRegistrationOptions(options);
   RegistrationResult result;
 
   auto stage_start = Clock::now();
@@ -397,86 +531,11 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
   const RegistrationOptions& used = result.partial.partial ? partial_options : options;
   const Finisher finisher(model, used, prepared, progress);
 
-  // The starts, best first: one when given (initial fit, landmarks) or without hypotheses.
-  std::vector<StartHypothesis> starts;
-  std::optional<BodyParameters> single_start;
-  std::string single_name;
-  if (options.initial_fit) {
-    single_start = options.initial_fit;
-    single_name = "initial fit";
-  } else if (!options.landmarks.empty()) {
-    single_start = landmarkStart(model, used, progress, result);
-    single_name = "landmarks";
-  } else {
-    if (options.initialisation == Initialisation::Spectral && result.partial.partial) {
-      result.stages.push_back({"spectral", 0.0, "skipped: the scan is partial, and the map needs a whole surface"});
-    } else if (options.initialisation == Initialisation::Spectral) {
-      std::optional<BodyParameters> spectral;
-      try {
-        spectral = spectralStart(model_template, options, progress, result);
-      } catch (const Error& error) {
-        if (!options.hypotheses) {
-          throw Error(std::string("the spectral stage could not map this scan (") + error.what() +
-                      "); if the scan shows only part of a body give --partial, else try --init alignment, "
-                      "--landmarks or --initial");
-        }
-        result.stages.push_back({"spectral", 0.0,
-                                 std::string("failed, so the canonical poses are the only starts: ") + error.what()});
-      }
-      if (spectral) {
-        starts.push_back({"spectral", *spectral, {}, 0.0});
-      } else if (!options.hypotheses) {
-        throw Error("the spectral map found too few reliable correspondences on this scan to place the body; if "
-                    "the scan shows only part of a body give --partial, else leave the start hypotheses on, or give "
-                    "--landmarks or --initial");
-      }
-    }
-    if (!options.hypotheses && starts.empty() && result.partial.partial &&
-        options.initialisation == Initialisation::Spectral) {
-      throw Error("a partial scan has no spectral start and the start hypotheses are off; leave the hypotheses on, "
-                  "or give --landmarks, --initial or --init alignment");
-    }
-    if (options.hypotheses) {
-      stage_start = Clock::now();
-      const std::vector<StartHypothesis> canonical =
-          canonicalStarts(model, prepared.mesh, used.hypothesis);
-      starts.insert(starts.end(), canonical.begin(), canonical.end());
-      FitOptions coarse = used.chamfer_fit;
-      coarse.num_threads = options.num_threads;
-      result.hypotheses = rankStarts(model, prepared.mesh, starts, coarse, used.hypothesis);
-      std::string detail = std::to_string(result.hypotheses.size()) + " starts coarse-fitted; best:";
-      for (std::size_t h = 0; h < std::min<std::size_t>(4, result.hypotheses.size()); ++h) {
-        detail += (h == 0 ? " " : ", ") + result.hypotheses[h].name + " " + fixed(result.hypotheses[h].score, 3);
-      }
-      result.stages.push_back({"hypotheses", secondsSince(stage_start), detail});
-    } else if (!starts.empty()) {
-      single_start = starts.front().start;
-      single_name = starts.front().name;
-    } else {
-      single_name = "alignment";  // the fitter's own alignment of the rest pose
-    }
-  }
-
-  // The chamfer fit of the best full_fits starts (or the single one); the lowest score wins.
+  const Starts starts = chooseStarts(model_template, options, used, progress, result);
   stage_start = Clock::now();
-  std::vector<Registered> fitted;
-  if (result.hypotheses.empty()) {
-    fitted.push_back(finisher.fit(single_name, single_start));
-  } else {
-    const std::size_t count = std::min<std::size_t>(options.full_fits, result.hypotheses.size());
-    for (std::size_t h = 0; h < count; ++h) {
-      if (h > 0 && result.hypotheses[h].score > result.hypotheses[0].score + options.full_fit_margin) break;
-      fitted.push_back(finisher.fit(result.hypotheses[h].name, result.hypotheses[h].coarse));
-    }
-  }
-  std::size_t best = 0;
-  std::string chamfer_detail;
-  for (std::size_t f = 0; f < fitted.size(); ++f) {
-    if (fitted[f].score < fitted[best].score) best = f;
-    chamfer_detail += (f == 0 ? "" : "; ") + fitDetail(fitted[f]);
-  }
-  result.stages.push_back({"chamfer fit", secondsSince(stage_start), chamfer_detail + "; kept " + fitted[best].start});
-  Registered chosen = std::move(fitted[best]);
+  std::vector<Registered> fitted = chamferFits(finisher, options, starts, result);
+  const std::size_t num_fitted = fitted.size();
+  Registered chosen = lowestScore(std::move(fitted), secondsSince(stage_start), result);
   finisher.finish(chosen);
   recordFinish(chosen, options, "", result);
 
@@ -492,20 +551,7 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
       recordFinish(chosen, partial_options, " (partial)", result);
     }
   }
-  const Finisher& finishing = partial_finisher ? *partial_finisher : finisher;
-
-  // Not ok: the next hypotheses, each fitted, refined and checked; the best result is kept.
-  std::size_t next = fitted.size();
-  for (int retry = 0; retry < options.retry_fits && chosen.check.status != RegistrationStatus::Ok &&
-                      next < result.hypotheses.size();
-       ++retry, ++next) {
-    Registered candidate = finishing.fit(result.hypotheses[next].name, result.hypotheses[next].coarse);
-    finishing.finish(candidate);
-    const std::string suffix = " (retry " + std::to_string(retry + 1) + ")";
-    result.stages.push_back({"chamfer fit" + suffix, candidate.fit_seconds, fitDetail(candidate)});
-    recordFinish(candidate, options, suffix, result);
-    if (better(candidate, chosen)) chosen = std::move(candidate);
-  }
+  retryHypotheses(partial_finisher ? *partial_finisher : finisher, options, num_fitted, chosen, result);
 
   result.chosen_start = chosen.start;
   result.fit = std::move(chosen.fit);

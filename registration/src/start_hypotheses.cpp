@@ -6,7 +6,7 @@
 
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/initial_alignment.h"
 
 namespace humanfit {
@@ -74,6 +74,23 @@ double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScor
     body_side += gemanMcClure(squared, options.sigma);
   }
   return scan_side / scan.points().rows() + (counted > 0 ? body_side / counted : 0.0);
+}
+
+std::vector<FitStageOptions> defaultCoarseStages() {
+  FitStageOptions rigid;
+  rigid.name = "rigid";
+  rigid.iterations = 10;
+  rigid.refresh_every = 2;
+  rigid.max_points = 1000;
+  FitStageOptions pose;
+  pose.name = "pose";
+  pose.fit_pose = true;
+  pose.iterations = 20;
+  pose.refresh_every = 4;
+  pose.prior_scale = 10.0;
+  pose.final_prior_scale = 3.0;
+  pose.max_points = 1000;
+  return {rigid, pose};
 }
 
 std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const TriangleMesh& scan,

@@ -407,6 +407,8 @@ TEST_F(FitCliTest, ConfigValuesOfTheWrongJsonTypeAreRefusedNamingTheKey) {
       {R"({"stiff_joint_prefixes": "hand"})", R"(config.json: stiff_joint_prefixes: expected a list of strings, got "hand")"},
       {R"({"stiff_joint_prefixes": ["hand", 2]})", R"(expected a list of strings, got ["hand",2])"},
       {R"({"scan_to_model": {"loss": 3}})", "config.json: scan_to_model.loss: expected a string, got 3"},
+      {R"({"scan_to_model": {"loss": "quadratic-ish"}})",
+       "config.json: scan_to_model.loss: unknown robust loss 'quadratic-ish'; valid names: least-squares"},
       {R"({"landmarks": [1]})", "config.json: landmarks: expected an object, got [1]"},
       {R"({"stages": {"name": "rigid"}})", "config.json: stages: expected a list of stage objects"},
       {R"({"stages": [{"name": "rigid", "iterations": "ten"}]})",

@@ -167,9 +167,9 @@ TEST_F(FitterTest, RejectsBadInput) {
   FitInput landmarks = syntheticScan(7, 0.0, 500).input;
   landmarks.landmarks[defaultModel().numVertices()] = Eigen::Vector3d::Zero();
   EXPECT_THAT(fitError(landmarks), HasSubstr("landmark vertex " + std::to_string(defaultModel().numVertices())));
-  FitOptions bad_loss;
-  bad_loss.scan_to_model.loss = "quadratic-ish";
-  EXPECT_THROW(Fitter(defaultModel(), bad_loss), Error);
+  FitOptions bad_loss_scale;
+  bad_loss_scale.scan_to_model.loss_sigma = 0.0;
+  EXPECT_THAT(optionsError(bad_loss_scale), HasSubstr("the noise scale sigma must be positive and finite, got 0"));
   FitOptions bad_scale;
   bad_scale.stages[1].final_prior_scale = 0.0;
   EXPECT_THAT(optionsError(bad_scale), HasSubstr("stage 'pose' needs finite prior_scale and final_prior_scale > 0"));

@@ -16,7 +16,7 @@
 
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/loop_subdivision.h"
@@ -302,10 +302,10 @@ TEST_F(NonrigidRefinement, RejectsInvalidInputs) {
   TriangleMesh bad_index = mesh;
   bad_index.faces(2, 1) = 4;
   EXPECT_THAT(errorMessage([&] { refineNonrigid(bad_index, scan); }),
-              HasSubstr("start mesh face 2 has vertex index 4 outside [0, 4)"));
+              HasSubstr("start mesh face 2 refers to vertex 4 but there are 4 vertices"));
   TriangleMesh nan_vertex = mesh;
   nan_vertex.vertices(3, 0) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(errorMessage([&] { refineNonrigid(nan_vertex, scan); }), HasSubstr("start mesh vertex 3 is not finite"));
+  EXPECT_THAT(errorMessage([&] { refineNonrigid(nan_vertex, scan); }), HasSubstr("start mesh vertex 3 has a non-finite coordinate"));
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, PointCloud{}); }), HasSubstr("the scan has no points"));
   PointCloud no_normals = scan;
   no_normals.normals.resize(0, 3);
@@ -319,7 +319,7 @@ TEST_F(NonrigidRefinement, RejectsInvalidInputs) {
               HasSubstr("scan normal 1 is not a finite non-zero vector"));
   PointCloud nan_point = scan;
   nan_point.points(2, 2) = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, nan_point); }), HasSubstr("scan point 2 is not finite"));
+  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, nan_point); }), HasSubstr("scan point 2 has a non-finite coordinate"));
 }
 
 TEST_F(NonrigidRefinement, RejectsInvalidScanMeshes) {
@@ -327,7 +327,7 @@ TEST_F(NonrigidRefinement, RejectsInvalidScanMeshes) {
   TriangleMesh scan = tetrahedron();
   scan.faces(1, 2) = 7;
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, scan); }),
-              HasSubstr("scan mesh face 1 has vertex index 7 outside [0, 4)"));
+              HasSubstr("scan mesh face 1 refers to vertex 7 but there are 4 vertices"));
   scan = tetrahedron();
   scan.faces.resize(0, 3);
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, scan); }), HasSubstr("the scan mesh has no faces"));
@@ -353,9 +353,6 @@ TEST_F(NonrigidRefinement, RejectsInvalidOptions) {
   EXPECT_THAT(message([](NonrigidOptions& o) { o.rounds = 0; }), HasSubstr("option rounds must be >= 1, got 0"));
   EXPECT_THAT(message([](NonrigidOptions& o) { o.iterations_per_round = -2; }),
               HasSubstr("option iterations_per_round must be >= 1, got -2"));
-  EXPECT_THAT(message([](NonrigidOptions& o) { o.scan_to_model.loss = "bogus"; }),
-              HasSubstr("option scan_to_model.loss:"));
-  EXPECT_THAT(message([](NonrigidOptions& o) { o.scan_to_model.loss = "bogus"; }), HasSubstr("bogus"));
   EXPECT_THAT(message([](NonrigidOptions& o) { o.model_to_scan.sigma = 0.0; }),
               HasSubstr("option model_to_scan.sigma must be a positive number of metres, got 0"));
   EXPECT_THAT(message([](NonrigidOptions& o) { o.model_to_scan.weight = -1.0; }),

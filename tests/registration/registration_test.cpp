@@ -14,7 +14,7 @@
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/pose_corpus.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
@@ -148,7 +148,12 @@ TEST_F(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
   set(turned_round, "pelvis", {0.0, M_PI, 0.0});
 
   RegistrationOptions options;
-  options.chamfer_fit.stages = {{"rigid", false, false, 6, 3, 1.0, 1.0, 2000}};
+  FitStageOptions rigid;
+  rigid.name = "rigid";
+  rigid.iterations = 6;
+  rigid.refresh_every = 3;
+  rigid.max_points = 2000;
+  options.chamfer_fit.stages = {rigid};
   options.refine = false;
   const auto check = [&](const BodyParameters& start) {
     options.initial_fit = start;

@@ -40,13 +40,14 @@
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/mesh.h"
 #include "humanfit/core/progress.h"
+#include "humanfit/fitting/robust_loss.h"
 
 namespace humanfit {
 
 // One robust data term.
 struct DataTermOptions {
   double weight = 1.0;
-  std::string loss = "cauchy";  // a name of robust_loss.h's zoo
+  LossType loss = LossType::Cauchy;
   double loss_sigma = 0.01;     // noise scale of the loss, metres
   bool point_to_plane = true;   // false: point-to-point
 };
@@ -74,27 +75,19 @@ struct FitStageOptions {
   // stiff_joint_prior_weight, and every scan point within 3 cm of those hands and every
   // vertex of them join the stage's data. Skipped when the scan resolves no hand. Meant to
   // come last: with the body already fitted, the fingers start from good correspondences
-  // (fingers free from the first stage on fell into local minima: 7.6 against 4.8 mm over
-  // the hands on bench_fit_accuracy's fingers scenario).
+  // (docs/fitting.md, "Fingers").
   bool fit_fingers = false;
 };
 
+// The default stages: rigid (12 iterations, refresh every 3, 2000 points), pose (20,
+// refresh 5, prior x30, 5000 points), pose+shape (90, refresh 5, prior x10 annealed to x1,
+// 10000 points), fingers (40, refresh 5, 10000 points plus those near the resolved hands).
+// Why these: docs/fitting.md, "The default stages".
+std::vector<FitStageOptions> defaultFitStages();
+
 struct FitOptions {
-  // The stages, in order. Default: rigid (12 iterations, refresh every 3, 2000 points),
-  // pose (20, refresh 5, prior x30, 5000 points), pose+shape (90, refresh 5, prior x10
-  // annealed to x1 over 45 iterations, 10000 points; on a 50k-point scan the error is the
-  // same as with every point, at a fifth of the time), fingers (40, refresh 5, 10000 points
-  // plus those near the resolved hands; with 3000 the hands end closer, 3.8 against 4.8 mm
-  // on bench_fit_accuracy's fingers scenario, in half the time, but the registrations of
-  // bench_registration_poses' remeshed scans lose 0.3 mm on the rest of the body). With constant priors the test body
-  // ended either biased (a prior strong enough to avoid the local minima pulls every joint
-  // towards the mean: 12 mm) or in a local minimum of the head (a weak one: 18 mm).
-  std::vector<FitStageOptions> stages = {
-      {"rigid", false, false, 12, 3, 1.0, 1.0, 2000},
-      {"pose", true, false, 20, 5, 30.0, 30.0, 5000},
-      {"pose+shape", true, true, 90, 5, 10.0, 1.0, 10000},
-      {"fingers", true, true, 40, 5, 1.0, 1.0, 10000, true},
-  };
+  // The stages, in order.
+  std::vector<FitStageOptions> stages = defaultFitStages();
   // Number of betas fitted (at most the model's); the rest stay zero.
   int num_shape = 10;
   // Also fit the global scale (scans in unknown units); off: scale stays as initialised.
@@ -102,22 +95,21 @@ struct FitOptions {
 
   // Distances are divided by this (metres) before the losses: the unit of the data terms.
   double distance_scale = 0.01;
-  DataTermOptions scan_to_model = {1.0, "cauchy", 0.01, true};
+  DataTermOptions scan_to_model = {1.0, LossType::Cauchy, 0.01, true};
   // Weaker than scan-to-model: model vertices in hidden or concave places (mouth, between
-  // fingers and toes) pair with wrong scan points; at 1.0 the test body's vertex error
-  // roughly doubled.
-  DataTermOptions model_to_scan = {0.1, "cauchy", 0.01, true};
+  // fingers and toes) pair with wrong scan points (docs/fitting.md, "Weights").
+  DataTermOptions model_to_scan = {0.1, LossType::Cauchy, 0.01, true};
   // Model vertices used for the model-to-scan term: every vertex if the model has at
   // most this many, else an evenly strided subset.
   int model_to_scan_max_vertices = 4000;
   // Pairs with normals further apart than this (degrees) are dropped; 180 keeps all.
   double normal_threshold_degrees = 60.0;
-  DataTermOptions landmarks = {10.0, "least-squares", 0.01, false};
+  DataTermOptions landmarks = {10.0, LossType::LeastSquares, 0.01, false};
 
   double shape_prior_weight = 1e-4;
   // The priors' weights (see the energy above; each stage scales them by its prior_scale).
-  // The data terms are means, so these are relative to one whole data term: 3e-2 (the
-  // earlier default) biased a fit started at the truth by 9 mm; 1e-3 by 2 mm.
+  // The data terms are means, so these are relative to one whole data term
+  // (docs/fitting.md, "Weights").
   double pose_prior_weight = 1e-3;
   // The Gaussian pose prior; null: defaultPosePrior(model) (hand-set). Another one, e.g.
   // estimatePosePrior() of retargeted motion capture, must be for the model's joints.
@@ -135,9 +127,8 @@ struct FitOptions {
   // Partial scans (single views, cropped scans): the scan pulls the model everywhere, but
   // model vertices are pulled to the scan only where it could have seen them: where their
   // nearest scan point is within partial_support_distance (metres) and its normal agrees
-  // with theirs. 0 (the default): no model-to-scan term at all. On a 240x180 single view
-  // of a random body (fit_cli_test) 0.03 left the seen vertices 7.0 mm from the truth, 0
-  // 2.9 mm: the silhouette's vertices pair with the view's edge.
+  // with theirs. 0 (the default): no model-to-scan term at all, since the silhouette's
+  // vertices pair with the view's edge (docs/fitting.md, "Partial scans").
   bool partial = false;
   double partial_support_distance = 0.0;
   // Scans with many outliers (FitOptions::outliers):
@@ -153,11 +144,7 @@ struct FitOptions {
   //    outliers_cutoff_factor * 1.4826 * median pair length) (1.4826 x the median absolute
   //    deviation estimates a Gaussian sigma); the model-to-scan weight is multiplied by
   //    outliers_model_to_scan_factor.
-  // Measured over 20 random bodies with 10% scattered outliers (bench_fit_accuracy): with
-  // step 3 alone (model-to-scan term off, 2 cm cutoff: the earlier mode) 2 alignments came
-  // out upside down (450 mm); adding steps 1 and 2 fixed them, but with that cutoff limbs
-  // far from the start lost their pairs (up to 14 mm, 3.7x the clean error); with the
-  // defaults, 3.88 mm mean, 6.94 mm worst, at most 1.33x each body's clean error.
+  // Why all three steps: docs/fitting.md, "Outliers".
   bool outliers = false;
   int outliers_isolation_k = 8;
   double outliers_isolation_factor = 3.0;
@@ -209,6 +196,10 @@ struct FitResult {
   // One line per stage plus the residual statistics.
   std::string summary() const;
 };
+
+// Throws humanfit::Error naming the first option out of its range, or one that does not
+// fit the model (num_shape, the pose prior's size). Fitter's constructor calls it.
+void validateFitOptions(const FitOptions& options, const BodyModel& model);
 
 class Fitter {
  public:

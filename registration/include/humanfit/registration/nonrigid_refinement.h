@@ -45,13 +45,14 @@
 
 #include "humanfit/core/mesh.h"
 #include "humanfit/core/progress.h"
+#include "humanfit/fitting/robust_loss.h"
 
 namespace humanfit {
 
 // One direction of the chamfer data term.
 struct NonrigidDataTerm {
   double weight = 1.0;           // >= 0; 0 switches the direction off
-  std::string loss = "cauchy";   // a name of lossTypeNames() (fitting/robust_loss.h)
+  LossType loss = LossType::Cauchy;
   double sigma = 0.005;          // metres, > 0: the loss scale is tuningConstant(loss) * sigma
 };
 

@@ -1,5 +1,6 @@
 #pragma once
-// The registration pipeline end to end (DESIGN.md, Registration; FARM, Marin et al. 2020):
+// The registration pipeline end to end (FARM, Marin et al. 2020; docs/ARCHITECTURE.md,
+// "One registration, step by step"):
 //
 //   1. preprocess   clean, scale, orient normals, working shape   (scan_preprocessing.h)
 //   2. landmarks    five extremities on template and scan         (extremities.h)
@@ -166,6 +167,10 @@ struct RegistrationResult {
   double seconds = 0;
   std::string summary() const;  // one line per stage
 };
+
+// Throws humanfit::Error naming the first of RegistrationOptions' own fields out of range
+// (subdivision_levels, full_fits, retry_fits); each stage checks its own options.
+void validateRegistrationOptions(const RegistrationOptions& options);
 
 // Registers a scan (vertices, faces when a mesh, optional normals) to the model.
 // Throws humanfit::Error on bad input (see each stage) or invalid options.

@@ -84,12 +84,14 @@ struct StartHypothesis {
   double score = 0.0;        // fitScore of the coarse fit
 };
 
+// The coarse fit's stages: rigid (10 iterations, refresh every 2, 1000 points), then pose
+// (20, refresh 4, prior x10 annealed to x3, 1000 points). Why: docs/registration.md, "The starts".
+std::vector<FitStageOptions> defaultCoarseStages();
+
 struct HypothesisOptions {
-  // The coarse fit of every start (FitOptions::stages; the other options as the chamfer fit's).
-  // A squat started from the sitting pose: rigid 6 + pose 10 iterations (prior x30) ended
-  // at score 0.91, these at 0.22 (the true body 0.01).
-  std::vector<FitStageOptions> coarse_stages = {{"rigid", false, false, 10, 2, 1.0, 1.0, 1000},
-                                                {"pose", true, false, 20, 4, 10.0, 3.0, 1000}};
+  // The coarse fit of every start (FitOptions::stages; the other options as the chamfer
+  // fit's): defaultCoarseStages().
+  std::vector<FitStageOptions> coarse_stages = defaultCoarseStages();
   int coarse_model_vertices = 1500;  // FitOptions::model_to_scan_max_vertices of the coarse fit
   int alignment_rotations = 8;       // headings tried per canonical pose
   // The scan's up direction when known (zero: unknown): no canonical pose is placed upside
