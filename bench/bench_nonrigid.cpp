@@ -22,7 +22,7 @@
 #include "bench_support.h"
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/core/closest_point.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/loop_subdivision.h"

@@ -17,8 +17,8 @@ void addLinearCombination(const Eigen::MatrixXd& directions, const double* coeff
 #if defined(__GNUC__)
 // The generic skinVertices for double, with its twelve running sums held in three 4-wide
 // vectors. GCC 12 keeps the generic loop's sums scalar (they are carried from one weight
-// of a vertex to the next, which its vectoriser does not handle): for SMPL's size that loop
-// measured 79 us on a Zen 5 machine's one core, this one 31 us. Same sums, same order.
+// of a vertex to the next, which its vectoriser does not handle; docs/performance.md).
+// Same sums, same order.
 typedef double Double4 __attribute__((vector_size(4 * sizeof(double))));
 
 HUMANFIT_VECTOR_CLONES

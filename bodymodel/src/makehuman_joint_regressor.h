@@ -1,7 +1,7 @@
 #pragma once
 // Private to humanfit_bodymodel: the sparse joint regressor R (#J by #V, non-negative,
 // rows summing to one) of the MakeHuman model, fitted on a population so that R V_s
-// reproduces each body's rig joints (DESIGN.md, "The body model").
+// reproduces each body's rig joints (docs/ARCHITECTURE.md, "The body model").
 
 #include <string>
 #include <vector>

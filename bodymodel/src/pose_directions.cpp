@@ -67,11 +67,9 @@ static void addTiledProduct(const PoseDirections& directions, const double* x, d
 // The same sums for CPUs with AVX2 and FMA but not AVX-512, written out: each group of
 // four floats is widened by one load-and-convert (the compiled AVX2 clone loads eight and
 // splits them, twice the instructions), and the stream is prefetched kPrefetchAhead floats
-// (8 kB) ahead. For SMPL's size on a Zen 3 machine's one core, with the array in cache,
-// the AVX2 clone measured 1.4-1.8 ms, a plain read of the same 17 MB 0.6-0.9 ms, and this
-// kernel 0.4-0.6 ms: the hardware prefetcher alone does not keep the stream busy while
-// the core converts and multiplies. (On an AVX-512 machine the compiled x86-64-v4 clone
-// already ran at the memory's pace, and is kept.)
+// (8 kB) ahead: the hardware prefetcher alone does not keep the stream busy while the core
+// converts and multiplies (docs/performance.md). On an AVX-512 machine the compiled
+// x86-64-v4 clone runs at the memory's pace, and is used.
 static constexpr std::size_t kPrefetchAhead = 2048;
 static constexpr std::size_t kFloatsPerCacheLine = 16;  // a tile column (32 floats) spans two
 

@@ -1,7 +1,7 @@
 // Hand-set pose prior and joint limits for the game_engine rig of the default model.
 //
-// Conventions (DESIGN.md): the body faces +Z, +Y is up, the body's left is +X; pose values
-// are axis-angle vectors relative to the parent in world-aligned rest frames, and pose zero
+// Conventions (docs/ARCHITECTURE.md): the body faces +Z, +Y is up, the body's left is +X;
+// pose values are axis-angle vectors relative to the parent in world-aligned rest frames, and pose zero
 // is MakeHuman's rest A-pose (arms about 45 degrees below horizontal, elbows slightly bent).
 // Hence: bending the spine or the head forwards is +X, lifting a thigh forwards is -X,
 // bending a knee is +X, raising the left arm sideways is +Z (the right arm -Z).

@@ -11,8 +11,8 @@ namespace humanfit {
 namespace internal {
 namespace {
 
-// Faces per leaf: 8 measured slightly faster than 2, 4 or 16 for queries near a
-// 27k-triangle surface (bench/bench_nearest.cpp), and builds faster than smaller leaves.
+// Faces per leaf: 8, the fastest of 2, 4, 8 and 16 for queries near a body-sized surface
+// (docs/performance.md), and faster to build than smaller leaves.
 constexpr int kLeafSize = 8;
 // Deep enough for any tree built by median split (depth <= log2(#F) + 1).
 constexpr int kMaxStack = 64;

@@ -8,7 +8,7 @@
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 
 namespace humanfit {
 namespace {

@@ -13,8 +13,7 @@ namespace humanfit {
 namespace {
 
 // A cloud's points drawn at most: a body covers about 9,000 pixels of one of the default
-// preview's views, so more points draw the same picture (bench_preview: drawing 200k points
-// took 0.19 s, an evenly strided 50k of them 0.03 s).
+// preview's views, so more points draw the same picture (docs/performance.md).
 constexpr int kMaxDrawnCloudPoints = 50000;
 
 }  // namespace

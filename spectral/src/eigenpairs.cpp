@@ -267,8 +267,7 @@ void rayleighRitz(const SparseMatrix& laplacian, const SparseMatrix& mass, int f
 // Spectrum slicing: eigenpairs 0..count-1 from consecutive shift-invert runs of about
 // slice_size pairs each. The Lanczos reorthogonalisation costs #V x subspace^2 per restart
 // and the basis is #V x subspace doubles (96 MB for 30k vertices and 200 pairs), so two
-// runs of 100 cost about half of one of 200 (measured on a 30k-vertex torus, 200 pairs:
-// 16.5 s in one run, 11.6 s in slices of 100, 9.4-10.7 s in slices of 50). Each later run
+// runs of 100 cost about half of one of 200 (docs/performance.md). Each later run
 // starts at a seam below the highest pair found (sliceSeam), at a shift placed by counting
 // (shiftAfterSeam); the inertia of its factorisation says which spectrum index each of its
 // pairs has, so none is missed or counted twice, and the overlap with the pairs found and

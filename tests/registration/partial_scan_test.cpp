@@ -10,7 +10,7 @@
 #include <random>
 
 #include "humanfit/core/error.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/registration/nonrigid_refinement.h"
 #include "humanfit/registration/partial_scan.h"
 #include "humanfit/registration/self_check.h"

@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/registration/registration.h"
 #include "test_support/default_model_test.h"
 #include "test_support/error_message.h"

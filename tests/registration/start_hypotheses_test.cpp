@@ -9,7 +9,7 @@
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/bodymodel/rotation.h"
 #include "humanfit/core/error.h"
-#include "humanfit/fitting/fit_correspondences.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/pose_corpus.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/start_hypotheses.h"

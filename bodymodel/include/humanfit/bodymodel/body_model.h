@@ -1,6 +1,6 @@
 #pragma once
 // The data of a linear-blend-skinning body model in the SMPL formulation (Loper et al.
-// 2015, SMPL: A Skinned Multi-Person Linear Model, eqs. 2-4; see DESIGN.md):
+// 2015, SMPL: A Skinned Multi-Person Linear Model, eqs. 2-4; see docs/ARCHITECTURE.md):
 //   shaped vertices  V_s = T + S b            (template T, shape directions S, betas b)
 //   rest joints      J   = R V_s              (sparse joint regressor R)
 //   pose features    f(p) = vec(R_k(p_k) - I) for every non-root joint k

@@ -1,6 +1,6 @@
 #pragma once
-// The forward pass of the body model (SMPL paper, eqs. 2-4; DESIGN.md "The body model"),
-// templated on the scalar so that ceres::Jet flows through it:
+// The forward pass of the body model (SMPL paper, eqs. 2-4; docs/ARCHITECTURE.md, "The body
+// model"), templated on the scalar so that ceres::Jet flows through it:
 //   V_s = T + S b,  J = R V_s,  V_p = V_s + P f(p),
 //   G_0 = [R(p_0) | J_0],  G_k = G_parent(k) [R(p_k) | J_k - J_parent(k)],
 //   A_k = G_k translate(-J_k),  v_i = scale * sum_k W_ik A_k V_p,i + translation.

@@ -1,6 +1,6 @@
 #pragma once
 // Builds the default body model from the CC0 MakeHuman assets (see
-// ../shared/assets/makehuman/README.md and DESIGN.md, "The body model"):
+// ../shared/assets/makehuman/README.md and docs/ARCHITECTURE.md, "The body model"):
 //  - template: the body surface of the base mesh hm08 (vertices 0..13379, vertex order
 //    kept, quads split into triangles), decimetres -> metres, +Y up, facing +Z;
 //  - kinematic tree and skinning weights: the game_engine rig without its Root bone

@@ -4,8 +4,7 @@
 // rows [kTileRows t, kTileRows (t+1)) column after column. The forward pass computes
 // P f for every row; with this layout it reads the array once, front to back, and keeps
 // one independent accumulator per row of a tile in SIMD registers, with no horizontal sums
-// (a row-major dot product per row measured 0.55-0.74 ms for SMPL's size on a Zen 5
-// machine's one core, the tiles 0.35-0.45 ms; pose_directions.cpp has the AVX2 kernel).
+// (docs/performance.md; pose_directions.cpp has the AVX2 kernel).
 //
 // Single precision halves the dominant memory traffic. SMPL-family files mostly ship
 // posedirs as float32 anyway; a float64 file is rounded to 7 significant digits (well

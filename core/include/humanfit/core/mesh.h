@@ -1,6 +1,6 @@
 #pragma once
 // Plain geometry types shared by every stage: a triangle mesh and a point cloud.
-// Units are metres, +Y up, the body faces +Z (DESIGN.md, Conventions).
+// Units are metres, +Y up, the body faces +Z (docs/ARCHITECTURE.md, "Conventions").
 
 #include <Eigen/Core>
 #include <map>

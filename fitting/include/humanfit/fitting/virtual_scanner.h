@@ -1,7 +1,7 @@
 #pragma once
 // The virtual scanner: a posed body (or any triangle mesh) turned into what real scanners
 // deliver, together with the ground truth of every scan point. It is the source of truth
-// for the fitting tests and benchmarks (DESIGN.md, Testing strategy).
+// for the fitting tests and benchmarks (docs/ARCHITECTURE.md, "Testing").
 //
 // Three kinds of scan (ScanMode):
 //   SurfaceSamples   points drawn uniformly by area from the surface (a fused

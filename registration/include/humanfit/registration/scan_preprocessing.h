@@ -1,6 +1,6 @@
 #pragma once
-// Step 1 of the registration pipeline (DESIGN.md, Registration): a raw scan (mesh or point
-// cloud, any unit) turned into what the later stages need.
+// Step 1 of the registration pipeline (docs/ARCHITECTURE.md, "One registration, step by
+// step"): a raw scan (mesh or point cloud, any unit) turned into what the later stages need.
 //
 //   1. Validation: at least one point, finite coordinates (and normals), faces in range.
 //   2. Scale (ScaleMode). The body's height is taken as its largest principal extent

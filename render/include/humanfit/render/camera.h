@@ -14,7 +14,7 @@
 namespace humanfit {
 
 // The subject's up direction and the direction it faces, in world coordinates. The
-// conventions (DESIGN.md): +Y up, facing +Z.
+// conventions (docs/ARCHITECTURE.md): +Y up, facing +Z.
 struct ViewFrame {
   Eigen::Vector3d up = Eigen::Vector3d::UnitY();
   Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();

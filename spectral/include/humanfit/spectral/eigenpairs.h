@@ -26,8 +26,7 @@ struct EigenpairOptions {
   // shift-invert runs of about slice_size pairs each, every run at its own shift, with the
   // spectrum index of each pair taken from the inertia of that shift's factorisation.
   // Faster from about a hundred pairs on (the Lanczos basis, and its #V x subspace^2
-  // reorthogonalisation, stay small): on a 30k-vertex torus 100 pairs took 4.0-4.5 s in
-  // slices of 50 against 5.0-7.0 s in one run, 200 pairs 9.4-10.7 s against 16.5-22 s.
+  // reorthogonalisation, stay small; docs/performance.md).
   // 0: always one run.
   int slice_size = 50;
   // Lanczos subspace size of each run; 0 chooses max(2 k + 1, k + 32) for a run of k

@@ -8,7 +8,7 @@ namespace humanfit {
 namespace pose_directions_detail {
 // Storage aligned to cache lines, so every tile column starts on a line of its own; an
 // array of 2 MB or more is aligned to 2 MB and, on Linux, advised to use transparent huge
-// pages (streaming SMPL's 17 MB through 4 kB pages measured 10-25% slower, from TLB misses).
+// pages (streaming 17 MB through 4 kB pages costs TLB misses; docs/performance.md).
 void* allocateFloats(std::size_t count);
 void deallocateFloats(void* pointer, std::size_t count);
 

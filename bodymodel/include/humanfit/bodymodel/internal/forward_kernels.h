@@ -16,7 +16,7 @@ namespace forward_detail {
 // (forward.cpp); the non-template overloads below are those.
 
 // out += D x for a 3#V by n matrix D (column-major) and n = count coefficients x. Two
-// columns per pass over out: half the passes measured 79 -> 63 us for SMPL's 10 components.
+// columns per pass over out, so half the passes (docs/performance.md).
 template <typename T>
 void addLinearCombination(const Eigen::MatrixXd& directions, const T* coefficients, int count, T* out) {
   const Eigen::Index rows = directions.rows();

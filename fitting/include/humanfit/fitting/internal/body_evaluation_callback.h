@@ -1,7 +1,7 @@
 #pragma once
 // Internal: the fitter's Ceres plumbing, not part of humanfit's API (docs/library.md).
 //
-// The body model evaluated once per Ceres evaluation (DESIGN.md "Fitting with Ceres"):
+// The body model evaluated once per Ceres evaluation (docs/ARCHITECTURE.md, "Fitting with Ceres"):
 // a ceres::EvaluationCallback that computes the posed vertices and, when Ceres asks for
 // Jacobians, the analytic derivatives of the vertices that correspondences use, which the
 // per-point cost functions (correspondence_costs.h) then only read.
