@@ -1,5 +1,6 @@
 #include "humanfit/core/atomic_file.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -7,6 +8,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "humanfit/core/error.h"
 
@@ -44,7 +46,10 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
     }
     write(stream);
     stream.flush();
-    if (!stream) throw Error("cannot write '" + path + "': writing failed (disk full?)");
+    if (!stream) {
+      throw Error("cannot write '" + path + "': writing failed (" + std::strerror(errno) +
+                  "; is the disk full or a file-size limit reached?)");
+    }
     stream.close();
     if (stream.fail()) throw Error("cannot write '" + path + "': closing the temporary file failed");
     if (std::rename(temporary_path.c_str(), path.c_str()) != 0) {
@@ -55,6 +60,35 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
     removeQuietly(temporary_path);
     throw;
   }
+}
+
+bool isAtomicWriteTemporary(const std::string& name) {
+  const std::string marker = ".tmp-";
+  const std::size_t at = name.rfind(marker);
+  if (at == std::string::npos || at + marker.size() == name.size()) return false;
+  for (std::size_t i = at + marker.size(); i < name.size(); ++i) {
+    if (!std::isxdigit(static_cast<unsigned char>(name[i])) || std::isupper(static_cast<unsigned char>(name[i]))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+int removeAtomicWriteLeftovers(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (!fs::exists(folder, error)) return 0;
+  fs::directory_iterator entries(folder, error);
+  if (error) throw Error("cannot list the folder '" + folder + "' to remove unfinished files: " + error.message());
+  std::vector<fs::path> leftovers;
+  for (const fs::directory_entry& entry : entries) {
+    if (isAtomicWriteTemporary(entry.path().filename().string())) leftovers.push_back(entry.path());
+  }
+  for (const fs::path& leftover : leftovers) {
+    fs::remove(leftover, error);
+    if (error) throw Error("cannot remove the unfinished file '" + leftover.string() + "': " + error.message());
+  }
+  return static_cast<int>(leftovers.size());
 }
 
 }  // namespace humanfit

@@ -20,4 +20,16 @@ namespace humanfit {
 // and the exception propagates (I/O failures as humanfit::Error naming the file).
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
+// True when `name` (a file name, no folder) is one of writeFileAtomically's temporary files:
+// it ends in ".tmp-" and one or more lower-case hexadecimal digits.
+bool isAtomicWriteTemporary(const std::string& name);
+
+// Removes the temporary files that writeFileAtomically leaves in `folder` (not in its
+// subfolders) when its process is killed mid-write, and returns how many it removed.
+// Only safe while no other process or thread writes into the folder (a caller holds a lock
+// that every writer of the folder takes), since a temporary file being written looks the
+// same. A missing folder has none. Throws humanfit::Error naming the file or folder when
+// the folder cannot be listed or a leftover cannot be removed.
+int removeAtomicWriteLeftovers(const std::string& folder);
+
 }  // namespace humanfit
