@@ -72,6 +72,7 @@
 
 #include "humanfit/registration/batch.h"
 #include "humanfit/registration/batch_index.h"
+#include "humanfit/registration/batch_lock.h"
 #include "humanfit/registration/extremities.h"
 #include "humanfit/registration/loop_subdivision.h"
 #include "humanfit/registration/nonrigid_refinement.h"
