@@ -106,7 +106,7 @@ std::string statusText(const BatchIndexRow& row) {
   if (row.batch_status == "pending") return "pending";
   std::string text = row.check.empty() ? "no self-check in report.json" : row.check;
   if (!row.reasons.empty()) text += ": " + row.reasons;
-  if (row.batch_status == "skipped") text += " (complete before this run)";
+  if (row.resumed) text += " (complete before this run)";
   return text;
 }
 
@@ -145,6 +145,7 @@ BatchIndexRow finishedIndexRow(const BatchItemResult& result) {
   row.item = result.item;
   row.batch_status = batchStatusName(result.status);
   row.message = result.message;
+  row.resumed = result.resumed;
   if (result.status == BatchStatus::Failed) return row;  // whatever the folder holds is not this run's
   const fs::path folder(result.item.output_dir);
   std::error_code error;

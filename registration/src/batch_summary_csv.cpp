@@ -42,7 +42,7 @@ std::string fixedDecimals(double value) {
 }  // namespace
 
 void writeBatchSummaryCsv(const std::string& path, const BatchSummary& summary) {
-  const std::vector<std::string> fixed = {"index", "line", "scan", "output_dir", "status", "seconds", "message"};
+  const std::vector<std::string>& fixed = batchSummaryFixedColumns();
   std::vector<std::string> extra_keys;
   std::map<std::string, std::size_t> column_of_key;
   for (const BatchItemResult& result : summary.results) {
@@ -73,7 +73,7 @@ void writeBatchSummaryCsv(const std::string& path, const BatchSummary& summary) 
       std::vector<std::string> record = {std::to_string(result.item.index), std::to_string(result.item.line),
                                          result.item.scan_path,             result.item.output_dir,
                                          batchStatusName(result.status),    fixedDecimals(result.seconds),
-                                         result.message};
+                                         result.message,                    result.resumed ? "yes" : "no"};
       record.resize(header.size());
       for (const auto& [key, value] : result.fields) record[fixed.size() + column_of_key.at(key)] = value;
       writeRecord(stream, record);

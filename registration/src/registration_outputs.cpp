@@ -233,7 +233,7 @@ BatchFields registrationFields(const RegistrationResult& result) {
           {"partial", result.partial.partial ? "yes" : "no"}};
 }
 
-BatchFields registrationCheckFields(const std::string& directory) {
+BatchRecord registrationRecord(const std::string& directory) {
   const fs::path path = fs::path(directory) / "report.json";
   std::ifstream file(path);
   if (!file) throw Error("cannot read '" + path.string() + "'");
@@ -257,7 +257,8 @@ BatchFields registrationCheckFields(const std::string& directory) {
   if (report.contains("partial") && report["partial"].is_object()) {
     fields.push_back({"partial", report["partial"].value("partial", false) ? "yes" : "no"});
   }
-  return fields;
+  const auto seconds = report.find("seconds");
+  return {seconds != report.end() && seconds->is_number() ? seconds->get<double>() : 0.0, fields};
 }
 
 }  // namespace humanfit

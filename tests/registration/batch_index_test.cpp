@@ -89,10 +89,11 @@ class BatchIndexTest : public ::testing::Test {
   // A folder OUTDIR/<name> with preview.png and a report.json of that status and p95 (scan
   // units, times `scale` to metres).
   BatchItemResult finished(int index, const std::string& name, const std::string& check, double p95, double scale = 1.0,
-                           BatchStatus status = BatchStatus::Registered) {
+                           bool resumed = false) {
     BatchItemResult result;
     result.item = item(index, name);
-    result.status = status;
+    result.status = BatchStatus::Registered;
+    result.resumed = resumed;
     fs::create_directories(result.item.output_dir);
     std::ofstream(result.item.output_dir + "/preview.png") << "png";
     std::ofstream(result.item.output_dir + "/report.json")
@@ -124,7 +125,7 @@ TEST_F(BatchIndexTest, ListsEveryScanOnceWorstFirstAndEveryLinkResolves) {
       finishedIndexRow(finished(1, "odd name & <more>", "suspect", 0.004)),
       finishedIndexRow(finished(2, "bad", "failed", 0.03)),
       finishedIndexRow(job_failed),
-      finishedIndexRow(finished(4, "millimetres", "ok", 6.0, 0.001, BatchStatus::Skipped)),  // 6 mm: worse than "good"
+      finishedIndexRow(finished(4, "millimetres", "ok", 6.0, 0.001, true)),  // 6 mm: worse than "good"
       pendingIndexRow(item(5, "later")),
   };
   EXPECT_EQ(rows[4].p95_mm, 6.0);
@@ -139,6 +140,7 @@ TEST_F(BatchIndexTest, ListsEveryScanOnceWorstFirstAndEveryLinkResolves) {
   EXPECT_THAT(page, HasSubstr("odd name &amp; &lt;more&gt;"));
   EXPECT_THAT(page, HasSubstr("job failed: the &#39;vertex&#39; element has no &#39;y&#39; property &amp; more"));
   EXPECT_THAT(page, HasSubstr("http-equiv=\"refresh\""));  // a scan is pending
+  EXPECT_THAT(page, HasSubstr("ok: a reason (complete before this run)"));  // the resumed one
   // Each scan once, in the order: job failed, check failed, suspect, ok by p95, pending.
   std::vector<std::string> order;
   const std::regex scan_cell("<td>scans/([^<]*)\\.ply</td>");

@@ -3,6 +3,8 @@
 
 #include "humanfit/registration/batch.h"
 
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -12,11 +14,13 @@
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
 
 #include "humanfit/core/error.h"
+#include "humanfit/registration/batch_lock.h"
 #include "test_support/error_message.h"
 #include "test_support/file_contents.h"
 #include "test_support/temporary_directory.h"
@@ -44,6 +48,13 @@ std::vector<BatchItem> fakeItems(int count, const std::string& root = "out") {
     items.push_back({i, i + 1, stem + ".ply", (fs::path(root) / stem).string()});
   }
   return items;
+}
+
+BatchOptions batchOptions(int jobs, bool lock_output_dirs = false) {
+  BatchOptions options;
+  options.jobs = jobs;
+  options.lock_output_dirs = lock_output_dirs;
+  return options;
 }
 
 std::vector<BatchStatus> statuses(const BatchSummary& summary) {
@@ -209,10 +220,10 @@ TEST(BatchRun, OneFailingJobDoesNotStopTheOthersAndItsMessageReachesTheCsv) {
   };
   for (int jobs : {1, 3}) {
     calls = 0;
-    const BatchSummary summary = runBatch(items, job, {}, BatchOptions{jobs});
+    const BatchSummary summary = runBatch(items, job, {}, batchOptions(jobs));
     EXPECT_EQ(calls.load(), 4);
     EXPECT_EQ(summary.registered, 2);
-    EXPECT_EQ(summary.skipped, 0);
+    EXPECT_EQ(summary.resumed, 0);
     EXPECT_EQ(summary.failed, 2);
     EXPECT_THAT(statuses(summary),
                 ElementsAre(BatchStatus::Registered, BatchStatus::Failed, BatchStatus::Failed, BatchStatus::Registered));
@@ -229,15 +240,15 @@ TEST(BatchRun, OneFailingJobDoesNotStopTheOthersAndItsMessageReachesTheCsv) {
   writeBatchSummaryCsv(csv_path, summary);
   const std::string root = folder.path().string();
   EXPECT_EQ(readFileBytes(csv_path),
-            "index,line,scan,output_dir,status,seconds,message,mean_error_mm\r\n"
-            "0,1,scan0.ply," + root + "/scan0,registered,0.250,,0.5\r\n"
+            "index,line,scan,output_dir,status,seconds,message,resumed,mean_error_mm\r\n"
+            "0,1,scan0.ply," + root + "/scan0,registered,0.250,,no,0.5\r\n"
             "1,2,scan1.ply," + root + "/scan1,failed,0.250,"
-            "\"cannot read scan 'scan1.ply': line 7 has 2 coordinates, expected 3\",\r\n"
-            "2,3,scan2.ply," + root + "/scan2,failed,0.250,\"out of memory, \"\"roughly\"\"\",\r\n"
-            "3,4,scan3.ply," + root + "/scan3,registered,0.250,,3.5\r\n");
+            "\"cannot read scan 'scan1.ply': line 7 has 2 coordinates, expected 3\",no,\r\n"
+            "2,3,scan2.ply," + root + "/scan2,failed,0.250,\"out of memory, \"\"roughly\"\"\",no,\r\n"
+            "3,4,scan3.ply," + root + "/scan3,registered,0.250,,no,3.5\r\n");
 }
 
-TEST(BatchRun, ASecondRunSkipsCompletedItemsWithoutCallingTheJob) {
+TEST(BatchRun, ASecondRunResumesCompletedItemsWithTheirRecordsWithoutCallingTheJob) {
   TemporaryDirectory folder;
   const std::vector<BatchItem> items = fakeItems(5, folder.path().string());
   std::set<int> broken = {3};
@@ -251,16 +262,17 @@ TEST(BatchRun, ASecondRunSkipsCompletedItemsWithoutCallingTheJob) {
     if (broken.count(item.index)) throw Error("corrupt scan");
     fs::create_directories(item.output_dir);
     writeFileBytes((fs::path(item.output_dir) / "report.json").string(), "{\"ok\": true}");
-    return {};
+    return {{"mean", std::to_string(item.index)}};
   };
-  const CompletionCheck done = [](const BatchItem& item) {
-    return readFileBytes((fs::path(item.output_dir) / "report.json").string()) == "{\"ok\": true}";
+  const CompletionCheck done = [](const BatchItem& item) -> std::optional<BatchRecord> {
+    if (readFileBytes((fs::path(item.output_dir) / "report.json").string()) != "{\"ok\": true}") return std::nullopt;
+    return BatchRecord{1.5 + item.index, {{"mean", std::to_string(item.index)}}};
   };
   // A half-written output of item 4 from an earlier crash does not count as complete.
   fs::create_directories(items[4].output_dir);
   writeFileBytes((fs::path(items[4].output_dir) / "report.json").string(), "{\"ok\": tr");
 
-  const BatchSummary first = runBatch(items, job, done, BatchOptions{2});
+  const BatchSummary first = runBatch(items, job, done, batchOptions(2));
   EXPECT_EQ(first.registered, 4);
   EXPECT_EQ(first.failed, 1);
   std::sort(called.begin(), called.end());
@@ -268,27 +280,32 @@ TEST(BatchRun, ASecondRunSkipsCompletedItemsWithoutCallingTheJob) {
 
   called.clear();
   broken.clear();  // the corrupt scan was replaced
-  const BatchSummary second = runBatch(items, job, done, BatchOptions{2});
+  const BatchSummary second = runBatch(items, job, done, batchOptions(2));
   EXPECT_THAT(called, ElementsAre(3));
   EXPECT_EQ(second.registered, 1);
-  EXPECT_EQ(second.skipped, 4);
+  EXPECT_EQ(second.resumed, 4);
   EXPECT_EQ(second.failed, 0);
-  EXPECT_THAT(statuses(second), ElementsAre(BatchStatus::Skipped, BatchStatus::Skipped, BatchStatus::Skipped,
-                                            BatchStatus::Registered, BatchStatus::Skipped));
-  EXPECT_EQ(second.results[0].seconds, 0.0);
-  EXPECT_EQ(second.results[0].message, "");
+  EXPECT_THAT(statuses(second), ::testing::Each(BatchStatus::Registered));
+  for (int i : {0, 1, 2, 4}) {
+    EXPECT_TRUE(second.results[i].resumed) << i;
+    EXPECT_EQ(second.results[i].seconds, 1.5 + i);  // the record's time and fields
+    EXPECT_EQ(second.results[i].fields, (BatchFields{{"mean", std::to_string(i)}}));
+    EXPECT_EQ(second.results[i].message, "");
+  }
+  EXPECT_FALSE(second.results[3].resumed);
 
   called.clear();
   const BatchSummary third = runBatch(items, job, done);
   EXPECT_TRUE(called.empty());
-  EXPECT_EQ(third.skipped, 5);
+  EXPECT_EQ(third.resumed, 5);
+  EXPECT_EQ(third.registered, 0);
 }
 
 TEST(BatchRun, ACompletionCheckThatThrowsFailsOnlyThatItem) {
   const std::vector<BatchItem> items = fakeItems(3);
-  const CompletionCheck check = [](const BatchItem& item) -> bool {
+  const CompletionCheck check = [](const BatchItem& item) -> std::optional<BatchRecord> {
     if (item.index == 0) throw Error("report.json of scan0 is not JSON");
-    return false;
+    return std::nullopt;
   };
   const BatchSummary summary = runBatch(items, [](const BatchItem&) { return BatchFields{}; }, check);
   EXPECT_THAT(statuses(summary), ElementsAre(BatchStatus::Failed, BatchStatus::Registered, BatchStatus::Registered));
@@ -313,7 +330,7 @@ TEST(BatchRun, TwoJobsRunTwoItemsAtOnce) {
     --in_flight;
     return {{"thread_peak", std::to_string(most_in_flight)}};
   };
-  const BatchSummary summary = runBatch(items, job, {}, BatchOptions{2});
+  const BatchSummary summary = runBatch(items, job, {}, batchOptions(2));
   EXPECT_EQ(summary.registered, 4);
   EXPECT_EQ(summary.failed, 0);
   EXPECT_EQ(most_in_flight, 2);  // never more than jobs
@@ -340,7 +357,7 @@ TEST(BatchRun, ResultsKeepManifestOrderWhenItemsFinishOutOfOrder) {
     if (result.item.index == 1) second_reported = true;
     changed.notify_all();
   };
-  const BatchSummary summary = runBatch(items, job, {}, BatchOptions{2}, on_done);
+  const BatchSummary summary = runBatch(items, job, {}, batchOptions(2), on_done);
   EXPECT_THAT(finished, ElementsAre(1, 0));
   EXPECT_EQ(summary.results[0].item.index, 0);
   EXPECT_EQ(summary.results[0].fields, (BatchFields{{"item", "0"}}));
@@ -362,15 +379,112 @@ TEST(BatchRun, FieldsNamedLikeFixedColumnsOrRepeatedFailTheItem) {
   EXPECT_TRUE(summary.results[0].fields.empty());
 }
 
+TEST(BatchRunLocked, AnItemLockedElsewhereIsPutOffAndResumedWhenItsHolderCompletedIt) {
+  TemporaryDirectory folder;
+  const std::vector<BatchItem> items = fakeItems(3, folder.path().string());
+  const auto done_file = [](const BatchItem& item) { return (fs::path(item.output_dir) / "done").string(); };
+  std::mutex called_mutex;
+  std::vector<int> called;
+  const BatchJob job = [&](const BatchItem& item) -> BatchFields {
+    {
+      std::lock_guard<std::mutex> lock(called_mutex);
+      called.push_back(item.index);
+    }
+    writeFileBytes(done_file(item), "7");
+    return {{"mean", "1"}};
+  };
+  const CompletionCheck complete = [&](const BatchItem& item) -> std::optional<BatchRecord> {
+    if (!fs::exists(done_file(item))) return std::nullopt;
+    return BatchRecord{2.0, {{"mean", readFileBytes(done_file(item))}}};
+  };
+  // Another holder (here: this test) has item 0's folder; it completes the item and lets go
+  // once the runner has put it off.
+  std::optional<FolderLock> other = FolderLock::acquire(items[0].output_dir);
+  std::mutex wait_mutex;
+  std::condition_variable waited;
+  std::vector<std::string> waits;
+  BatchOptions options = batchOptions(1, true);
+  options.on_wait = [&](const BatchItem& item, const std::string& holder) {
+    std::lock_guard<std::mutex> lock(wait_mutex);
+    waits.push_back(item.scan_path + " held by " + holder);
+    waited.notify_all();
+  };
+  std::thread holder([&] {
+    std::unique_lock<std::mutex> lock(wait_mutex);
+    waited.wait(lock, [&] { return !waits.empty(); });
+    writeFileBytes(done_file(items[0]), "5");
+    other.reset();
+  });
+  const BatchSummary summary = runBatch(items, job, complete, options);
+  holder.join();
+  EXPECT_THAT(waits, ElementsAre("scan0.ply held by process " + std::to_string(::getpid())));
+  EXPECT_THAT(called, ElementsAre(1, 2));
+  EXPECT_TRUE(summary.results[0].resumed);
+  EXPECT_EQ(summary.results[0].fields, (BatchFields{{"mean", "5"}}));
+  EXPECT_EQ(summary.results[0].message,
+            "completed by process " + std::to_string(::getpid()) + " while this run waited");
+  EXPECT_EQ(summary.registered, 2);
+  EXPECT_EQ(summary.resumed, 1);
+}
+
+TEST(BatchRunLocked, AnItemPutOffWhoseHolderDiedUnfinishedIsRunAfterTheOthers) {
+  TemporaryDirectory folder;
+  const std::vector<BatchItem> items = fakeItems(2, folder.path().string());
+  std::vector<int> called;
+  const BatchJob job = [&](const BatchItem& item) -> BatchFields {
+    called.push_back(item.index);
+    return {};
+  };
+  std::optional<FolderLock> other = FolderLock::acquire(items[0].output_dir);
+  BatchOptions options = batchOptions(1, true);
+  options.on_wait = [&](const BatchItem&, const std::string&) { other.reset(); };
+  const BatchSummary summary = runBatch(items, job, {}, options);
+  EXPECT_THAT(called, ElementsAre(1, 0));
+  EXPECT_EQ(summary.registered, 2);
+  EXPECT_FALSE(summary.results[0].resumed);
+  EXPECT_EQ(summary.results[0].message, "");
+}
+
+TEST(BatchRunLocked, LeftoversOfAKilledWriteAreRemovedBeforeTheCheckAndTheJob) {
+  TemporaryDirectory folder;
+  const std::vector<BatchItem> items = fakeItems(1, folder.path().string());
+  fs::create_directories(items[0].output_dir);
+  writeFileBytes(items[0].output_dir + "/registered.ply.tmp-9c0ffee", "ply\nformat");
+  writeFileBytes(items[0].output_dir + "/notes.txt", "mine");
+  std::vector<std::string> seen;
+  const CompletionCheck complete = [&](const BatchItem& item) -> std::optional<BatchRecord> {
+    for (const auto& entry : fs::directory_iterator(item.output_dir)) seen.push_back(entry.path().filename().string());
+    return std::nullopt;
+  };
+  const BatchJob job = [](const BatchItem&) { return BatchFields{}; };
+  EXPECT_EQ(runBatch(items, job, complete, batchOptions(1, true)).registered, 1);
+  std::sort(seen.begin(), seen.end());
+  EXPECT_THAT(seen, ElementsAre(kFolderLockFile, "notes.txt"));
+  // Without locks nothing is removed (another writer might own the file).
+  writeFileBytes(items[0].output_dir + "/registered.ply.tmp-9c0ffee", "ply\nformat");
+  runBatch(items, job, {}, batchOptions(1, false));
+  EXPECT_TRUE(fs::exists(items[0].output_dir + "/registered.ply.tmp-9c0ffee"));
+}
+
+TEST(BatchRunLocked, AFolderThatCannotBeLockedFailsOnlyItsItem) {
+  TemporaryDirectory folder;
+  std::vector<BatchItem> items = fakeItems(2, folder.path().string());
+  writeFileBytes(folder.file("blocker"), "a file where a folder should be");
+  items[0].output_dir = folder.file("blocker/scan0");
+  const BatchSummary summary = runBatch(items, [](const BatchItem&) { return BatchFields{}; }, {}, batchOptions(2, true));
+  EXPECT_THAT(statuses(summary), ElementsAre(BatchStatus::Failed, BatchStatus::Registered));
+  EXPECT_THAT(summary.results[0].message, HasSubstr("cannot create the folder '" + folder.file("blocker/scan0") + "'"));
+}
+
 TEST(BatchRun, RejectsNoJobsOrNoJobFunction) {
   const std::vector<BatchItem> items = fakeItems(2);
   const BatchJob job = [](const BatchItem&) { return BatchFields{}; };
-  EXPECT_EQ(errorMessage([&] { runBatch(items, job, {}, BatchOptions{0}); }),
+  EXPECT_EQ(errorMessage([&] { runBatch(items, job, {}, batchOptions(0)); }),
             "batch: the number of parallel jobs must be at least 1, got 0");
   EXPECT_EQ(errorMessage([&] { runBatch(items, BatchJob{}, {}); }), "batch: no job function given");
-  const BatchSummary none = runBatch({}, job, {}, BatchOptions{4});
+  const BatchSummary none = runBatch({}, job, {}, batchOptions(4));
   EXPECT_TRUE(none.results.empty());
-  EXPECT_EQ(none.registered + none.skipped + none.failed, 0);
+  EXPECT_EQ(none.registered + none.resumed + none.failed, 0);
 }
 
 TEST(BatchProgress, CalledOncePerItemWithIncreasingCountsOneCallAtATime) {
@@ -381,25 +495,28 @@ TEST(BatchProgress, CalledOncePerItemWithIncreasingCountsOneCallAtATime) {
     std::this_thread::sleep_for(std::chrono::microseconds(200 * (item.index % 3)));
     return {};
   };
-  const CompletionCheck check = [](const BatchItem& item) { return item.index % 7 == 0; };
+  const CompletionCheck check = [](const BatchItem& item) -> std::optional<BatchRecord> {
+    if (item.index % 7 != 0) return std::nullopt;
+    return BatchRecord{};
+  };
   std::atomic<bool> inside{false};
   std::atomic<int> overlaps{0};
   std::vector<int> dones;
   std::vector<int> totals;
   std::multiset<int> indices;
-  int registered = 0, skipped = 0, failed = 0;
+  int registered = 0, resumed = 0, failed = 0;
   const BatchItemCallback on_done = [&](const BatchItemResult& result, int done, int count) {
     if (inside.exchange(true)) ++overlaps;
     dones.push_back(done);
     totals.push_back(count);
     indices.insert(result.item.index);
-    registered += result.status == BatchStatus::Registered;
-    skipped += result.status == BatchStatus::Skipped;
+    registered += result.status == BatchStatus::Registered && !result.resumed;
+    resumed += result.resumed;
     failed += result.status == BatchStatus::Failed;
     std::this_thread::sleep_for(std::chrono::microseconds(300));  // widen the window for an overlap
     inside = false;
   };
-  const BatchSummary summary = runBatch(items, job, check, BatchOptions{4}, on_done);
+  const BatchSummary summary = runBatch(items, job, check, batchOptions(4), on_done);
   EXPECT_EQ(overlaps.load(), 0);
   std::vector<int> expected_dones(total);
   for (int i = 0; i < total; ++i) expected_dones[i] = i + 1;
@@ -408,12 +525,12 @@ TEST(BatchProgress, CalledOncePerItemWithIncreasingCountsOneCallAtATime) {
   std::multiset<int> expected_indices;
   for (int i = 0; i < total; ++i) expected_indices.insert(i);
   EXPECT_EQ(indices, expected_indices);
-  // Skipped: 0, 7, 14, 21. Failed: 4, 9, 19 (14 is skipped before its job could fail).
-  EXPECT_EQ(summary.skipped, 4);
+  // Resumed: 0, 7, 14, 21. Failed: 4, 9, 19 (14 is resumed before its job could fail).
+  EXPECT_EQ(summary.resumed, 4);
   EXPECT_EQ(summary.failed, 3);
   EXPECT_EQ(summary.registered, 17);
   EXPECT_EQ(registered, summary.registered);
-  EXPECT_EQ(skipped, summary.skipped);
+  EXPECT_EQ(resumed, summary.resumed);
   EXPECT_EQ(failed, summary.failed);
 }
 
@@ -427,7 +544,7 @@ TEST(BatchProgress, ACallbackThatThrowsStopsStartingItemsAndIsRethrown) {
   const BatchItemCallback on_done = [](const BatchItemResult&, int done, int) {
     if (done == 2) throw Error("terminal closed");
   };
-  EXPECT_EQ(errorMessage([&] { runBatch(items, job, {}, BatchOptions{1}, on_done); }), "terminal closed");
+  EXPECT_EQ(errorMessage([&] { runBatch(items, job, {}, batchOptions(1), on_done); }), "terminal closed");
   EXPECT_EQ(calls, 2);
 }
 
@@ -438,19 +555,19 @@ TEST(BatchSummaryCsv, QuotesCommasQuotesAndNewlinesAndTakesTheUnionOfFieldsInFir
                              {{"mean_mm", "3.1"}, {"p95_mm", "7.0"}}});
   summary.results.push_back({BatchItem{1, 3, "/scans/say \"hi\".ply", "out/say \"hi\""}, BatchStatus::Failed, 0.5,
                              "stage 'landmarks' failed:\nno head found\r\nretry", {}});
-  summary.results.push_back({BatchItem{2, 5, "/scans/c.ply", "out/c"}, BatchStatus::Skipped, 0.0, "",
-                             {{"note", "kept, as is"}, {"mean_mm", "2.0"}}});
+  summary.results.push_back({BatchItem{2, 5, "/scans/c.ply", "out/c"}, BatchStatus::Registered, 4.25, "",
+                             {{"note", "kept, as is"}, {"mean_mm", "2.0"}}, true});
   summary.registered = 1;
   summary.failed = 1;
-  summary.skipped = 1;
+  summary.resumed = 1;
   const std::string path = folder.file("nested/deeper/summary.csv");  // parent folders are created
   writeBatchSummaryCsv(path, summary);
   EXPECT_EQ(readFileBytes(path),
-            "index,line,scan,output_dir,status,seconds,message,mean_mm,p95_mm,note\r\n"
-            "0,2,\"/scans/a,b.ply\",\"out/a,b\",registered,12.346,,3.1,7.0,\r\n"
+            "index,line,scan,output_dir,status,seconds,message,resumed,mean_mm,p95_mm,note\r\n"
+            "0,2,\"/scans/a,b.ply\",\"out/a,b\",registered,12.346,,no,3.1,7.0,\r\n"
             "1,3,\"/scans/say \"\"hi\"\".ply\",\"out/say \"\"hi\"\"\",failed,0.500,"
-            "\"stage 'landmarks' failed:\nno head found\r\nretry\",,,\r\n"
-            "2,5,/scans/c.ply,out/c,skipped,0.000,,2.0,,\"kept, as is\"\r\n");
+            "\"stage 'landmarks' failed:\nno head found\r\nretry\",no,,,\r\n"
+            "2,5,/scans/c.ply,out/c,registered,4.250,,yes,2.0,,\"kept, as is\"\r\n");
   // Written atomically: no temporary file is left beside it.
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(folder.path() / "nested/deeper")) {

@@ -1,4 +1,4 @@
-// registrationOutputsComplete and registrationCheckFields on hand-made output folders: a
+// registrationOutputsComplete and registrationRecord on hand-made output folders: a
 // complete folder, one a rerun interrupted before its report.json, a missing file, and
 // reports whose status is not a finished registration's.
 #include "humanfit/registration/registration_outputs.h"
@@ -54,19 +54,23 @@ TEST(RegistrationOutputs, CompleteOnlyWithAFinishedStatusAndEveryFile) {
   EXPECT_FALSE(registrationOutputsComplete(folder.file("no-such-folder")));
 }
 
-TEST(RegistrationOutputs, CheckFieldsAreReadBackFromTheReport) {
+TEST(RegistrationOutputs, TheRecordIsReadBackFromTheReport) {
   testing::TemporaryDirectory folder("humanfit_outputs");
   writeOutputs(folder, R"({"status": "suspect", "self_check": {"reasons": ["arm penetrates torso", "far from scan"]},
-                           "errors": {"scan_to_registered": {"mean": 0.0021, "p95": 0.0063}}})");
-  EXPECT_EQ(registrationCheckFields(folder.file("")),
-            (BatchFields{{"check", "suspect"}, {"check_reasons", "arm penetrates torso; far from scan"},
-                         {"mean_distance", "0.0021"}, {"p95_distance", "0.0063"}}));
+                           "seconds": 12.5, "partial": {"partial": false},
+                           "errors": {"scan_to_registered": {"mean": 0.0021, "p95": 0.0063}, "set_aside_points": 4}})");
+  const BatchRecord record = registrationRecord(folder.file(""));
+  EXPECT_EQ(record.seconds, 12.5);
+  EXPECT_EQ(record.fields, (BatchFields{{"check", "suspect"}, {"check_reasons", "arm penetrates torso; far from scan"},
+                                        {"mean_distance", "0.0021"}, {"p95_distance", "0.0063"},
+                                        {"set_aside_points", "4"}, {"partial", "no"}}));
   writeOutputs(folder, R"({"status": "ok", "self_check": {"reasons": []}})");
-  EXPECT_EQ(registrationCheckFields(folder.file("")), (BatchFields{{"check", "ok"}, {"check_reasons", ""}}));
+  EXPECT_EQ(registrationRecord(folder.file("")).seconds, 0.0);
+  EXPECT_EQ(registrationRecord(folder.file("")).fields, (BatchFields{{"check", "ok"}, {"check_reasons", ""}}));
   writeOutputs(folder, "[]");
-  EXPECT_THAT(testing::errorMessage([&] { registrationCheckFields(folder.file("")); }),
+  EXPECT_THAT(testing::errorMessage([&] { registrationRecord(folder.file("")); }),
               ::testing::HasSubstr("is not a JSON object"));
-  EXPECT_THAT(testing::errorMessage([&] { registrationCheckFields(folder.file("no-such-folder")); }),
+  EXPECT_THAT(testing::errorMessage([&] { registrationRecord(folder.file("no-such-folder")); }),
               ::testing::HasSubstr("cannot read"));
 }
 

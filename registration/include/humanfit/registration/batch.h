@@ -25,6 +25,7 @@
 // not replace each other's.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,20 +74,30 @@ Shard parseShard(const std::string& text);
 // 0..count-1).
 std::vector<BatchItem> selectShard(const std::vector<BatchItem>& items, const Shard& shard);
 
-enum class BatchStatus { Registered, Skipped, Failed };
+enum class BatchStatus { Registered, Failed };
 
-// "registered", "skipped", "failed" (the CSV's status column).
+// "registered", "failed" (the CSV's status column).
 std::string batchStatusName(BatchStatus status);
 
 // Extra per-item values a job returns (e.g. {"mean_error_mm", "3.2"}), in the job's order.
 using BatchFields = std::vector<std::pair<std::string, std::string>>;
 
+// The record of an item whose outputs an earlier run (or another process) completed, read
+// back from those outputs: its time and its fields as the job returned them then.
+struct BatchRecord {
+  double seconds = 0.0;
+  BatchFields fields;
+};
+
 struct BatchItemResult {
   BatchItem item;
   BatchStatus status = BatchStatus::Failed;
-  double seconds = 0.0;    // wall time of the job (until it returned or threw); 0 when skipped
-  std::string message;     // the exception's what() when failed, "" otherwise
-  BatchFields fields;      // what the job returned (registered items only)
+  // Registered by this run: the job's wall time (until it returned or threw). Resumed: the
+  // record's seconds.
+  double seconds = 0.0;
+  std::string message;     // failed: the exception's what(); otherwise "" or a note (see runBatch)
+  BatchFields fields;      // registered: what the job returned, or the record's fields
+  bool resumed = false;    // registered before this run (the completion check's record)
 };
 
 // Processes one item: writes its outputs under item.output_dir (creating the folder is the
@@ -95,9 +106,10 @@ struct BatchItemResult {
 // when jobs > 1, each call with a different item.
 using BatchJob = std::function<BatchFields(const BatchItem&)>;
 
-// True when the item's outputs already exist and are complete, so it is skipped. Called
-// from the worker threads like the job. An empty function means nothing is complete.
-using CompletionCheck = std::function<bool(const BatchItem&)>;
+// The record of the item when its outputs already exist and are complete, so the job is not
+// run; nothing when they are not. Called from the worker threads like the job. An empty
+// function means nothing is complete.
+using CompletionCheck = std::function<std::optional<BatchRecord>(const BatchItem&)>;
 
 // Called once per item when it finishes (any status). done = items finished so far
 // including this one (1..total, increasing by one per call), total = items.size().
@@ -105,36 +117,57 @@ using CompletionCheck = std::function<bool(const BatchItem&)>;
 // each call), so the callback needs no locking of its own; it should return quickly.
 using BatchItemCallback = std::function<void(const BatchItemResult& result, int done, int total)>;
 
+// Called when an item's folder is locked by someone else (holder: folderLockHolder's
+// words), so the item is put off until the others are done. Called like BatchItemCallback,
+// never two at once with each other or with it.
+using BatchWaitCallback = std::function<void(const BatchItem& item, const std::string& holder)>;
+
 struct BatchOptions {
   // Items processed at once, each on its own thread. Use the machine's cores divided by
   // the threads one job uses itself. Must be >= 1.
   int jobs = 1;
+  // Take each item's folder lock (batch_lock.h; the folder is created for it) around its
+  // completion check and job, and remove the leftovers of atomic writes killed mid-way
+  // (removeAtomicWriteLeftovers) under it, so two processes running the same items into the
+  // same folders never write one folder at once and every temporary file found is stale.
+  bool lock_output_dirs = false;
+  BatchWaitCallback on_wait;  // optional
 };
 
 struct BatchSummary {
   std::vector<BatchItemResult> results;  // one per item, in the order of the items given
-  int registered = 0;
-  int skipped = 0;
+  int registered = 0;                    // by this run's jobs
+  int resumed = 0;                       // complete before (registered, resumed)
   int failed = 0;
 };
 
 // Runs `job` on every item not already complete.
 //
 // Items are claimed in the given (manifest) order by options.jobs threads (the calling
-// thread is one of them). For each item: if is_complete(item) it is Skipped and the job is
-// not called; otherwise the job runs and the item is Registered with the job's fields, or
-// Failed with the message of whatever it threw (std::exception::what(), or "unknown
-// exception"); a completion check that throws also fails the item. A job returning a field
-// whose key repeats one of its own keys or names a fixed summary column (index, line, scan,
-// output_dir, status, seconds, message) fails the item saying so. Failures never stop the
-// other items.
+// thread is one of them). For each item: if is_complete(item) gives a record, the item is
+// Registered and resumed with the record's seconds and fields, and the job is not called;
+// otherwise the job runs and the item is Registered with the job's fields, or Failed with
+// the message of whatever it threw (std::exception::what(), or "unknown exception"); a
+// completion check that throws also fails the item. A job returning (or a record holding) a
+// field whose key repeats one of its own keys or names a fixed summary column
+// (batchSummaryFixedColumns) fails the item saying so. Failures never stop the other items.
+//
+// With options.lock_output_dirs, an item whose folder lock another process (or thread)
+// holds is put off (options.on_wait is told) and taken up again once no other item is left
+// to claim, then waiting for the lock; when the other holder completed it meanwhile, it is
+// resumed with the message "completed by <holder> while this run waited". An item whose
+// folder cannot be created, locked or cleaned fails with that message.
 //
 // Throws humanfit::Error if options.jobs < 1 or job is empty (before running anything).
-// If on_item_done throws, no further items are started, the running ones finish, and the
-// first such exception is rethrown after all threads have joined.
+// If on_item_done or on_wait throws, no further items are started, the running ones finish,
+// and the first such exception is rethrown after all threads have joined.
 BatchSummary runBatch(const std::vector<BatchItem>& items, const BatchJob& job,
                       const CompletionCheck& is_complete, const BatchOptions& options = {},
                       const BatchItemCallback& on_item_done = {});
+
+// The summary's first columns, in order: index, line, scan, output_dir, status, seconds,
+// message, resumed.
+const std::vector<std::string>& batchSummaryFixedColumns();
 
 // Where the runner's summary goes: OUTDIR/summary.csv for a whole manifest (count 1),
 // OUTDIR/summary-<I>-of-<N>.csv for shard I of N, so shards sharing OUTDIR keep theirs.
@@ -143,7 +176,7 @@ std::string batchSummaryPath(const std::string& output_root, const Shard& shard 
 // Writes the summary as CSV (RFC 4180: CRLF line ends, fields containing a comma, double
 // quote, CR or LF enclosed in double quotes with inner quotes doubled), atomically
 // (writeFileAtomically), creating the parent folder if needed.
-// Columns: index, line, scan, output_dir, status, seconds (3 decimals), message, then the
+// Columns: the fixed ones (seconds with 3 decimals, resumed "yes" or "no"), then the
 // union of the jobs' field keys in order of first appearance over the results in order
 // (stable whatever order the threads finished in); an item lacking a key has an empty cell.
 // Throws humanfit::Error naming the file when it cannot be written.

@@ -23,7 +23,8 @@ namespace humanfit {
 // One scan's row of the index.
 struct BatchIndexRow {
   BatchItem item;
-  std::string batch_status;  // "registered", "skipped", "failed" (batchStatusName) or "pending"
+  std::string batch_status;  // "registered", "failed" (batchStatusName) or "pending"
+  bool resumed = false;      // registered before this run
   std::string check;         // the self-check: "ok", "suspect", "failed", or "" when unknown
   std::string reasons;       // the self-check's reasons, "; "-separated
   std::string message;       // the job's error when it failed

@@ -74,8 +74,10 @@ bool registrationOutputsComplete(const std::string& directory);
 // set_aside_points, partial ("yes" or "no").
 BatchFields registrationFields(const RegistrationResult& result);
 
-// The same fields of a complete folder, read back from its report.json (those it has).
+// The batch record of a complete folder, read back from its report.json: its seconds (the
+// registration's time; 0 when absent) and registrationFields' fields (those it has), with
+// the values registrationFields gave when the folder was written.
 // Throws humanfit::Error when report.json cannot be read.
-BatchFields registrationCheckFields(const std::string& directory);
+BatchRecord registrationRecord(const std::string& directory);
 
 }  // namespace humanfit
