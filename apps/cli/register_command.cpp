@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
@@ -15,11 +17,13 @@
 #include "fit_config.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
+#include "humanfit/core/atomic_file.h"
 #include "humanfit/core/axis.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
 #include "humanfit/registration/batch.h"
 #include "humanfit/registration/batch_index.h"
+#include "humanfit/registration/batch_lock.h"
 #include "humanfit/registration/registration.h"
 #include "humanfit/registration/registration_outputs.h"
 #include "progress_printer.h"
@@ -113,6 +117,15 @@ void registerOne(const RegisterArguments& arguments, const RegistrationTemplate&
   }
 }
 
+// Runs `write` (a write of one of OUTDIR's own files: index, summary) under OUTDIR's folder
+// lock, which every writer of those files takes, so leftovers of a killed writer's atomic
+// writes can be removed first.
+void writeInOutputRoot(const std::string& output_root, const std::function<void()>& write) {
+  const FolderLock lock = FolderLock::acquire(output_root);
+  removeAtomicWriteLeftovers(output_root);
+  write();
+}
+
 void registerManifest(const RegisterArguments& arguments, const RegistrationTemplate& model_template,
                       const RegistrationOptions& options) {
   const Shard shard = parseShard(arguments.shard);
@@ -120,51 +133,78 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
       selectShard(readManifest(arguments.manifest, arguments.output_directory), shard);
   BatchOptions batch;
   batch.jobs = std::max(1, arguments.jobs);
+  batch.lock_output_dirs = true;
+  batch.on_wait = [](const BatchItem& item, const std::string& holder) {
+    std::cerr << "humanfit: " << item.output_dir << " is being written by " << holder
+              << " (the same batch running twice?); coming back to " << item.scan_path << " after the other scans\n";
+  };
   const BatchJob job = [&](const BatchItem& item) {
     const TriangleMesh scan = readScan(item.scan_path);
     const RegistrationResult result = registerScan(model_template, scan, options);
     writeRegistrationOutputs(item.output_dir, model_template, scan, item.scan_path, result, outputOptions(arguments));
     return registrationFields(result);
   };
-  // A skipped folder's check is read back from its report.json.
-  const CompletionCheck complete = [](const BatchItem& item) { return registrationOutputsComplete(item.output_dir); };
-  // OUTDIR/index.html, rewritten as each scan finishes (the callback runs one call at a time).
+  // A complete folder's record (time, check, distances) is read back from its report.json.
+  const CompletionCheck complete = [](const BatchItem& item) -> std::optional<BatchRecord> {
+    if (!registrationOutputsComplete(item.output_dir)) return std::nullopt;
+    return registrationRecord(item.output_dir);
+  };
+  // OUTDIR/index.html, rewritten as each scan finishes (the callback runs one call at a
+  // time). It is a view of the run: a failure to write it is a warning, and the scans go on.
   const std::string index_path = batchIndexPath(arguments.output_directory, shard);
   const std::string index_title = "humanfit register: " + arguments.manifest +
                                   (shard.count > 1 ? " (shard " + arguments.shard + ")" : "");
   std::vector<BatchIndexRow> index_rows;
   for (const BatchItem& item : items) index_rows.push_back(pendingIndexRow(item));
-  writeBatchIndexHtml(index_path, index_rows, index_title);
+  std::string index_error;
+  const auto writeIndex = [&] {
+    try {
+      writeInOutputRoot(arguments.output_directory, [&] { writeBatchIndexHtml(index_path, index_rows, index_title); });
+      index_error.clear();
+    } catch (const Error& error) {
+      if (error.what() != index_error) std::cerr << "humanfit: warning: " << error.what() << "\n";
+      index_error = error.what();
+    }
+  };
+  writeIndex();
   const BatchItemCallback report = [&](const BatchItemResult& result, int done, int total) {
     for (BatchIndexRow& row : index_rows) {
       if (row.item.index == result.item.index) row = finishedIndexRow(result);
     }
-    writeBatchIndexHtml(index_path, index_rows, index_title);
-    std::cerr << "[" << done << "/" << total << "] " << batchStatusName(result.status) << " " << result.item.scan_path;
-    if (result.status == BatchStatus::Failed) std::cerr << ": " << result.message;
+    writeIndex();
+    std::cerr << "[" << done << "/" << total << "] " << batchStatusName(result.status)
+              << (result.resumed ? " (resumed) " : " ") << result.item.scan_path;
+    if (!result.message.empty()) std::cerr << ": " << result.message;
     for (const auto& [key, value] : result.fields) {
       if (key == "check" && value != "ok") std::cerr << " (self-check: " << value << ")";
     }
     std::cerr << "\n";
   };
-  BatchSummary summary = runBatch(items, job, complete, batch, report);
+  const BatchSummary summary = runBatch(items, job, complete, batch, report);
   std::map<std::string, int> checks;
-  for (BatchItemResult& result : summary.results) {
-    if (result.status == BatchStatus::Skipped) result.fields = registrationCheckFields(result.item.output_dir);
+  for (const BatchItemResult& result : summary.results) {
     for (const auto& [key, value] : result.fields) {
       if (key == "check") ++checks[value];
     }
   }
   const std::string summary_path = batchSummaryPath(arguments.output_directory, shard);
-  writeBatchSummaryCsv(summary_path, summary);
-  std::cout << summary.registered << " registered, " << summary.skipped << " skipped (already complete), "
-            << summary.failed << " failed; self-check: " << checks["ok"] << " ok, " << checks["suspect"]
-            << " suspect, " << checks["failed"] << " failed; summary in " << summary_path << ", pictures in "
-            << index_path << "\n";
-  if (summary.failed > 0) {
-    throw Error(std::to_string(summary.failed) + " of " + std::to_string(items.size()) +
-                " scans failed; their messages are in " + summary_path);
+  // The counts are printed even when the summary cannot be written (a full disk).
+  std::string summary_error;
+  try {
+    writeInOutputRoot(arguments.output_directory, [&] { writeBatchSummaryCsv(summary_path, summary); });
+  } catch (const Error& error) {
+    summary_error = error.what();
   }
+  std::cout << summary.registered << " registered, " << summary.resumed << " resumed (complete before this run), "
+            << summary.failed << " failed; self-check: " << checks["ok"] << " ok, " << checks["suspect"]
+            << " suspect, " << checks["failed"] << " failed; "
+            << (summary_error.empty() ? "summary in " + summary_path : "no summary") << ", pictures in "
+            << index_path << "\n";
+  const std::string failures = std::to_string(summary.failed) + " of " + std::to_string(items.size()) + " scans failed";
+  if (!summary_error.empty()) {
+    throw Error(summary_error + " (the batch's summary; " + failures + ", their messages are above)");
+  }
+  if (summary.failed > 0) throw Error(failures + "; their messages are in " + summary_path);
   const int flagged = checks["suspect"] + checks["failed"];
   if (arguments.strict && flagged > 0) {
     throw Error("--strict: the self-check flagged " + std::to_string(flagged) + " of " +
@@ -203,8 +243,9 @@ void addRegisterCommand(CLI::App& app) {
       "preview.png (scan and registration side by side) and report.json (status ok/suspect/failed from a "
       "self-check with its reasons, timings, error statistics per stage; written last). With --manifest, every "
       "scan of LIST.txt "
-      "(one path per line, # comments) into OUTDIR/<scan name>/, --jobs at once; complete folders are skipped, "
-      "so a rerun resumes; failures are listed in OUTDIR/summary.csv and make the exit status non-zero, the "
+      "(one path per line, # comments) into OUTDIR/<scan name>/, --jobs at once; complete folders are "
+      "kept, so a rerun resumes (summary.csv keeps their figures, resumed yes); each scan's folder is locked while "
+      "it is written, so a second process on the same OUTDIR leaves it alone; failures are listed in OUTDIR/summary.csv and make the exit status non-zero, the "
       "self-check of each scan is its check column; OUTDIR/index.html shows every scan's preview, worst first, "
       "rewritten as scans finish.");
   command->footer(std::string("--config FILE.json: ") + kRegistrationConfigHelp);

@@ -1,8 +1,8 @@
 // End-to-end tests of `humanfit register`: one remeshed scan written in millimetres (the
 // unit is detected), its output folder checked file by file against the ground truth
 // (preview.png included); a batch whose manifest holds a corrupt file (the others
-// register, the failure is reported, index.html lists all three, a rerun skips what is
-// complete); --no-preview; --shard, --init, --initial, --subdivide and --config; the
+// register, the failure is reported, index.html lists all three, a rerun resumes what is
+// complete and keeps its record in summary.csv); --no-preview; --shard, --init, --initial, --subdivide and --config; the
 // register_scan example; and bad arguments refused with a clear message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -135,7 +135,7 @@ TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes
 
   const CommandResult first = run(command);
   EXPECT_NE(first.exit_code, 0) << first.output;
-  EXPECT_THAT(first.output, HasSubstr("2 registered, 0 skipped (already complete), 1 failed"));
+  EXPECT_THAT(first.output, HasSubstr("2 registered, 0 resumed (complete before this run), 1 failed"));
   EXPECT_THAT(first.output, HasSubstr("1 of 3 scans failed"));
   const std::string summary = testing::readFileBytes(path("batch/summary.csv"));
   EXPECT_THAT(summary, HasSubstr("body31.ply"));
@@ -175,9 +175,29 @@ TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes
 
   const CommandResult second = run(command);
   EXPECT_NE(second.exit_code, 0);
-  EXPECT_THAT(second.output, HasSubstr("0 registered, 2 skipped (already complete), 1 failed"));
-  // The skipped folders' checks are read back from their reports.
+  EXPECT_THAT(second.output, HasSubstr("0 registered, 2 resumed (complete before this run), 1 failed"));
+  // The resumed folders' checks are read back from their reports.
   EXPECT_EQ(selfCheckCounts(second.output), checks);
+  // Their rows keep the status, a time and the figures of the first run, and say they were
+  // resumed.
+  const auto row_of = [](const std::string& csv, const std::string& scan) {
+    std::istringstream lines(csv);
+    for (std::string row; std::getline(lines, row);) {
+      if (row.find(scan) != std::string::npos) return row;
+    }
+    return std::string();
+  };
+  const std::string resumed_summary = testing::readFileBytes(path("batch/summary.csv"));
+  for (const char* scan : {"body31.ply", "body32.ply"}) {
+    const std::string before = row_of(summary, scan), after = row_of(resumed_summary, scan);
+    EXPECT_THAT(before, HasSubstr(",registered,")) << before;
+    EXPECT_THAT(after, HasSubstr(",registered,")) << after;
+    EXPECT_THAT(before, HasSubstr(",no,")) << before;
+    EXPECT_THAT(after, HasSubstr(",yes,")) << after;
+    EXPECT_THAT(after, ::testing::Not(HasSubstr(",0.000,"))) << after;
+    // Past the resumed column: the check, its reasons and the distances, unchanged.
+    EXPECT_EQ(after.substr(after.find(",yes,") + 5), before.substr(before.find(",no,") + 4)) << after;
+  }
 }
 
 TEST_F(RegisterCliTest, AStartTurnedRoundIsFlaggedAndStrictMakesItAnError) {
@@ -349,7 +369,7 @@ TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
   const CommandResult result =
       run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") + "' --shard 1/2"));
   EXPECT_NE(result.exit_code, 0);
-  EXPECT_THAT(result.output, HasSubstr("0 registered, 0 skipped (already complete), 2 failed"));
+  EXPECT_THAT(result.output, HasSubstr("0 registered, 0 resumed (complete before this run), 2 failed"));
   EXPECT_THAT(result.output, HasSubstr("2 of 2 scans failed"));
   EXPECT_FALSE(fs::exists(path("batch/summary.csv")));
   const std::string summary = testing::readFileBytes(path("batch/summary-1-of-2.csv"));
