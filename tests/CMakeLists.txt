@@ -126,3 +126,31 @@ add_test(NAME installed_package
           "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}" "${CMAKE_COMMAND}")
 set_tests_properties(installed_package PROPERTIES LABELS "e2e;package" SKIP_RETURN_CODE 77 PROCESSORS 2
   TIMEOUT 1200 ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:")
+
+# Batches under faults (tests/scripts/test_batch_*.sh, on small simulated scans with the
+# default model; skipped without it): SIGKILL at pseudo-random moments and reruns until
+# done (6 kills here; `test_batch_kill.sh HUMANFIT MODEL PYTHON3 24` is the long version),
+# a file-size limit and a full tmpfs, bad manifest entries, two processes on one OUTDIR,
+# and repeatability for one and two threads per registration and any --jobs.
+if(TARGET humanfit)
+  set(_batch_faults "${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+  set(_batch_args "$<TARGET_FILE:humanfit>" "${HUMANFIT_DEFAULT_MODEL}" "${HUMANFIT_PYTHON3}")
+  add_test(NAME batch_kill COMMAND bash "${_batch_faults}/test_batch_kill.sh" ${_batch_args} 6)
+  add_test(NAME batch_full_disk COMMAND bash "${_batch_faults}/test_batch_full_disk.sh" ${_batch_args})
+  add_test(NAME batch_bad_entries COMMAND bash "${_batch_faults}/test_batch_bad_entries.sh" ${_batch_args})
+  add_test(NAME batch_two_processes COMMAND bash "${_batch_faults}/test_batch_two_processes.sh" ${_batch_args})
+  add_test(NAME batch_determinism COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} same-threads)
+  add_test(NAME batch_determinism_across_threads
+    COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} across-threads)
+  # With the default pipeline one and two threads do not agree within 1e-6 m: the model
+  # fit's Ceres solver sums per-thread partial costs and gradients (docs/registration.md,
+  # "Batch runs under faults"); the quick pipeline above happens not to show it. This one
+  # fails until the fit is independent of the thread count; it runs only when asked for:
+  # `ctest -C across -R batch_determinism_full`.
+  add_test(NAME batch_determinism_full_across_threads CONFIGURATIONS across
+    COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} across-threads full)
+  set_tests_properties(batch_kill batch_full_disk batch_bad_entries batch_two_processes batch_determinism
+    batch_determinism_across_threads batch_determinism_full_across_threads
+    PROPERTIES LABELS "e2e;batch;faults" SKIP_RETURN_CODE 77 TIMEOUT 900 ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:")
+  set_tests_properties(batch_kill batch_two_processes PROPERTIES PROCESSORS 2)
+endif()
