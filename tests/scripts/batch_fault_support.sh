@@ -1,18 +1,25 @@
-# Shared by the batch fault tests (tests/scripts/test_batch_*.sh), sourced after setting
-#   HUMANFIT  the humanfit program     MODEL   the default model (.npz)
-#   PYTHON    python3                  SCRIPTS this folder       WORK  a fresh folder
-# Small simulated scans, options that make a registration quick, and checks of output
-# folders against registration_outputs.h's layout.
+# Shared by the batch fault tests (tests/scripts/test_batch_*.sh HUMANFIT MODEL PYTHON3 ...),
+# sourced first: the test's setup, small simulated scans, options that make a registration
+# quick, and checks of output folders against registration_outputs.h's layout.
 
 fail() { echo "FAILED: $*" >&2; exit 1; }
 
-# skip_without_model: exits 77 (skipped) when the build has no default model.
-skip_without_model() {
+# start_fault_test NAME HUMANFIT MODEL PYTHON: sets HUMANFIT, MODEL, PYTHON, SCRIPTS (this
+# folder) and WORK (a fresh folder, removed on exit: the trap `remove_work`); exits 77
+# (skipped) when the build has no default model.
+start_fault_test() {
+  HUMANFIT="$2"
+  MODEL="$3"
+  PYTHON="$4"
+  SCRIPTS="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+  WORK="$(mktemp -d "${TMPDIR:-/tmp}/humanfit-batch-$1.XXXXXX")"
+  trap remove_work EXIT
   if [ ! -f "$MODEL" ]; then
     echo "skipped: no default model at $MODEL"
     exit 77
   fi
 }
+remove_work() { rm -rf "$WORK"; }
 
 # make_scans COUNT: WORK/scans/scan<i>.ply, random bodies of 1500 surface points with 1 mm
 # noise, and WORK/scans/list.txt naming them.

@@ -6,14 +6,8 @@
 # Usage: test_batch_bad_entries.sh HUMANFIT MODEL PYTHON
 # Exits 77 (skipped) without the default model.
 set -euo pipefail
-HUMANFIT="$1"
-MODEL="$2"
-PYTHON="$3"
-SCRIPTS="$(cd "$(dirname "$0")" && pwd)"
-WORK="$(mktemp -d "${TMPDIR:-/tmp}/humanfit-batch-bad.XXXXXX")"
-trap 'rm -rf "$WORK"' EXIT
-source "$SCRIPTS/batch_fault_support.sh"
-skip_without_model
+source "$(dirname "$0")/batch_fault_support.sh"
+start_fault_test bad "$@"
 make_scans 2
 cd "$WORK/scans"
 : > empty.ply

@@ -10,16 +10,10 @@
 # Usage: test_batch_determinism.sh HUMANFIT MODEL PYTHON same-threads|across-threads [quick|full]
 # Exits 77 (skipped) without the default model.
 set -euo pipefail
-HUMANFIT="$1"
-MODEL="$2"
-PYTHON="$3"
+source "$(dirname "$0")/batch_fault_support.sh"
+start_fault_test repeat "$@"
 MODE="$4"
 PIPELINE="${5:-quick}"
-SCRIPTS="$(cd "$(dirname "$0")" && pwd)"
-WORK="$(mktemp -d "${TMPDIR:-/tmp}/humanfit-batch-repeat.XXXXXX")"
-trap 'rm -rf "$WORK"' EXIT
-source "$SCRIPTS/batch_fault_support.sh"
-skip_without_model
 SCANS=2
 make_scans "$SCANS"
 

@@ -9,18 +9,13 @@
 # Exits 77 (skipped) without the default model; the tmpfs half is skipped, saying so, when
 # mounting is not permitted.
 set -euo pipefail
-HUMANFIT="$1"
-MODEL="$2"
-PYTHON="$3"
-SCRIPTS="$(cd "$(dirname "$0")" && pwd)"
-WORK="$(mktemp -d "${TMPDIR:-/tmp}/humanfit-batch-disk.XXXXXX")"
+source "$(dirname "$0")/batch_fault_support.sh"
+start_fault_test disk "$@"
 cleanup() {
   if mountpoint -q "$WORK/tmpfs" 2> /dev/null; then umount "$WORK/tmpfs"; fi
-  rm -rf "$WORK"
+  remove_work
 }
 trap cleanup EXIT
-source "$SCRIPTS/batch_fault_support.sh"
-skip_without_model
 SCANS=3
 make_scans "$SCANS"
 

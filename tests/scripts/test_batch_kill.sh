@@ -9,16 +9,10 @@
 # Usage: test_batch_kill.sh HUMANFIT MODEL PYTHON [KILLS [SCANS]]   (defaults 6 kills, 12 scans)
 # Exits 77 (skipped) without the default model.
 set -euo pipefail
-HUMANFIT="$1"
-MODEL="$2"
-PYTHON="$3"
+source "$(dirname "$0")/batch_fault_support.sh"
+start_fault_test kill "$@"
 KILLS="${4:-6}"
 SCANS="${5:-12}"
-SCRIPTS="$(cd "$(dirname "$0")" && pwd)"
-WORK="$(mktemp -d "${TMPDIR:-/tmp}/humanfit-batch-kill.XXXXXX")"
-trap 'rm -rf "$WORK"' EXIT
-source "$SCRIPTS/batch_fault_support.sh"
-skip_without_model
 
 make_scans "$SCANS"
 start=$(date +%s%N)
