@@ -118,12 +118,17 @@ void registerOne(const RegisterArguments& arguments, const RegistrationTemplate&
 }
 
 // Runs `write` (a write of one of OUTDIR's own files: index, summary) under OUTDIR's folder
-// lock, which every writer of those files takes, so leftovers of a killed writer's atomic
-// writes can be removed first.
+// lock, which every writer of those files takes.
 void writeInOutputRoot(const std::string& output_root, const std::function<void()>& write) {
   const FolderLock lock = FolderLock::acquire(output_root);
-  removeAtomicWriteLeftovers(output_root);
   write();
+}
+
+// Removes the unfinished files a killed writer of OUTDIR's own files left; under OUTDIR's
+// lock, so none is a live writer's.
+void removeOutputRootLeftovers(const std::string& output_root) {
+  const FolderLock lock = FolderLock::acquire(output_root);
+  removeAtomicWriteLeftovers(output_root);
 }
 
 void registerManifest(const RegisterArguments& arguments, const RegistrationTemplate& model_template,
@@ -156,6 +161,7 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
                                   (shard.count > 1 ? " (shard " + arguments.shard + ")" : "");
   std::vector<BatchIndexRow> index_rows;
   for (const BatchItem& item : items) index_rows.push_back(pendingIndexRow(item));
+  removeOutputRootLeftovers(arguments.output_directory);
   std::string index_error;
   const auto writeIndex = [&] {
     try {
