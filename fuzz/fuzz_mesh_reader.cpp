@@ -1,36 +1,17 @@
-// libFuzzer harness of the mesh readers for the format of HUMANFIT_FUZZ_EXTENSION (".stl",
-// ".gltf"): each input is written to a file of this process with that extension and read
-// with readPointCloud, faces included. Reading may fail only with humanfit::Error; anything
-// else (a crash, another exception, a sanitizer report) is a finding.
-
-#include <unistd.h>
+// libFuzzer harness of the mesh readers for the format of HUMANFIT_FUZZ_EXTENSION (".ply",
+// ".obj", ".off", ".xyz", ".stl", ".gltf"): each input is written to a file with that
+// extension and read with readPointCloud, faces included. Reading may fail only with
+// humanfit::Error; anything else (a crash, another exception, a sanitizer report) is a finding.
 
 #include <cstddef>
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
-#include <string>
 
+#include "fuzz_input_file.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
 
-namespace {
-
-const std::string& inputPath() {
-  static const std::string path = (std::filesystem::temp_directory_path() /
-                                   ("humanfit_fuzz_" + std::to_string(::getpid()) + HUMANFIT_FUZZ_EXTENSION))
-                                      .string();
-  return path;
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string& path = inputPath();
-  {
-    std::ofstream file(path, std::ios::binary | std::ios::trunc);
-    file.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
+  const std::string& path = humanfit::fuzz::writeInputFile(data, size, HUMANFIT_FUZZ_EXTENSION);
   try {
     humanfit::Triangles faces;
     const humanfit::PointCloud cloud = humanfit::readPointCloud(path, faces);
@@ -39,6 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (faces(f, corner) < 0 || faces(f, corner) >= cloud.numPoints()) __builtin_trap();
       }
     }
+    if (cloud.hasNormals() && cloud.normals.rows() != cloud.numPoints()) __builtin_trap();
   } catch (const humanfit::Error&) {
   }
   return 0;
