@@ -66,12 +66,22 @@ OffHeader parseOffHeader(const std::string& path, FileReader& reader) {
   if (header.vertex_count > INT_MAX || header.face_count > INT_MAX) {
     failAtLine(path, reader.lineNumber(), "the counts are larger than humanfit supports");
   }
-  // A corrupt count must not make us allocate far more than the file can hold: every
-  // vertex line takes at least 6 bytes ("0 0 0\n").
-  if (header.vertex_count > (1 << 20) && static_cast<std::uintmax_t>(header.vertex_count) > reader.fileSize() / 6) {
+  // A corrupt count must not make us allocate far more than the file can hold. Before the
+  // vertex arrays (8 bytes per value) are allocated, when they would take more than 1 MiB,
+  // the lines the header declares must fit in the file, each value taking at least 2 bytes
+  // (one digit and a separator) and each face line at least 2. Smaller files are read, and
+  // a truncated one is reported at the line where it ends.
+  const long double values_per_vertex = (header.has_normals ? 6 : 3) + (header.has_colors ? 3 : 0);
+  const long double minimum_bytes = static_cast<long double>(header.vertex_count) * 2 * values_per_vertex +
+                                    static_cast<long double>(header.face_count) * 2;
+  if (static_cast<long double>(header.vertex_count) * 8 * values_per_vertex > (1 << 20) &&
+      minimum_bytes > static_cast<long double>(reader.fileSize()) + 1) {
     failAtLine(path, reader.lineNumber(),
                "the header declares " + std::to_string(header.vertex_count) + " vertices but the file has only " +
-                   std::to_string(reader.fileSize()) + " bytes (is it truncated, or the count wrong?)");
+                   std::to_string(reader.fileSize()) + " bytes, fewer than the " +
+                   std::to_string(static_cast<unsigned long long>(minimum_bytes)) + " that its " +
+                   std::to_string(header.face_count) + " faces and those vertices take at least (is it truncated, or a "
+                   "count wrong?)");
   }
   return header;
 }

@@ -327,12 +327,7 @@ class PlyBodyReader {
       failInFile(path_, "has " + std::to_string(vertex_element->count) + " vertices, more than humanfit supports");
     }
     vertex_count_ = vertex_element->count;
-    // A corrupt count must not make us allocate far more than the file can hold; every
-    // vertex takes at least 6 bytes ("0 0 0\n"; 3 one-byte values in binary).
-    if (vertex_count_ > (1 << 20) && static_cast<std::uintmax_t>(vertex_count_) > file_size_ / 3) {
-      failInFile(path_, "the header declares " + std::to_string(vertex_count_) + " vertices but the file has only " +
-                            std::to_string(file_size_) + " bytes (is it truncated, or the count wrong?)");
-    }
+    refuseCountsTheFileCannotHold(*vertex_element);
     bool has_face_element = false;
     for (const PlyElement& element : header_.elements) {
       ElementPlan plan;
@@ -360,6 +355,34 @@ class PlyBodyReader {
         triangles_.reserve(static_cast<Eigen::Index>(std::min<std::uintmax_t>(element.count, file_size_ / 4)));
       }
       plans_.push_back(std::move(plan));
+    }
+  }
+
+  // A corrupt count must not make us allocate far more than the file can hold. Before the
+  // vertex arrays (8 bytes per vertex and property) are allocated, when they would take more
+  // than kCheckedAllocation bytes, the records the header declares must fit in the file, each
+  // taking at least its binary size (a list: its count alone) or, in ascii, 2 bytes per
+  // property (one digit and a separator). Smaller files are read, and a truncated one is
+  // reported at the record where it ends.
+  void refuseCountsTheFileCannotHold(const PlyElement& vertex_element) const {
+    constexpr long double kCheckedAllocation = 1 << 20;
+    const long double vertex_bytes = static_cast<long double>(vertex_element.count) * 8 *
+                                     static_cast<long double>(std::max<std::size_t>(3, vertex_element.properties.size()));
+    if (vertex_bytes <= kCheckedAllocation) return;
+    long double minimum_bytes = 0;
+    for (const PlyElement& element : header_.elements) {
+      std::size_t record_bytes = 0;
+      for (const PlyProperty& property : element.properties) {
+        if (header_.format == PlyFormat::Ascii) record_bytes += 2;
+        else record_bytes += plyTypeSize(property.is_list ? property.count_type : property.type);
+      }
+      minimum_bytes += static_cast<long double>(element.count) * static_cast<long double>(record_bytes);
+      if (minimum_bytes > static_cast<long double>(file_size_) + 1) {
+        failInFile(path_, "the header declares " + recordCount(element, element.count) + " but the file has only " +
+                              std::to_string(file_size_) + " bytes, fewer than the " +
+                              std::to_string(static_cast<unsigned long long>(std::min<long double>(minimum_bytes, 1e19L))) +
+                              " its elements take at least (is it truncated, or a count wrong?)");
+      }
     }
   }
 
