@@ -51,12 +51,16 @@ MeshFileData readObj(const std::string& path, FileReader& file) {
   RowAppender<Points> normals;
   TriangleBuilder triangles;
   std::vector<int> polygon;
-  // Per vertex: the normal its face corners name, -1 before any does. Normals are per
-  // corner in OBJ; they become vertex normals only when each vertex gets one (by index or
-  // by value) from all its corners.
-  std::vector<int> vertex_normal;
-  bool any_corner_normal = false;
-  bool corner_normals_consistent = true;
+  // Each "a//c" or "a/b/c" corner in file order. Normals are per corner in OBJ; they become
+  // vertex normals only when each vertex gets one (by index or by value) from all its
+  // corners. A face may name a vertex that comes later, so the corners are matched to their
+  // vertices at the end, once the range check has shown that every vertex they name exists.
+  struct CornerNormal {
+    int vertex;
+    int normal;
+    bool defined;  // whether the normal was defined before the face
+  };
+  std::vector<CornerNormal> corner_normals;
   LargestReference largest_vertex;
   LargestReference largest_normal;
   int face_count = 0;
@@ -113,16 +117,7 @@ MeshFileData readObj(const std::string& path, FileReader& file) {
         if (parts.size() == 3 && !parts[2].empty()) {
           const int normal = resolveIndex(path, line_number, parts[2], defined_normals, "normal");
           largest_normal.update(normal, line_number, face_count);
-          any_corner_normal = true;
-          if (static_cast<std::size_t>(vertex) >= vertex_normal.size()) vertex_normal.resize(vertex + 1, -1);
-          int& assigned = vertex_normal[static_cast<std::size_t>(vertex)];
-          if (normal >= defined_normals) {
-            corner_normals_consistent = false;  // a normal defined later: cannot compare yet
-          } else if (assigned < 0) {
-            assigned = normal;
-          } else if (assigned != normal && !std::equal(normals.row(assigned), normals.row(assigned) + 3, normals.row(normal))) {
-            corner_normals_consistent = false;
-          }
+          corner_normals.push_back({vertex, normal, normal < defined_normals});
         }
         polygon.push_back(vertex);
       }
@@ -153,8 +148,19 @@ MeshFileData readObj(const std::string& path, FileReader& file) {
   Points color_rows = colors.finish();
   data.vertices.points = positions.finish();
   data.faces = triangles.finish();
-  if (any_corner_normal) {
-    vertex_normal.resize(static_cast<std::size_t>(vertex_count), -1);
+  if (!corner_normals.empty()) {
+    std::vector<int> vertex_normal(static_cast<std::size_t>(vertex_count), -1);  // -1: no corner names one yet
+    bool corner_normals_consistent = true;
+    for (const CornerNormal& corner : corner_normals) {
+      int& assigned = vertex_normal[static_cast<std::size_t>(corner.vertex)];
+      if (!corner.defined) {
+        corner_normals_consistent = false;  // a normal defined after its face: not compared
+      } else if (assigned < 0) {
+        assigned = corner.normal;
+      } else if (assigned != corner.normal && normal_rows.row(assigned) != normal_rows.row(corner.normal)) {
+        corner_normals_consistent = false;
+      }
+    }
     const bool every_vertex_has_one =
         std::none_of(vertex_normal.begin(), vertex_normal.end(), [](int normal) { return normal < 0; });
     if (corner_normals_consistent && every_vertex_has_one) {
