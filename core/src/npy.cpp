@@ -172,6 +172,8 @@ Dtype parseDtype(const std::string& descr, const std::string& context) {
   if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) {
     throw unsupported("");
   }
+  // More digits than any item size numpy writes (strings of up to 10^9 - 1 characters).
+  if (digits.size() > 9) throw unsupported(" (an item size of " + digits + ")");
   const std::size_t count = std::stoul(digits);
   using Type = NpyArray::Type;
   switch (kind) {
@@ -522,7 +524,24 @@ NpyArray decodeNpy(const std::string& bytes, const std::string& context) {
     array.shape.push_back(static_cast<std::size_t>(dimension.integer));
   }
 
+  // The element count, refused when it overflows (it then cannot fit in memory, and a
+  // wrapped product could match the data's length); a zero dimension makes it 0 whatever
+  // the others are.
+  const bool empty = std::find(array.shape.begin(), array.shape.end(), 0) != array.shape.end();
+  std::size_t product = 1;
+  for (std::size_t dimension : array.shape) {
+    if (!empty && product > std::numeric_limits<std::size_t>::max() / dimension) {
+      throw Error(context + ": the npy header's shape " + npyShapeString(array.shape) +
+                  " has more elements than a computer's memory can hold");
+    }
+    product *= dimension;
+  }
   const std::size_t size = array.size();
+  // Strings of no characters take no bytes, so the data's length cannot bound their count.
+  if (dtype.item_size == 0 && size > 0) {
+    throw Error(context + ": unsupported dtype '" + descr.text + "' (strings of no characters) for " +
+                std::to_string(size) + " elements");
+  }
   const std::size_t data_start = header_start + header_length;
   const std::size_t data_length = bytes.size() - data_start;
   // Guard the multiplication against overflow from absurd shapes.

@@ -1,5 +1,7 @@
 #include "zip_members.h"
 
+#include <algorithm>
+
 #include "humanfit/core/error.h"
 
 namespace humanfit::detail {
@@ -27,16 +29,24 @@ std::string readZipMember(zip_t* archive, zip_uint64_t index, const std::string&
   }
   std::unique_ptr<zip_file_t, MemberCloser> file(zip_fopen_index(archive, index, 0));
   if (!file) throw Error(context + ": cannot open the member: " + zip_strerror(archive));
-  std::string bytes(stat.size, '\0');
-  zip_uint64_t done = 0;
-  while (done < stat.size) {
-    const zip_int64_t count = zip_fread(file.get(), &bytes[done], stat.size - done);
+  // The size in the archive's directory is a claim: memory grows with the bytes the member
+  // really holds, so a directory that declares billions of bytes allocates nothing for them.
+  constexpr std::size_t kPiece = 1 << 16;
+  std::string bytes;
+  bytes.reserve(static_cast<std::size_t>(std::min<zip_uint64_t>(stat.size, kPiece)));
+  char piece[kPiece];
+  for (;;) {
+    const zip_int64_t count = zip_fread(file.get(), piece, kPiece);
     if (count < 0) throw Error(context + ": cannot read the member: " + zip_file_strerror(file.get()));
     if (count == 0) break;
-    done += static_cast<zip_uint64_t>(count);
+    if (bytes.size() + static_cast<zip_uint64_t>(count) > stat.size) {
+      throw Error(context + ": the member holds more than the " + std::to_string(stat.size) +
+                  " bytes the archive's directory declares");
+    }
+    bytes.append(piece, static_cast<std::size_t>(count));
   }
-  if (done != stat.size) {
-    throw Error(context + ": the member ends after " + std::to_string(done) + " of its " +
+  if (bytes.size() != stat.size) {
+    throw Error(context + ": the member ends after " + std::to_string(bytes.size()) + " of its " +
                 std::to_string(stat.size) + " bytes");
   }
   return bytes;

@@ -20,6 +20,7 @@
 #include "test_support/byte_builder.h"
 #include "test_support/error_message.h"
 #include "test_support/file_contents.h"
+#include "test_support/peak_memory.h"
 #include "test_support/temporary_directory.h"
 
 namespace humanfit {
@@ -375,6 +376,68 @@ TEST(NpzErrors, DataLengthDisagreesWithHeader) {
   EXPECT_EQ(errorMessage([&] { readNpz(path); }),
             path + ": member 'shapedirs': header says 6890x3x10 float64 = 1653600 bytes but the "
                    "member has 1000 bytes");
+}
+
+// Shapes and dtypes whose element count the data cannot bound: refused before anything is
+// allocated (a wrapped element count would otherwise match the data's length).
+TEST(NpzErrors, ElementCountsTheDataCannotBoundAreRefused) {
+  EXPECT_THAT(errorMessage([&] {
+                decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 4294967296, 3), }", ""),
+                          "m");
+              }),
+              HasSubstr("m: the npy header's shape 4294967296x4294967296x3 has more elements than"));
+  EXPECT_THAT(errorMessage([&] {
+                decodeNpy(craftNpy("{'descr': '<U4611686018427387904', 'fortran_order': False, 'shape': (1,), }", ""),
+                          "m");
+              }),
+              HasSubstr("unsupported dtype '<U4611686018427387904' (an item size of 4611686018427387904)"));
+  EXPECT_THAT(errorMessage([&] {
+                decodeNpy(craftNpy("{'descr': '|S0', 'fortran_order': False, 'shape': (1000000000000,), }", ""), "m");
+              }),
+              HasSubstr("unsupported dtype '|S0' (strings of no characters) for 1000000000000 elements"));
+  // An empty array of any shape is fine.
+  EXPECT_EQ(decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 0, 4294967296), }", ""),
+                      "m").size(),
+            0u);
+}
+
+// A one-member zip archive whose member "a.npy" is deflated (one stored deflate block of
+// `data`) and whose headers declare `declared_size` uncompressed bytes.
+std::string zipDeclaring(const std::string& data, std::uint32_t declared_size) {
+  testing::ByteBuilder deflated(false);
+  deflated.put<std::uint8_t>(1).put<std::uint16_t>(data.size()).put<std::uint16_t>(~data.size() & 0xFFFF);
+  const std::string member = deflated.bytes() + data;
+  const std::string name = "a.npy";
+  const auto header = [&](std::uint32_t signature, bool central) {
+    testing::ByteBuilder bytes(false);
+    bytes.put<std::uint32_t>(signature);
+    if (central) bytes.put<std::uint16_t>(20);
+    bytes.put<std::uint16_t>(20).put<std::uint16_t>(0).put<std::uint16_t>(8).put<std::uint32_t>(0);  // deflated
+    bytes.put<std::uint32_t>(0).put<std::uint32_t>(member.size()).put<std::uint32_t>(declared_size);
+    bytes.put<std::uint16_t>(name.size()).put<std::uint16_t>(0);
+    if (central) {
+      bytes.put<std::uint16_t>(0).put<std::uint16_t>(0).put<std::uint16_t>(0).put<std::uint32_t>(0);
+      bytes.put<std::uint32_t>(0);  // the local header's offset
+    }
+    return bytes.bytes() + name;
+  };
+  const std::string local = header(0x04034b50, false) + member;
+  const std::string central = header(0x02014b50, true);
+  testing::ByteBuilder end(false);
+  end.put<std::uint32_t>(0x06054b50).put<std::uint16_t>(0).put<std::uint16_t>(0).put<std::uint16_t>(1);
+  end.put<std::uint16_t>(1).put<std::uint32_t>(central.size()).put<std::uint32_t>(local.size()).put<std::uint16_t>(0);
+  return local + central + end.bytes();
+}
+
+// The archive's directory is a claim: a member that declares 3 GB but holds 100 bytes is
+// refused without 3 GB being allocated and filled first.
+TEST(NpzErrors, AMemberDeclaringBillionsOfBytesAllocatesNothingForThem) {
+  TemporaryDirectory folder;
+  const std::string path = folder.file("bomb.npz");
+  writeFileBytes(path, zipDeclaring(std::string(100, 'x'), 3000000000u));
+  const long long peak_before = testing::peakResidentBytes();
+  EXPECT_THAT(errorMessage([&] { readNpz(path); }), HasSubstr("bomb.npz"));
+  EXPECT_LT(testing::peakResidentBytes() - peak_before, 500ll << 20);
 }
 
 TEST(NpzErrors, MalformedHeaders) {
