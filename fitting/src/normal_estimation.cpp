@@ -8,16 +8,15 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <thread>
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/core/parallel_for.h"
 #include "humanfit/fitting/internal/spatial_order.h"
 #include "humanfit/fitting/lms_plane_fit.h"
 #include "humanfit/fitting/plane_fit.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace humanfit {
 namespace {
@@ -215,6 +214,182 @@ PointFit fitPoint(Workspace& workspace, double default_sigma_loc, const NormalEs
   return best;
 }
 
+// The estimation of every point's fit, in steps: the spatial index (constructor), passes
+// over all points (runPass), the consensus flags between passes (flagInliersOfLastPass)
+// and the summary (finish).
+class NormalEstimator {
+ public:
+  // Builds the points in spatial (Morton) order and the k-d tree over them: consecutive
+  // queries and the tree's leaves then touch nearby memory. Position p of the order is
+  // point order_[p].
+  NormalEstimator(const Points& points, const NormalEstimationOptions& options)
+      : options_(options),
+        n_(static_cast<int>(points.rows())),
+        order_(mortonOrder(points)),
+        ordered_(orderedRows(points, order_)),
+        tree_(ordered_),
+        k_(std::min(options.k, n_)),
+        neighbor_count_(n_),
+        fallback_(n_, 0),
+        residual_in_sigmas_(n_, 0.0) {
+    consensus_options_ = options;
+    consensus_options_.robust_iterations = std::min(options.robust_iterations, kConsensusIterations);
+    result_.normals.resize(n_, 3);
+    result_.confidence.resize(n_);
+    result_.inlier.resize(n_);
+    result_.noise_scale.resize(n_);
+    if (options.denoise) result_.denoised.resize(n_, 3);
+  }
+
+  // Fits every point, on options.num_threads threads (0: all cores). Chunks of the spatial
+  // order are claimed by the threads one after the other (no barrier per block, where the
+  // threads that finish first would wait on a loaded machine); the calling thread reports
+  // progress between its chunks.
+  void runPass(const std::string& stage, const ProgressCallback& progress) {
+    constexpr int kChunk = 256;
+    std::atomic<int> next_chunk{0};
+    std::atomic<int> num_done{0};
+    const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const int num_threads = options_.num_threads > 0 ? options_.num_threads : hardware;
+    // One parallelFor index per thread; index 0 runs on the calling thread.
+    parallelFor(
+        num_threads, 1,
+        [&](int first_thread, int end_thread) {
+          for (int thread = first_thread; thread < end_thread; ++thread) {
+            Workspace workspace;
+            int last_reported = 0;
+            for (;;) {
+              const long long begin = static_cast<long long>(kChunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
+              if (begin >= n_) break;
+              const int end = static_cast<int>(std::min<long long>(n_, begin + kChunk));
+              for (int position = static_cast<int>(begin); position < end; ++position) estimateAt(position, workspace);
+              const int done = num_done.fetch_add(end - static_cast<int>(begin)) + end - static_cast<int>(begin);
+              if (progress && thread == 0 && done < n_ && done - last_reported >= n_ / 100) {
+                progress(stage, static_cast<double>(done) / n_);
+                last_reported = done;
+              }
+            }
+          }
+        },
+        num_threads);
+    if (progress) progress(stage, 1.0);
+  }
+
+  // Consensus passes (NormalEstimationOptions::consensus_passes): the points the next pass
+  // keeps as neighbours (by position in the spatial order), those within
+  // consensus_threshold noise scales of their own plane in the last pass.
+  void flagInliersOfLastPass() {
+    flagged_inliers_.resize(n_);
+    for (int position = 0; position < n_; ++position) {
+      flagged_inliers_[position] = residual_in_sigmas_[order_[position]] <= options_.consensus_threshold;
+    }
+  }
+
+  // The result with its summary; `seconds` the time taken.
+  NormalEstimationResult finish(double seconds) {
+    NormalEstimationSummary& summary = result_.summary;
+    summary.num_points = n_;
+    summary.method = options_.method;
+    double total_neighbors = 0.0;
+    for (int i = 0; i < n_; ++i) total_neighbors += neighbor_count_[i];
+    summary.mean_neighbors = total_neighbors / n_;
+    summary.num_radius_fallbacks = static_cast<int>(std::count(fallback_.begin(), fallback_.end(), 1));
+    summary.num_inliers = static_cast<int>(result_.inlier.count());
+    summary.mean_confidence = result_.confidence.mean();
+    std::vector<double> scales(result_.noise_scale.data(), result_.noise_scale.data() + n_);
+    std::nth_element(scales.begin(), scales.begin() + n_ / 2, scales.end());
+    summary.median_noise_scale = scales[n_ / 2];
+    summary.seconds = seconds;
+    return std::move(result_);
+  }
+
+ private:
+  static Points orderedRows(const Points& points, const std::vector<int>& order) {
+    Points ordered(points.rows(), 3);
+    for (std::size_t position = 0; position < order.size(); ++position) {
+      ordered.row(static_cast<Eigen::Index>(position)) = points.row(order[position]);
+    }
+    return ordered;
+  }
+
+  // The neighbours of the point at `position` of the spatial order into workspace.local
+  // (relative to the point), without the flagged outliers in a consensus pass; returns
+  // sigma_loc.
+  double gatherNeighborhood(int position, Workspace& workspace) {
+    std::vector<int>& indices = workspace.indices;
+    std::vector<double>& squared_distances = workspace.squared_distances;
+    const int i = order_[position];
+    const Eigen::Vector3d query = ordered_.row(position).transpose();
+    bool use_k_nearest = options_.radius == 0.0;
+    if (!use_k_nearest) {
+      tree_.radiusSearch(query, options_.radius, indices, squared_distances);
+      if (indices.size() < 3) use_k_nearest = true, fallback_[i] = 1;
+    }
+    if (use_k_nearest) {
+      indices.resize(k_);
+      squared_distances.resize(k_);
+      tree_.kNearest(query, k_, indices.data(), squared_distances.data());
+    }
+    double sigma_loc = options_.localization_scale;
+    if (sigma_loc == 0.0) {
+      sigma_loc = use_k_nearest ? std::sqrt(squared_distances.back()) : options_.radius;
+      if (!(sigma_loc > 0.0)) sigma_loc = 1.0;  // all neighbours coincide: any scale gives the same weights
+    }
+    if (!flagged_inliers_.empty()) {  // consensus pass: drop the neighbours flagged as outliers
+      int kept = 0;
+      for (int index : indices) kept += flagged_inliers_[index];
+      if (kept >= 3) {
+        indices.erase(std::remove_if(indices.begin(), indices.end(), [&](int index) { return !flagged_inliers_[index]; }),
+                      indices.end());
+      }
+    }
+    const int count = static_cast<int>(indices.size());
+    LocalPoints& local = workspace.local;
+    local.resize(count, 3);
+    for (int j = 0; j < count; ++j) local.row(j) = ordered_.row(indices[j]) - query.transpose();
+    return sigma_loc;
+  }
+
+  // The fit of the point at `position` of the spatial order, with the calling thread's buffers.
+  void estimateAt(int position, Workspace& workspace) {
+    const int i = order_[position];
+    const double sigma_loc = gatherNeighborhood(position, workspace);
+    // The sampler's seed depends on the point only, so results do not depend on threads.
+    if (options_.method == NormalMethod::Lms) workspace.random.seed(options_.seed * 2654435761u + static_cast<unsigned>(i));
+    const bool consensus_pass = !flagged_inliers_.empty();
+    const PointFit fit = fitPoint(workspace, sigma_loc, consensus_pass ? consensus_options_ : options_);
+    const double own_residual = fit.plane.centroid.dot(fit.plane.normal);  // the origin's distance, signed
+    result_.normals.row(i) = fit.plane.normal.transpose();
+    residual_in_sigmas_[i] = std::abs(own_residual) / fit.sigma_noise;
+    // A consensus pass only refines the normal: the confidence, noise scale, inlier flag
+    // and projection describe the point's whole neighbourhood, as the first pass saw it.
+    if (consensus_pass) return;
+    result_.confidence[i] = fit.plane.planarity();
+    result_.noise_scale[i] = fit.sigma_noise;
+    result_.inlier[i] = std::abs(own_residual) <= options_.inlier_threshold * fit.sigma_noise;
+    if (options_.denoise) {
+      const Eigen::Vector3d query = ordered_.row(position).transpose();
+      result_.denoised.row(i) = (query + projectOnLocalQuadric(workspace.local, fit, workspace.weights)).transpose();
+    }
+    neighbor_count_[i] = static_cast<int>(workspace.local.rows());
+  }
+
+  const NormalEstimationOptions& options_;
+  NormalEstimationOptions consensus_options_;  // the options of a consensus pass
+  const int n_;
+  const std::vector<int> order_;
+  const Points ordered_;
+  const KdTree tree_;
+  const int k_;
+  NormalEstimationResult result_;
+  std::vector<int> neighbor_count_;
+  std::vector<char> fallback_;
+  // Each point's distance to its own fitted plane in noise scales, from the last pass, and
+  // from it the flags of the points a consensus pass keeps (empty in the first pass).
+  std::vector<double> residual_in_sigmas_;
+  std::vector<char> flagged_inliers_;
+};
+
 }  // namespace
 
 NormalMethod parseNormalMethod(const std::string& name) {
@@ -249,144 +424,15 @@ NormalEstimationResult estimateNormals(const Points& points, const NormalEstimat
                                        const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   validate(points, options);
-  const int n = static_cast<int>(points.rows());
-  // The points in spatial (Morton) order, and the tree over them: consecutive queries and
-  // the tree's leaves then touch nearby memory. Position p of the order is point order[p].
-  const std::vector<int> order = mortonOrder(points);
-  Points ordered(n, 3);
-  for (int position = 0; position < n; ++position) ordered.row(position) = points.row(order[position]);
-  const KdTree tree(ordered);
-  const int k = std::min(options.k, n);
-
-  NormalEstimationResult result;
-  result.normals.resize(n, 3);
-  result.confidence.resize(n);
-  result.inlier.resize(n);
-  result.noise_scale.resize(n);
-  if (options.denoise) result.denoised.resize(n, 3);
-  std::vector<int> neighbor_count(n);
-  std::vector<char> fallback(n, 0);
-
-#ifdef _OPENMP
-  const int num_threads = options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
-#endif
-  // Consensus passes (NormalEstimationOptions::consensus_passes): each point's distance to
-  // its own fitted plane in noise scales, from the last pass, and from it the flags of the
-  // points kept as neighbours (by position in the spatial order).
-  std::vector<double> residual_in_sigmas(n, 0.0);
-  std::vector<char> flagged_inliers;
-  NormalEstimationOptions consensus_options = options;
-  consensus_options.robust_iterations = std::min(options.robust_iterations, kConsensusIterations);
-  // The fit of the point at `position` of the spatial order (called directly: no
-  // std::function in the loop), with the calling thread's buffers.
-  const auto estimateAt = [&](int position, Workspace& workspace) {
-    std::vector<int>& indices = workspace.indices;
-    std::vector<double>& squared_distances = workspace.squared_distances;
-    const int i = order[position];
-    const Eigen::Vector3d query = ordered.row(position).transpose();
-    bool use_k_nearest = options.radius == 0.0;
-    if (!use_k_nearest) {
-      tree.radiusSearch(query, options.radius, indices, squared_distances);
-      if (indices.size() < 3) use_k_nearest = true, fallback[i] = 1;
-    }
-    if (use_k_nearest) {
-      indices.resize(k);
-      squared_distances.resize(k);
-      tree.kNearest(query, k, indices.data(), squared_distances.data());
-    }
-    double sigma_loc = options.localization_scale;
-    if (sigma_loc == 0.0) {
-      sigma_loc = use_k_nearest ? std::sqrt(squared_distances.back()) : options.radius;
-      if (!(sigma_loc > 0.0)) sigma_loc = 1.0;  // all neighbours coincide: any scale gives the same weights
-    }
-    if (!flagged_inliers.empty()) {  // consensus pass: drop the neighbours flagged as outliers
-      int kept = 0;
-      for (int index : indices) kept += flagged_inliers[index];
-      if (kept >= 3) {
-        indices.erase(std::remove_if(indices.begin(), indices.end(), [&](int index) { return !flagged_inliers[index]; }),
-                      indices.end());
-      }
-    }
-    const int count = static_cast<int>(indices.size());
-    LocalPoints& local = workspace.local;
-    local.resize(count, 3);
-    for (int j = 0; j < count; ++j) local.row(j) = ordered.row(indices[j]) - query.transpose();
-    // The sampler's seed depends on the point only, so results do not depend on threads.
-    if (options.method == NormalMethod::Lms) workspace.random.seed(options.seed * 2654435761u + static_cast<unsigned>(i));
-    const PointFit fit = fitPoint(workspace, sigma_loc, flagged_inliers.empty() ? options : consensus_options);
-    const double own_residual = fit.plane.centroid.dot(fit.plane.normal);  // the origin's distance, signed
-    result.normals.row(i) = fit.plane.normal.transpose();
-    residual_in_sigmas[i] = std::abs(own_residual) / fit.sigma_noise;
-    // A consensus pass only refines the normal: the confidence, noise scale, inlier flag
-    // and projection describe the point's whole neighbourhood, as the first pass saw it.
-    if (!flagged_inliers.empty()) return;
-    result.confidence[i] = fit.plane.planarity();
-    result.noise_scale[i] = fit.sigma_noise;
-    result.inlier[i] = std::abs(own_residual) <= options.inlier_threshold * fit.sigma_noise;
-    if (options.denoise) {
-      result.denoised.row(i) = (query + projectOnLocalQuadric(local, fit, workspace.weights)).transpose();
-    }
-    neighbor_count[i] = count;
-  };
-
-  const auto runPass = [&](const std::string& stage) {
-    // Chunks of the spatial order are claimed by the threads one after the other, in one
-    // parallel region for the whole cloud (no barrier per block, where the threads that
-    // finish first would spin on a loaded machine); the calling thread (OpenMP thread 0)
-    // reports progress between its chunks.
-    constexpr int kChunk = 256;
-    std::atomic<int> next_chunk{0};
-    std::atomic<int> num_done{0};
-#ifdef _OPENMP
-#pragma omp parallel num_threads(num_threads)
-#endif
-    {
-      Workspace workspace;
-#ifdef _OPENMP
-      const bool calling_thread = omp_get_thread_num() == 0;
-#else
-      const bool calling_thread = true;
-#endif
-      int last_reported = 0;
-      for (;;) {
-        const long long begin = static_cast<long long>(kChunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
-        if (begin >= n) break;
-        const int end = static_cast<int>(std::min<long long>(n, begin + kChunk));
-        for (int position = static_cast<int>(begin); position < end; ++position) estimateAt(position, workspace);
-        const int done = num_done.fetch_add(end - static_cast<int>(begin)) + end - static_cast<int>(begin);
-        if (progress && calling_thread && done < n && done - last_reported >= n / 100) {
-          progress(stage, static_cast<double>(done) / n);
-          last_reported = done;
-        }
-      }
-    }
-    if (progress) progress(stage, 1.0);
-  };
-  runPass("estimating normals");
+  NormalEstimator estimator(points, options);
+  estimator.runPass("estimating normals", progress);
   if (options.method == NormalMethod::Robust) {
     for (int pass = 0; pass < options.consensus_passes; ++pass) {
-      flagged_inliers.resize(n);
-      for (int position = 0; position < n; ++position) {
-        flagged_inliers[position] = residual_in_sigmas[order[position]] <= options.consensus_threshold;
-      }
-      runPass("estimating normals without flagged outliers");
+      estimator.flagInliersOfLastPass();
+      estimator.runPass("estimating normals without flagged outliers", progress);
     }
   }
-
-  NormalEstimationSummary& summary = result.summary;
-  summary.num_points = n;
-  summary.method = options.method;
-  double total_neighbors = 0.0;
-  for (int i = 0; i < n; ++i) total_neighbors += neighbor_count[i];
-  summary.mean_neighbors = total_neighbors / n;
-  summary.num_radius_fallbacks = static_cast<int>(std::count(fallback.begin(), fallback.end(), 1));
-  summary.num_inliers = static_cast<int>(result.inlier.count());
-  summary.mean_confidence = result.confidence.mean();
-  std::vector<double> scales(result.noise_scale.data(), result.noise_scale.data() + n);
-  std::nth_element(scales.begin(), scales.begin() + n / 2, scales.end());
-  summary.median_noise_scale = scales[n / 2];
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return estimator.finish(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
 }  // namespace humanfit

@@ -13,7 +13,7 @@
 //            current plane, loss scale tuningConstant(loss) * sigma_noise; optionally the
 //            reference point p moves to its projection on the plane (the MLS fixed point)
 //   lms      see lms_plane_fit.h
-// Multithreaded over points (OpenMP, one parallel region, chunks claimed dynamically). The
+// Multithreaded over points (parallelFor, chunks claimed dynamically). The
 // k-d tree is built once over a copy of the points in spatial (Morton) order and queried in
 // that order, so consecutive queries touch nearby memory; each thread reuses preallocated
 // buffers (no heap allocation per point). Measured on 1M points, k = 16 (bench_normals):
