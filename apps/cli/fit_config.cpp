@@ -1,8 +1,10 @@
 #include "fit_config.h"
 
 #include <fstream>
+#include <sstream>
 #include <type_traits>
 
+#include "humanfit/bodymodel/internal/json_document.h"
 #include "humanfit/core/error.h"
 
 namespace humanfit::cli {
@@ -25,11 +27,9 @@ const char* const kConfigHelp =
 json readJsonFile(const std::string& path) {
   std::ifstream file(path);
   if (!file) throw Error(path + ": cannot open the file");
-  try {
-    return json::parse(file);
-  } catch (const json::parse_error& error) {
-    throw Error(path + ": not valid JSON (" + error.what() + ")");
-  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return internal::parseJsonDocument(text.str(), path);
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "humanfit/bodymodel/internal/json_document.h"
 #include "humanfit/core/error.h"
 
 namespace humanfit {
@@ -53,13 +54,7 @@ std::vector<double> finiteNumbers(const nlohmann::json& value, const std::string
 
 Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text,
                               const std::string& source) {
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw Error(source + ": not valid JSON: " + error.what());
-  }
-  return poseFromJson(model, document, source);
+  return poseFromJson(model, internal::parseJsonDocument(text, source), source);
 }
 
 nlohmann::json bodyParametersToJson(const BodyModel& model, const BodyParameters& parameters) {

@@ -6,6 +6,7 @@
 
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/atomic_file.h"
+#include "humanfit/bodymodel/internal/json_document.h"
 #include "humanfit/core/error.h"
 
 namespace humanfit {
@@ -55,12 +56,7 @@ GaussianPosePrior readPosePriorJson(const BodyModel& model, const std::string& p
   if (!stream) throw Error(path + ": cannot open the pose prior file");
   std::ostringstream text;
   text << stream.rdbuf();
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& error) {
-    throw Error(path + ": not valid JSON: " + error.what());
-  }
+  const nlohmann::json document = internal::parseJsonDocument(text.str(), path);
   const int n = 3 * model.numJoints();
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(n), variances = Eigen::VectorXd::Ones(n);
   for (const char* key : {"mean", "standard_deviation"}) {

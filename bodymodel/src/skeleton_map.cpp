@@ -15,6 +15,7 @@
 
 #include "humanfit/bodymodel/retarget.h"
 #include "humanfit/core/axis.h"
+#include "humanfit/bodymodel/internal/json_document.h"
 #include "humanfit/core/error.h"
 
 namespace humanfit {
@@ -147,12 +148,7 @@ SkeletonMap builtinSkeletonMap(const BodyModel& model, const BvhMotion& motion, 
 }
 
 SkeletonMap parseSkeletonMap(const std::string& text, const std::string& source) {
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& error) {
-    throw Error(source + ": not valid JSON: " + error.what());
-  }
+  const nlohmann::json document = internal::parseJsonDocument(text, source);
   if (!document.is_object()) throw Error(source + ": expected a JSON object with \"joints\"");
   for (const auto& item : document.items()) {
     if (item.key() != "joints" && item.key() != "up" && item.key() != "forward" && item.key() != "metres_per_unit") {
