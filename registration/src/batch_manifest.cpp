@@ -75,15 +75,20 @@ std::vector<std::string> uniqueOutputNames(const std::vector<ManifestLine>& line
   std::vector<bool> keeps_stem(lines.size(), false);
   for (std::size_t i = 0; i < lines.size(); ++i) keeps_stem[i] = taken.insert(lines[i].stem).second;
   std::vector<std::string> names(lines.size());
+  // Per stem, the first suffix not yet tried: a name once taken stays taken, so each scan of
+  // a shared stem resumes where the one before stopped (linear in the scans, not quadratic).
+  std::map<std::string, int> next_suffix;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (keeps_stem[i]) {
       names[i] = lines[i].stem;
       continue;
     }
-    for (int suffix = 2;; ++suffix) {
+    int& suffix = next_suffix.emplace(lines[i].stem, 2).first->second;
+    for (;; ++suffix) {
       const std::string candidate = lines[i].stem + "_" + std::to_string(suffix);
       if (taken.insert(candidate).second) {
         names[i] = candidate;
+        ++suffix;
         break;
       }
     }
