@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of fuzz/ with clang (AddressSanitizer and UBSan on humanfit's
-# code) and runs one for SECONDS seconds. Needs clang-14 and libclang-rt-14-dev (Debian);
-# CI does not run it.
+# code) and runs one for SECONDS seconds. Needs clang-14 and libclang-rt-14-dev (Debian;
+# scripts/install-deps.sh installs them); CI does not run it.
 # Usage: bash scripts/fuzz.sh TARGET SECONDS [BUILD_DIR]   (TARGET: fuzz_<name> for a folder
 #        fuzz/seeds/<name>/, one per reader: fuzz_ply, fuzz_npz, fuzz_bvh, ...; default
 #        BUILD_DIR: build-fuzz)

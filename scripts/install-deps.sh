@@ -10,8 +10,10 @@ packages=(
   # libraries
   libceres-dev libeigen3-dev libopenmesh-dev libnanoflann-dev libspectra-dev
   libcli11-dev nlohmann-json3-dev libzip-dev zlib1g-dev libassimp-dev libpng-dev
-  # tests and benchmarks
+  # tests and benchmarks (scripts/sanitize.sh uses GCC's sanitizers, which build-essential brings)
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the libFuzzer harnesses of fuzz/ (scripts/fuzz.sh)
+  clang-14 libclang-rt-14-dev
   # scripts/smpl_pkl_to_npz.py and its test
   python3 python3-numpy
 )

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs the dependencies, fetches the body assets if the build would not find them, builds humanfit (Release) and runs the whole test suite.
+# Installs the dependencies, fetches the body assets if the build would not find them, builds humanfit (Release) and
+# runs the whole test suite, then the quick unit tests again under AddressSanitizer and UBSan (scripts/sanitize.sh,
+# in BUILD_DIR-sanitize).
 # Usage: bash scripts/test.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,3 +16,4 @@ fi
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build_dir" -j "$jobs"
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+bash scripts/sanitize.sh "$build_dir-sanitize"
