@@ -5,6 +5,10 @@
 # Usage: bash scripts/sanitize.sh [BUILD_DIR [CTEST_ARGUMENTS...]]
 #        default BUILD_DIR: build-sanitize; default CTEST_ARGUMENTS: -L unit (other tests:
 #        `bash scripts/sanitize.sh build-sanitize -R PlyRead`)
+# HUMANFIT_SANITIZE_FOLDERS (default: core render bodymodel fitting spectral registration)
+# names the library folders whose test programs are built; tests of the others do not run.
+# No -g: it triples the compile time of the Eigen and Ceres code (reports still name the
+# functions); add it with CXXFLAGS=-g for line numbers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir="${1:-build-sanitize}"
@@ -23,11 +27,13 @@ sanitizers="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fra
 # Examples ON only because the CLI tests' configuration needs their targets; only the test
 # programs of the library folders are built (the CLI tests are all e2e).
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Sanitize \
-  -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g $sanitizers" \
+  -DCMAKE_CXX_FLAGS_SANITIZE="-O1 $sanitizers" \
   -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="$sanitizers" -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="$sanitizers" \
   -DHUMANFIT_BUILD_TESTS=ON -DHUMANFIT_BUILD_EXAMPLES=ON -DHUMANFIT_BUILD_BENCH=OFF \
   -DHUMANFIT_BUILD_DEFAULT_MODEL=OFF >/dev/null
 targets=()
-for folder in core render bodymodel fitting spectral registration; do targets+=(--target "humanfit_${folder}_tests"); done
+for folder in ${HUMANFIT_SANITIZE_FOLDERS:-core render bodymodel fitting spectral registration}; do
+  targets+=(--target "humanfit_${folder}_tests")
+done
 cmake --build "$build_dir" -j "$jobs" "${targets[@]}"
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${ctest_arguments[@]}"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies, fetches the body assets if the build would not find them, builds humanfit (Release) and
-# runs the whole test suite, then the quick unit tests again under AddressSanitizer and UBSan (scripts/sanitize.sh,
-# in BUILD_DIR-sanitize).
+# runs the whole test suite, then the quick unit tests of core, render and bodymodel again under AddressSanitizer and
+# UBSan (scripts/sanitize.sh, in BUILD_DIR-sanitize).
 # Usage: bash scripts/test.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,4 +16,7 @@ fi
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build_dir" -j "$jobs"
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
-bash scripts/sanitize.sh "$build_dir-sanitize"
+# Within CI's 30 minutes: the folders of the readers of outside input (meshes, .npz, models,
+# poses, BVH, JSON). Estimated from per-file compile times, their sanitizer build takes about
+# 7 minutes on 2 cores, all six folders' about 14.
+HUMANFIT_SANITIZE_FOLDERS="${HUMANFIT_SANITIZE_FOLDERS:-core render bodymodel}" bash scripts/sanitize.sh "$build_dir-sanitize"
