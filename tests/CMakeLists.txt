@@ -143,10 +143,8 @@ if(TARGET humanfit)
   add_test(NAME batch_determinism COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} same-threads)
   add_test(NAME batch_determinism_across_threads
     COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} across-threads)
-  # With the default pipeline one and two threads do not agree within 1e-6 m: the model
-  # fit's Ceres solver sums per-thread partial costs and gradients (docs/registration.md,
-  # "Batch runs under faults"); the quick pipeline above happens not to show it. This one
-  # fails until the fit is independent of the thread count; it runs only when asked for:
+  # The default pipeline with one and two threads (docs/registration.md, "Batch runs under
+  # faults"): several full registrations, so it runs only when asked for:
   # `ctest -C across -R batch_determinism_full`.
   add_test(NAME batch_determinism_full_across_threads CONFIGURATIONS across
     COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} across-threads full)

@@ -56,8 +56,8 @@ BodyParameters BodyParameterBlocks::toParameters() const {
   return parameters;
 }
 
-BodyEvaluationCallback::BodyEvaluationCallback(const BodyModel& model, BodyParameterBlocks& blocks)
-    : model_(model), blocks_(blocks) {
+BodyEvaluationCallback::BodyEvaluationCallback(const BodyModel& model, BodyParameterBlocks& blocks, int num_threads)
+    : model_(model), blocks_(blocks), num_threads_(num_threads) {
   const int num_vertices = model.numVertices();
   const int num_joints = model.numJoints();
   const int num_shape = numShape();
@@ -182,7 +182,7 @@ void BodyEvaluationCallback::computeJacobians() {
       }
       Eigen::Map<Eigen::Vector3d>(scale_jacobians_.data() + 3 * i) = unscaled;
     }
-  });
+  }, num_threads_);
 }
 
 }  // namespace humanfit

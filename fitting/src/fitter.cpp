@@ -383,7 +383,7 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
   const BodyModel& model = setup.model;
   const FitOptions& options = setup.options;
   BodyParameterBlocks blocks = BodyParameterBlocks::fromParameters(model, start, options.num_shape);
-  BodyEvaluationCallback body(model, blocks);
+  BodyEvaluationCallback body(model, blocks, options.num_threads);
   body.evaluate(false);
   TriangleMesh posed;
   posed.vertices = body.vertices();
@@ -424,7 +424,9 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
 
       ceres::Solver::Options solver_options;
       solver_options.max_num_iterations = std::min(stage.refresh_every, iterations_left);
-      solver_options.num_threads = options.num_threads;
+      // One thread: Ceres sums per-thread partial costs and gradients, whose rounding would
+      // make a fit depend on the thread count. The body's Jacobians use num_threads.
+      solver_options.num_threads = 1;
       solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
       ceres::Solver::Summary summary;
       ceres::Solve(solver_options, &problem, &summary);

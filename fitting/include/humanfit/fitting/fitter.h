@@ -163,7 +163,9 @@ struct FitOptions {
   // both directions unless partial) is fitted. 0: no trials, the best candidate is fitted.
   int alignment_trial_points = 1000;
 
-  int num_threads = 2;  // Ceres threads
+  // Threads of the body's Jacobians; the Ceres solve itself runs on one, so a fit gives the
+  // same result for any thread count.
+  int num_threads = 2;
 };
 
 struct FitInput {

@@ -51,8 +51,9 @@ struct BodyParameterBlocks {
 class BodyEvaluationCallback : public ceres::EvaluationCallback {
  public:
   // The model and blocks must outlive the callback. Throws humanfit::Error if
-  // blocks.shape has more betas than the model has shape components.
-  BodyEvaluationCallback(const BodyModel& model, BodyParameterBlocks& blocks);
+  // blocks.shape has more betas than the model has shape components. The Jacobians are
+  // computed on up to num_threads threads (0: every core).
+  BodyEvaluationCallback(const BodyModel& model, BodyParameterBlocks& blocks, int num_threads = 0);
 
   // Vertices whose Jacobians are computed (those correspondences read); others keep stale
   // Jacobians. Indices in [0, #V) (checked).
@@ -97,6 +98,7 @@ class BodyEvaluationCallback : public ceres::EvaluationCallback {
   std::vector<double> pose_jacobians_;   // 9 per (vertex, influencing joint)
   std::vector<double> shape_jacobians_;  // 3 num_shape per vertex
   std::vector<double> scale_jacobians_;  // 3 per vertex
+  int num_threads_;
 };
 
 }  // namespace humanfit
