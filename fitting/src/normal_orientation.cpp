@@ -130,49 +130,28 @@ void consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Poi
   }
 }
 
-// The centroid of the points `members`.
-Eigen::Vector3d centroidOf(const Points& points, const std::vector<int>& members) {
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (int i : members) centroid += points.row(i).transpose();
-  return centroid / static_cast<double>(members.size());
-}
-
-// Flips the normals of `members` (consistent among themselves) together when, on the whole,
-// they point towards the members' centroid c: outward means sum_i n_i . (p_i - c) >= 0. By
-// the divergence theorem the sum is 3 volume / (area per point) for a closed, evenly
-// sampled surface with outward normals, whatever its shape; a vote of every point, so that
-// a few wrong normals (of outliers, which are the points farthest from c) cannot turn the
-// whole surface inward. Returns whether it flipped them.
-bool faceAwayFromCentroid(const Points& points, Points& normals, const std::vector<int>& members) {
-  const Eigen::Vector3d centroid = centroidOf(points, members);
-  double outwardness = 0.0;
-  for (int i : members) outwardness += normals.row(i).dot(points.row(i) - centroid.transpose());
-  if (outwardness >= 0.0) return false;
-  for (int i : members) normals.row(i) *= -1.0;
-  return true;
-}
-
 // Makes the signs of normals consistent along a minimum spanning tree of the graph, one
-// tree per connected component (started at its point farthest from its centroid), then
-// turns each component's normals as a whole away from its centroid (faceAwayFromCentroid).
+// tree per connected component, each seeded outward at its point farthest from its centroid.
 void orientAlongTree(const Points& points, Points& normals, const std::vector<std::vector<int>>& adjacency,
                      bool sweeps, int& num_components) {
   const int n = static_cast<int>(points.rows());
   std::vector<int> component_of(n, -1);
   std::vector<char> in_tree(n, 0);
-  std::vector<std::vector<int>> components;
+  num_components = 0;
   using Candidate = std::pair<double, std::pair<int, int>>;  // cost, (tree point, new point)
   for (int start = 0; start < n; ++start) {
     if (component_of[start] >= 0) continue;
-    components.push_back(component(adjacency, start, static_cast<int>(components.size()), component_of));
-    const std::vector<int>& members = components.back();
-    const Eigen::Vector3d centroid = centroidOf(points, members);
+    const std::vector<int> members = component(adjacency, start, num_components++, component_of);
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int i : members) centroid += points.row(i).transpose();
+    centroid /= static_cast<double>(members.size());
     int seed = members.front();
     double farthest = -1.0;
     for (int i : members) {
       const double distance = (points.row(i).transpose() - centroid).squaredNorm();
       if (distance > farthest) farthest = distance, seed = i;
     }
+    faceDirection(normals, seed, points.row(seed).transpose() - centroid);
     // Prim's algorithm; each point, when reached, takes the sign of its tree parent.
     std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> queue;
     auto reach = [&](int i) {
@@ -191,9 +170,6 @@ void orientAlongTree(const Points& points, Points& normals, const std::vector<st
     }
   }
   if (sweeps) consistencySweeps(adjacency, points, normals);
-  // The sweeps change no sign that a component's global sign decides, so it comes last.
-  for (const std::vector<int>& members : components) faceAwayFromCentroid(points, normals, members);
-  num_components = static_cast<int>(components.size());
 }
 
 }  // namespace

@@ -7,12 +7,10 @@
 //       a minimum spanning tree (Prim), so it crosses the surface where normals agree best.
 //       The cost adds (|n_i . e| + |n_j . e|) / 2, e the unit edge direction, which keeps
 //       the tree from jumping across thin gaps (opposite sheets have parallel normals).
-//       One tree per connected component of the graph. Then majority consistency sweeps
-//       (on by default), and last each component's normals turn together so that, on the
-//       whole, they point away from its centroid c: sum_i n_i . (p_i - c) >= 0 (by the
-//       divergence theorem 3 volume / area per point for a closed surface with outward
-//       normals; a vote of all points, which near-surface outliers, the points farthest
-//       from c, cannot carry). The sweeps: a point flips while the graph
+//       One tree per connected component of the graph, seeded at the component's point
+//       farthest from the component's centroid, whose normal is turned away from the
+//       centroid (at that point the surface's outward normal is parallel to p - centroid).
+//       Then majority consistency sweeps (on by default): a point flips while the graph
 //       neighbours that disagree with its sign outweigh those that agree (edge weight
 //       |n_i . n_j| (1 - (|n_i . e| + |n_j . e|) / 2)); this erodes the patches that one
 //       tree edge across a gap narrower than the spacing turned inward. On the default body
