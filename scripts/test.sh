@@ -16,7 +16,7 @@ fi
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build_dir" -j "$jobs"
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
-# Within CI's 30 minutes: the folders of the readers of outside input (meshes, .npz, models,
-# poses, BVH, JSON). Estimated from per-file compile times, their sanitizer build takes about
-# 7 minutes on 2 cores, all six folders' about 14.
-HUMANFIT_SANITIZE_FOLDERS="${HUMANFIT_SANITIZE_FOLDERS:-core render bodymodel}" bash scripts/sanitize.sh "$build_dir-sanitize"
+# Within CI's 30 minutes (the Release build and suite take about 19 of them on 2 cores): the
+# folders of the readers of outside input, core (meshes, .npz) and bodymodel (models, poses,
+# BVH, JSON); all six folders' sanitizer build would take about 14 minutes more.
+HUMANFIT_SANITIZE_FOLDERS="${HUMANFIT_SANITIZE_FOLDERS:-core bodymodel}" bash scripts/sanitize.sh "$build_dir-sanitize"
