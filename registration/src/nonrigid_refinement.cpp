@@ -192,7 +192,9 @@ struct RefinementSetup {
         scan_to_model_scale(options.scan_to_model.weight / num_points),
         model_to_scan_scale(options.model_to_scan.weight / num_vertices),
         graph(nonrigid::buildMeshGraph(start)),
-        laplacian_rest(graph.umbrella_gram * graph.rest) {
+        laplacian_rest(graph.umbrella_gram * graph.rest),
+        identity(num_vertices, num_vertices) {
+    identity.setIdentity();
     if (scan_faces.rows() > 0) {
       TriangleMesh scan_mesh;
       scan_mesh.vertices = scan.points;
@@ -214,6 +216,7 @@ struct RefinementSetup {
   const double scan_to_model_scale, model_to_scan_scale;
   const MeshGraph graph;
   const Points laplacian_rest;
+  SparseMatrix identity;  // #V by #V, the proximal term's matrix
   // Model-to-scan targets: the scan's surface when it has faces, else its points.
   std::unique_ptr<MeshClosestPoint> scan_surface;
   std::unique_ptr<KdTree> scan_tree;
@@ -329,10 +332,8 @@ SparseMatrix systemMatrix(const RefinementSetup& setup, const RoundCoefficients&
   for (int i : unpaired) triplets.emplace_back(i, i, c.anchor);
   SparseMatrix data_matrix(n, n);
   data_matrix.setFromTriplets(triplets.begin(), triplets.end());
-  SparseMatrix identity(n, n);
-  identity.setIdentity();
   return data_matrix + (2.0 * c.arap + c.edge) * setup.graph.laplacian + c.laplacian * setup.graph.umbrella_gram +
-         c.proximal * identity;
+         c.proximal * setup.identity;
 }
 
 // The local step at x: the right-hand side of the global step (plane projections of the
