@@ -47,8 +47,10 @@ void modelPass(benchmark::State& state, ModelSource source, bool jacobians) {
 
 BENCHMARK_CAPTURE(modelPass, Smpl_sized_values, &smplSizedModel, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(modelPass, Smpl_sized_all_jacobians, &smplSizedModel, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(modelPass, Default_model_values, &humanfit::bench::defaultModel, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(modelPass, Default_model_all_jacobians, &humanfit::bench::defaultModel, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(modelPass, Default_model_values, &humanfit::bench::defaultModel, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(modelPass, Default_model_all_jacobians, &humanfit::bench::defaultModel, true)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

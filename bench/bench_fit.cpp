@@ -11,7 +11,6 @@
 // 200k-point run mostly times the closest-point queries of the alignment and the residuals.
 #include <benchmark/benchmark.h>
 
-
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/fitting/fitter.h"

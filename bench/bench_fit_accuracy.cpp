@@ -45,9 +45,16 @@
 namespace humanfit {
 namespace {
 
-enum Scenario { kUniform = 0, kOutliers = 1, kDepth = 2, kPartial = 3, kMotionCapture = 4, kFingers = 5, kFingersNoisy = 6 };
+enum Scenario {
+  kUniform = 0,
+  kOutliers = 1,
+  kDepth = 2,
+  kPartial = 3,
+  kMotionCapture = 4,
+  kFingers = 5,
+  kFingersNoisy = 6
+};
 const char* const kScenarioNames[] = {"uniform", "outliers", "depth", "partial", "mocap", "fingers", "fingers_noisy"};
-
 
 // The mocap scenario's poses: MakeHuman's 15 and 5 frames of CMU take 131_03 (the hop),
 // retargeted (capturedPoses); kept apart from 131_01 and 131_02 (walks), from which a prior
@@ -55,7 +62,8 @@ const char* const kScenarioNames[] = {"uniform", "outliers", "depth", "partial",
 const std::vector<CorpusPose>& motionCapturePoses() {
   static const std::vector<CorpusPose> poses = [] {
     const std::string assets = HUMANFIT_BENCH_ASSETS;
-    std::vector<CorpusPose> all = capturedPoses(bench::defaultModel(), assets + "/poses/bvh", assets + "/../mocap/cmu", 5, 1);
+    std::vector<CorpusPose> all =
+        capturedPoses(bench::defaultModel(), assets + "/poses/bvh", assets + "/../mocap/cmu", 5, 1);
     std::vector<CorpusPose> kept;
     for (const CorpusPose& pose : all) {
       if (pose.family == "makehuman" || pose.name.rfind("cmu/131_03", 0) == 0) kept.push_back(pose);

@@ -40,8 +40,8 @@ void forwardWithoutDerivatives(benchmark::State& state, ModelSource source, bool
   humanfit::BodyState<double> body;
   for (auto _ : state) {
     humanfit::evaluateBody<double>(model, parameters.shape.data(), static_cast<int>(parameters.shape.size()),
-                                   parameters.pose.data(), parameters.translation.data(), parameters.scale,
-                                   body, options);
+                                   parameters.pose.data(), parameters.translation.data(), parameters.scale, body,
+                                   options);
     benchmark::DoNotOptimize(body.vertices.data());
   }
   state.counters["vertices"] = model.numVertices();
@@ -101,9 +101,12 @@ void poseBlendProductFromMemory(benchmark::State& state) {
   }
 }
 
-BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_with_pose_blend, &smplSizedModel, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_no_pose_blend, &smplSizedModel, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(forwardWithoutDerivatives, Default_model, &humanfit::bench::defaultModel, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_with_pose_blend, &smplSizedModel, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithoutDerivatives, Smpl_sized_no_pose_blend, &smplSizedModel, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forwardWithoutDerivatives, Default_model, &humanfit::bench::defaultModel, true)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(poseBlendProduct)->Unit(benchmark::kMillisecond);
 BENCHMARK(poseBlendProductFromMemory)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forwardWithJetJacobian, Smpl_sized, &smplSizedModel)->Unit(benchmark::kMillisecond);

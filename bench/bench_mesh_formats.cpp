@@ -66,9 +66,9 @@ std::unique_ptr<aiScene> sceneOf(const TriangleMesh& mesh) {
   scene->mRootNode->mNumMeshes = 1;
   scene->mRootNode->mMeshes = new unsigned[1]{0};
   scene->mNumMaterials = 1;
-  scene->mMaterials = new aiMaterial*[1]{new aiMaterial};
+  scene->mMaterials = new aiMaterial* [1] { new aiMaterial };
   scene->mNumMeshes = 1;
-  scene->mMeshes = new aiMesh*[1]{new aiMesh};
+  scene->mMeshes = new aiMesh* [1] { new aiMesh };
   aiMesh& out = *scene->mMeshes[0];
   out.mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
   out.mNumVertices = mesh.numVertices();
@@ -82,8 +82,9 @@ std::unique_ptr<aiScene> sceneOf(const TriangleMesh& mesh) {
   out.mFaces = new aiFace[out.mNumFaces];
   for (int f = 0; f < mesh.numFaces(); ++f) {
     out.mFaces[f].mNumIndices = 3;
-    out.mFaces[f].mIndices = new unsigned[3]{static_cast<unsigned>(mesh.faces(f, 0)), static_cast<unsigned>(mesh.faces(f, 1)),
-                                             static_cast<unsigned>(mesh.faces(f, 2))};
+    out.mFaces[f].mIndices =
+        new unsigned[3]{static_cast<unsigned>(mesh.faces(f, 0)), static_cast<unsigned>(mesh.faces(f, 1)),
+                        static_cast<unsigned>(mesh.faces(f, 2))};
   }
   return scene;
 }

@@ -40,8 +40,7 @@ TriangleMesh sphere(int rings, int segments) {
     const double polar = M_PI * ring / rings;
     for (int segment = 0; segment < segments; ++segment) {
       const double azimuth = 2.0 * M_PI * segment / segments;
-      mesh.vertices.row(1 + (ring - 1) * segments + segment)
-          << 0.5 * std::sin(polar) * std::cos(azimuth),
+      mesh.vertices.row(1 + (ring - 1) * segments + segment) << 0.5 * std::sin(polar) * std::cos(azimuth),
           0.5 * std::cos(polar), 0.5 * std::sin(polar) * std::sin(azimuth);
     }
   }
@@ -53,8 +52,7 @@ TriangleMesh sphere(int rings, int segments) {
     mesh.faces.row(f++) << num_vertices - 1, vertex(rings - 1, segment), vertex(rings - 1, segment + 1);
     for (int ring = 1; ring + 1 < rings; ++ring) {
       mesh.faces.row(f++) << vertex(ring, segment), vertex(ring, segment + 1), vertex(ring + 1, segment);
-      mesh.faces.row(f++) << vertex(ring, segment + 1), vertex(ring + 1, segment + 1),
-          vertex(ring + 1, segment);
+      mesh.faces.row(f++) << vertex(ring, segment + 1), vertex(ring + 1, segment + 1), vertex(ring + 1, segment);
     }
   }
   return mesh;

@@ -77,7 +77,8 @@ void benchmarkNonrigid(benchmark::State& state) {
     for (const SurfacePoint& point : closest) sum += std::sqrt(point.squared_distance);
     return 1000.0 * sum / static_cast<double>(closest.size());
   };
-  const Points before = faceNormals(start.vertices, start.faces), after = faceNormals(result.mesh.vertices, start.faces);
+  const Points before = faceNormals(start.vertices, start.faces),
+               after = faceNormals(result.mesh.vertices, start.faces);
   int flipped = 0;
   for (int f = 0; f < start.numFaces(); ++f) flipped += before.row(f).dot(after.row(f)) <= 0.0 ? 1 : 0;
   state.counters["vertices"] = start.numVertices();

@@ -95,8 +95,11 @@ void printAccuracyTable() {
           testing::addNearSurfaceOutliers(scan, 0.2);
           testing::addScatteredOutliers(scan, 0.1);
         }
-        std::printf("%-8s %4.1f%%  %-8s", surface == 0 ? "sphere" : surface == 1 ? "cylinder" : "cube", noise * 100,
-                    outliers ? "yes" : "no");
+        std::printf("%-8s %4.1f%%  %-8s",
+                    surface == 0   ? "sphere"
+                    : surface == 1 ? "cylinder"
+                                   : "cube",
+                    noise * 100, outliers ? "yes" : "no");
         for (NormalMethod method : {NormalMethod::Pca, NormalMethod::Robust, NormalMethod::Lms}) {
           NormalEstimationOptions options;
           options.method = method;
@@ -143,7 +146,8 @@ void timeOurPca(int num_threads, double& wall, double& cpu) {
   for (int run = 0; run < 2; ++run) {
     const double cpu_start = bench::processCpuSeconds();
     const auto start = std::chrono::steady_clock::now();
-    const NormalEstimationResult result = estimateNormals(millionPointSphere().points, benchOptions(NormalMethod::Pca, num_threads));
+    const NormalEstimationResult result =
+        estimateNormals(millionPointSphere().points, benchOptions(NormalMethod::Pca, num_threads));
     benchmark::DoNotOptimize(result.normals.data());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (seconds < wall) wall = seconds, cpu = bench::processCpuSeconds() - cpu_start;
@@ -161,7 +165,8 @@ void compareWithOpen3d() {
   {
     const Points& points = millionPointSphere().points;  // row-major: x y z per point
     std::ofstream cloud(cloud_file, std::ios::binary);
-    cloud.write(reinterpret_cast<const char*>(points.data()), static_cast<std::streamsize>(points.size() * sizeof(double)));
+    cloud.write(reinterpret_cast<const char*>(points.data()),
+                static_cast<std::streamsize>(points.size() * sizeof(double)));
   }
   std::printf("Open3D comparison, 1M points, k = 16 (wall s / cpu s; ratio = Open3D wall / ours):\n");
   for (int num_threads : {1, 2}) {

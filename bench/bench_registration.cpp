@@ -8,9 +8,9 @@
 // for depth scans over the "seen" true vertices (within 1 cm of a scan point).
 //
 // Run: bench_registration [--benchmark_filter=...]; HUMANFIT_BENCH_SCANS=N sets the scans
-// per kind (default 20); HUMANFIT_BENCH_VERBOSE=1 prints each scan's error and stages. Each benchmark run registers the N scans once. Counters: mean_mm
-// (mean over scans of the mean vertex error), p95_mm (95th percentile over all vertices of
-// all scans), worst_scan_mm, seconds per scan (wall) in total and per stage.
+// per kind (default 20); HUMANFIT_BENCH_VERBOSE=1 prints each scan's error and stages. Each benchmark run registers the
+// N scans once. Counters: mean_mm (mean over scans of the mean vertex error), p95_mm (95th percentile over all vertices
+// of all scans), worst_scan_mm, seconds per scan (wall) in total and per stage.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -72,7 +72,8 @@ void benchmarkRegistration(benchmark::State& state) {
     double mean_sum = 0, worst = 0, seconds = 0;
     std::map<std::string, double> stage_seconds;
     for (int seed = 1; seed <= scans; ++seed) {
-      const VirtualScan scan = virtualScanOfBody(model, randomPlausibleBody(model, seed), scanOptions(kind, points, seed));
+      const VirtualScan scan =
+          virtualScanOfBody(model, randomPlausibleBody(model, seed), scanOptions(kind, points, seed));
       TriangleMesh input = scan.mesh();
       input.normals.resize(0, 3);
       const RegistrationResult result = registerScan(shared, input);
@@ -103,8 +104,10 @@ void benchmarkRegistration(benchmark::State& state) {
     state.counters["s_per_scan"] = seconds / scans;
     for (const auto& [name, total] : stage_seconds) state.counters[name + "_s"] = total / scans;
   }
-  state.SetLabel(std::string(kind == kRemesh ? "remesh" : kind == kCloud ? "cloud" : "depth") + ", " +
-                 std::to_string(scans) + " scans");
+  state.SetLabel(std::string(kind == kRemesh  ? "remesh"
+                             : kind == kCloud ? "cloud"
+                                              : "depth") +
+                 ", " + std::to_string(scans) + " scans");
 }
 
 BENCHMARK(benchmarkRegistration)

@@ -56,10 +56,14 @@ using bench::sharedTemplate;
 enum class PartialKind { View, BelowKnees, AboveWaist, Back };
 const char* kindName(PartialKind kind) {
   switch (kind) {
-    case PartialKind::View: return "view";
-    case PartialKind::BelowKnees: return "below_knees";
-    case PartialKind::AboveWaist: return "above_waist";
-    case PartialKind::Back: return "back";
+    case PartialKind::View:
+      return "view";
+    case PartialKind::BelowKnees:
+      return "below_knees";
+    case PartialKind::AboveWaist:
+      return "above_waist";
+    case PartialKind::Back:
+      return "back";
   }
   return "";
 }
@@ -240,8 +244,9 @@ void benchmarkRegistrationPartial(benchmark::State& state) {
                 "failed", "ok", "median_s");
     for (const auto& [kind, rows] : by_kind) printKindRow(kind, rows);
     printKindRow("total", everything);
-    std::printf("(visible: mean over scans of the mean error of the vertices within 1 cm of the scan; all: every "
-                "vertex; catastrophic: p95 of all over 50 mm or failed; ok: self-check ok)\n\n");
+    std::printf(
+        "(visible: mean over scans of the mean error of the vertices within 1 cm of the scan; all: every "
+        "vertex; catastrophic: p95 of all over 50 mm or failed; ok: self-check ok)\n\n");
     std::fflush(stdout);
     int catastrophic = 0;
     std::vector<double> visible_means;

@@ -25,10 +25,10 @@
 // MakeHuman poses, 96 cases in all), HUMANFIT_BENCH_SEED (default 1: the poses' and the cases' seed),
 // HUMANFIT_BENCH_POINTS (default 20000); HUMANFIT_BENCH_ONLY=TEXT registers only the cases
 // whose name contains TEXT (the others keep their shapes, headings and scans);
-// HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages. Prints one line per case as it finishes, then a table per family
-// and the total: cases, mean (over cases of the case's mean vertex error) and p95 (over all
-// measured vertices of the cases) with and without fingers, worst case mean, catastrophic
-// cases, seconds per case (wall, registration only). Counters: the same totals.
+// HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages. Prints one line per case as it finishes, then a
+// table per family and the total: cases, mean (over cases of the case's mean vertex error) and p95 (over all measured
+// vertices of the cases) with and without fingers, worst case mean, catastrophic cases, seconds per case (wall,
+// registration only). Counters: the same totals.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -75,9 +75,9 @@ struct CaseResult {
 // Cases pooled: mean over cases of the case means, p95 over all their vertices.
 struct Summary {
   int cases = 0, failed = 0, catastrophic = 0;
-  int good = 0, good_flagged = 0;        // 95th percentile within 1 cm; of those, self-check not ok
-  int checked_ok = 0, ok_but_bad = 0;    // self-check ok; of those, 95th percentile over 1 cm
-  int flagged_catastrophic = 0;          // catastrophic and self-check not ok
+  int good = 0, good_flagged = 0;      // 95th percentile within 1 cm; of those, self-check not ok
+  int checked_ok = 0, ok_but_bad = 0;  // self-check ok; of those, 95th percentile over 1 cm
+  int flagged_catastrophic = 0;        // catastrophic and self-check not ok
   double mean_all = 0, p95_all = 0, mean_no_fingers = 0, p95_no_fingers = 0, worst_mean = 0, seconds = 0;
   double median_seconds = 0;
 };
@@ -213,10 +213,11 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
     printSummaryRow("total", total);
     std::printf("(catastrophic: 95th percentile over 50 mm or registration failed; _nf: without finger vertices)\n");
     std::printf("median seconds per case %.1f\n", total.median_seconds);
-    std::printf("self-check: %d of %d good cases (95th percentile within 10 mm) flagged; %d called ok, %d of them "
-                "not good; %d of %d catastrophic cases flagged\n\n",
-                total.good_flagged, total.good, total.checked_ok, total.ok_but_bad, total.flagged_catastrophic,
-                total.catastrophic);
+    std::printf(
+        "self-check: %d of %d good cases (95th percentile within 10 mm) flagged; %d called ok, %d of them "
+        "not good; %d of %d catastrophic cases flagged\n\n",
+        total.good_flagged, total.good, total.checked_ok, total.ok_but_bad, total.flagged_catastrophic,
+        total.catastrophic);
     std::fflush(stdout);
 
     state.counters["cases"] = total.cases;

@@ -143,9 +143,12 @@ void benchmarkPosePriorStatistics(benchmark::State& state) {
     }
     const GaussianPosePrior corpus = estimatePosePrior(poses);
     const GaussianPosePrior hand_set = defaultPosePrior(model);
-    std::printf("%zu retargeted frames; radians: hand-set standard deviation | corpus mean | corpus standard deviation\n",
-                poses.size());
-    const auto deviation = [](const GaussianPosePrior& prior, int i) { return 1.0 / prior.squareRootInformation()(i, i); };
+    std::printf(
+        "%zu retargeted frames; radians: hand-set standard deviation | corpus mean | corpus standard deviation\n",
+        poses.size());
+    const auto deviation = [](const GaussianPosePrior& prior, int i) {
+      return 1.0 / prior.squareRootInformation()(i, i);
+    };
     for (int k = 1; k < model.numJoints(); ++k) {
       std::printf("%-12s", model.joint_names[k].c_str());
       for (int c = 0; c < 3; ++c) std::printf(" %5.2f", deviation(hand_set, 3 * k + c));

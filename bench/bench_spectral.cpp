@@ -101,8 +101,8 @@ PointCloud bodyCloud(int count) {
                                    cumulative.begin());
     double r1 = uniform(random), r2 = uniform(random);
     if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
-    cloud.points.row(i) = (1 - r1 - r2) * mesh.vertices.row(mesh.faces(f, 0)) + r1 * mesh.vertices.row(mesh.faces(f, 1)) +
-                          r2 * mesh.vertices.row(mesh.faces(f, 2));
+    cloud.points.row(i) = (1 - r1 - r2) * mesh.vertices.row(mesh.faces(f, 0)) +
+                          r1 * mesh.vertices.row(mesh.faces(f, 1)) + r2 * mesh.vertices.row(mesh.faces(f, 2));
   }
   return cloud;
 }
@@ -210,14 +210,15 @@ std::vector<ComparisonRow> comparison_rows;
 
 void printComparisonTable() {
   if (comparison_rows.empty()) return;
-  std::printf("\nscipy.sparse.linalg.eigsh comparison (wall s / cpu s; ratio = scipy wall / our wall, > 1: ours "
-              "faster; eig_rel = max relative eigenvalue difference)\n");
-  std::printf("%-16s %4s | %17s | %17s | %6s %6s | %8s\n", "case", "k", "ours wall / cpu", "scipy wall / cpu",
-              "ratio", "cpu r.", "eig_rel");
+  std::printf(
+      "\nscipy.sparse.linalg.eigsh comparison (wall s / cpu s; ratio = scipy wall / our wall, > 1: ours "
+      "faster; eig_rel = max relative eigenvalue difference)\n");
+  std::printf("%-16s %4s | %17s | %17s | %6s %6s | %8s\n", "case", "k", "ours wall / cpu", "scipy wall / cpu", "ratio",
+              "cpu r.", "eig_rel");
   for (const ComparisonRow& row : comparison_rows) {
     if (!row.scipy.ok) {
-      std::printf("%-16s %4d | %7.3f / %7.3f | the scipy script failed (its error is above)\n", row.name.c_str(),
-                  row.k, row.our_wall, row.our_cpu);
+      std::printf("%-16s %4d | %7.3f / %7.3f | the scipy script failed (its error is above)\n", row.name.c_str(), row.k,
+                  row.our_wall, row.our_cpu);
       continue;
     }
     std::printf("%-16s %4d | %7.3f / %7.3f | %7.3f / %7.3f | %6.2f %6.2f | %8.1e\n", row.name.c_str(), row.k,
@@ -292,8 +293,8 @@ void BM_ZoomOutTemplateToPosed(benchmark::State& state) {
   // Start from the exact 20 x 20 map of the identity correspondence.
   Eigen::VectorXi identity(bench::defaultModel().numVertices());
   for (int i = 0; i < identity.size(); ++i) identity[i] = i;
-  const Eigen::MatrixXd initial = functionalMapFromPointMap(identity, source_basis.eigenvectors, source.mass(), 20,
-                                                            target_basis.eigenvectors, 20);
+  const Eigen::MatrixXd initial =
+      functionalMapFromPointMap(identity, source_basis.eigenvectors, source.mass(), 20, target_basis.eigenvectors, 20);
   ZoomOutOptions options;
   options.final_size = 100;
   options.step = static_cast<int>(state.range(0));
@@ -368,8 +369,10 @@ int main(int argc, char** argv) {
   if (!skip_scipy) {
     scipy_enabled = bench::pythonCanImport("scipy.sparse.linalg");
     if (!scipy_enabled) {
-      std::printf("scipy comparison skipped: %s cannot import scipy (apt-get install python3-scipy); our timings "
-                  "only\n", bench::kPython);
+      std::printf(
+          "scipy comparison skipped: %s cannot import scipy (apt-get install python3-scipy); our timings "
+          "only\n",
+          bench::kPython);
       std::fflush(stdout);
     }
   }

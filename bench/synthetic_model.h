@@ -18,8 +18,10 @@ inline BodyModel smplSizedModel(unsigned seed = 1) {
   model.parents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
   for (int k = 0; k < num_joints; ++k) model.joint_names.push_back("joint_" + std::to_string(k));
   model.template_vertices = Points::NullaryExpr(num_vertices, 3, [&] { return uniform(random); });
-  model.shape_directions = Eigen::MatrixXd::NullaryExpr(3 * num_vertices, num_shape, [&] { return 0.01 * uniform(random); });
-  model.pose_directions = PoseDirections(Eigen::MatrixXf::NullaryExpr(3 * num_vertices, 9 * (num_joints - 1), [&] { return static_cast<float>(0.001 * uniform(random)); }));
+  model.shape_directions =
+      Eigen::MatrixXd::NullaryExpr(3 * num_vertices, num_shape, [&] { return 0.01 * uniform(random); });
+  model.pose_directions = PoseDirections(Eigen::MatrixXf::NullaryExpr(
+      3 * num_vertices, 9 * (num_joints - 1), [&] { return static_cast<float>(0.001 * uniform(random)); }));
   std::vector<Eigen::Triplet<double>> weights, regressor;
   for (int i = 0; i < num_vertices; ++i) {  // 4 bones per vertex, as SMPL's weights mostly have
     const int first = pick_joint(random);

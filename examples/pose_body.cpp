@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
     const humanfit::BodyModel model = humanfit::loadBodyModel(humanfit::defaultModelPath());
 
     humanfit::BodyParameters parameters = humanfit::BodyParameters::restPose(model);
-    parameters.shape[0] = 1.5;   // one and a half standard deviations along the first component
+    parameters.shape[0] = 1.5;  // one and a half standard deviations along the first component
     parameters.shape[1] = -1.0;
 
     // Axis-angle per joint, relative to the parent (radians). The body faces +Z and +Y is up,
@@ -23,11 +23,11 @@ int main(int argc, char** argv) {
     auto setJoint = [&](const char* name, double x, double y, double z) {
       parameters.pose.segment<3>(3 * model.jointIndex(name)) = Eigen::Vector3d(x, y, z);
     };
-    setJoint("thigh_l", -1.0, 0.0, 0.0);   // lift the left thigh forwards
-    setJoint("calf_l", 1.2, 0.0, 0.0);     // bend the left knee
-    setJoint("upperarm_r", 0.0, 0.0, -0.7); // raise the right arm sideways
-    setJoint("lowerarm_r", 0.0, 0.9, 0.0); // bend the right elbow
-    setJoint("neck_01", 0.2, 0.3, 0.0);    // nod and turn the head
+    setJoint("thigh_l", -1.0, 0.0, 0.0);     // lift the left thigh forwards
+    setJoint("calf_l", 1.2, 0.0, 0.0);       // bend the left knee
+    setJoint("upperarm_r", 0.0, 0.0, -0.7);  // raise the right arm sideways
+    setJoint("lowerarm_r", 0.0, 0.9, 0.0);   // bend the right elbow
+    setJoint("neck_01", 0.2, 0.3, 0.0);      // nod and turn the head
 
     const humanfit::BodyState<double> state = humanfit::evaluateBody(model, parameters);
     humanfit::TriangleMesh mesh;

@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
     // the non-rigid refinement; registerScan runs them. Starting it from the map's fit:
     std::map<int, Eigen::Vector3d> correspondences;
     for (Eigen::Index v = 0; v < map.template_to_scan.size(); v += 10) {
-      if (map.template_to_scan[v] >= 0) correspondences[int(v)] = prepared.mesh.vertices.row(map.template_to_scan[v]).transpose();
+      if (map.template_to_scan[v] >= 0)
+        correspondences[int(v)] = prepared.mesh.vertices.row(map.template_to_scan[v]).transpose();
     }
     const FitResult first_fit = fitToCorrespondences(model, prepared, correspondences, options.correspondence_fit);
     std::cout << "fit to the map: " << 1000 * first_fit.residual_distances.mean() << " mm mean scan distance\n";

@@ -115,11 +115,14 @@ json writeFitPreview(const std::string& path, const FitArguments& arguments, con
   std::vector<Eigen::Vector3d> landmarks;
   for (const auto& [vertex, position] : input.landmarks) landmarks.push_back(position);
   const DistanceStatistics residuals = distanceStatistics(fit.residual_distances);
-  const std::string title = previewTitle("fit", residuals.mean, residuals.p95,
-                                         std::filesystem::path(arguments.scan).filename().string());
-  const PreviewFile file = writeFittedBodyPreview(path, shape, fit.mesh, axisAngleToRotation(fit.parameters.pose.data()),
-                                                  landmarks, title);
-  return {{"file", "preview.png"}, {"width", file.width}, {"height", file.height}, {"bytes", file.bytes},
+  const std::string title =
+      previewTitle("fit", residuals.mean, residuals.p95, std::filesystem::path(arguments.scan).filename().string());
+  const PreviewFile file =
+      writeFittedBodyPreview(path, shape, fit.mesh, axisAngleToRotation(fit.parameters.pose.data()), landmarks, title);
+  return {{"file", "preview.png"},
+          {"width", file.width},
+          {"height", file.height},
+          {"bytes", file.bytes},
           {"seconds", file.seconds}};
 }
 
@@ -190,7 +193,8 @@ void addFitCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   fit->add_option("-o,--output", arguments->output_directory, "Output folder (created if missing)")->required();
-  fit->add_option("--model", arguments->model_path, "Body model .npz (default: the build's default model or $HUMANFIT_MODEL)");
+  fit->add_option("--model", arguments->model_path,
+                  "Body model .npz (default: the build's default model or $HUMANFIT_MODEL)");
   fit->add_option("--landmarks", arguments->landmarks_file,
                   "Landmarks JSON: {\"MODEL_VERTEX_INDEX\": [x, y, z], ...}, positions in the scan's frame (metres)")
       ->check(CLI::ExistingFile);

@@ -39,18 +39,18 @@ void readField(const nlohmann::json& value, const std::string& where, T& field) 
     field = list;
     return;
   } else {
-  const bool ok = std::is_same<T, bool>::value ? value.is_boolean()
-                  : std::is_same<T, std::string>::value ? value.is_string()
-                  : std::is_integral<T>::value ? value.is_number_integer()
-                                                : value.is_number();
-  if (!ok) {
-    const char* expected = std::is_same<T, bool>::value ? "true or false"
-                           : std::is_same<T, std::string>::value ? "a string"
-                           : std::is_integral<T>::value ? "an integer"
-                                                         : "a number";
-    throw humanfit::Error(where + ": expected " + expected + ", got " + value.dump());
-  }
-  field = value.get<T>();
+    const bool ok = std::is_same<T, bool>::value          ? value.is_boolean()
+                    : std::is_same<T, std::string>::value ? value.is_string()
+                    : std::is_integral<T>::value          ? value.is_number_integer()
+                                                          : value.is_number();
+    if (!ok) {
+      const char* expected = std::is_same<T, bool>::value          ? "true or false"
+                             : std::is_same<T, std::string>::value ? "a string"
+                             : std::is_integral<T>::value          ? "an integer"
+                                                                   : "a number";
+      throw humanfit::Error(where + ": expected " + expected + ", got " + value.dump());
+    }
+    field = value.get<T>();
   }
 }
 

@@ -47,10 +47,12 @@ std::vector<std::pair<int, int>> readLandmarks(const std::string& path) {
     std::string extra;
     if (!(fields >> a)) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      throw Error(path + ": line " + std::to_string(number) + ": expected 'SOURCE_VERTEX TARGET_VERTEX', found '" + line + "'");
+      throw Error(path + ": line " + std::to_string(number) + ": expected 'SOURCE_VERTEX TARGET_VERTEX', found '" +
+                  line + "'");
     }
     if (!(fields >> b) || (fields >> extra)) {
-      throw Error(path + ": line " + std::to_string(number) + ": expected 'SOURCE_VERTEX TARGET_VERTEX', found '" + line + "'");
+      throw Error(path + ": line " + std::to_string(number) + ": expected 'SOURCE_VERTEX TARGET_VERTEX', found '" +
+                  line + "'");
     }
     pairs.emplace_back(a, b);
   }
@@ -93,15 +95,15 @@ void runMatch(const MatchArguments& arguments) {
   });
   // Colour each target vertex by the source position it comes from (the adjoint map).
   const Eigenbasis source_basis = source.eigenbasis(k1), target_basis = target.eigenbasis(k1);
-  const Eigen::VectorXi target_to_source =
-      pointMapFromFunctionalMap(result.functional_map.transpose(), target_basis.eigenvectors, source_basis.eigenvectors);
+  const Eigen::VectorXi target_to_source = pointMapFromFunctionalMap(
+      result.functional_map.transpose(), target_basis.eigenvectors, source_basis.eigenvectors);
   const Points& source_vertices = source.mesh().vertices;
   const Eigen::RowVector3d low = source_vertices.colwise().minCoeff(), high = source_vertices.colwise().maxCoeff();
   TriangleMesh colored = target.mesh();
   colored.colors.resize(colored.numVertices(), 3);
   for (int j = 0; j < colored.numVertices(); ++j) {
-    const Eigen::RowVector3d unit = (source_vertices.row(target_to_source[j]) - low).cwiseQuotient(
-        (high - low).cwiseMax(Eigen::RowVector3d::Constant(1e-12)));
+    const Eigen::RowVector3d unit = (source_vertices.row(target_to_source[j]) - low)
+                                        .cwiseQuotient((high - low).cwiseMax(Eigen::RowVector3d::Constant(1e-12)));
     for (int c = 0; c < 3; ++c) colored.colors(j, c) = static_cast<unsigned char>(255 * unit[c] + 0.5);
   }
   std::string ply = arguments.ply;
@@ -109,7 +111,8 @@ void runMatch(const MatchArguments& arguments) {
     const std::size_t dot = arguments.output.find_last_of('.');
     const std::size_t slash = arguments.output.find_last_of('/');
     ply = (dot != std::string::npos && (slash == std::string::npos || dot > slash) ? arguments.output.substr(0, dot)
-                                                                                    : arguments.output) + ".ply";
+                                                                                   : arguments.output) +
+          ".ply";
   }
   writeMesh(colored, ply);
   std::cout << result.oneLine() << "\n"
@@ -121,20 +124,27 @@ void runMatch(const MatchArguments& arguments) {
 
 void addMatchCommand(CLI::App& app) {
   auto arguments = std::make_shared<MatchArguments>();
-  CLI::App* command = app.add_subcommand(
-      "match", "Point-to-point map between two meshes by functional maps and ZoomOut");
+  CLI::App* command =
+      app.add_subcommand("match", "Point-to-point map between two meshes by functional maps and ZoomOut");
   command->add_option("SOURCE", arguments->source_path, std::string("Source mesh: ") + kReadFormats)
       ->required()
       ->check(CLI::ExistingFile);
-  command->add_option("TARGET", arguments->target_path, "Target mesh, in the same formats")->required()->check(CLI::ExistingFile);
+  command->add_option("TARGET", arguments->target_path, "Target mesh, in the same formats")
+      ->required()
+      ->check(CLI::ExistingFile);
   command->add_option("-o,--output", arguments->output, "Map file: target vertex of each source vertex, one per line")
       ->required();
   command->add_option("--ply", arguments->ply, "Target coloured by transferred source coordinates (default MAP.ply)");
   command->add_option("--landmarks", arguments->landmarks_path, "Corresponding vertex pairs 'SOURCE TARGET' per line")
       ->check(CLI::ExistingFile);
-  command->add_option("--k", arguments->k, "Eigenpairs the descriptors use")->check(CLI::Range(2, 100000))->capture_default_str();
-  command->add_option("--zoomout", arguments->zoomout, "ZoomOut from K0 to K1 (K0 ~ 20 for human bodies)")->capture_default_str();
-  command->add_option("--step", arguments->step, "ZoomOut basis growth per iteration")->check(CLI::Range(1, 1000))->capture_default_str();
+  command->add_option("--k", arguments->k, "Eigenpairs the descriptors use")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
+  command->add_option("--zoomout", arguments->zoomout, "ZoomOut from K0 to K1 (K0 ~ 20 for human bodies)")
+      ->capture_default_str();
+  command->add_option("--step", arguments->step, "ZoomOut basis growth per iteration")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   command->callback([arguments] { runMatch(*arguments); });
 }
 

@@ -65,15 +65,15 @@ void writePosedBody(const PoseArguments& arguments) {
   if (!arguments.shape.empty()) parameters.shape = parseShapeList(model, arguments.shape);
   if (!arguments.pose_file.empty()) parameters.pose = readPoseJson(model, arguments.pose_file);
   if (!arguments.translation.empty()) {
-    parameters.translation = Eigen::Vector3d(arguments.translation[0], arguments.translation[1],
-                                             arguments.translation[2]);
+    parameters.translation =
+        Eigen::Vector3d(arguments.translation[0], arguments.translation[1], arguments.translation[2]);
   }
   parameters.scale = arguments.scale;
   ForwardOptions options;
   options.use_pose_blend_shapes = !arguments.no_pose_blend_shapes;
   writeMesh(posedMesh(model, parameters, options), arguments.output);
-  std::cout << "wrote " << arguments.output << " (" << model.numVertices() << " vertices, "
-            << model.numFaces() << " faces)\n";
+  std::cout << "wrote " << arguments.output << " (" << model.numVertices() << " vertices, " << model.numFaces()
+            << " faces)\n";
 }
 
 struct RetargetArguments {
@@ -134,7 +134,8 @@ void estimatePosePriorFromBvh(const PosePriorArguments& arguments) {
   for (const std::string& path : arguments.bvh_files) {
     const BvhMotion motion = readBvh(path);
     const BvhRetargeter retargeter(model, motion, skeletonMapFor(model, motion, path, arguments.joint_map));
-    for (int f = 0; f < motion.numFrames(); f += arguments.every) poses.push_back(retargeter.retarget(f).parameters.pose);
+    for (int f = 0; f < motion.numFrames(); f += arguments.every)
+      poses.push_back(retargeter.retarget(f).parameters.pose);
   }
   const GaussianPosePrior prior = estimatePosePrior(poses, arguments.minimum_standard_deviation);
   writePosePriorJson(model, prior, arguments.output);
@@ -189,9 +190,10 @@ void addModelCommand(CLI::App& app) {
       "MakeHuman assets, or $HUMANFIT_MODEL";
 
   auto info_path = std::make_shared<std::string>();
-  CLI::App* info = model->add_subcommand(
-      "info", "Print a model's vertices, faces, joints (names, parents), shape components and "
-              "whether it has pose blend shapes; with no MODEL, names the default model's path");
+  CLI::App* info =
+      model->add_subcommand("info",
+                            "Print a model's vertices, faces, joints (names, parents), shape components and "
+                            "whether it has pose blend shapes; with no MODEL, names the default model's path");
   info->add_option("MODEL", *info_path, model_help);
   info->callback([info_path] { printModelInfo(modelPathOrDefault(*info_path)); });
 
@@ -204,8 +206,7 @@ void addModelCommand(CLI::App& app) {
                    "JSON file mapping joint names to axis-angle [x, y, z] (radians, relative to the "
                    "parent); joints not named stay at the rest pose")
       ->check(CLI::ExistingFile);
-  pose->add_option("--translation", pose_arguments->translation, "Global translation X Y Z in metres")
-      ->expected(3);
+  pose->add_option("--translation", pose_arguments->translation, "Global translation X Y Z in metres")->expected(3);
   pose->add_option("--scale", pose_arguments->scale, "Global scale (default 1)")->check(CLI::PositiveNumber);
   pose->add_flag("--no-pose-blend-shapes", pose_arguments->no_pose_blend_shapes,
                  "Do not apply the model's pose blend shapes");
@@ -221,8 +222,9 @@ void addModelCommand(CLI::App& app) {
       "plus frame, time, joint errors to the BVH's skeleton in mm, and the joints clamped to the limits)");
   retarget->add_option("BVH", retarget_arguments->bvh, "BVH motion-capture file")->required()->check(CLI::ExistingFile);
   retarget->add_option("--model", retarget_arguments->model_path, model_help);
-  retarget->add_option("--joint-map", retarget_arguments->joint_map,
-                       "JSON skeleton map for skeletons other than MakeHuman's default, CMU's and the model's own")
+  retarget
+      ->add_option("--joint-map", retarget_arguments->joint_map,
+                   "JSON skeleton map for skeletons other than MakeHuman's default, CMU's and the model's own")
       ->check(CLI::ExistingFile);
   retarget->add_option("--every", retarget_arguments->every, "Keep every K-th frame, from frame 0")
       ->check(CLI::PositiveNumber)
@@ -239,21 +241,23 @@ void addModelCommand(CLI::App& app) {
   prior->add_option("--model", prior_arguments->model_path, model_help);
   prior->add_option("--joint-map", prior_arguments->joint_map, "JSON skeleton map (see model retarget)")
       ->check(CLI::ExistingFile);
-  prior->add_option("--every", prior_arguments->every, "Use every K-th frame")->check(CLI::PositiveNumber)->capture_default_str();
-  prior->add_option("--min-std", prior_arguments->minimum_standard_deviation,
-                    "Smallest standard deviation (radians), for values the frames hardly move")
+  prior->add_option("--every", prior_arguments->every, "Use every K-th frame")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  prior
+      ->add_option("--min-std", prior_arguments->minimum_standard_deviation,
+                   "Smallest standard deviation (radians), for values the frames hardly move")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   prior->add_option("-o,--output", prior_arguments->output, "Output prior (.json)")->required();
   prior->callback([prior_arguments] { estimatePosePriorFromBvh(*prior_arguments); });
 
   auto build_arguments = std::make_shared<BuildArguments>();
-  CLI::App* build = model->add_subcommand(
-      "build-makehuman",
-      "Build a body model from the CC0 MakeHuman assets: template, game_engine rig and weights, "
-      "PCA shape space of sampled bodies, fitted joint regressor");
-  build->add_option("--assets", build_arguments->assets,
-                    "MakeHuman asset folder (holding 3dobjs/, rigs/, targets/)")
+  CLI::App* build =
+      model->add_subcommand("build-makehuman",
+                            "Build a body model from the CC0 MakeHuman assets: template, game_engine rig and weights, "
+                            "PCA shape space of sampled bodies, fitted joint regressor");
+  build->add_option("--assets", build_arguments->assets, "MakeHuman asset folder (holding 3dobjs/, rigs/, targets/)")
       ->required()
       ->check(CLI::ExistingDirectory);
   build->add_option("-o,--output", build_arguments->output, "Output model (.npz)")->required();

@@ -58,7 +58,8 @@ NormalOrientationOptions orientationOptions(const std::vector<std::string>& orie
   } else {
     throw Error("--orient: unknown method '" + how + "'; valid: mst, viewpoint X,Y,Z, keep");
   }
-  if (how != "viewpoint" && orient.size() > 1) throw Error("--orient " + how + " takes no value, got '" + orient[1] + "'");
+  if (how != "viewpoint" && orient.size() > 1)
+    throw Error("--orient " + how + " takes no value, got '" + orient[1] + "'");
   return options;
 }
 
@@ -96,8 +97,9 @@ void estimateScanNormals(const NormalsArguments& arguments) {
   output.scalars["confidence"] = result.confidence;
   output.scalars["inlier"] = result.inlier.cast<double>().matrix();
   writePointCloud(output, arguments.output);
-  std::cout << result.summary.oneLine() << "\n" << oriented.oneLine() << "\nwrote " << arguments.output << " ("
-            << output.numPoints() << " points with normals, confidence and inlier flag)\n";
+  std::cout << result.summary.oneLine() << "\n"
+            << oriented.oneLine() << "\nwrote " << arguments.output << " (" << output.numPoints()
+            << " points with normals, confidence and inlier flag)\n";
 }
 
 }  // namespace
@@ -108,34 +110,43 @@ void addNormalsCommand(CLI::App& app) {
       "normals",
       "Estimate consistently oriented normals of a scan (a point cloud, or a mesh's vertices) and write them with "
       "a per-point confidence (planarity, 0..1) and inlier flag");
-  normals->add_option("INPUT", arguments->input, std::string("Scan: ") + kReadFormats)->required()->check(CLI::ExistingFile);
-  normals->add_option("-o,--output", arguments->output, "Output point cloud (.ply keeps the confidence and inlier scalars)")
+  normals->add_option("INPUT", arguments->input, std::string("Scan: ") + kReadFormats)
+      ->required()
+      ->check(CLI::ExistingFile);
+  normals
+      ->add_option("-o,--output", arguments->output,
+                   "Output point cloud (.ply keeps the confidence and inlier scalars)")
       ->required();
   normals->add_option("--k", arguments->k, "Neighbours per point (the point itself included)")
       ->check(CLI::Range(3, 10000))
       ->capture_default_str();
   normals->add_option("--radius", arguments->radius, "Neighbourhood radius in metres instead of the k nearest")
       ->check(CLI::PositiveNumber);
-  normals->add_option("--method", arguments->method,
-                      "pca (fast), robust (IRLS: outliers) or lms (LMS + forward search: sharp features)")
+  normals
+      ->add_option("--method", arguments->method,
+                   "pca (fast), robust (IRLS: outliers) or lms (LMS + forward search: sharp features)")
       ->capture_default_str();
-  normals->add_option("--loss", arguments->loss,
-                      "Robust loss: least-squares, least-absolute, l1-l2, least-power, fair, huber, cauchy, "
-                      "geman-mcclure, welsch, tukey")
+  normals
+      ->add_option("--loss", arguments->loss,
+                   "Robust loss: least-squares, least-absolute, l1-l2, least-power, fair, huber, cauchy, "
+                   "geman-mcclure, welsch, tukey")
       ->capture_default_str();
-  normals->add_option("--sigma-noise", arguments->sigma_noise,
-                      "Noise standard deviation in metres (default: estimated per point, 1.4826 MAD)")
+  normals
+      ->add_option("--sigma-noise", arguments->sigma_noise,
+                   "Noise standard deviation in metres (default: estimated per point, 1.4826 MAD)")
       ->check(CLI::PositiveNumber);
-  normals->add_option("--orient", arguments->orient,
-                      "mst (propagate along a minimum spanning tree, outward: over the mesh's edges for a mesh "
-                      "input, else the nearest neighbours), viewpoint X,Y,Z (face the viewpoint) or keep (the "
-                      "input normals' signs)")
+  normals
+      ->add_option("--orient", arguments->orient,
+                   "mst (propagate along a minimum spanning tree, outward: over the mesh's edges for a mesh "
+                   "input, else the nearest neighbours), viewpoint X,Y,Z (face the viewpoint) or keep (the "
+                   "input normals' signs)")
       ->expected(1, 2)
       ->capture_default_str();
   normals->add_flag("--denoise", arguments->denoise, "Write the points projected onto their local MLS quadrics");
-  normals->add_option("--consensus-passes", arguments->consensus_passes,
-                      "Robust method: refit each point N more times without the neighbours the last pass put "
-                      "beyond 1.5 noise scales of their own plane (2 for scans with many near-surface outliers)")
+  normals
+      ->add_option("--consensus-passes", arguments->consensus_passes,
+                   "Robust method: refit each point N more times without the neighbours the last pass put "
+                   "beyond 1.5 noise scales of their own plane (2 for scans with many near-surface outliers)")
       ->check(CLI::Range(0, 10));
   normals->add_option("--threads", arguments->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   normals->callback([arguments] { estimateScanNormals(*arguments); });

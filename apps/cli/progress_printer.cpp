@@ -32,8 +32,8 @@ void ProgressPrinter::report(const std::string& stage, double fraction) {
   last_percent_ = percent;
   constexpr int kWidth = 30;
   const int filled = percent < 0 ? 0 : percent * kWidth / 100;
-  std::fprintf(stderr, "\r%-28.28s [%.*s%*s] %3d%%", stage.c_str(), filled,
-               "##############################", kWidth - filled, "", percent < 0 ? 0 : percent);
+  std::fprintf(stderr, "\r%-28.28s [%.*s%*s] %3d%%", stage.c_str(), filled, "##############################",
+               kWidth - filled, "", percent < 0 ? 0 : percent);
   std::fflush(stderr);
 }
 

@@ -68,7 +68,8 @@ TriangleMesh readScan(const std::string& path) {
 
 RegistrationOptions registrationOptions(const RegisterArguments& arguments, const BodyModel& model) {
   RegistrationOptions options;
-  if (!arguments.config_file.empty()) applyRegistrationConfig(readJsonFile(arguments.config_file), arguments.config_file, options);
+  if (!arguments.config_file.empty())
+    applyRegistrationConfig(readJsonFile(arguments.config_file), arguments.config_file, options);
   if (!arguments.initialisation.empty()) options.initialisation = parseInitialisation(arguments.initialisation);
   if (arguments.partial) options.partial = PartialMode::Partial;
   if (arguments.whole) options.partial = PartialMode::Whole;
@@ -86,7 +87,8 @@ RegistrationOptions registrationOptions(const RegisterArguments& arguments, cons
     options.correspondence_fit.pose_prior = prior;
     options.chamfer_fit.pose_prior = prior;
   }
-  if (!arguments.initial_file.empty()) options.initial_fit = bodyParametersFromJson(model, readJsonFile(arguments.initial_file), arguments.initial_file);
+  if (!arguments.initial_file.empty())
+    options.initial_fit = bodyParametersFromJson(model, readJsonFile(arguments.initial_file), arguments.initial_file);
   return options;
 }
 
@@ -134,8 +136,7 @@ void removeOutputRootLeftovers(const std::string& output_root) {
 void registerManifest(const RegisterArguments& arguments, const RegistrationTemplate& model_template,
                       const RegistrationOptions& options) {
   const Shard shard = parseShard(arguments.shard);
-  const std::vector<BatchItem> items =
-      selectShard(readManifest(arguments.manifest, arguments.output_directory), shard);
+  const std::vector<BatchItem> items = selectShard(readManifest(arguments.manifest, arguments.output_directory), shard);
   BatchOptions batch;
   batch.jobs = std::max(1, arguments.jobs);
   batch.lock_output_dirs = true;
@@ -157,8 +158,8 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
   // OUTDIR/index.html, rewritten as each scan finishes (the callback runs one call at a
   // time). It is a view of the run: a failure to write it is a warning, and the scans go on.
   const std::string index_path = batchIndexPath(arguments.output_directory, shard);
-  const std::string index_title = "humanfit register: " + arguments.manifest +
-                                  (shard.count > 1 ? " (shard " + arguments.shard + ")" : "");
+  const std::string index_title =
+      "humanfit register: " + arguments.manifest + (shard.count > 1 ? " (shard " + arguments.shard + ")" : "");
   std::vector<BatchIndexRow> index_rows;
   for (const BatchItem& item : items) index_rows.push_back(pendingIndexRow(item));
   removeOutputRootLeftovers(arguments.output_directory);
@@ -202,10 +203,9 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
     summary_error = error.what();
   }
   std::cout << summary.registered << " registered, " << summary.resumed << " resumed (complete before this run), "
-            << summary.failed << " failed; self-check: " << checks["ok"] << " ok, " << checks["suspect"]
-            << " suspect, " << checks["failed"] << " failed; "
-            << (summary_error.empty() ? "summary in " + summary_path : "no summary") << ", pictures in "
-            << index_path << "\n";
+            << summary.failed << " failed; self-check: " << checks["ok"] << " ok, " << checks["suspect"] << " suspect, "
+            << checks["failed"] << " failed; " << (summary_error.empty() ? "summary in " + summary_path : "no summary")
+            << ", pictures in " << index_path << "\n";
   const std::string failures = std::to_string(summary.failed) + " of " + std::to_string(items.size()) + " scans failed";
   if (!summary_error.empty()) {
     throw Error(summary_error + " (the batch's summary; " + failures + ", their messages are above)");
@@ -213,8 +213,8 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
   if (summary.failed > 0) throw Error(failures + "; their messages are in " + summary_path);
   const int flagged = checks["suspect"] + checks["failed"];
   if (arguments.strict && flagged > 0) {
-    throw Error("--strict: the self-check flagged " + std::to_string(flagged) + " of " +
-                std::to_string(items.size()) + " registrations; see the check column of " + summary_path);
+    throw Error("--strict: the self-check flagged " + std::to_string(flagged) + " of " + std::to_string(items.size()) +
+                " registrations; see the check column of " + summary_path);
   }
 }
 
@@ -255,23 +255,27 @@ void addRegisterCommand(CLI::App& app) {
       "self-check of each scan is its check column; OUTDIR/index.html shows every scan's preview, worst first, "
       "rewritten as scans finish.");
   command->footer(std::string("--config FILE.json: ") + kRegistrationConfigHelp);
-  command->add_option("SCAN", arguments->scan,
-                      std::string("Scan, a mesh or (a file without faces) a point cloud: ") + kReadFormats)
+  command
+      ->add_option("SCAN", arguments->scan,
+                   std::string("Scan, a mesh or (a file without faces) a point cloud: ") + kReadFormats)
       ->check(CLI::ExistingFile);
   command->add_option("-o,--output", arguments->output_directory, "Output folder (created if missing)")->required();
   command->add_option("--model", arguments->model_path,
                       "Body model .npz (default: the build's default model or $HUMANFIT_MODEL)");
-  command->add_option("--landmarks", arguments->landmarks_file,
-                      "Landmarks JSON {\"MODEL_VERTEX\": [x, y, z], ...} in the scan's coordinates: replaces the "
-                      "automatic landmarks and the spectral map")
+  command
+      ->add_option("--landmarks", arguments->landmarks_file,
+                   "Landmarks JSON {\"MODEL_VERTEX\": [x, y, z], ...} in the scan's coordinates: replaces the "
+                   "automatic landmarks and the spectral map")
       ->check(CLI::ExistingFile);
-  command->add_option("--initial", arguments->initial_file,
-                      "Initial fit (a params.json, metres): skips landmarks, spectral map and correspondence fit")
+  command
+      ->add_option("--initial", arguments->initial_file,
+                   "Initial fit (a params.json, metres): skips landmarks, spectral map and correspondence fit")
       ->check(CLI::ExistingFile);
-  command->add_option("--init", arguments->initialisation,
-                      "Initialisation: 'spectral' (FARM-style map, then canonical poses as further start hypotheses) or "
-                      "'alignment' (canonical poses only, each placed by a rotation search); default: the --config "
-                      "file's initialisation, else spectral");
+  command->add_option(
+      "--init", arguments->initialisation,
+      "Initialisation: 'spectral' (FARM-style map, then canonical poses as further start hypotheses) or "
+      "'alignment' (canonical poses only, each placed by a rotation search); default: the --config "
+      "file's initialisation, else spectral");
   CLI::Option* partial = command->add_flag(
       "--partial", arguments->partial,
       "The scan shows part of a body (one depth view, cropped at the knees or waist, the back missing): no "
@@ -285,18 +289,20 @@ void addRegisterCommand(CLI::App& app) {
                       "start hypothesis is placed upside down. Helps partial scans, whose shape alone leaves head "
                       "and feet ambiguous");
   command->add_flag("--no-refine", arguments->no_refine, "Stop after the model fit (registered.ply = fitted.ply)");
-  command->add_flag("--no-preview", arguments->no_preview,
-                    "Do not draw OUTDIR/preview.png (the scan and the registration from the front, side and back, the "
-                    "registration coloured blue 0 -> red >= 1 cm by distance to the scan, landmarks marked; its cost is "
-                    "in report.json)");
+  command->add_flag(
+      "--no-preview", arguments->no_preview,
+      "Do not draw OUTDIR/preview.png (the scan and the registration from the front, side and back, the "
+      "registration coloured blue 0 -> red >= 1 cm by distance to the scan, landmarks marked; its cost is "
+      "in report.json)");
   command->add_flag("--strict", arguments->strict,
                     "Exit non-zero when the self-check calls a registration suspect or failed (the outputs are "
                     "still written; without --strict it is a warning)");
   command->add_flag("--subdivide", arguments->subdivide,
                     "Loop-subdivide the fitted mesh before refinement, for scans finer than the template "
                     "(--subdivide=2: twice; registered.ply then has the subdivided topology)");
-  command->add_option("--pose-prior", arguments->pose_prior_file,
-                      "Pose prior JSON (humanfit model pose-prior) for the model fits instead of the hand-set default")
+  command
+      ->add_option("--pose-prior", arguments->pose_prior_file,
+                   "Pose prior JSON (humanfit model pose-prior) for the model fits instead of the hand-set default")
       ->check(CLI::ExistingFile);
   command->add_option("--config", arguments->config_file, "Option overrides as JSON (see below)")
       ->check(CLI::ExistingFile);
@@ -304,9 +310,10 @@ void addRegisterCommand(CLI::App& app) {
   command->add_option("--manifest", arguments->manifest, "Text file of scan paths, one per line (batch mode)")
       ->check(CLI::ExistingFile);
   command->add_option("--jobs", arguments->jobs, "Batch: scans registered at once")->capture_default_str();
-  command->add_option("--shard", arguments->shard,
-                      "Batch: I/N takes manifest entries I, I+N, I+2N, ... (0-based; e.g. Slurm's "
-                      "$SLURM_ARRAY_TASK_ID/N)")
+  command
+      ->add_option("--shard", arguments->shard,
+                   "Batch: I/N takes manifest entries I, I+N, I+2N, ... (0-based; e.g. Slurm's "
+                   "$SLURM_ARRAY_TASK_ID/N)")
       ->capture_default_str();
   command->callback([arguments] { registerScans(*arguments); });
 }

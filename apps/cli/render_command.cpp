@@ -98,8 +98,8 @@ void renderShape(const RenderArguments& arguments) {
   const Picture picture = renderPicture(spec);
   const std::size_t bytes = writePng(picture.image, arguments.output);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("wrote %s (%dx%d pixels, %zu bytes) in %.2f s\n", arguments.output.c_str(), spec.width, spec.height, bytes,
-              seconds);
+  std::printf("wrote %s (%dx%d pixels, %zu bytes) in %.2f s\n", arguments.output.c_str(), spec.width, spec.height,
+              bytes, seconds);
 }
 
 }  // namespace
@@ -127,7 +127,8 @@ void addRenderCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   render->add_option("--size", arguments->size, "Picture size WIDTHxHEIGHT in pixels (default: 240 per view x 480)");
-  render->add_option("--title", arguments->title, "Title line (default: the file name, and the distances when coloured)");
+  render->add_option("--title", arguments->title,
+                     "Title line (default: the file name, and the distances when coloured)");
   render->callback([arguments] { renderShape(*arguments); });
 }
 

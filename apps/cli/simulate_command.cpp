@@ -105,8 +105,9 @@ void writeCorrespondences(const VirtualScan& scan, const std::string& scan_path,
          "model's faces); face -1: outlier\n";
   char line[256];
   for (int i = 0; i < scan.numPoints(); ++i) {
-    int length = std::snprintf(line, sizeof line, "%d %.17g %.17g %.17g", scan.source_faces[i], scan.source_barycentric(i, 0),
-                               scan.source_barycentric(i, 1), scan.source_barycentric(i, 2));
+    int length =
+        std::snprintf(line, sizeof line, "%d %.17g %.17g %.17g", scan.source_faces[i], scan.source_barycentric(i, 0),
+                      scan.source_barycentric(i, 1), scan.source_barycentric(i, 2));
     if (depth) {
       length += std::snprintf(line + length, sizeof line - length, " %d %.17g %.17g %.17g", scan.view_indices[i],
                               scan.sensor_positions(i, 0), scan.sensor_positions(i, 1), scan.sensor_positions(i, 2));
@@ -153,8 +154,9 @@ void simulate(SimulateArguments arguments) {
     writePointCloud(scan.cloud, arguments.output);
   }
   std::cout << "simulated " << scanModeName(options.mode) << " scan: " << scan.numPoints()
-            << (options.mode == ScanMode::RemeshedSurface ? " vertices, " + std::to_string(scan.faces.rows()) + " faces"
-                                                           : " points (" + std::to_string(scan.num_outliers) + " outliers)");
+            << (options.mode == ScanMode::RemeshedSurface
+                    ? " vertices, " + std::to_string(scan.faces.rows()) + " faces"
+                    : " points (" + std::to_string(scan.num_outliers) + " outliers)");
   if (options.mode == ScanMode::DepthViews) {
     std::cout << " from " << scan.view_positions.rows() << (scan.view_positions.rows() == 1 ? " view" : " views");
   }
@@ -177,15 +179,19 @@ void addSimulateCommand(CLI::App& app) {
                                "Body model .npz; default: the model the build made, or $HUMANFIT_MODEL");
   simulate_command->add_option("--shape", arguments->shape,
                                "Comma-separated shape coefficients (betas, in standard deviations), e.g. 1.5,-0.5");
-  auto* pose = simulate_command
-                   ->add_option("--pose", arguments->pose_file,
-                                "JSON file mapping joint names to axis-angle [x, y, z] (radians, relative to the parent)")
-                   ->check(CLI::ExistingFile);
-  auto* random_pose = simulate_command->add_option("--random-pose", arguments->random_pose_seed,
-                   "Random plausible body from this seed: betas ~ N(0, 0.8^2) clipped to +-2, pose from half the "
-                   "default pose prior's spread within the joint limits, random heading about +Y (--shape overrides "
-                   "the betas)")
-      ->excludes(pose);
+  auto* pose =
+      simulate_command
+          ->add_option("--pose", arguments->pose_file,
+                       "JSON file mapping joint names to axis-angle [x, y, z] (radians, relative to the parent)")
+          ->check(CLI::ExistingFile);
+  auto* random_pose =
+      simulate_command
+          ->add_option(
+              "--random-pose", arguments->random_pose_seed,
+              "Random plausible body from this seed: betas ~ N(0, 0.8^2) clipped to +-2, pose from half the "
+              "default pose prior's spread within the joint limits, random heading about +Y (--shape overrides "
+              "the betas)")
+          ->excludes(pose);
   addBvhBodyOptions(*simulate_command, arguments->bvh)->excludes(pose)->excludes(random_pose);
   simulate_command->add_option("-o,--output", arguments->output, "Output scan (.ply; .xyz, .obj, .off also work)")
       ->required();
@@ -198,22 +204,29 @@ void addSimulateCommand(CLI::App& app) {
                     ->check(CLI::Range(1, 1000))
                     ->excludes(points);
   simulate_command->add_flag("--partial", options.partial, "A single depth view from the front")->excludes(points);
-  auto* remesh = simulate_command->add_option("--remesh", arguments->remesh, "Write a remeshed surface of about this many vertices instead of points")
-      ->check(CLI::Range(4, 10000000))
-      ->excludes(points)
-      ->excludes(views);
+  auto* remesh = simulate_command
+                     ->add_option("--remesh", arguments->remesh,
+                                  "Write a remeshed surface of about this many vertices instead of points")
+                     ->check(CLI::Range(4, 10000000))
+                     ->excludes(points)
+                     ->excludes(views);
   simulate_command->add_option("--noise-mm", options.noise_mm,
                                "Gaussian noise standard deviation in millimetres (along the ray for depth views, along "
                                "the normal otherwise)");
-  simulate_command->add_option("--outliers", options.outlier_fraction, "Fraction of the points that are outliers, in [0, 1)");
-  simulate_command->add_option("--near-outliers", options.near_surface_outlier_share,
-                               "Share of the outliers put 20..100 mm off the surface along the ray or normal, in [0, 1]");
+  simulate_command->add_option("--outliers", options.outlier_fraction,
+                               "Fraction of the points that are outliers, in [0, 1)");
+  simulate_command->add_option(
+      "--near-outliers", options.near_surface_outlier_share,
+      "Share of the outliers put 20..100 mm off the surface along the ray or normal, in [0, 1]");
   simulate_command->add_option("--holes", options.num_holes, "Patches removed from the surface");
-  simulate_command->add_option("--hole-radius", options.hole_radius, "Radius of each hole in metres")->capture_default_str();
-  simulate_command->add_option("--camera-distance", options.camera_distance,
-                               "Depth cameras' distance from the body's vertical axis, metres")
+  simulate_command->add_option("--hole-radius", options.hole_radius, "Radius of each hole in metres")
       ->capture_default_str();
-  simulate_command->add_option("--resolution", arguments->resolution, "Depth image WIDTH HEIGHT in pixels (default 640 480)")
+  simulate_command
+      ->add_option("--camera-distance", options.camera_distance,
+                   "Depth cameras' distance from the body's vertical axis, metres")
+      ->capture_default_str();
+  simulate_command
+      ->add_option("--resolution", arguments->resolution, "Depth image WIDTH HEIGHT in pixels (default 640 480)")
       ->expected(2);
   simulate_command->add_flag("--normals", options.include_normals,
                              "Also write the true surface normals (real scanners deliver none)");

@@ -116,13 +116,19 @@ void addSpectrumCommand(CLI::App& app) {
   command->add_option("MESH", arguments->mesh_path, std::string("Input mesh: ") + kReadFormats)
       ->required()
       ->check(CLI::ExistingFile);
-  command->add_option("-k,--count", arguments->count, "Number of eigenpairs")->check(CLI::Range(1, 100000))->capture_default_str();
-  command->add_option("-o,--output", arguments->output,
-                      "Output: .npz (arrays eigenvalues, eigenvectors) or text (header line, eigenvalues, one row per vertex)")
+  command->add_option("-k,--count", arguments->count, "Number of eigenpairs")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  command
+      ->add_option(
+          "-o,--output", arguments->output,
+          "Output: .npz (arrays eigenvalues, eigenvectors) or text (header line, eigenvalues, one row per vertex)")
       ->required();
   command->add_option("--mass", arguments->mass, "Mass matrix: voronoi, barycentric or full")->capture_default_str();
-  command->add_option("--ply", arguments->ply, "Also write the mesh coloured by one eigenfunction (blue - white - red)");
-  command->add_option("--color-function", arguments->color_function, "Eigenfunction shown in --ply")->capture_default_str();
+  command->add_option("--ply", arguments->ply,
+                      "Also write the mesh coloured by one eigenfunction (blue - white - red)");
+  command->add_option("--color-function", arguments->color_function, "Eigenfunction shown in --ply")
+      ->capture_default_str();
   command->callback([arguments] { runSpectrum(*arguments); });
 }
 

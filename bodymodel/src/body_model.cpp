@@ -72,8 +72,8 @@ class Validator {
       for (int corner = 0; corner < 3; ++corner) {
         const int vertex = model_.faces(face, corner);
         if (vertex < 0 || vertex >= num_vertices) {
-          fail("face " + std::to_string(face) + " (f) refers to vertex " + std::to_string(vertex) +
-               " of " + std::to_string(num_vertices));
+          fail("face " + std::to_string(face) + " (f) refers to vertex " + std::to_string(vertex) + " of " +
+               std::to_string(num_vertices));
         }
       }
     }
@@ -87,8 +87,7 @@ class Validator {
       fail(name + " has " + std::to_string(rows / 3) + " rows of vertices but the template (v_template) has " +
            std::to_string(num_vertices));
     }
-    fail(name + " has " + std::to_string(rows) + " rows; expected 3 per vertex = " +
-         std::to_string(3 * num_vertices));
+    fail(name + " has " + std::to_string(rows) + " rows; expected 3 per vertex = " + std::to_string(3 * num_vertices));
   }
 
   void checkShapeDirections() const {
@@ -103,9 +102,9 @@ class Validator {
     const int num_joints = model_.numJoints();
     const Eigen::Index expected = 9 * static_cast<Eigen::Index>(num_joints - 1);
     if (directions.cols() != expected) {
-      fail("pose directions (posedirs) have " + std::to_string(directions.cols()) +
-           " columns; expected 9 x (" + std::to_string(num_joints) + " joints - 1) = " +
-           std::to_string(expected) + ", or 0 for no pose blend shapes");
+      fail("pose directions (posedirs) have " + std::to_string(directions.cols()) + " columns; expected 9 x (" +
+           std::to_string(num_joints) + " joints - 1) = " + std::to_string(expected) +
+           ", or 0 for no pose blend shapes");
     }
     checkFinite(directions, "pose directions (posedirs)", "row", "column");
   }
@@ -113,13 +112,13 @@ class Validator {
   void checkParents() const {
     const std::vector<int>& parents = model_.parents;
     if (parents[0] != -1) {
-      fail("joint 0 must be the root (parent -1) but its parent is " + std::to_string(parents[0]) +
-           " (kintree_table)");
+      fail("joint 0 must be the root (parent -1) but its parent is " + std::to_string(parents[0]) + " (kintree_table)");
     }
     for (std::size_t joint = 1; joint < parents.size(); ++joint) {
       const int parent = parents[joint];
       if (parent < 0) {
-        fail("joint " + std::to_string(joint) + " has no parent (kintree_table); only joint 0, the "
+        fail("joint " + std::to_string(joint) +
+             " has no parent (kintree_table); only joint 0, the "
              "root, may have none");
       }
       if (parent >= static_cast<int>(joint)) {
@@ -134,9 +133,8 @@ class Validator {
     const int num_vertices = model_.numVertices();
     const int num_joints = model_.numJoints();
     if (weights.rows() != num_vertices || weights.cols() != num_joints) {
-      fail("skinning weights (weights) are " + std::to_string(weights.rows()) + "x" +
-           std::to_string(weights.cols()) + "; expected " + std::to_string(num_vertices) +
-           " vertices x " + std::to_string(num_joints) + " joints");
+      fail("skinning weights (weights) are " + std::to_string(weights.rows()) + "x" + std::to_string(weights.cols()) +
+           "; expected " + std::to_string(num_vertices) + " vertices x " + std::to_string(num_joints) + " joints");
     }
     for (int vertex = 0; vertex < num_vertices; ++vertex) {
       double sum = 0.0;
@@ -161,8 +159,8 @@ class Validator {
     const int num_joints = model_.numJoints();
     if (regressor.rows() != num_joints || regressor.cols() != num_vertices) {
       fail("the joint regressor (J_regressor) is " + std::to_string(regressor.rows()) + "x" +
-           std::to_string(regressor.cols()) + "; expected " + std::to_string(num_joints) +
-           " joints x " + std::to_string(num_vertices) + " vertices");
+           std::to_string(regressor.cols()) + "; expected " + std::to_string(num_joints) + " joints x " +
+           std::to_string(num_vertices) + " vertices");
     }
     for (int joint = 0; joint < num_joints; ++joint) {
       double sum = 0.0;
@@ -191,8 +189,8 @@ class Validator {
       if (names[joint].empty()) fail("joint " + std::to_string(joint) + " has an empty name (joint_names)");
       auto [found, inserted] = first_index.emplace(names[joint], joint);
       if (!inserted) {
-        fail("joints " + std::to_string(found->second) + " and " + std::to_string(joint) +
-             " are both named '" + names[joint] + "' (joint_names)");
+        fail("joints " + std::to_string(found->second) + " and " + std::to_string(joint) + " are both named '" +
+             names[joint] + "' (joint_names)");
       }
     }
   }
@@ -221,8 +219,8 @@ class Validator {
     for (const auto& [vector, name] : vectors) {
       if (vector->size() == 0) continue;
       if (vector->size() != num_components) {
-        fail(name + " have " + std::to_string(vector->size()) + " entries for " +
-             std::to_string(num_components) + " shape components");
+        fail(name + " have " + std::to_string(vector->size()) + " entries for " + std::to_string(num_components) +
+             " shape components");
       }
       for (Eigen::Index k = 0; k < vector->size(); ++k) {
         if (!std::isfinite((*vector)(k)) || (*vector)(k) < 0.0) {
@@ -248,9 +246,7 @@ int BodyModel::jointIndex(const std::string& name) const {
   throw Error("no joint named '" + name + "'; the model's joints are: " + known);
 }
 
-void validateBodyModel(const BodyModel& model, const std::string& source) {
-  Validator(model, source).run();
-}
+void validateBodyModel(const BodyModel& model, const std::string& source) { Validator(model, source).run(); }
 
 TriangleMesh templateMesh(const BodyModel& model) {
   TriangleMesh mesh;

@@ -25,13 +25,18 @@ BvhMotion bodyMotionToBvh(const BodyModel& model, const std::vector<BodyParamete
   const BodyParameters& first = frames.front();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const BodyParameters& frame = frames[f];
-    if (frame.scale != 1.0) throw Error("bodyMotionToBvh: frame " + std::to_string(f) + " has scale " + std::to_string(frame.scale) + "; a BVH skeleton needs scale 1");
-    if (frame.pose.size() != 3 * model.numJoints()) throw Error("bodyMotionToBvh: frame " + std::to_string(f) + " has a pose of the wrong size");
+    if (frame.scale != 1.0)
+      throw Error("bodyMotionToBvh: frame " + std::to_string(f) + " has scale " + std::to_string(frame.scale) +
+                  "; a BVH skeleton needs scale 1");
+    if (frame.pose.size() != 3 * model.numJoints())
+      throw Error("bodyMotionToBvh: frame " + std::to_string(f) + " has a pose of the wrong size");
     const Eigen::Index common = std::min(frame.shape.size(), first.shape.size());
     const bool same_shape = frame.shape.head(common) == first.shape.head(common) &&
                             frame.shape.tail(frame.shape.size() - common).isZero(0) &&
                             first.shape.tail(first.shape.size() - common).isZero(0);
-    if (!same_shape) throw Error("bodyMotionToBvh: frame " + std::to_string(f) + " has another shape than frame 0; a BVH skeleton cannot change its bone lengths");
+    if (!same_shape)
+      throw Error("bodyMotionToBvh: frame " + std::to_string(f) +
+                  " has another shape than frame 0; a BVH skeleton cannot change its bone lengths");
   }
   ForwardOptions joints_only;
   joints_only.compute_vertices = false;
@@ -47,14 +52,16 @@ BvhMotion bodyMotionToBvh(const BodyModel& model, const std::vector<BodyParamete
     BvhJoint joint;
     joint.name = model.joint_names[k];
     joint.parent = model.parents[k];
-    joint.offset = k == 0 ? Eigen::Vector3d(rest.row(0).transpose()) : Eigen::Vector3d((rest.row(k) - rest.row(joint.parent)).transpose());
+    joint.offset = k == 0 ? Eigen::Vector3d(rest.row(0).transpose())
+                          : Eigen::Vector3d((rest.row(k) - rest.row(joint.parent)).transpose());
     if (k == 0) joint.channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
     joint.channels.insert(joint.channels.end(), {BvhChannel::Zrotation, BvhChannel::Yrotation, BvhChannel::Xrotation});
     joint.first_channel = channel;
     channel += static_cast<int>(joint.channels.size());
     if (children[k] == 0) {
       joint.has_end_site = true;
-      const Eigen::Vector3d along = k == 0 || joint.offset.norm() == 0 ? Eigen::Vector3d::UnitY() : joint.offset.normalized();
+      const Eigen::Vector3d along =
+          k == 0 || joint.offset.norm() == 0 ? Eigen::Vector3d::UnitY() : joint.offset.normalized();
       joint.end_site = kEndSiteLength * along;
     }
     motion.joints.push_back(joint);

@@ -18,8 +18,8 @@ BodyParameters transformBodyParameters(const BodyModel& model, const BodyParamet
   BodyParameters result = parameters;
   result.pose.head<3>() = root.angle() * root.axis();
   result.scale = scale * parameters.scale;
-  result.translation = scale * rotation * parameters.translation + translation +
-                       result.scale * (rotation * root_joint - root_joint);
+  result.translation =
+      scale * rotation * parameters.translation + translation + result.scale * (rotation * root_joint - root_joint);
   return result;
 }
 

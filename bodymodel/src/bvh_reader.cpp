@@ -20,12 +20,18 @@ namespace humanfit {
 
 const char* bvhChannelName(BvhChannel channel) {
   switch (channel) {
-    case BvhChannel::Xposition: return "Xposition";
-    case BvhChannel::Yposition: return "Yposition";
-    case BvhChannel::Zposition: return "Zposition";
-    case BvhChannel::Xrotation: return "Xrotation";
-    case BvhChannel::Yrotation: return "Yrotation";
-    case BvhChannel::Zrotation: return "Zrotation";
+    case BvhChannel::Xposition:
+      return "Xposition";
+    case BvhChannel::Yposition:
+      return "Yposition";
+    case BvhChannel::Zposition:
+      return "Zposition";
+    case BvhChannel::Xrotation:
+      return "Xrotation";
+    case BvhChannel::Yrotation:
+      return "Yrotation";
+    case BvhChannel::Zrotation:
+      return "Zrotation";
   }
   return "?";
 }
@@ -37,11 +43,14 @@ bool isBvhPositionChannel(BvhChannel channel) {
 int bvhChannelAxis(BvhChannel channel) {
   switch (channel) {
     case BvhChannel::Xposition:
-    case BvhChannel::Xrotation: return 0;
+    case BvhChannel::Xrotation:
+      return 0;
     case BvhChannel::Yposition:
-    case BvhChannel::Yrotation: return 1;
+    case BvhChannel::Yrotation:
+      return 1;
     case BvhChannel::Zposition:
-    case BvhChannel::Zrotation: return 2;
+    case BvhChannel::Zrotation:
+      return 2;
   }
   return 0;
 }
@@ -66,8 +75,8 @@ int BvhMotion::jointIndex(const std::string& name) const {
     known += (joint == 0 ? "" : ", ") + joints[joint].name;
   }
   if (joints.size() > kShown) known += ", ...";
-  throw Error("no joint named '" + name + "' in the BVH motion; its " + std::to_string(joints.size()) +
-              " joints are " + (joints.empty() ? std::string("none") : known));
+  throw Error("no joint named '" + name + "' in the BVH motion; its " + std::to_string(joints.size()) + " joints are " +
+              (joints.empty() ? std::string("none") : known));
 }
 
 namespace {
@@ -358,8 +367,8 @@ class BvhParser {
     }
     const std::size_t names = words_.size() - 2;
     if (names != static_cast<std::size_t>(count)) {
-      failHere(what + ": CHANNELS " + std::to_string(count) + " declares " + std::to_string(count) +
-               " channels but " + std::to_string(names) + " names follow");
+      failHere(what + ": CHANNELS " + std::to_string(count) + " declares " + std::to_string(count) + " channels but " +
+               std::to_string(names) + " names follow");
     }
     static const BvhChannel kAll[] = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition,
                                       BvhChannel::Xrotation, BvhChannel::Yrotation, BvhChannel::Zrotation};
@@ -402,7 +411,8 @@ class BvhParser {
     if (frame_count < 0) failHere("the frame count " + std::to_string(frame_count) + " is negative");
     const int frames_line = cursor_.lineNumber();
 
-    if (!nextContent()) fail(cursor_.lastContentLine(), "the file ended after 'Frames:' (expected 'Frame Time: <seconds>')");
+    if (!nextContent())
+      fail(cursor_.lastContentLine(), "the file ended after 'Frames:' (expected 'Frame Time: <seconds>')");
     if (words_.size() < 2 || words_[0] != "Frame" || words_[1] != "Time:") {
       failHere("expected 'Frame Time: <seconds>' after 'Frames:', found " + found());
     }
@@ -446,8 +456,8 @@ class BvhParser {
     const auto describe = [&](long long value_index) {
       const long long column = value_index % channels;
       const BvhJoint& joint = motion_.joints[column_joint[static_cast<std::size_t>(column)]];
-      return "frame " + std::to_string(value_index / channels + 1) + " of " + std::to_string(frame_count) +
-             ", value " + std::to_string(column + 1) + " of " + std::to_string(channels) + " (" +
+      return "frame " + std::to_string(value_index / channels + 1) + " of " + std::to_string(frame_count) + ", value " +
+             std::to_string(column + 1) + " of " + std::to_string(channels) + " (" +
              bvhChannelName(joint.channels[static_cast<std::size_t>(column - joint.first_channel)]) + " of joint " +
              inQuotes(joint.name) + ")";
     };
@@ -473,14 +483,15 @@ class BvhParser {
       const std::string_view word = text.substr(begin, index - begin);
       if (count == expected) {
         fail(line, "text after the motion data: 'Frames: " + std::to_string(frame_count) + "' with " +
-                       std::to_string(channels) + " channels makes " + std::to_string(expected) +
-                       " values, then " + inQuotes(word) + " follows");
+                       std::to_string(channels) + " channels makes " + std::to_string(expected) + " values, then " +
+                       inQuotes(word) + " follows");
       }
       double value = 0;
       if (!parseDouble(word, value)) fail(line, describe(count) + ": cannot parse " + inQuotes(word) + " as a number");
       if (!std::isfinite(value)) fail(line, describe(count) + ": " + inQuotes(word) + " is not a finite number");
       if (store) {
-        motion_.frames(static_cast<Eigen::Index>(count / channels), static_cast<Eigen::Index>(count % channels)) = value;
+        motion_.frames(static_cast<Eigen::Index>(count / channels), static_cast<Eigen::Index>(count % channels)) =
+            value;
       }
       ++count;
       last_value_line = line;

@@ -34,7 +34,9 @@ bool isSpaceOrControl(char character) { return static_cast<unsigned char>(charac
 // Throws humanfit::Error "<path>: cannot write: <problem>" for a motion that would not read
 // back as itself.
 void checkWritable(const BvhMotion& motion, const std::string& path) {
-  const auto fail = [&](const std::string& problem) { throw Error(path + ": cannot write the BVH motion: " + problem); };
+  const auto fail = [&](const std::string& problem) {
+    throw Error(path + ": cannot write the BVH motion: " + problem);
+  };
   if (motion.joints.empty()) fail("it has no joints (a BVH file needs a ROOT)");
   if (!std::isfinite(motion.frame_time) || motion.frame_time <= 0) {
     fail("the frame time must be a finite number of seconds greater than 0");
@@ -58,8 +60,9 @@ void checkWritable(const BvhMotion& motion, const std::string& path) {
       if (joint.parent < 0 || joint.parent >= index) fail(label + ": its parent must be an earlier joint");
       while (!chain.empty() && chain.back() != joint.parent) chain.pop_back();
       if (chain.empty()) {
-        fail(label + ": the joints are not in depth-first order (its parent's block was already closed by a "
-                     "joint of another branch)");
+        fail(label +
+             ": the joints are not in depth-first order (its parent's block was already closed by a "
+             "joint of another branch)");
       }
     }
     chain.push_back(index);

@@ -59,23 +59,20 @@ BodyParameters BodyParameters::restPose(const BodyModel& model) {
 BodyState<double> evaluateBody(const BodyModel& model, const BodyParameters& parameters,
                                const ForwardOptions& options) {
   if (parameters.pose.size() != 3 * model.numJoints()) {
-    throw Error("evaluateBody: pose has " + std::to_string(parameters.pose.size()) +
-                " values but the model's " + std::to_string(model.numJoints()) + " joints need " +
-                std::to_string(3 * model.numJoints()));
+    throw Error("evaluateBody: pose has " + std::to_string(parameters.pose.size()) + " values but the model's " +
+                std::to_string(model.numJoints()) + " joints need " + std::to_string(3 * model.numJoints()));
   }
-  if (!parameters.shape.allFinite() || !parameters.pose.allFinite() ||
-      !parameters.translation.allFinite() || !std::isfinite(parameters.scale)) {
+  if (!parameters.shape.allFinite() || !parameters.pose.allFinite() || !parameters.translation.allFinite() ||
+      !std::isfinite(parameters.scale)) {
     throw Error("evaluateBody: a shape, pose, translation or scale value is not finite");
   }
   BodyState<double> state;
   evaluateBody<double>(model, parameters.shape.data(), static_cast<int>(parameters.shape.size()),
-                       parameters.pose.data(), parameters.translation.data(), parameters.scale,
-                       state, options);
+                       parameters.pose.data(), parameters.translation.data(), parameters.scale, state, options);
   return state;
 }
 
-TriangleMesh posedMesh(const BodyModel& model, const BodyParameters& parameters,
-                       const ForwardOptions& options) {
+TriangleMesh posedMesh(const BodyModel& model, const BodyParameters& parameters, const ForwardOptions& options) {
   ForwardOptions with_vertices = options;
   with_vertices.compute_vertices = true;
   TriangleMesh mesh;

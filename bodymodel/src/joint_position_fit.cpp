@@ -46,7 +46,8 @@ struct JointTargetsResidual {
     std::vector<Eigen::Matrix<T, 3, 1>> rest(count);
     for (std::size_t k = 0; k < count; ++k) {
       rest[k] = base_joints.row(k).transpose().cast<T>();
-      for (int b = 0; b < num_shape; ++b) rest[k] += parameters[2][b] * shape_derivatives[b].row(k).transpose().cast<T>();
+      for (int b = 0; b < num_shape; ++b)
+        rest[k] += parameters[2][b] * shape_derivatives[b].row(k).transpose().cast<T>();
     }
     std::vector<Eigen::Matrix<T, 3, 1>> posed;
     posedJointPositions(parents, rest, parameters[0], parameters[1], posed);

@@ -26,7 +26,7 @@ namespace humanfit {
 namespace detail {
 
 struct JointPositionFitOptions {
-  double pose_weight = 0.01;   // metres per radian of change from the start
+  double pose_weight = 0.01;  // metres per radian of change from the start
   // Joints whose start rotation is itself data to keep (retargeting: those driven by a BVH
   // joint at another place, such as CMU's trunk) and their weight.
   std::vector<int> held_joints;
@@ -49,7 +49,8 @@ class JointPositionFit {
            Eigen::VectorXd& shape) const;
 
   // Posed joints (#J by 3) for a pose, shape and translation, with scale 1.
-  Points posedJoints(const Eigen::VectorXd& pose, const Eigen::VectorXd& shape, const Eigen::Vector3d& translation) const;
+  Points posedJoints(const Eigen::VectorXd& pose, const Eigen::VectorXd& shape,
+                     const Eigen::Vector3d& translation) const;
 
   // Rest joints at `shape`, and their derivative D_b with respect to beta b.
   Points restJoints(const Eigen::VectorXd& shape) const;
@@ -57,7 +58,7 @@ class JointPositionFit {
 
  private:
   const BodyModel& model_;
-  Points base_joints_;                    // J_0
+  Points base_joints_;                     // J_0
   std::vector<Points> shape_derivatives_;  // D_j, #J by 3 each
 };
 

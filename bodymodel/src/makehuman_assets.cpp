@@ -39,8 +39,7 @@ int objVertexIndex(const std::string& token, int num_vertices, const std::string
   }
   if (index < 0) index += num_vertices + 1;  // OBJ relative index
   if (index < 1 || index > num_vertices) {
-    throw Error(where + ": face vertex index " + index_text + " is outside 1.." +
-                std::to_string(num_vertices));
+    throw Error(where + ": face vertex index " + index_text + " is outside 1.." + std::to_string(num_vertices));
   }
   return index - 1;
 }
@@ -103,14 +102,12 @@ BaseMesh readBaseMesh(const std::string& path) {
         polygon.push_back(objVertexIndex(token, num_vertices, location(path, line_number)));
       }
       if (polygon.size() < 3) {
-        throw Error(location(path, line_number) + ": a face needs at least 3 vertices, found '" +
-                    line + "'");
+        throw Error(location(path, line_number) + ": a face needs at least 3 vertices, found '" + line + "'");
       }
       for (const int vertex : polygon) {
         if (vertex >= kBodyVertexCount) {
-          throw Error(location(path, line_number) + ": a face of group 'body' uses vertex " +
-                      std::to_string(vertex) + ", expected only skin vertices 0.." +
-                      std::to_string(kBodyVertexCount - 1));
+          throw Error(location(path, line_number) + ": a face of group 'body' uses vertex " + std::to_string(vertex) +
+                      ", expected only skin vertices 0.." + std::to_string(kBodyVertexCount - 1));
         }
       }
       // Fan triangulation keeps the OBJ winding: quad (a,b,c,d) -> (a,b,c), (a,c,d).
@@ -120,9 +117,8 @@ BaseMesh readBaseMesh(const std::string& path) {
     }
   }
   if (static_cast<int>(vertices.size()) < kBodyVertexCount) {
-    throw Error("'" + path + "': expected the hm08 base mesh with at least " +
-                std::to_string(kBodyVertexCount) + " vertices, found " +
-                std::to_string(vertices.size()));
+    throw Error("'" + path + "': expected the hm08 base mesh with at least " + std::to_string(kBodyVertexCount) +
+                " vertices, found " + std::to_string(vertices.size()));
   }
   if (triangles.empty()) throw Error("'" + path + "': no faces in group 'body'");
   BaseMesh mesh;
@@ -146,8 +142,7 @@ VertexGroups readVertexGroups(const std::string& path) {
         for (int i = first; i <= last; ++i) indices.push_back(i);
       }
     } catch (const nlohmann::json::exception& error) {
-      throw Error("'" + path + "', group '" + name + "': expected [[first, last], ...]: " +
-                  error.what());
+      throw Error("'" + path + "', group '" + name + "': expected [[first, last], ...]: " + error.what());
     }
   }
   return groups;
@@ -175,8 +170,7 @@ std::vector<RigBone> readRig(const std::string& path, const VertexGroups& groups
       } else if (bone.head_strategy == "MEAN") {
         bone.head_vertices = head.at("vertex_indices").get<std::vector<int>>();
       } else {
-        throw Error(where + ": head strategy '" + bone.head_strategy +
-                    "' is not supported, expected CUBE or MEAN");
+        throw Error(where + ": head strategy '" + bone.head_strategy + "' is not supported, expected CUBE or MEAN");
       }
       const std::vector<double> blender = head.at("default_position").get<std::vector<double>>();
       if (blender.size() != 3) throw Error(where + ": default_position needs 3 numbers");
@@ -210,8 +204,8 @@ BoneWeights readSkinningWeights(const std::string& path, int num_vertices) {
         const int vertex = entry.at(0).get<int>();
         const double weight = entry.at(1).get<double>();
         if (vertex < 0 || vertex >= num_vertices) {
-          throw Error("'" + path + "', bone '" + bone + "': vertex " + std::to_string(vertex) +
-                      " is outside 0.." + std::to_string(num_vertices - 1));
+          throw Error("'" + path + "', bone '" + bone + "': vertex " + std::to_string(vertex) + " is outside 0.." +
+                      std::to_string(num_vertices - 1));
         }
         if (!(weight >= 0.0)) {
           throw Error("'" + path + "', bone '" + bone + "', vertex " + std::to_string(vertex) +
@@ -220,8 +214,7 @@ BoneWeights readSkinningWeights(const std::string& path, int num_vertices) {
         list.emplace_back(vertex, weight);
       }
     } catch (const nlohmann::json::exception& error) {
-      throw Error("'" + path + "', bone '" + bone + "': expected [[vertex, weight], ...]: " +
-                  error.what());
+      throw Error("'" + path + "', bone '" + bone + "': expected [[vertex, weight], ...]: " + error.what());
     }
   }
   return weights;
@@ -243,9 +236,8 @@ std::vector<int> readMirror(const std::string& path, int num_body_vertices) {
     }
     if (vertex < 0 || vertex >= num_body_vertices) continue;  // helper geometry
     if (image < 0 || image >= num_body_vertices) {
-      throw Error(location(path, line_number) + ": body vertex " + std::to_string(vertex) +
-                  " mirrors to " + std::to_string(image) + ", outside the body 0.." +
-                  std::to_string(num_body_vertices - 1));
+      throw Error(location(path, line_number) + ": body vertex " + std::to_string(vertex) + " mirrors to " +
+                  std::to_string(image) + ", outside the body 0.." + std::to_string(num_body_vertices - 1));
     }
     mirror[vertex] = image;
   }

@@ -104,12 +104,12 @@ struct JointFit {
 
 }  // namespace
 
-Eigen::VectorXd solveNonNegativeAffineLeastSquares(const Eigen::MatrixXd& gram, const Eigen::VectorXd& rhs,
-                                                   int start) {
+Eigen::VectorXd solveNonNegativeAffineLeastSquares(const Eigen::MatrixXd& gram, const Eigen::VectorXd& rhs, int start) {
   const int size = static_cast<int>(gram.rows());
   if (size == 0 || gram.cols() != size || rhs.size() != size || start < 0 || start >= size) {
-    throw Error("solveNonNegativeAffineLeastSquares: expected a square Gram matrix, a matching right-hand "
-                "side and a start index inside it");
+    throw Error(
+        "solveNonNegativeAffineLeastSquares: expected a square Gram matrix, a matching right-hand "
+        "side and a start index inside it");
   }
   // A tiny ridge keeps every equality-constrained subproblem non-singular (neighbouring
   // vertices move almost identically across bodies).
@@ -188,8 +188,8 @@ Eigen::VectorXd solveNonNegativeAffineLeastSquares(const Eigen::MatrixXd& gram, 
 JointRegressorFit fitJointRegressor(const Eigen::MatrixXf& training_bodies, const Eigen::MatrixXd& training_joints,
                                     const Eigen::MatrixXf& held_out_bodies, const Eigen::MatrixXd& held_out_joints,
                                     const SparseMatrixRowMajor& skinning_weights, const std::vector<int>& parents,
-                                    const std::vector<std::string>& joint_names,
-                                    const JointRegressorOptions& options, const ProgressCallback& progress) {
+                                    const std::vector<std::string>& joint_names, const JointRegressorOptions& options,
+                                    const ProgressCallback& progress) {
   const int num_joints = static_cast<int>(parents.size());
   const int num_vertices = static_cast<int>(skinning_weights.rows());
   if (training_bodies.cols() != 3 * num_vertices || held_out_bodies.cols() != 3 * num_vertices ||
@@ -220,7 +220,8 @@ JointRegressorFit fitJointRegressor(const Eigen::MatrixXf& training_bodies, cons
       // has no parent bone: its children's).
       std::vector<int> neighbours = parents[joint] >= 0 ? std::vector<int>{parents[joint]} : children[joint];
       std::vector<int> pool = bone_vertices[joint];
-      for (const int other : neighbours) pool.insert(pool.end(), bone_vertices[other].begin(), bone_vertices[other].end());
+      for (const int other : neighbours)
+        pool.insert(pool.end(), bone_vertices[other].begin(), bone_vertices[other].end());
       std::sort(pool.begin(), pool.end());
       pool.erase(std::unique(pool.begin(), pool.end()), pool.end());
 

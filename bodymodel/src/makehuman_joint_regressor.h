@@ -24,8 +24,7 @@ namespace makehuman {
 //   rhs    K vector h
 //   start  index of the vertex e_start the iteration starts from (a feasible point)
 // Output: K vector r, exactly feasible (renormalised to sum one).
-Eigen::VectorXd solveNonNegativeAffineLeastSquares(const Eigen::MatrixXd& gram, const Eigen::VectorXd& rhs,
-                                                   int start);
+Eigen::VectorXd solveNonNegativeAffineLeastSquares(const Eigen::MatrixXd& gram, const Eigen::VectorXd& rhs, int start);
 
 struct JointRegressorOptions {
   // Candidate vertices of a joint: the skin vertices nearest to its mean position that
@@ -45,8 +44,8 @@ struct JointRegressorOptions {
 };
 
 struct JointRegressorFit {
-  SparseMatrixRowMajor regressor;             // #J by #V
-  std::vector<JointRegressorError> errors;    // per joint, on the held-out bodies
+  SparseMatrixRowMajor regressor;           // #J by #V
+  std::vector<JointRegressorError> errors;  // per joint, on the held-out bodies
 };
 
 // Inputs:
@@ -60,8 +59,7 @@ JointRegressorFit fitJointRegressor(const Eigen::MatrixXf& training_bodies, cons
                                     const Eigen::MatrixXf& held_out_bodies, const Eigen::MatrixXd& held_out_joints,
                                     const SparseMatrixRowMajor& skinning_weights, const std::vector<int>& parents,
                                     const std::vector<std::string>& joint_names,
-                                    const JointRegressorOptions& options = {},
-                                    const ProgressCallback& progress = {});
+                                    const JointRegressorOptions& options = {}, const ProgressCallback& progress = {});
 
 }  // namespace makehuman
 }  // namespace humanfit

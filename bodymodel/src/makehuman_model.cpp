@@ -16,10 +16,11 @@ MakeHumanModel buildMakeHumanModel(const MakeHumanModelOptions& options, const P
   using namespace makehuman;
   if (options.population_size < options.num_shape_components + 1 || options.num_shape_components < 1 ||
       options.held_out_size < 1) {
-    throw Error("MakeHuman model options: need num_shape_components >= 1, population_size > "
-                "num_shape_components and held_out_size >= 1 (got " +
-                std::to_string(options.num_shape_components) + ", " + std::to_string(options.population_size) +
-                ", " + std::to_string(options.held_out_size) + ")");
+    throw Error(
+        "MakeHuman model options: need num_shape_components >= 1, population_size > "
+        "num_shape_components and held_out_size >= 1 (got " +
+        std::to_string(options.num_shape_components) + ", " + std::to_string(options.population_size) + ", " +
+        std::to_string(options.held_out_size) + ")");
   }
   const std::string& assets = options.assets_directory;
   if (progress) progress("reading the MakeHuman assets", -1.0);
@@ -35,22 +36,20 @@ MakeHumanModel buildMakeHumanModel(const MakeHumanModelOptions& options, const P
 
   // One stream of parameters: the first population_size bodies train, the rest are held out.
   const std::vector<BodyParameters> parameters =
-      sampleBodyParameters(options.population_size + options.held_out_size, options.seed,
-                           options.include_children, static_cast<int>(shape_assets.modifiers.size()));
+      sampleBodyParameters(options.population_size + options.held_out_size, options.seed, options.include_children,
+                           static_cast<int>(shape_assets.modifiers.size()));
   const std::vector<BodyParameters> training_parameters(parameters.begin(),
                                                         parameters.begin() + options.population_size);
-  const std::vector<BodyParameters> held_out_parameters(parameters.begin() + options.population_size,
-                                                        parameters.end());
+  const std::vector<BodyParameters> held_out_parameters(parameters.begin() + options.population_size, parameters.end());
   const Population training = composeBodies(training_parameters, shape_assets, skeleton.head_vertices, progress);
   const Population held_out = composeBodies(held_out_parameters, shape_assets, skeleton.head_vertices, progress);
 
   if (progress) progress("computing the shape space", -1.0);
   const ShapeSpace shape_space = computeShapeSpace(training.body_vertices, options.num_shape_components);
 
-  const JointRegressorFit regressor =
-      fitJointRegressor(training.body_vertices, training.point_positions, held_out.body_vertices,
-                        held_out.point_positions, skeleton.skinning_weights, skeleton.parents,
-                        skeleton.joint_names, JointRegressorOptions{}, progress);
+  const JointRegressorFit regressor = fitJointRegressor(
+      training.body_vertices, training.point_positions, held_out.body_vertices, held_out.point_positions,
+      skeleton.skinning_weights, skeleton.parents, skeleton.joint_names, JointRegressorOptions{}, progress);
 
   MakeHumanModel built;
   BodyModel& model = built.model;

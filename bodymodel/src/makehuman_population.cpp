@@ -54,8 +54,7 @@ double macroValue(const MacroValues& values, const std::string& variable) {
 }
 
 // The (label, weight) pairs of one variable of a combination; race is the three weights.
-std::vector<std::pair<std::string, double>> labelWeights(const MacroValues& values,
-                                                         const MacroDefinition& macros,
+std::vector<std::pair<std::string, double>> labelWeights(const MacroValues& values, const MacroDefinition& macros,
                                                          const std::string& variable) {
   if (variable == "race") {
     const char* const races[3] = {"african", "asian", "caucasian"};
@@ -108,8 +107,7 @@ std::vector<BodyParameters> sampleBodyParameters(int count, unsigned seed, bool 
 }
 
 std::vector<WeightedTarget> bodyTargets(const BodyParameters& body, const MacroDefinition& macros,
-                                        const std::vector<LocalModifier>& modifiers,
-                                        const TargetLibrary& library) {
+                                        const std::vector<LocalModifier>& modifiers, const TargetLibrary& library) {
   std::vector<WeightedTarget> targets;
   for (const MacroCombination& combination : macros.combinations) {
     // Every choice of one label per variable: the target named by the labels gets the
@@ -155,13 +153,11 @@ MakeHumanShapeAssets readShapeAssets(const std::string& assets_directory) {
   MacroDefinition macros = readMacroDefinition(assetPath(assets_directory, "targets/macrodetails/macro.json"));
   std::vector<LocalModifier> modifiers =
       readLocalModifiers(assetPath(assets_directory, "targets/target.json"), library);
-  return MakeHumanShapeAssets{std::move(base_mesh), std::move(macros), std::move(modifiers),
-                              std::move(library)};
+  return MakeHumanShapeAssets{std::move(base_mesh), std::move(macros), std::move(modifiers), std::move(library)};
 }
 
 Population composeBodies(const std::vector<BodyParameters>& bodies, MakeHumanShapeAssets& assets,
-                         const std::vector<std::vector<int>>& point_vertex_sets,
-                         const ProgressCallback& progress) {
+                         const std::vector<std::vector<int>>& point_vertex_sets, const ProgressCallback& progress) {
   const int count = static_cast<int>(bodies.size());
   std::vector<std::vector<WeightedTarget>> body_targets(count);
   std::set<std::string> needed;

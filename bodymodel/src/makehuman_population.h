@@ -64,8 +64,7 @@ struct WeightedTarget {
 // products (a combination whose file does not exist contributes nothing, as in MakeHuman),
 // then the local modifiers. Deterministic order.
 std::vector<WeightedTarget> bodyTargets(const BodyParameters& body, const MacroDefinition& macros,
-                                        const std::vector<LocalModifier>& modifiers,
-                                        const TargetLibrary& library);
+                                        const std::vector<LocalModifier>& modifiers, const TargetLibrary& library);
 
 // Everything the sampler reads from the assets folder.
 struct MakeHumanShapeAssets {
@@ -91,8 +90,7 @@ struct Population {
 // Builds every body (base mesh + weighted target offsets, all vertices) on two threads.
 // Loads the targets it needs into assets.targets first.
 Population composeBodies(const std::vector<BodyParameters>& bodies, MakeHumanShapeAssets& assets,
-                         const std::vector<std::vector<int>>& point_vertex_sets,
-                         const ProgressCallback& progress = {});
+                         const std::vector<std::vector<int>>& point_vertex_sets, const ProgressCallback& progress = {});
 
 }  // namespace makehuman
 }  // namespace humanfit

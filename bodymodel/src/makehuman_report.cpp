@@ -32,8 +32,8 @@ Eigen::VectorXd toEigen(const std::vector<double>& values) {
 
 std::string MakeHumanModelReport::summary() const {
   std::ostringstream text;
-  text << "MakeHuman body model: " << population_size << " training bodies, " << held_out_size
-       << " held out, " << explained_variance.size() << " shape components\n";
+  text << "MakeHuman body model: " << population_size << " training bodies, " << held_out_size << " held out, "
+       << explained_variance.size() << " shape components\n";
   double cumulative = 0;
   text << "shape components (standard deviation, explained variance, cumulative):\n";
   for (Eigen::Index k = 0; k < explained_variance.size(); ++k) {

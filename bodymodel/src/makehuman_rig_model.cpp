@@ -56,8 +56,8 @@ std::vector<std::pair<int, double>> headRow(const Points& mesh_vertices, const s
     for (int k = 0; k < count; ++k) {
       offsets.col(k) = mesh_vertices.row(by_distance[k].second).transpose() - head;
     }
-    Eigen::VectorXd weights = solveNonNegativeAffineLeastSquares(offsets.transpose() * offsets,
-                                                                  Eigen::VectorXd::Zero(count), 0);
+    Eigen::VectorXd weights =
+        solveNonNegativeAffineLeastSquares(offsets.transpose() * offsets, Eigen::VectorXd::Zero(count), 0);
     weights = (weights.array() < kPruneWeight).select(0.0, weights);
     weights /= weights.sum();
     const double error = (offsets * weights).norm();
@@ -89,8 +89,8 @@ BodyModel buildMakeHumanRigModel(const std::string& assets_directory, const std:
   const std::string rig_path = assetPath(assets_directory, "rigs/standard/rig." + rig_name + ".json");
   const std::string weights_path = assetPath(assets_directory, "rigs/standard/weights." + rig_name + ".json");
   const std::vector<RigBone> bones = readRig(rig_path, groups, num_mesh_vertices);
-  Skeleton skeleton = buildRigSkeleton(bones, readSkinningWeights(weights_path, num_mesh_vertices),
-                                       kBodyVertexCount, rig_path, weights_path);
+  Skeleton skeleton = buildRigSkeleton(bones, readSkinningWeights(weights_path, num_mesh_vertices), kBodyVertexCount,
+                                       rig_path, weights_path);
 
   BodyModel model;
   model.template_vertices = base.vertices.topRows(kBodyVertexCount);

@@ -21,8 +21,8 @@ ShapeSpace computeShapeSpace(const Eigen::MatrixXf& bodies, int num_components) 
   const Eigen::Index count = bodies.rows();
   const Eigen::Index dimension = bodies.cols();
   if (count < 2 || num_components < 1 || num_components > count - 1) {
-    throw Error("shape space: need at least num_components + 1 bodies, got " + std::to_string(count) +
-                " bodies for " + std::to_string(num_components) + " components");
+    throw Error("shape space: need at least num_components + 1 bodies, got " + std::to_string(count) + " bodies for " +
+                std::to_string(num_components) + " components");
   }
   ShapeSpace space;
   space.mean = meanOfRows(bodies);

@@ -84,8 +84,8 @@ Skeleton assembleSkeleton(BoneTree& tree, const std::string& root, const std::st
 
 }  // namespace
 
-Skeleton buildSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights,
-                       int num_body_vertices, const std::string& weights_path) {
+Skeleton buildSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights, int num_body_vertices,
+                       const std::string& weights_path) {
   BoneTree tree = boneTree(bones, "");
   if (tree.roots.size() != 1 || tree.children[tree.roots[0]].size() != 1) {
     throw Error("the rig must have one root bone with one child (game_engine: Root -> pelvis)");
@@ -95,8 +95,8 @@ Skeleton buildSkeleton(const std::vector<RigBone>& bones, const BoneWeights& wei
   return assembleSkeleton(tree, root, dropped_root, weights, num_body_vertices, weights_path);
 }
 
-Skeleton buildRigSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights,
-                          int num_body_vertices, const std::string& rig_path, const std::string& weights_path) {
+Skeleton buildRigSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights, int num_body_vertices,
+                          const std::string& rig_path, const std::string& weights_path) {
   BoneTree tree = boneTree(bones, rig_path);
   if (tree.roots.size() != 1) {
     throw Error("'" + rig_path + "': the rig must have one root bone, it has " + std::to_string(tree.roots.size()));

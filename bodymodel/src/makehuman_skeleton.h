@@ -36,15 +36,15 @@ struct Skeleton {
 // Throws if the rig has not exactly one root with exactly one child, if a weight names an
 // unknown bone, or if a body vertex has no weight. Weight sums off by rounding (the file's
 // are within 1e-4 of 1) are renormalised per vertex.
-Skeleton buildSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights,
-                       int num_body_vertices, const std::string& weights_path);
+Skeleton buildSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights, int num_body_vertices,
+                       const std::string& weights_path);
 
 // The same with every bone of the rig, its root bone as joint 0 (any number of children):
 // #J = the number of bones. Throws, naming rig_path, if the rig has not exactly one root or
 // some bones do not descend from it; and, naming weights_path, like buildSkeleton for the
 // weights.
-Skeleton buildRigSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights,
-                          int num_body_vertices, const std::string& rig_path, const std::string& weights_path);
+Skeleton buildRigSkeleton(const std::vector<RigBone>& bones, const BoneWeights& weights, int num_body_vertices,
+                          const std::string& rig_path, const std::string& weights_path);
 
 }  // namespace makehuman
 }  // namespace humanfit

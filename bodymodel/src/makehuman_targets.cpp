@@ -168,8 +168,8 @@ void TargetLibrary::load(const std::set<std::string>& names) {
   parallelFor(2, 1, [&](int begin, int end) {
     for (int part = begin; part < end; ++part) {
       for (int i = part; i < count; i += 2) {
-        targets[i] = std::make_shared<const Target>(
-            readTarget(directory_ + "/" + missing[i] + kTargetExtension, num_vertices_));
+        targets[i] =
+            std::make_shared<const Target>(readTarget(directory_ + "/" + missing[i] + kTargetExtension, num_vertices_));
       }
     }
   });
@@ -241,8 +241,8 @@ std::vector<std::pair<std::string, double>> macroLabelWeights(const MacroVariabl
 }
 
 std::vector<LocalModifier> readLocalModifiers(const std::string& path, const TargetLibrary& library) {
-  static const std::vector<std::string> regions = {"arms", "legs",     "torso",  "hip",  "stomach",
-                                                   "buttocks", "pelvis", "neck", "head"};
+  static const std::vector<std::string> regions = {"arms",     "legs",   "torso", "hip", "stomach",
+                                                   "buttocks", "pelvis", "neck",  "head"};
   const nlohmann::json json = readJsonFile(path);
   std::vector<LocalModifier> modifiers;
   try {
@@ -250,8 +250,8 @@ std::vector<LocalModifier> readLocalModifiers(const std::string& path, const Tar
       for (const auto& category : json.at(region).at("categories")) {
         if (!category.contains("opposites")) continue;  // single shapes (head-oval, ...)
         const std::string name = category.at("name").get<std::string>();
-        if (region == "head" && (name.find("-trans-") != std::string::npos ||
-                                 name.find("-angle-") != std::string::npos)) {
+        if (region == "head" &&
+            (name.find("-trans-") != std::string::npos || name.find("-angle-") != std::string::npos)) {
           continue;
         }
         const nlohmann::json& opposites = category.at("opposites");

@@ -36,12 +36,11 @@ struct StandardSkeleton {
 };
 
 const std::vector<std::string> kSmplBodyNames = {
-    "pelvis",        "left_hip",       "right_hip",   "spine1",      "left_knee",   "right_knee",
-    "spine2",        "left_ankle",     "right_ankle", "spine3",      "left_foot",   "right_foot",
-    "neck",          "left_collar",    "right_collar", "head",       "left_shoulder", "right_shoulder",
-    "left_elbow",    "right_elbow",    "left_wrist",  "right_wrist"};
-const std::vector<int> kSmplBodyParents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7,
-                                           8,  9, 9, 9, 12, 13, 14, 16, 17, 18, 19};
+    "pelvis",     "left_hip",    "right_hip",    "spine1",     "left_knee",     "right_knee",
+    "spine2",     "left_ankle",  "right_ankle",  "spine3",     "left_foot",     "right_foot",
+    "neck",       "left_collar", "right_collar", "head",       "left_shoulder", "right_shoulder",
+    "left_elbow", "right_elbow", "left_wrist",   "right_wrist"};
+const std::vector<int> kSmplBodyParents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19};
 
 // Appends MANO's 15 finger joints (index, middle, pinky, ring, thumb; three each, the
 // first of each finger on the wrist) with `prefix` ("left_", "right_", "").
@@ -134,12 +133,12 @@ class ModelReader {
       for (std::size_t i = 0; i < mirror->size(); ++i) model.mirror.push_back(integer(*mirror, "mirror", i));
     }
     if (const NpyArray* deviations = optionalNumeric("shape_std", {kAny}, "(K,)")) {
-      model.shape_standard_deviations = Eigen::Map<const Eigen::VectorXd>(
-          deviations->numbers.data(), static_cast<Eigen::Index>(deviations->size()));
+      model.shape_standard_deviations =
+          Eigen::Map<const Eigen::VectorXd>(deviations->numbers.data(), static_cast<Eigen::Index>(deviations->size()));
     }
     if (const NpyArray* variance = optionalNumeric("shape_explained_variance", {kAny}, "(K,)")) {
-      model.shape_explained_variance = Eigen::Map<const Eigen::VectorXd>(
-          variance->numbers.data(), static_cast<Eigen::Index>(variance->size()));
+      model.shape_explained_variance =
+          Eigen::Map<const Eigen::VectorXd>(variance->numbers.data(), static_cast<Eigen::Index>(variance->size()));
     }
     return model;
   }
@@ -162,14 +161,14 @@ class ModelReader {
     if (const NpyArray* array = optional(key)) return *array;
     std::string present;
     for (const auto& [name, array] : arrays_) present += (present.empty() ? "" : ", ") + name;
-    fail("no array '" + key + "', which a body model needs; the file holds: " +
-         (present.empty() ? std::string("nothing") : present));
+    fail("no array '" + key +
+         "', which a body model needs; the file holds: " + (present.empty() ? std::string("nothing") : present));
   }
 
   // Checks that `array` is numeric with `dims` (kAny: any extent); `layout` is the
   // expected shape for the message.
-  const NpyArray& checkNumeric(const NpyArray& array, const std::string& key,
-                               const std::vector<std::size_t>& dims, const std::string& layout) const {
+  const NpyArray& checkNumeric(const NpyArray& array, const std::string& key, const std::vector<std::size_t>& dims,
+                               const std::string& layout) const {
     bool matches = !array.isString() && array.shape.size() == dims.size();
     for (std::size_t d = 0; matches && d < dims.size(); ++d) matches = dims[d] == kAny || dims[d] == array.shape[d];
     if (!matches) fail("'" + key + "' is " + describe(array) + "; expected numbers of shape " + layout);
@@ -234,8 +233,8 @@ class ModelReader {
     for (std::size_t column = 0; column < num_joints; ++column) {
       const double id = kintree.numbers[num_joints + column];
       if (!column_of_id.emplace(id, static_cast<int>(column)).second) {
-        fail("'kintree_table' row 1 lists joint id " + std::to_string(static_cast<long long>(id)) +
-             " twice (columns " + std::to_string(column_of_id[id]) + " and " + std::to_string(column) + ")");
+        fail("'kintree_table' row 1 lists joint id " + std::to_string(static_cast<long long>(id)) + " twice (columns " +
+             std::to_string(column_of_id[id]) + " and " + std::to_string(column) + ")");
       }
     }
     std::vector<int> parents(num_joints, -1);
@@ -276,8 +275,8 @@ NpyArray blendShapeArray(const Matrix& directions, NpyArray::Type type) {
 
 NpyArray denseArray(const SparseMatrixRowMajor& matrix) {
   const Eigen::MatrixXd dense = Eigen::MatrixXd(matrix);
-  NpyArray result = makeArray(NpyArray::Type::Float64, {static_cast<std::size_t>(dense.rows()),
-                                                     static_cast<std::size_t>(dense.cols())});
+  NpyArray result = makeArray(NpyArray::Type::Float64,
+                              {static_cast<std::size_t>(dense.rows()), static_cast<std::size_t>(dense.cols())});
   for (Eigen::Index row = 0; row < dense.rows(); ++row) {
     for (Eigen::Index column = 0; column < dense.cols(); ++column) result.numbers.push_back(dense(row, column));
   }

@@ -74,8 +74,8 @@ static constexpr std::size_t kPrefetchAhead = 2048;
 static constexpr std::size_t kFloatsPerCacheLine = 16;  // a tile column (32 floats) spans two
 
 __attribute__((target("avx2,fma"))) static void addTiledProductAvx2(const float* values, Eigen::Index tiles,
-                                                                   Eigen::Index columns, Eigen::Index rows,
-                                                                   const double* x, double* out) {
+                                                                    Eigen::Index columns, Eigen::Index rows,
+                                                                    const double* x, double* out) {
   constexpr int kGroups = PoseDirections::kTileRows / 4;
   const std::size_t size = static_cast<std::size_t>(tiles * columns) * PoseDirections::kTileRows;
   std::size_t offset = 0;
@@ -103,8 +103,8 @@ __attribute__((target("avx2,fma"))) static void addTiledProductAvx2(const float*
 }
 
 static bool useAvx2Kernel() {
-  static const bool use = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-                          !__builtin_cpu_supports("avx512f");
+  static const bool use =
+      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && !__builtin_cpu_supports("avx512f");
   return use;
 }
 #endif

@@ -29,8 +29,7 @@ Eigen::VectorXd poseFromJson(const BodyModel& model, const nlohmann::json& docum
     }
     for (int c = 0; c < 3; ++c) {
       if (!value[c].is_number() || !std::isfinite(value[c].get<double>())) {
-        throw Error(source + ": joint '" + name + "' component " + std::to_string(c) +
-                    " is not a finite number");
+        throw Error(source + ": joint '" + name + "' component " + std::to_string(c) + " is not a finite number");
       }
       pose[3 * joint + c] = value[c].get<double>();
     }
@@ -44,7 +43,8 @@ std::vector<double> finiteNumbers(const nlohmann::json& value, const std::string
   if (!value.is_array()) throw Error(what + " must be an array of numbers");
   std::vector<double> numbers;
   for (const nlohmann::json& item : value) {
-    if (!item.is_number() || !std::isfinite(item.get<double>())) throw Error(what + " holds a value that is not a finite number");
+    if (!item.is_number() || !std::isfinite(item.get<double>()))
+      throw Error(what + " holds a value that is not a finite number");
     numbers.push_back(item.get<double>());
   }
   return numbers;
@@ -52,8 +52,7 @@ std::vector<double> finiteNumbers(const nlohmann::json& value, const std::string
 
 }  // namespace
 
-Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text,
-                              const std::string& source) {
+Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text, const std::string& source) {
   return poseFromJson(model, internal::parseJsonDocument(text, source), source);
 }
 
@@ -61,15 +60,15 @@ nlohmann::json bodyParametersToJson(const BodyModel& model, const BodyParameters
   nlohmann::json json;
   json["shape"] = std::vector<double>(parameters.shape.data(), parameters.shape.data() + parameters.shape.size());
   nlohmann::json pose = nlohmann::json::object();
-  for (int k = 0; k < model.numJoints(); ++k) pose[model.joint_names[k]] = vectorJson(parameters.pose.segment<3>(3 * k));
+  for (int k = 0; k < model.numJoints(); ++k)
+    pose[model.joint_names[k]] = vectorJson(parameters.pose.segment<3>(3 * k));
   json["pose"] = pose;
   json["translation"] = vectorJson(parameters.translation);
   json["scale"] = parameters.scale;
   return json;
 }
 
-BodyParameters bodyParametersFromJson(const BodyModel& model, const nlohmann::json& json,
-                                      const std::string& source) {
+BodyParameters bodyParametersFromJson(const BodyModel& model, const nlohmann::json& json, const std::string& source) {
   if (!json.is_object()) throw Error(source + ": expected a JSON object with shape, pose, translation, scale");
   BodyParameters parameters = BodyParameters::restPose(model);
   if (json.contains("shape")) {

@@ -15,35 +15,33 @@ constexpr int kRootValues = 3;  // the root's rotation is free: no prior on it
 
 void checkMean(const Eigen::VectorXd& mean) {
   if (mean.size() < kRootValues || mean.size() % 3 != 0 || !mean.allFinite()) {
-    throw Error("pose prior: the mean must hold 3 finite values per joint, got " +
-                std::to_string(mean.size()) + " values");
+    throw Error("pose prior: the mean must hold 3 finite values per joint, got " + std::to_string(mean.size()) +
+                " values");
   }
 }
 
 }  // namespace
 
-GaussianPosePrior GaussianPosePrior::fromVariances(const Eigen::VectorXd& mean,
-                                                   const Eigen::VectorXd& variances) {
+GaussianPosePrior GaussianPosePrior::fromVariances(const Eigen::VectorXd& mean, const Eigen::VectorXd& variances) {
   checkMean(mean);
   if (variances.size() != mean.size()) {
-    throw Error("pose prior: " + std::to_string(variances.size()) + " variances for " +
-                std::to_string(mean.size()) + " pose values");
+    throw Error("pose prior: " + std::to_string(variances.size()) + " variances for " + std::to_string(mean.size()) +
+                " pose values");
   }
   GaussianPosePrior prior;
   prior.mean_ = mean;
   prior.square_root_information_ = Eigen::MatrixXd::Zero(mean.size(), mean.size());
   for (Eigen::Index i = kRootValues; i < mean.size(); ++i) {
     if (!(variances[i] > 0.0) || !std::isfinite(variances[i])) {
-      throw Error("pose prior: variance of pose value " + std::to_string(i) + " (joint " +
-                  std::to_string(i / 3) + ") must be positive and finite");
+      throw Error("pose prior: variance of pose value " + std::to_string(i) + " (joint " + std::to_string(i / 3) +
+                  ") must be positive and finite");
     }
     prior.square_root_information_(i, i) = 1.0 / std::sqrt(variances[i]);
   }
   return prior;
 }
 
-GaussianPosePrior GaussianPosePrior::fromCovariance(const Eigen::VectorXd& mean,
-                                                    const Eigen::MatrixXd& covariance) {
+GaussianPosePrior GaussianPosePrior::fromCovariance(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance) {
   checkMean(mean);
   const Eigen::Index n = mean.size();
   if (covariance.rows() != n || covariance.cols() != n) {
@@ -51,7 +49,8 @@ GaussianPosePrior GaussianPosePrior::fromCovariance(const Eigen::VectorXd& mean,
   }
   const Eigen::Index m = n - kRootValues;
   const Eigen::MatrixXd body = covariance.bottomRightCorner(m, m);
-  if (!body.allFinite() || (body - body.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + body.cwiseAbs().maxCoeff())) {
+  if (!body.allFinite() ||
+      (body - body.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + body.cwiseAbs().maxCoeff())) {
     throw Error("pose prior: covariance must be finite and symmetric");
   }
   Eigen::LLT<Eigen::MatrixXd> covariance_factor(body);
@@ -80,13 +79,13 @@ JointLimits::JointLimits(std::vector<Eigen::Matrix3d> frames, Eigen::VectorXd lo
     : frames_(std::move(frames)), lower_(std::move(lower)), upper_(std::move(upper)) {
   const Eigen::Index n = 3 * static_cast<Eigen::Index>(frames_.size());
   if (lower_.size() != n || upper_.size() != n) {
-    throw Error("joint limits: " + std::to_string(frames_.size()) + " joint frames need " +
-                std::to_string(n) + " lower and upper bounds");
+    throw Error("joint limits: " + std::to_string(frames_.size()) + " joint frames need " + std::to_string(n) +
+                " lower and upper bounds");
   }
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!(lower_[i] <= upper_[i])) {
-      throw Error("joint limits: lower bound above upper bound for joint " + std::to_string(i / 3) +
-                  ", axis " + std::to_string(i % 3));
+      throw Error("joint limits: lower bound above upper bound for joint " + std::to_string(i / 3) + ", axis " +
+                  std::to_string(i % 3));
     }
   }
   for (std::size_t k = 0; k < frames_.size(); ++k) {

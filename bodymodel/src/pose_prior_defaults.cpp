@@ -37,14 +37,18 @@ JointDefaults defaultsFor(const std::string& name) {
   using V = Eigen::Vector3d;
   const double pi = M_PI;
   const bool left = name.size() > 2 && name.compare(name.size() - 2, 2, "_l") == 0;
-  if (startsWith(name, "spine_")) return {JointFrame::kWorld, V(0.2, 0.15, 0.12), V(-0.5, -0.6, -0.5), V(0.8, 0.6, 0.5)};
+  if (startsWith(name, "spine_"))
+    return {JointFrame::kWorld, V(0.2, 0.15, 0.12), V(-0.5, -0.6, -0.5), V(0.8, 0.6, 0.5)};
   if (name == "neck_01") return {JointFrame::kWorld, V(0.3, 0.35, 0.2), V(-0.7, -1.0, -0.6), V(0.9, 1.0, 0.6)};
   if (name == "head") return {JointFrame::kWorld, V(0.3, 0.35, 0.2), V(-0.7, -0.9, -0.6), V(0.7, 0.9, 0.6)};
-  if (startsWith(name, "clavicle_")) return {JointFrame::kWorld, V(0.12, 0.15, 0.15), V(-0.5, -0.5, -0.5), V(0.5, 0.5, 0.5)};
-  if (startsWith(name, "upperarm_")) return {JointFrame::kWorld, V(0.5, 0.5, 0.5), V(-2.5, -2.5, -2.5), V(2.5, 2.5, 2.5)};
+  if (startsWith(name, "clavicle_"))
+    return {JointFrame::kWorld, V(0.12, 0.15, 0.15), V(-0.5, -0.5, -0.5), V(0.5, 0.5, 0.5)};
+  if (startsWith(name, "upperarm_"))
+    return {JointFrame::kWorld, V(0.5, 0.5, 0.5), V(-2.5, -2.5, -2.5), V(2.5, 2.5, 2.5)};
   // Elbow frame axes: flexion (rest elbow is bent by about 0.75 rad), pronation about the
   // forearm, and a small sideways play.
-  if (startsWith(name, "lowerarm_")) return {JointFrame::kElbowHinge, V(0.5, 0.5, 0.3), V(-0.85, -1.4, -0.25), V(1.9, 1.4, 0.25)};
+  if (startsWith(name, "lowerarm_"))
+    return {JointFrame::kElbowHinge, V(0.5, 0.5, 0.3), V(-0.85, -1.4, -0.25), V(1.9, 1.4, 0.25)};
   if (startsWith(name, "hand_")) return {JointFrame::kWorld, V(0.4, 0.3, 0.4), V(-1.3, -1.3, -1.3), V(1.3, 1.3, 1.3)};
   if (startsWith(name, "thigh_")) {
     // Abduction (outwards: +Z for the left thigh, -Z for the right) is wider than adduction.
@@ -52,7 +56,8 @@ JointDefaults defaultsFor(const std::string& name) {
     const V upper(0.6, 0.8, left ? 0.9 : 0.5);
     return {JointFrame::kWorld, V(0.4, 0.25, 0.25), lower, upper};
   }
-  if (startsWith(name, "calf_")) return {JointFrame::kKneeHinge, V(0.5, 0.1, 0.1), V(-0.1, -0.4, -0.2), V(2.5, 0.4, 0.2)};
+  if (startsWith(name, "calf_"))
+    return {JointFrame::kKneeHinge, V(0.5, 0.1, 0.1), V(-0.1, -0.4, -0.2), V(2.5, 0.4, 0.2)};
   if (startsWith(name, "foot_")) return {JointFrame::kWorld, V(0.3, 0.2, 0.2), V(-0.9, -0.5, -0.5), V(0.8, 0.5, 0.5)};
   if (startsWith(name, "ball_")) return {JointFrame::kWorld, V(0.3, 0.1, 0.1), V(-0.8, -0.2, -0.2), V(0.6, 0.2, 0.2)};
   if (startsWith(name, "thumb_")) return {JointFrame::kWorld, V(0.3, 0.3, 0.3), V(-1.2, -1.2, -1.2), V(1.2, 1.2, 1.2)};

@@ -12,7 +12,8 @@
 namespace humanfit {
 
 GaussianPosePrior estimatePosePrior(const std::vector<Eigen::VectorXd>& poses, double minimum_standard_deviation) {
-  if (poses.size() < 2) throw Error("estimatePosePrior: at least two poses are needed, got " + std::to_string(poses.size()));
+  if (poses.size() < 2)
+    throw Error("estimatePosePrior: at least two poses are needed, got " + std::to_string(poses.size()));
   if (!(minimum_standard_deviation > 0) || !std::isfinite(minimum_standard_deviation)) {
     throw Error("estimatePosePrior: the minimum standard deviation must be positive");
   }
@@ -67,7 +68,8 @@ GaussianPosePrior readPosePriorJson(const BodyModel& model, const std::string& p
     for (const auto& item : values.items()) {
       bool known = false;
       for (int k = 1; k < model.numJoints(); ++k) known = known || model.joint_names[k] == item.key();
-      if (!known) throw Error(path + ": \"" + key + "\" names \"" + item.key() + "\", not a non-root joint of the model");
+      if (!known)
+        throw Error(path + ": \"" + key + "\" names \"" + item.key() + "\", not a non-root joint of the model");
     }
     for (int k = 1; k < model.numJoints(); ++k) {
       const std::string where = path + ": " + key + "[\"" + model.joint_names[k] + "\"]";
@@ -75,7 +77,8 @@ GaussianPosePrior readPosePriorJson(const BodyModel& model, const std::string& p
       const nlohmann::json& triple = values[model.joint_names[k]];
       if (!triple.is_array() || triple.size() != 3) throw Error(where + " must be 3 numbers");
       for (int c = 0; c < 3; ++c) {
-        if (!triple[c].is_number() || !std::isfinite(triple[c].get<double>())) throw Error(where + " must be 3 finite numbers");
+        if (!triple[c].is_number() || !std::isfinite(triple[c].get<double>()))
+          throw Error(where + " must be 3 finite numbers");
         const double value = triple[c].get<double>();
         if (std::string(key) == "mean") {
           mean[3 * k + c] = value;

@@ -92,8 +92,8 @@ BvhRetargeter::BvhRetargeter(const BodyModel& model, const BvhMotion& motion, Sk
     mapped_index_[model_joint] = static_cast<int>(joints_.size());
     const int source_joint = bvhJointIndex(motion, entry->bvh_joint, map_.name);
     const int driver = entry->driver.empty() ? -1 : bvhJointIndex(motion, entry->driver, map_.name);
-    joints_.push_back({model_joint, source_joint, driver, entry->same_place, entry->align_to_bone, {},
-                       Eigen::Matrix3d::Identity()});
+    joints_.push_back(
+        {model_joint, source_joint, driver, entry->same_place, entry->align_to_bone, {}, Eigen::Matrix3d::Identity()});
   }
   if (comparedModelJoints().empty()) {
     throw Error("skeleton map " + map_.name + ": no joint is at the same place in both skeletons, nothing to fit to");
@@ -108,7 +108,8 @@ BvhRetargeter::BvhRetargeter(const BodyModel& model, const BvhMotion& motion, Sk
     if (joint.driver >= 0) continue;
     const bool one_child = joint.mapped_children.size() == 1;
     const int child_source = one_child ? joints_[joint.mapped_children[0]].source_joint : -1;
-    joint.driver = one_child && motion.joints[child_source].parent >= 0 ? motion.joints[child_source].parent : joint.source_joint;
+    joint.driver =
+        one_child && motion.joints[child_source].parent >= 0 ? motion.joints[child_source].parent : joint.source_joint;
   }
 
   const SourcePose rest = toHumanfit(bvhRestPose(motion), map_);
@@ -167,8 +168,10 @@ void BvhRetargeter::computeRestAlignments(const Points& rest_source) {
     joint.rest_alignment = Eigen::Matrix3d::Identity();
     if (!alignsToBone(joint)) continue;
     const MappedJoint& child = joints_[joint.mapped_children[0]];
-    const Eigen::Vector3d model_bone = (rest_joints_.row(child.model_joint) - rest_joints_.row(joint.model_joint)).transpose();
-    const Eigen::Vector3d source_bone = (rest_source.row(child.source_joint) - rest_source.row(joint.source_joint)).transpose();
+    const Eigen::Vector3d model_bone =
+        (rest_joints_.row(child.model_joint) - rest_joints_.row(joint.model_joint)).transpose();
+    const Eigen::Vector3d source_bone =
+        (rest_source.row(child.source_joint) - rest_source.row(joint.source_joint)).transpose();
     if (model_bone.norm() >= kShortestBone && source_bone.norm() >= kShortestBone) {
       joint.rest_alignment = smallestRotation(model_bone, source_bone);
     }
@@ -215,7 +218,8 @@ Points BvhRetargeter::sourceJointPositions(int frame) const {
   return toHumanfit(bvhForwardKinematics(motion_, frame), map_).positions;
 }
 
-Eigen::VectorXd BvhRetargeter::analyticPose(const Points& positions, const std::vector<Eigen::Matrix3d>& rotations) const {
+Eigen::VectorXd BvhRetargeter::analyticPose(const Points& positions,
+                                            const std::vector<Eigen::Matrix3d>& rotations) const {
   const int num_joints = model_.numJoints();
   std::vector<Eigen::Matrix3d> world(num_joints, Eigen::Matrix3d::Identity());
   for (int k = 0; k < num_joints; ++k) {
@@ -230,7 +234,8 @@ Eigen::VectorXd BvhRetargeter::analyticPose(const Points& positions, const std::
     if (alignsToBone(joint)) {
       const MappedJoint& child = joints_[joint.mapped_children[0]];
       const Eigen::Vector3d model_bone = (rest_joints_.row(child.model_joint) - rest_joints_.row(k)).transpose();
-      const Eigen::Vector3d source_bone = (positions.row(child.source_joint) - positions.row(joint.source_joint)).transpose();
+      const Eigen::Vector3d source_bone =
+          (positions.row(child.source_joint) - positions.row(joint.source_joint)).transpose();
       if (model_bone.norm() >= kShortestBone && source_bone.norm() >= kShortestBone) {
         rotation = smallestRotation(rotation * model_bone, source_bone) * rotation;
       }
@@ -286,7 +291,8 @@ RetargetedFrame BvhRetargeter::retarget(int frame) const {
   const Points posed = fit_->posedJoints(parameters.pose, shape_, parameters.translation);
   const std::vector<int> compared = comparedModelJoints();
   result.joint_errors.resize(compared.size());
-  for (std::size_t i = 0; i < compared.size(); ++i) result.joint_errors[i] = (posed.row(compared[i]) - targets.row(i)).norm();
+  for (std::size_t i = 0; i < compared.size(); ++i)
+    result.joint_errors[i] = (posed.row(compared[i]) - targets.row(i)).norm();
   return result;
 }
 

@@ -32,7 +32,8 @@ void addBothSides(Joints& joints, const SkeletonMapJoint& joint, const std::stri
     if (at != std::string::npos) text.replace(at, 6, side);
     return text;
   };
-  for (const auto& [model_side, source_side] : {std::pair(std::string("l"), source_left), std::pair(std::string("r"), source_right)}) {
+  for (const auto& [model_side, source_side] :
+       {std::pair(std::string("l"), source_left), std::pair(std::string("r"), source_right)}) {
     SkeletonMapJoint sided = joint;
     sided.model_joint = spell(joint.model_joint, model_side);
     sided.bvh_joint = spell(joint.bvh_joint, source_side);
@@ -73,7 +74,7 @@ SkeletonMap makeHumanDefaultSkeletonMap() {
   // The default rig's `root` bone moves the hips; its head is 7.8 cm behind the pelvis
   // joint, which coincides with spine05's head.
   joints = {samePlace("pelvis", "spine05", "root"), samePlace("spine_01", "spine04"), samePlace("spine_02", "spine03"),
-            samePlace("spine_03", "spine02"), samePlace("neck_01", "neck01"), samePlace("head", "head")};
+            samePlace("spine_03", "spine02"),       samePlace("neck_01", "neck01"),   samePlace("head", "head")};
   addBothSides(joints, samePlace("clavicle_{side}", "clavicle.{side}"), "L", "R");
   addBothSides(joints, samePlace("upperarm_{side}", "upperarm01.{side}"), "L", "R");
   addBothSides(joints, samePlace("lowerarm_{side}", "lowerarm01.{side}"), "L", "R");
@@ -141,10 +142,11 @@ SkeletonMap builtinSkeletonMap(const BodyModel& model, const BvhMotion& motion, 
     }
     if (all) return map;
   }
-  throw Error(source + ": its skeleton (root joint '" + (motion.joints.empty() ? std::string() : motion.joints[0].name) +
-              "') has neither the model's joint names nor those of MakeHuman's default skeleton or CMU's; give a skeleton map file "
-              "(--joint-map FILE.json: {\"joints\": {\"<model joint>\": \"<BVH joint>\", ...}, \"up\": \"+Y\", "
-              "\"forward\": \"+Z\", \"metres_per_unit\": 0.01})");
+  throw Error(
+      source + ": its skeleton (root joint '" + (motion.joints.empty() ? std::string() : motion.joints[0].name) +
+      "') has neither the model's joint names nor those of MakeHuman's default skeleton or CMU's; give a skeleton map file "
+      "(--joint-map FILE.json: {\"joints\": {\"<model joint>\": \"<BVH joint>\", ...}, \"up\": \"+Y\", "
+      "\"forward\": \"+Z\", \"metres_per_unit\": 0.01})");
 }
 
 SkeletonMap parseSkeletonMap(const std::string& text, const std::string& source) {
@@ -193,7 +195,8 @@ SkeletonMap parseSkeletonMap(const std::string& text, const std::string& source)
   }
   const auto axis = [&](const char* key, const char* fallback) {
     const auto found = document.find(key);
-    if (found != document.end() && !found->is_string()) throw Error(source + ": \"" + key + "\" must be a string such as \"+Y\"");
+    if (found != document.end() && !found->is_string())
+      throw Error(source + ": \"" + key + "\" must be a string such as \"+Y\"");
     return axisFromName(found == document.end() ? fallback : found->get<std::string>(), source, key);
   };
   const Eigen::Vector3d up = axis("up", "+Y");

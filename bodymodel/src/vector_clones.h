@@ -7,8 +7,7 @@
 // multiply-adds differently, a rounding-level difference). GCC only: clang refuses
 // target_clones with flatten, and its builds (fuzz/, scripts/fuzz.sh) get the baseline.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
-#define HUMANFIT_VECTOR_CLONES \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten))
+#define HUMANFIT_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"), flatten))
 #else
 #define HUMANFIT_VECTOR_CLONES
 #endif

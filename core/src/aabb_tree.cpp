@@ -17,8 +17,7 @@ constexpr int kLeafSize = 8;
 // Deep enough for any tree built by median split (depth <= log2(#F) + 1).
 constexpr int kMaxStack = 64;
 
-double squaredDistanceToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lower,
-                            const Eigen::Vector3d& upper) {
+double squaredDistanceToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lower, const Eigen::Vector3d& upper) {
   double sum = 0.0;
   for (int axis = 0; axis < 3; ++axis) {
     const double below = lower[axis] - p[axis];
@@ -81,8 +80,7 @@ void AabbTree::build(const Points& vertices, const Triangles& faces) {
 }
 
 void AabbTree::buildNode(int node, int begin, int end, const std::vector<Eigen::Vector3d>& lower,
-                         const std::vector<Eigen::Vector3d>& upper,
-                         const std::vector<Eigen::Vector3d>& centre) {
+                         const std::vector<Eigen::Vector3d>& upper, const std::vector<Eigen::Vector3d>& centre) {
   Eigen::Vector3d box_lower = lower[face_order_[begin]];
   Eigen::Vector3d box_upper = upper[face_order_[begin]];
   Eigen::Vector3d centre_lower = centre[face_order_[begin]];
@@ -104,8 +102,7 @@ void AabbTree::buildNode(int node, int begin, int end, const std::vector<Eigen::
   int axis = 0;
   (centre_upper - centre_lower).maxCoeff(&axis);
   const int middle = begin + (end - begin) / 2;
-  std::nth_element(face_order_.begin() + begin, face_order_.begin() + middle,
-                   face_order_.begin() + end,
+  std::nth_element(face_order_.begin() + begin, face_order_.begin() + middle, face_order_.begin() + end,
                    [&](int f, int g) { return centre[f][axis] < centre[g][axis]; });
   const int left = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
@@ -180,8 +177,7 @@ SurfacePoint AabbTree::closest(const Eigen::Vector3d& query) const {
       for (int i = node.first; i < node.first + node.count; ++i) {
         Eigen::Vector3d barycentric;
         const Corners& corners = corners_[i];
-        const Eigen::Vector3d point =
-            closestPointOnTriangle(query, corners.a, corners.b, corners.c, &barycentric);
+        const Eigen::Vector3d point = closestPointOnTriangle(query, corners.a, corners.b, corners.c, &barycentric);
         const double squared_distance = (point - query).squaredNorm();
         if (squared_distance < best.squared_distance) {
           best.squared_distance = squared_distance;
@@ -195,10 +191,8 @@ SurfacePoint AabbTree::closest(const Eigen::Vector3d& query) const {
     // Visit the nearer child first: push it last.
     int near_child = node.first;
     int far_child = node.first + 1;
-    double near_distance =
-        squaredDistanceToBox(query, nodes_[near_child].lower, nodes_[near_child].upper);
-    double far_distance =
-        squaredDistanceToBox(query, nodes_[far_child].lower, nodes_[far_child].upper);
+    double near_distance = squaredDistanceToBox(query, nodes_[near_child].lower, nodes_[near_child].upper);
+    double far_distance = squaredDistanceToBox(query, nodes_[far_child].lower, nodes_[far_child].upper);
     if (far_distance < near_distance) {
       std::swap(near_child, far_child);
       std::swap(near_distance, far_distance);
@@ -208,15 +202,15 @@ SurfacePoint AabbTree::closest(const Eigen::Vector3d& query) const {
   }
   if (best_leaf_index < 0) {
     // Only reachable when squared distances overflow to infinity.
-    throw Error("MeshClosestPoint: the squared distance from the query to the mesh overflows; "
-                "coordinates must be well below 1e150");
+    throw Error(
+        "MeshClosestPoint: the squared distance from the query to the mesh overflows; "
+        "coordinates must be well below 1e150");
   }
   best.face = face_order_[best_leaf_index];
   return best;
 }
 
-RayHit AabbTree::firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                          double max_distance) const {
+RayHit AabbTree::firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_distance) const {
   struct Entry {
     int node;
     double entry_distance;  // where the ray enters the node's box
@@ -226,8 +220,7 @@ RayHit AabbTree::firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
   int top = 0;
   RayHit best;
   best.distance = max_distance;
-  const double root_entry =
-      rayEntryDistance(origin, inverse_direction, nodes_[0].lower, nodes_[0].upper, max_distance);
+  const double root_entry = rayEntryDistance(origin, inverse_direction, nodes_[0].lower, nodes_[0].upper, max_distance);
   if (std::isfinite(root_entry)) stack[top++] = {0, root_entry};
   int best_leaf_index = -1;
   while (top > 0) {
@@ -239,8 +232,7 @@ RayHit AabbTree::firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
         const Corners& corners = corners_[i];
         double t = 0.0;
         Eigen::Vector3d barycentric;
-        if (rayTriangleIntersection(origin, direction, corners.a, corners.b, corners.c, t,
-                                    barycentric) &&
+        if (rayTriangleIntersection(origin, direction, corners.a, corners.b, corners.c, t, barycentric) &&
             t <= best.distance) {
           best.distance = t;
           best.barycentric = barycentric;
@@ -252,10 +244,10 @@ RayHit AabbTree::firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
     // Visit the child the ray enters first: push it last.
     int near_child = node.first;
     int far_child = node.first + 1;
-    double near_entry = rayEntryDistance(origin, inverse_direction, nodes_[near_child].lower,
-                                         nodes_[near_child].upper, best.distance);
-    double far_entry = rayEntryDistance(origin, inverse_direction, nodes_[far_child].lower,
-                                        nodes_[far_child].upper, best.distance);
+    double near_entry =
+        rayEntryDistance(origin, inverse_direction, nodes_[near_child].lower, nodes_[near_child].upper, best.distance);
+    double far_entry =
+        rayEntryDistance(origin, inverse_direction, nodes_[far_child].lower, nodes_[far_child].upper, best.distance);
     if (far_entry < near_entry) {
       std::swap(near_child, far_child);
       std::swap(near_entry, far_entry);

@@ -41,8 +41,7 @@ class AabbTree {
   // The nearest intersection of the ray origin + t direction, 0 <= t <= max_distance,
   // with any face (Moller-Trumbore per face, front and back faces alike). direction is
   // unit length (trusted). Returns a RayHit with face -1 when nothing is hit.
-  RayHit firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                  double max_distance) const;
+  RayHit firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_distance) const;
 
  private:
   struct Node {
@@ -56,8 +55,7 @@ class AabbTree {
   };
 
   void buildNode(int node, int begin, int end, const std::vector<Eigen::Vector3d>& lower,
-                 const std::vector<Eigen::Vector3d>& upper,
-                 const std::vector<Eigen::Vector3d>& centre);
+                 const std::vector<Eigen::Vector3d>& upper, const std::vector<Eigen::Vector3d>& centre);
   void gatherCorners(const Points& vertices);
   void fitLeaf(Node& node) const;
 

@@ -79,8 +79,8 @@ Eigen::Matrix3d fbxAxes(const std::string& path, const aiScene& scene, std::stri
     axes[k] = fbxAxisProperty(scene, names[k], defaults[k]);
     signs[k] = fbxAxisProperty(scene, (std::string(names[k]) + "Sign").c_str(), 1);
     if (axes[k] < 0 || axes[k] > 2 || (signs[k] != 1 && signs[k] != -1)) {
-      throw Error(path + ": FBX " + names[k] + " " + std::to_string(axes[k]) + " with sign " + std::to_string(signs[k]) +
-                  " is not an axis (0, 1 or 2, sign 1 or -1)");
+      throw Error(path + ": FBX " + names[k] + " " + std::to_string(axes[k]) + " with sign " +
+                  std::to_string(signs[k]) + " is not an axis (0, 1 or 2, sign 1 or -1)");
     }
     rows(k, axes[k]) = signs[k];
   }
@@ -176,20 +176,22 @@ Eigen::Matrix4d sceneFrame(const std::string& path, const aiScene& scene, MeshFi
     float centimetres_per_unit = 1;
     if (scene.mMetaData != nullptr) scene.mMetaData->Get("UnitScaleFactor", centimetres_per_unit);
     units.metres_per_unit = static_cast<double>(centimetres_per_unit) / 100;
-    units.description = "FBX UnitScaleFactor " + shortNumber(centimetres_per_unit) + ": 1 unit = " +
-                        shortNumber(units.metres_per_unit) + " m, scaled to metres";
+    units.description = "FBX UnitScaleFactor " + shortNumber(centimetres_per_unit) +
+                        ": 1 unit = " + shortNumber(units.metres_per_unit) + " m, scaled to metres";
     frame.topLeftCorner<3, 3>() = fbxAxes(path, scene, units.description);
   } else if (extension == ".gltf" || extension == ".glb") {
     units.description = "glTF: metres and +Y up by definition";
   } else if (extension == ".dae" || extension == ".zae") {
     // Assimp's COLLADA importer puts <unit> and <up_axis> into the root node's transform.
-    units.metres_per_unit = std::cbrt(std::abs(toEigen(scene.mRootNode->mTransformation).topLeftCorner<3, 3>().determinant()));
+    units.metres_per_unit =
+        std::cbrt(std::abs(toEigen(scene.mRootNode->mTransformation).topLeftCorner<3, 3>().determinant()));
     units.description = "COLLADA <unit>: 1 unit = " + shortNumber(units.metres_per_unit) +
                         " m, scaled to metres; <up_axis> turned to +Y up";
   } else if (extension == ".3mf") {
     std::string unit;
     units.metres_per_unit = threeMfMetresPerUnit(path, unit);
-    units.description = "3MF unit " + unit + ": 1 unit = " + shortNumber(units.metres_per_unit) + " m, scaled to metres";
+    units.description =
+        "3MF unit " + unit + ": 1 unit = " + shortNumber(units.metres_per_unit) + " m, scaled to metres";
     frame.topLeftCorner<3, 3>() *= units.metres_per_unit;
   } else if (extension == ".stl") {
     units.description = "STL states no unit: coordinates taken as metres";
@@ -364,7 +366,8 @@ MeshFileData readWithAssimp(const std::string& path, MeshFileUnits& units) {
     const Points values = colors.finish();
     data.vertices.colors.resize(values.rows(), 3);
     for (Eigen::Index v = 0; v < values.rows(); ++v) {
-      for (int channel = 0; channel < 3; ++channel) data.vertices.colors(v, channel) = colorByteFromText(values(v, channel), false);
+      for (int channel = 0; channel < 3; ++channel)
+        data.vertices.colors(v, channel) = colorByteFromText(values(v, channel), false);
     }
   }
   if (data.faces.rows() == 0) data.instead_of_faces = countOf(points, "point") + " and " + countOf(lines, "line");

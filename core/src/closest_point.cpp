@@ -29,9 +29,8 @@ std::string formatPoint(const Eigen::Vector3d& point) {
 
 // Closest point to p on the segment from corner i (at x) to corner j (at y); writes
 // the barycentric weights of the triangle's corners.
-Eigen::Vector3d closestPointOnEdge(const Eigen::Vector3d& p, const Eigen::Vector3d& x,
-                                   const Eigen::Vector3d& y, int i, int j,
-                                   Eigen::Vector3d& barycentric) {
+Eigen::Vector3d closestPointOnEdge(const Eigen::Vector3d& p, const Eigen::Vector3d& x, const Eigen::Vector3d& y, int i,
+                                   int j, Eigen::Vector3d& barycentric) {
   const Eigen::Vector3d direction = y - x;
   const double length_squared = direction.squaredNorm();
   double t = 0.0;
@@ -65,15 +64,13 @@ Eigen::Vector3d closestPointOnDegenerateTriangle(const Eigen::Vector3d& p, const
 
 }  // namespace
 
-Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                                       Eigen::Vector3d* barycentric) {
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c, Eigen::Vector3d* barycentric) {
   Eigen::Vector3d weights;
   Eigen::Vector3d point;
   const Eigen::Vector3d ab = b - a;
   const Eigen::Vector3d ac = c - a;
-  const double longest_squared =
-      std::max({ab.squaredNorm(), ac.squaredNorm(), (c - b).squaredNorm()});
+  const double longest_squared = std::max({ab.squaredNorm(), ac.squaredNorm(), (c - b).squaredNorm()});
   // |ab x ac| / longest edge is the height over the longest edge.
   const double fraction_squared = kSliverFraction * kSliverFraction;
   if (ab.cross(ac).squaredNorm() <= fraction_squared * longest_squared * longest_squared) {
@@ -140,9 +137,8 @@ struct MeshClosestPoint::Impl {
 
 MeshClosestPoint::MeshClosestPoint(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
   if (mesh.numFaces() == 0 || mesh.numVertices() == 0) {
-    throw Error("MeshClosestPoint: the mesh is empty (" + std::to_string(mesh.numVertices()) +
-                " vertices, " + std::to_string(mesh.numFaces()) +
-                " faces); closest points need at least one triangle");
+    throw Error("MeshClosestPoint: the mesh is empty (" + std::to_string(mesh.numVertices()) + " vertices, " +
+                std::to_string(mesh.numFaces()) + " faces); closest points need at least one triangle");
   }
   requireFaceIndicesInRange(mesh.faces, mesh.numVertices(), "MeshClosestPoint: ");
   requireFiniteRows(mesh.vertices, "MeshClosestPoint: ");
@@ -161,8 +157,7 @@ int MeshClosestPoint::numFaces() const { return static_cast<int>(impl_->tree.fac
 void MeshClosestPoint::update(const Points& vertices) {
   if (vertices.rows() != impl_->num_vertices) {
     throw Error("MeshClosestPoint::update: expected " + std::to_string(impl_->num_vertices) +
-                " vertex positions (the mesh's vertex count), got " +
-                std::to_string(vertices.rows()));
+                " vertex positions (the mesh's vertex count), got " + std::to_string(vertices.rows()));
   }
   requireFiniteRows(vertices, "MeshClosestPoint::update: ");
   impl_->tree.refit(vertices);
@@ -182,17 +177,16 @@ SurfacePoint MeshClosestPoint::closest(const Eigen::Vector3d& query) const {
 void MeshClosestPoint::closestAll(const Points& queries, std::vector<SurfacePoint>& out) const {
   for (Eigen::Index row = 0; row < queries.rows(); ++row) {
     if (!queries.row(row).allFinite()) {
-      throw Error("MeshClosestPoint: query " + std::to_string(row) + " " +
-                  formatPoint(queries.row(row).transpose()) + " is not finite");
+      throw Error("MeshClosestPoint: query " + std::to_string(row) + " " + formatPoint(queries.row(row).transpose()) +
+                  " is not finite");
     }
   }
   out.resize(static_cast<size_t>(queries.rows()));
-  parallelFor(static_cast<int>(queries.rows()), kMinQueriesPerThread,
-                        [&](int begin, int end) {
-                          for (int q = begin; q < end; ++q) {
-                            out[q] = impl_->tree.closest(queries.row(q).transpose());
-                          }
-                        });
+  parallelFor(static_cast<int>(queries.rows()), kMinQueriesPerThread, [&](int begin, int end) {
+    for (int q = begin; q < end; ++q) {
+      out[q] = impl_->tree.closest(queries.row(q).transpose());
+    }
+  });
 }
 
 }  // namespace humanfit

@@ -49,8 +49,8 @@ void checkQuery(const Eigen::Vector3d& query) {
 void checkQueries(const Points& queries) {
   for (Eigen::Index row = 0; row < queries.rows(); ++row) {
     if (!queries.row(row).allFinite()) {
-      throw Error("KdTree: query " + std::to_string(row) + " " +
-                  formatPoint(queries.row(row).transpose()) + " is not finite");
+      throw Error("KdTree: query " + std::to_string(row) + " " + formatPoint(queries.row(row).transpose()) +
+                  " is not finite");
     }
   }
 }
@@ -69,8 +69,7 @@ struct KdTree::Impl {
   std::unique_ptr<Index> index;
 
   // k is already clamped to [1, #P]; the buffers hold at least k entries.
-  int kNearest(const Eigen::Vector3d& query, int k, uint32_t* indices,
-               double* squared_distances) const {
+  int kNearest(const Eigen::Vector3d& query, int k, uint32_t* indices, double* squared_distances) const {
     nanoflann::KNNResultSet<double, uint32_t> result(static_cast<size_t>(k));
     result.init(indices, squared_distances);
     index->findNeighbors(result, query.data(), nanoflann::SearchParams());
@@ -87,14 +86,13 @@ KdTree::KdTree(const Points& points, int leaf_size) : impl_(std::make_unique<Imp
   }
   for (Eigen::Index row = 0; row < points.rows(); ++row) {
     if (!points.row(row).allFinite()) {
-      throw Error("KdTree: point " + std::to_string(row) + " " +
-                  formatPoint(points.row(row).transpose()) +
+      throw Error("KdTree: point " + std::to_string(row) + " " + formatPoint(points.row(row).transpose()) +
                   " is not finite; remove or repair non-finite points before building the tree");
     }
   }
   impl_->points = points;
-  impl_->index = std::make_unique<Index>(
-      3, impl_->adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<size_t>(leaf_size)));
+  impl_->index = std::make_unique<Index>(3, impl_->adaptor,
+                                         nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<size_t>(leaf_size)));
 }
 
 KdTree::KdTree(const TriangleMesh& mesh, int leaf_size) : KdTree(mesh.vertices, leaf_size) {}
@@ -141,8 +139,7 @@ int KdTree::kNearest(const Eigen::Vector3d& query, int k, int* indices, double* 
 void KdTree::radiusSearch(const Eigen::Vector3d& query, double radius, std::vector<int>& indices,
                           std::vector<double>& squared_distances) const {
   if (!std::isfinite(radius) || radius < 0.0) {
-    throw Error("KdTree: the search radius must be a finite distance >= 0 (metres), got " +
-                std::to_string(radius));
+    throw Error("KdTree: the search radius must be a finite distance >= 0 (metres), got " + std::to_string(radius));
   }
   checkQuery(query);
   // nanoflann's L2 metrics compare squared distances, so its "radius" is squared.
@@ -158,8 +155,7 @@ void KdTree::radiusSearch(const Eigen::Vector3d& query, double radius, std::vect
   }
 }
 
-Eigen::VectorXi KdTree::nearestIndices(const Points& queries,
-                                       Eigen::VectorXd* squared_distances) const {
+Eigen::VectorXi KdTree::nearestIndices(const Points& queries, Eigen::VectorXd* squared_distances) const {
   checkQueries(queries);
   const int count = static_cast<int>(queries.rows());
   Eigen::VectorXi indices(count);
@@ -175,8 +171,7 @@ Eigen::VectorXi KdTree::nearestIndices(const Points& queries,
   return indices;
 }
 
-NeighborIndices KdTree::kNearestAll(const Points& queries, int k,
-                                    NeighborDistances* squared_distances) const {
+NeighborIndices KdTree::kNearestAll(const Points& queries, int k, NeighborDistances* squared_distances) const {
   checkK(k);
   checkQueries(queries);
   const int count = static_cast<int>(queries.rows());

@@ -110,7 +110,8 @@ class TriangleBuilder {
   void reserve(Eigen::Index count) { rows_.reserve(count); }
   // Adds the triangles (c0, c[i], c[i+1]) of a polygon of `count` >= 3 corners.
   void addPolygon(const int* corners, std::size_t count) {
-    for (std::size_t corner = 1; corner + 1 < count; ++corner) rows_.append(corners[0], corners[corner], corners[corner + 1]);
+    for (std::size_t corner = 1; corner + 1 < count; ++corner)
+      rows_.append(corners[0], corners[corner], corners[corner + 1]);
   }
   Eigen::Index size() const { return rows_.size(); }
   // The triangles added so far (the builder is left empty).

@@ -4,7 +4,6 @@
 
 #include "humanfit/core/mesh_io.h"
 
-
 #include "humanfit/core/atomic_file.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_checks.h"
@@ -53,11 +52,21 @@ MeshFileData readMeshFile(const std::string& path, FileFormat format, MeshFileUn
   MeshFileData data;
   MeshFileUnits read_units;
   switch (format) {
-    case FileFormat::Ply: data = detail::readPly(path, file); break;
-    case FileFormat::Obj: data = detail::readObj(path, file); break;
-    case FileFormat::Off: data = detail::readOff(path, file); break;
-    case FileFormat::Xyz: data = detail::readXyz(path, file); break;
-    case FileFormat::Assimp: data = detail::readWithAssimp(path, read_units); break;
+    case FileFormat::Ply:
+      data = detail::readPly(path, file);
+      break;
+    case FileFormat::Obj:
+      data = detail::readObj(path, file);
+      break;
+    case FileFormat::Off:
+      data = detail::readOff(path, file);
+      break;
+    case FileFormat::Xyz:
+      data = detail::readXyz(path, file);
+      break;
+    case FileFormat::Assimp:
+      data = detail::readWithAssimp(path, read_units);
+      break;
   }
   if (units != nullptr) *units = read_units;
   if (data.vertices.numPoints() == 0) throw Error(path + ": has no vertices");
@@ -102,15 +111,25 @@ void validateForWriting(const std::string& path, const MeshFileView& mesh, const
   requireFaceIndicesInRange(mesh.faces, count, prefix);
 }
 
-void writeMeshFile(const std::string& path, FileFormat format, const MeshFileView& mesh, const MeshWriteOptions& options) {
+void writeMeshFile(const std::string& path, FileFormat format, const MeshFileView& mesh,
+                   const MeshWriteOptions& options) {
   writeFileAtomically(path, [&](std::ostream& stream) {
     try {
       switch (format) {
-        case FileFormat::Ply: detail::writePly(mesh, options, stream); break;
-        case FileFormat::Obj: detail::writeObj(mesh, options, stream); break;
-        case FileFormat::Off: detail::writeOff(mesh, options, stream); break;
-        case FileFormat::Xyz: detail::writeXyz(mesh, options, stream); break;
-        case FileFormat::Assimp: break;  // formatOf refuses to write through Assimp
+        case FileFormat::Ply:
+          detail::writePly(mesh, options, stream);
+          break;
+        case FileFormat::Obj:
+          detail::writeObj(mesh, options, stream);
+          break;
+        case FileFormat::Off:
+          detail::writeOff(mesh, options, stream);
+          break;
+        case FileFormat::Xyz:
+          detail::writeXyz(mesh, options, stream);
+          break;
+        case FileFormat::Assimp:
+          break;  // formatOf refuses to write through Assimp
       }
     } catch (const Error& error) {
       throw Error("cannot write '" + path + "': " + error.what());
@@ -151,11 +170,16 @@ bool fileHasFaces(const std::string& path) {
   detail::FileReader file(path);
   MeshFileUnits units;
   switch (format) {
-    case FileFormat::Ply: return detail::plyHasFaces(path, file);
-    case FileFormat::Obj: return detail::objHasFaces(file);
-    case FileFormat::Off: return detail::offHasFaces(path, file);
-    case FileFormat::Xyz: return false;
-    case FileFormat::Assimp: return detail::readWithAssimp(path, units).faces.rows() > 0;
+    case FileFormat::Ply:
+      return detail::plyHasFaces(path, file);
+    case FileFormat::Obj:
+      return detail::objHasFaces(file);
+    case FileFormat::Off:
+      return detail::offHasFaces(path, file);
+    case FileFormat::Xyz:
+      return false;
+    case FileFormat::Assimp:
+      return detail::readWithAssimp(path, units).faces.rows() > 0;
   }
   return false;
 }
@@ -165,7 +189,8 @@ void writeMesh(const TriangleMesh& mesh, const std::string& path, const MeshWrit
   static const std::map<std::string, Eigen::VectorXd> kNoScalars;
   const MeshFileView view{mesh.vertices, mesh.normals, mesh.colors, kNoScalars, mesh.faces};
   validateForWriting(path, view, "vertices");
-  if (mesh.numFaces() == 0) throw Error("cannot write '" + path + "': the mesh has no faces; write it as a point cloud");
+  if (mesh.numFaces() == 0)
+    throw Error("cannot write '" + path + "': the mesh has no faces; write it as a point cloud");
   writeMeshFile(path, format, view, options);
 }
 

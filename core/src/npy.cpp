@@ -40,8 +40,7 @@ struct Literal {
 
 class HeaderParser {
  public:
-  HeaderParser(const std::string& text, const std::string& context)
-      : text_(text), context_(context) {}
+  HeaderParser(const std::string& text, const std::string& context) : text_(text), context_(context) {}
 
   std::map<std::string, Literal> parseDict() {
     std::map<std::string, Literal> entries;
@@ -132,8 +131,8 @@ class HeaderParser {
     ++position_;
   }
   [[noreturn]] void fail(const std::string& what) const {
-    throw Error(context_ + ": the npy header has " + what + " at character " +
-                std::to_string(position_) + ": " + text_);
+    throw Error(context_ + ": the npy header has " + what + " at character " + std::to_string(position_) + ": " +
+                text_);
   }
 
   const std::string& text_;
@@ -220,19 +219,32 @@ Dtype parseDtype(const std::string& descr, const std::string& context) {
 std::string dtypeDescr(const NpyArray& array, std::size_t string_length) {
   using Type = NpyArray::Type;
   switch (array.type) {
-    case Type::Bool: return "|b1";
-    case Type::Int8: return "|i1";
-    case Type::Int16: return "<i2";
-    case Type::Int32: return "<i4";
-    case Type::Int64: return "<i8";
-    case Type::UInt8: return "|u1";
-    case Type::UInt16: return "<u2";
-    case Type::UInt32: return "<u4";
-    case Type::UInt64: return "<u8";
-    case Type::Float32: return "<f4";
-    case Type::Float64: return "<f8";
-    case Type::Unicode: return "<U" + std::to_string(string_length);
-    case Type::Bytes: return "|S" + std::to_string(string_length);
+    case Type::Bool:
+      return "|b1";
+    case Type::Int8:
+      return "|i1";
+    case Type::Int16:
+      return "<i2";
+    case Type::Int32:
+      return "<i4";
+    case Type::Int64:
+      return "<i8";
+    case Type::UInt8:
+      return "|u1";
+    case Type::UInt16:
+      return "<u2";
+    case Type::UInt32:
+      return "<u4";
+    case Type::UInt64:
+      return "<u8";
+    case Type::Float32:
+      return "<f4";
+    case Type::Float64:
+      return "<f8";
+    case Type::Unicode:
+      return "<U" + std::to_string(string_length);
+    case Type::Bytes:
+      return "|S" + std::to_string(string_length);
   }
   return "";
 }
@@ -240,10 +252,19 @@ std::string dtypeDescr(const NpyArray& array, std::size_t string_length) {
 std::size_t numericItemSize(NpyArray::Type type) {
   using Type = NpyArray::Type;
   switch (type) {
-    case Type::Bool: case Type::Int8: case Type::UInt8: return 1;
-    case Type::Int16: case Type::UInt16: return 2;
-    case Type::Int32: case Type::UInt32: case Type::Float32: return 4;
-    default: return 8;
+    case Type::Bool:
+    case Type::Int8:
+    case Type::UInt8:
+      return 1;
+    case Type::Int16:
+    case Type::UInt16:
+      return 2;
+    case Type::Int32:
+    case Type::UInt32:
+    case Type::Float32:
+      return 4;
+    default:
+      return 8;
   }
 }
 
@@ -275,18 +296,30 @@ double readAs(const char* source, bool big_endian) {
 double readNumber(const char* source, const Dtype& dtype) {
   using Type = NpyArray::Type;
   switch (dtype.type) {
-    case Type::Bool: return *source != 0 ? 1.0 : 0.0;
-    case Type::Int8: return readAs<std::int8_t>(source, false);
-    case Type::Int16: return readAs<std::int16_t>(source, dtype.big_endian);
-    case Type::Int32: return readAs<std::int32_t>(source, dtype.big_endian);
-    case Type::Int64: return readAs<std::int64_t>(source, dtype.big_endian);
-    case Type::UInt8: return readAs<std::uint8_t>(source, false);
-    case Type::UInt16: return readAs<std::uint16_t>(source, dtype.big_endian);
-    case Type::UInt32: return readAs<std::uint32_t>(source, dtype.big_endian);
-    case Type::UInt64: return readAs<std::uint64_t>(source, dtype.big_endian);
-    case Type::Float32: return readAs<float>(source, dtype.big_endian);
-    case Type::Float64: return readAs<double>(source, dtype.big_endian);
-    default: return 0.0;
+    case Type::Bool:
+      return *source != 0 ? 1.0 : 0.0;
+    case Type::Int8:
+      return readAs<std::int8_t>(source, false);
+    case Type::Int16:
+      return readAs<std::int16_t>(source, dtype.big_endian);
+    case Type::Int32:
+      return readAs<std::int32_t>(source, dtype.big_endian);
+    case Type::Int64:
+      return readAs<std::int64_t>(source, dtype.big_endian);
+    case Type::UInt8:
+      return readAs<std::uint8_t>(source, false);
+    case Type::UInt16:
+      return readAs<std::uint16_t>(source, dtype.big_endian);
+    case Type::UInt32:
+      return readAs<std::uint32_t>(source, dtype.big_endian);
+    case Type::UInt64:
+      return readAs<std::uint64_t>(source, dtype.big_endian);
+    case Type::Float32:
+      return readAs<float>(source, dtype.big_endian);
+    case Type::Float64:
+      return readAs<double>(source, dtype.big_endian);
+    default:
+      return 0.0;
   }
 }
 
@@ -308,8 +341,7 @@ void appendUtf8(std::uint32_t code_point, std::string& text) {
   }
 }
 
-std::string readString(const char* source, const Dtype& dtype, std::size_t index,
-                       const std::string& context) {
+std::string readString(const char* source, const Dtype& dtype, std::size_t index, const std::string& context) {
   std::string text;
   if (dtype.type == NpyArray::Type::Bytes) {
     text.assign(source, dtype.string_length);
@@ -320,8 +352,8 @@ std::string readString(const char* source, const Dtype& dtype, std::size_t index
       std::uint32_t code_point;
       std::memcpy(&code_point, buffer, 4);
       if (code_point > 0x10FFFF || (code_point >= 0xD800 && code_point <= 0xDFFF)) {
-        throw Error(context + ": element " + std::to_string(index) +
-                    " holds an invalid unicode code point " + std::to_string(code_point));
+        throw Error(context + ": element " + std::to_string(index) + " holds an invalid unicode code point " +
+                    std::to_string(code_point));
       }
       if (code_point == 0) break;  // numpy pads with NULs
       appendUtf8(code_point, text);
@@ -338,8 +370,11 @@ std::vector<std::uint32_t> utf8CodePoints(const std::string& text, const std::st
   std::vector<std::uint32_t> code_points;
   for (std::size_t i = 0; i < text.size();) {
     const auto lead = static_cast<unsigned char>(text[i]);
-    std::size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3
-                                                               : (lead >> 3) == 0x1E ? 4 : 0;
+    std::size_t length = lead < 0x80           ? 1
+                         : (lead >> 5) == 0x6  ? 2
+                         : (lead >> 4) == 0xE  ? 3
+                         : (lead >> 3) == 0x1E ? 4
+                                               : 0;
     if (length == 0 || i + length > text.size()) throw Error(context + " is not valid UTF-8");
     std::uint32_t code_point = length == 1 ? lead : lead & (0x7F >> length);
     for (std::size_t k = 1; k < length; ++k) {
@@ -389,14 +424,13 @@ void checkIntegral(double value, double low, double high, std::size_t index, con
   if (!(value >= low && value <= high) || std::floor(value) != value) {
     std::ostringstream message;
     message.precision(17);
-    message << "array '" << name << "': value " << value << " at element " << index
-            << " is not representable as " << npyTypeName(array.type);
+    message << "array '" << name << "': value " << value << " at element " << index << " is not representable as "
+            << npyTypeName(array.type);
     throw Error(message.str());
   }
 }
 
-void appendNumber(double value, std::size_t index, const NpyArray& array, const std::string& name,
-                  std::string& bytes) {
+void appendNumber(double value, std::size_t index, const NpyArray& array, const std::string& name, std::string& bytes) {
   using Type = NpyArray::Type;
   constexpr double kTwo63 = 9223372036854775808.0;
   constexpr double kTwo64 = 18446744073709551616.0;
@@ -405,24 +439,47 @@ void appendNumber(double value, std::size_t index, const NpyArray& array, const 
       if (value != 0.0 && value != 1.0) checkIntegral(value, 0, 1, index, array, name);
       bytes += static_cast<char>(value != 0.0 ? 1 : 0);
       return;
-    case Type::Int8: checkIntegral(value, -128, 127, index, array, name); appendAs<std::int8_t>(value, bytes); return;
-    case Type::Int16: checkIntegral(value, -32768, 32767, index, array, name); appendAs<std::int16_t>(value, bytes); return;
-    case Type::Int32: checkIntegral(value, -2147483648.0, 2147483647.0, index, array, name); appendAs<std::int32_t>(value, bytes); return;
+    case Type::Int8:
+      checkIntegral(value, -128, 127, index, array, name);
+      appendAs<std::int8_t>(value, bytes);
+      return;
+    case Type::Int16:
+      checkIntegral(value, -32768, 32767, index, array, name);
+      appendAs<std::int16_t>(value, bytes);
+      return;
+    case Type::Int32:
+      checkIntegral(value, -2147483648.0, 2147483647.0, index, array, name);
+      appendAs<std::int32_t>(value, bytes);
+      return;
     case Type::Int64:
       // The largest double below 2^63 is the top of the exactly convertible range.
       checkIntegral(value, -kTwo63, std::nextafter(kTwo63, 0.0), index, array, name);
       appendAs<std::int64_t>(value, bytes);
       return;
-    case Type::UInt8: checkIntegral(value, 0, 255, index, array, name); appendAs<std::uint8_t>(value, bytes); return;
-    case Type::UInt16: checkIntegral(value, 0, 65535, index, array, name); appendAs<std::uint16_t>(value, bytes); return;
-    case Type::UInt32: checkIntegral(value, 0, 4294967295.0, index, array, name); appendAs<std::uint32_t>(value, bytes); return;
+    case Type::UInt8:
+      checkIntegral(value, 0, 255, index, array, name);
+      appendAs<std::uint8_t>(value, bytes);
+      return;
+    case Type::UInt16:
+      checkIntegral(value, 0, 65535, index, array, name);
+      appendAs<std::uint16_t>(value, bytes);
+      return;
+    case Type::UInt32:
+      checkIntegral(value, 0, 4294967295.0, index, array, name);
+      appendAs<std::uint32_t>(value, bytes);
+      return;
     case Type::UInt64:
       checkIntegral(value, 0, std::nextafter(kTwo64, 0.0), index, array, name);
       appendAs<std::uint64_t>(value, bytes);
       return;
-    case Type::Float32: appendAs<float>(value, bytes); return;
-    case Type::Float64: appendAs<double>(value, bytes); return;
-    default: return;
+    case Type::Float32:
+      appendAs<float>(value, bytes);
+      return;
+    case Type::Float64:
+      appendAs<double>(value, bytes);
+      return;
+    default:
+      return;
   }
 }
 
@@ -437,19 +494,32 @@ std::size_t NpyArray::size() const {
 std::string npyTypeName(NpyArray::Type type) {
   using Type = NpyArray::Type;
   switch (type) {
-    case Type::Bool: return "bool";
-    case Type::Int8: return "int8";
-    case Type::Int16: return "int16";
-    case Type::Int32: return "int32";
-    case Type::Int64: return "int64";
-    case Type::UInt8: return "uint8";
-    case Type::UInt16: return "uint16";
-    case Type::UInt32: return "uint32";
-    case Type::UInt64: return "uint64";
-    case Type::Float32: return "float32";
-    case Type::Float64: return "float64";
-    case Type::Unicode: return "unicode";
-    case Type::Bytes: return "bytes";
+    case Type::Bool:
+      return "bool";
+    case Type::Int8:
+      return "int8";
+    case Type::Int16:
+      return "int16";
+    case Type::Int32:
+      return "int32";
+    case Type::Int64:
+      return "int64";
+    case Type::UInt8:
+      return "uint8";
+    case Type::UInt16:
+      return "uint16";
+    case Type::UInt32:
+      return "uint32";
+    case Type::UInt64:
+      return "uint64";
+    case Type::Float32:
+      return "float32";
+    case Type::Float64:
+      return "float64";
+    case Type::Unicode:
+      return "unicode";
+    case Type::Bytes:
+      return "bytes";
   }
   return "unknown";
 }
@@ -466,7 +536,8 @@ std::string npyShapeString(const std::vector<std::size_t>& shape) {
 
 NpyArray decodeNpy(const std::string& bytes, const std::string& context) {
   if (bytes.size() < kMagicLength + 4 || bytes.compare(0, kMagicLength, kMagic, kMagicLength) != 0) {
-    throw Error(context + ": not a .npy array (bad magic: the data does not start with "
+    throw Error(context +
+                ": not a .npy array (bad magic: the data does not start with "
                 "\"\\x93NUMPY\")");
   }
   const auto major = static_cast<unsigned char>(bytes[6]);
@@ -482,13 +553,13 @@ NpyArray decodeNpy(const std::string& bytes, const std::string& context) {
     header_length = byteAt(8) | (byteAt(9) << 8) | (byteAt(10) << 16) | (byteAt(11) << 24);
     header_start = 12;
   } else {
-    throw Error(context + ": unsupported .npy format version " + std::to_string(major) + "." +
-                std::to_string(minor) + " (supported: 1.0, 2.0, 3.0)");
+    throw Error(context + ": unsupported .npy format version " + std::to_string(major) + "." + std::to_string(minor) +
+                " (supported: 1.0, 2.0, 3.0)");
   }
   if (header_start + header_length > bytes.size()) {
     throw Error(context + ": the .npy header says it is " + std::to_string(header_length) +
-                " bytes long but the member has only " +
-                std::to_string(bytes.size() - header_start) + " bytes after the preamble");
+                " bytes long but the member has only " + std::to_string(bytes.size() - header_start) +
+                " bytes after the preamble");
   }
   const std::string header = bytes.substr(header_start, header_length);
   std::map<std::string, Literal> entries = HeaderParser(header, context).parseDict();
@@ -500,7 +571,8 @@ NpyArray decodeNpy(const std::string& bytes, const std::string& context) {
   };
   const Literal& descr = entry("descr");
   if (descr.kind != Literal::Kind::String) {
-    throw Error(context + ": unsupported dtype (a structured dtype with fields); only plain "
+    throw Error(context +
+                ": unsupported dtype (a structured dtype with fields); only plain "
                 "numeric and string arrays are supported");
   }
   const Literal& fortran_order = entry("fortran_order");
@@ -518,8 +590,10 @@ NpyArray decodeNpy(const std::string& bytes, const std::string& context) {
   array.string_length = dtype.string_length;
   for (const Literal& dimension : shape_literal.items) {
     if (dimension.kind != Literal::Kind::Integer || dimension.integer < 0) {
-      throw Error(context + ": the npy header's 'shape' holds something other than a "
-                  "non-negative integer: " + header);
+      throw Error(context +
+                  ": the npy header's 'shape' holds something other than a "
+                  "non-negative integer: " +
+                  header);
     }
     array.shape.push_back(static_cast<std::size_t>(dimension.integer));
   }
@@ -545,13 +619,12 @@ NpyArray decodeNpy(const std::string& bytes, const std::string& context) {
   const std::size_t data_start = header_start + header_length;
   const std::size_t data_length = bytes.size() - data_start;
   // Guard the multiplication against overflow from absurd shapes.
-  const bool too_big = dtype.item_size != 0 &&
-                       size > std::numeric_limits<std::size_t>::max() / dtype.item_size;
+  const bool too_big = dtype.item_size != 0 && size > std::numeric_limits<std::size_t>::max() / dtype.item_size;
   const std::size_t expected = too_big ? 0 : size * dtype.item_size;
   if (too_big || expected != data_length) {
-    throw Error(context + ": header says " + npyShapeString(array.shape) + " " +
-                dtypeDisplayName(dtype) + " = " + (too_big ? std::string("too many") : std::to_string(expected)) +
-                " bytes but the member has " + std::to_string(data_length) + " bytes");
+    throw Error(context + ": header says " + npyShapeString(array.shape) + " " + dtypeDisplayName(dtype) + " = " +
+                (too_big ? std::string("too many") : std::to_string(expected)) + " bytes but the member has " +
+                std::to_string(data_length) + " bytes");
   }
 
   std::vector<std::size_t> target_index;
@@ -577,9 +650,9 @@ std::string encodeNpy(const NpyArray& array, const std::string& name) {
   const std::size_t size = array.size();
   const std::size_t count = array.isString() ? array.strings.size() : array.numbers.size();
   if (count != size) {
-    throw Error("array '" + name + "': shape " + npyShapeString(array.shape) + " has " +
-                std::to_string(size) + " elements but " + std::to_string(count) +
-                (array.isString() ? " strings" : " numbers") + " were given");
+    throw Error("array '" + name + "': shape " + npyShapeString(array.shape) + " has " + std::to_string(size) +
+                " elements but " + std::to_string(count) + (array.isString() ? " strings" : " numbers") +
+                " were given");
   }
   if (array.isString() && !array.numbers.empty()) {
     throw Error("array '" + name + "' is of type " + npyTypeName(array.type) + " but holds numbers");
@@ -596,8 +669,7 @@ std::string encodeNpy(const NpyArray& array, const std::string& name) {
     for (std::size_t i = 0; i < size; ++i) {
       std::size_t length = array.strings[i].size();
       if (array.type == NpyArray::Type::Unicode) {
-        code_points.push_back(utf8CodePoints(
-            array.strings[i], "array '" + name + "': string " + std::to_string(i)));
+        code_points.push_back(utf8CodePoints(array.strings[i], "array '" + name + "': string " + std::to_string(i)));
         length = code_points.back().size();
       }
       longest = std::max(longest, length);
@@ -610,8 +682,7 @@ std::string encodeNpy(const NpyArray& array, const std::string& name) {
     }
   }
 
-  std::string header = "{'descr': '" + dtypeDescr(array, string_length) +
-                       "', 'fortran_order': False, 'shape': (";
+  std::string header = "{'descr': '" + dtypeDescr(array, string_length) + "', 'fortran_order': False, 'shape': (";
   for (std::size_t dimension : array.shape) header += std::to_string(dimension) + ", ";
   if (array.shape.size() > 1) header.resize(header.size() - 2);  // (2, 3) but (2,)
   else if (array.shape.size() == 1) header.resize(header.size() - 1);

@@ -37,8 +37,8 @@ void writeEmptyZip(const std::string& path) {
   if (!stream) throw Error(path + ": cannot write: " + std::strerror(errno));
 }
 
-void writeZip(const std::string& temporary_path, const std::string& path,
-              const std::map<std::string, NpyArray>& arrays, bool compress) {
+void writeZip(const std::string& temporary_path, const std::string& path, const std::map<std::string, NpyArray>& arrays,
+              bool compress) {
   int error_code = 0;
   ArchivePointer archive(zip_open(temporary_path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error_code));
   if (!archive) throw Error(path + ": cannot create: " + libzipMessage(error_code));
@@ -100,8 +100,7 @@ std::map<std::string, NpyArray> readNpz(const std::string& path) {
     const char* raw_name = zip_get_name(archive.get(), index, ZIP_FL_ENC_GUESS);
     if (!raw_name) throw Error(path + ": cannot read member " + std::to_string(i) + "'s name");
     const std::string name = raw_name;
-    if (name.size() <= kSuffix.size() ||
-        name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0) {
+    if (name.size() <= kSuffix.size() || name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0) {
       continue;  // folders and non-array members
     }
     const std::string key = name.substr(0, name.size() - kSuffix.size());
@@ -120,8 +119,7 @@ void writeNpz(const std::string& path, const std::map<std::string, NpyArray>& ar
       writeZip(temporary_path, path, arrays, compress);
     }
     if (std::rename(temporary_path.c_str(), path.c_str()) != 0) {
-      throw Error(path + ": cannot replace the file with the finished " + temporary_path + ": " +
-                  std::strerror(errno));
+      throw Error(path + ": cannot replace the file with the finished " + temporary_path + ": " + std::strerror(errno));
     }
   } catch (...) {
     std::remove(temporary_path.c_str());

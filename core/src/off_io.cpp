@@ -51,7 +51,8 @@ OffHeader parseOffHeader(const std::string& path, FileReader& reader) {
   } else {
     failAtLine(path, reader.lineNumber(), "not an OFF file: expected the header 'OFF', found " + quoted(keyword));
   }
-  if (words.size() >= 2 && words[1] == "BINARY") failAtLine(path, reader.lineNumber(), "binary OFF files are not supported");
+  if (words.size() >= 2 && words[1] == "BINARY")
+    failAtLine(path, reader.lineNumber(), "binary OFF files are not supported");
   std::vector<std::string_view> counts(words.begin() + 1, words.end());
   if (counts.empty()) {
     if (!nextDataLine(reader, line, words)) failInFile(path, "the file ended before the vertex and face counts");
@@ -61,7 +62,8 @@ OffHeader parseOffHeader(const std::string& path, FileReader& reader) {
   if (counts.size() < 2 || counts.size() > 3 || !parseInteger(counts[0], header.vertex_count) ||
       !parseInteger(counts[1], header.face_count) || (counts.size() == 3 && !parseInteger(counts[2], edge_count)) ||
       header.vertex_count < 0 || header.face_count < 0) {
-    failAtLine(path, reader.lineNumber(), "expected the counts '<vertices> <faces> [<edges>]' as non-negative integers");
+    failAtLine(path, reader.lineNumber(),
+               "expected the counts '<vertices> <faces> [<edges>]' as non-negative integers");
   }
   if (header.vertex_count > INT_MAX || header.face_count > INT_MAX) {
     failAtLine(path, reader.lineNumber(), "the counts are larger than humanfit supports");
@@ -80,7 +82,8 @@ OffHeader parseOffHeader(const std::string& path, FileReader& reader) {
                "the header declares " + std::to_string(header.vertex_count) + " vertices but the file has only " +
                    std::to_string(reader.fileSize()) + " bytes, fewer than the " +
                    std::to_string(static_cast<unsigned long long>(minimum_bytes)) + " that its " +
-                   std::to_string(header.face_count) + " faces and those vertices take at least (is it truncated, or a "
+                   std::to_string(header.face_count) +
+                   " faces and those vertices take at least (is it truncated, or a "
                    "count wrong?)");
   }
   return header;
@@ -115,7 +118,8 @@ MeshFileData readOff(const std::string& path, FileReader& reader) {
     }
     for (int axis = 0; axis < 3; ++axis) vertices.points(vertex, axis) = parseNumberAt(path, line_number, words[axis]);
     if (header.has_normals) {
-      for (int axis = 0; axis < 3; ++axis) vertices.normals(vertex, axis) = parseNumberAt(path, line_number, words[3 + axis]);
+      for (int axis = 0; axis < 3; ++axis)
+        vertices.normals(vertex, axis) = parseNumberAt(path, line_number, words[3 + axis]);
     }
     if (header.has_colors) {
       for (std::size_t channel = 0; channel < 4; ++channel) {
@@ -147,11 +151,13 @@ MeshFileData readOff(const std::string& path, FileReader& reader) {
     const int line_number = reader.lineNumber();
     long long corner_count;
     if (!parseInteger(words[0], corner_count)) {
-      failAtLine(path, line_number, "cannot parse " + quoted(words[0]) + " as the vertex count of face " + std::to_string(face));
+      failAtLine(path, line_number,
+                 "cannot parse " + quoted(words[0]) + " as the vertex count of face " + std::to_string(face));
     }
     if (corner_count < 3) {
       failAtLine(path, line_number,
-                 "face " + std::to_string(face) + " has " + std::to_string(corner_count) + " vertices; a face needs at least 3");
+                 "face " + std::to_string(face) + " has " + std::to_string(corner_count) +
+                     " vertices; a face needs at least 3");
     }
     // The indices may be followed by a face colour of up to 4 values, which is ignored.
     const long long values_after = static_cast<long long>(words.size()) - 1 - corner_count;
@@ -185,9 +191,7 @@ MeshFileData readOff(const std::string& path, FileReader& reader) {
   return data;
 }
 
-bool offHasFaces(const std::string& path, FileReader& reader) {
-  return parseOffHeader(path, reader).face_count > 0;
-}
+bool offHasFaces(const std::string& path, FileReader& reader) { return parseOffHeader(path, reader).face_count > 0; }
 
 void writeOff(const MeshFileView& mesh, const MeshWriteOptions& options, std::ostream& stream) {
   const bool with_normals = options.write_normals && mesh.normals.rows() > 0;

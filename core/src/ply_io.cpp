@@ -23,11 +23,11 @@ enum class PlyFormat { Ascii, BinaryLittleEndian, BinaryBigEndian };
 
 bool plyTypeFromName(std::string_view name, PlyType& type) {
   static const std::pair<std::string_view, PlyType> kNames[] = {
-      {"char", PlyType::Int8},       {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-      {"uint8", PlyType::UInt8},     {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16},   {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},     {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32},   {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+      {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
       {"float64", PlyType::Float64}};
   for (const auto& [type_name, value] : kNames) {
     if (type_name == name) {
@@ -41,13 +41,17 @@ bool plyTypeFromName(std::string_view name, PlyType& type) {
 std::size_t plyTypeSize(PlyType type) {
   switch (type) {
     case PlyType::Int8:
-    case PlyType::UInt8: return 1;
+    case PlyType::UInt8:
+      return 1;
     case PlyType::Int16:
-    case PlyType::UInt16: return 2;
+    case PlyType::UInt16:
+      return 2;
     case PlyType::Int32:
     case PlyType::UInt32:
-    case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
   }
   return 0;
 }
@@ -76,14 +80,22 @@ T loadValue(const char* bytes, bool swap) {
 
 double decodeValue(const char* bytes, PlyType type, bool swap) {
   switch (type) {
-    case PlyType::Int8: return loadValue<std::int8_t>(bytes, false);
-    case PlyType::UInt8: return loadValue<std::uint8_t>(bytes, false);
-    case PlyType::Int16: return loadValue<std::int16_t>(bytes, swap);
-    case PlyType::UInt16: return loadValue<std::uint16_t>(bytes, swap);
-    case PlyType::Int32: return loadValue<std::int32_t>(bytes, swap);
-    case PlyType::UInt32: return loadValue<std::uint32_t>(bytes, swap);
-    case PlyType::Float32: return loadValue<float>(bytes, swap);
-    case PlyType::Float64: return loadValue<double>(bytes, swap);
+    case PlyType::Int8:
+      return loadValue<std::int8_t>(bytes, false);
+    case PlyType::UInt8:
+      return loadValue<std::uint8_t>(bytes, false);
+    case PlyType::Int16:
+      return loadValue<std::int16_t>(bytes, swap);
+    case PlyType::UInt16:
+      return loadValue<std::uint16_t>(bytes, swap);
+    case PlyType::Int32:
+      return loadValue<std::int32_t>(bytes, swap);
+    case PlyType::UInt32:
+      return loadValue<std::uint32_t>(bytes, swap);
+    case PlyType::Float32:
+      return loadValue<float>(bytes, swap);
+    case PlyType::Float64:
+      return loadValue<double>(bytes, swap);
   }
   return 0.0;
 }
@@ -147,9 +159,9 @@ PlyHeader parsePlyHeader(const std::string& path, FileReader& reader) {
       } else if (words[1] == "binary_big_endian") {
         header.format = PlyFormat::BinaryBigEndian;
       } else {
-        failAtLine(path, line_number,
-                   "unknown PLY format " + quoted(words[1]) +
-                       " (expected ascii, binary_little_endian or binary_big_endian)");
+        failAtLine(
+            path, line_number,
+            "unknown PLY format " + quoted(words[1]) + " (expected ascii, binary_little_endian or binary_big_endian)");
       }
       if (words[2] != "1.0" && words[2] != "1") {
         failAtLine(path, line_number, "unsupported PLY version " + quoted(words[2]) + " (expected 1.0)");
@@ -167,7 +179,8 @@ PlyHeader parsePlyHeader(const std::string& path, FileReader& reader) {
       PlyProperty property;
       std::string_view type_name;
       if (words.size() >= 2 && words[1] == "list") {
-        if (words.size() != 5) failAtLine(path, line_number, "expected 'property list <count type> <item type> <name>'");
+        if (words.size() != 5)
+          failAtLine(path, line_number, "expected 'property list <count type> <item type> <name>'");
         if (!plyTypeFromName(words[2], property.count_type) || !isIntegerType(property.count_type)) {
           failAtLine(path, line_number, "the list count type " + quoted(words[2]) + " is not a PLY integer type");
         }
@@ -185,7 +198,8 @@ PlyHeader parsePlyHeader(const std::string& path, FileReader& reader) {
       PlyElement& element = header.elements.back();
       for (const PlyProperty& existing : element.properties) {
         if (existing.name == property.name) {
-          failAtLine(path, line_number, "element '" + element.name + "' has two properties named '" + property.name + "'");
+          failAtLine(path, line_number,
+                     "element '" + element.name + "' has two properties named '" + property.name + "'");
         }
       }
       element.properties.push_back(std::move(property));
@@ -281,7 +295,8 @@ class PlyBodyReader {
             if (plan.kind == ElementPlan::Kind::Vertex) storeVertexValue(plan.slots[property_index], row, value);
             continue;
           }
-          const double list_length = parseAsciiValue(words, word, property, property.count_type, element, row, line_number);
+          const double list_length =
+              parseAsciiValue(words, word, property, property.count_type, element, row, line_number);
           if (list_length < 0) failAtLine(path_, line_number, recordName(element, row) + " has a negative list length");
           if (list_length > static_cast<double>(words.size() - word)) {
             failAtLine(path_, line_number,
@@ -366,8 +381,9 @@ class PlyBodyReader {
   // reported at the record where it ends.
   void refuseCountsTheFileCannotHold(const PlyElement& vertex_element) const {
     constexpr long double kCheckedAllocation = 1 << 20;
-    const long double vertex_bytes = static_cast<long double>(vertex_element.count) * 8 *
-                                     static_cast<long double>(std::max<std::size_t>(3, vertex_element.properties.size()));
+    const long double vertex_bytes =
+        static_cast<long double>(vertex_element.count) * 8 *
+        static_cast<long double>(std::max<std::size_t>(3, vertex_element.properties.size()));
     if (vertex_bytes <= kCheckedAllocation) return;
     long double minimum_bytes = 0;
     for (const PlyElement& element : header_.elements) {
@@ -378,10 +394,11 @@ class PlyBodyReader {
       }
       minimum_bytes += static_cast<long double>(element.count) * static_cast<long double>(record_bytes);
       if (minimum_bytes > static_cast<long double>(file_size_) + 1) {
-        failInFile(path_, "the header declares " + recordCount(element, element.count) + " but the file has only " +
-                              std::to_string(file_size_) + " bytes, fewer than the " +
-                              std::to_string(static_cast<unsigned long long>(std::min<long double>(minimum_bytes, 1e19L))) +
-                              " its elements take at least (is it truncated, or a count wrong?)");
+        failInFile(path_,
+                   "the header declares " + recordCount(element, element.count) + " but the file has only " +
+                       std::to_string(file_size_) + " bytes, fewer than the " +
+                       std::to_string(static_cast<unsigned long long>(std::min<long double>(minimum_bytes, 1e19L))) +
+                       " its elements take at least (is it truncated, or a count wrong?)");
       }
     }
   }
@@ -570,11 +587,20 @@ class PlyBodyReader {
     switch (slot.role) {
       case VertexRole::Coordinate:
       case VertexRole::Normal:
-      case VertexRole::Scalar: slot.target[row * slot.stride] = value; break;
-      case VertexRole::Red: data_.vertices.colors(row, 0) = colorByte(value, slot.type, row, "red"); break;
-      case VertexRole::Green: data_.vertices.colors(row, 1) = colorByte(value, slot.type, row, "green"); break;
-      case VertexRole::Blue: data_.vertices.colors(row, 2) = colorByte(value, slot.type, row, "blue"); break;
-      case VertexRole::Ignored: break;
+      case VertexRole::Scalar:
+        slot.target[row * slot.stride] = value;
+        break;
+      case VertexRole::Red:
+        data_.vertices.colors(row, 0) = colorByte(value, slot.type, row, "red");
+        break;
+      case VertexRole::Green:
+        data_.vertices.colors(row, 1) = colorByte(value, slot.type, row, "green");
+        break;
+      case VertexRole::Blue:
+        data_.vertices.colors(row, 2) = colorByte(value, slot.type, row, "blue");
+        break;
+      case VertexRole::Ignored:
+        break;
     }
   }
 
@@ -678,9 +704,15 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
 
   std::string header = "ply\nformat ";
   switch (options.ply_encoding) {
-    case PlyEncoding::Ascii: header += "ascii"; break;
-    case PlyEncoding::BinaryLittleEndian: header += "binary_little_endian"; break;
-    case PlyEncoding::BinaryBigEndian: header += "binary_big_endian"; break;
+    case PlyEncoding::Ascii:
+      header += "ascii";
+      break;
+    case PlyEncoding::BinaryLittleEndian:
+      header += "binary_little_endian";
+      break;
+    case PlyEncoding::BinaryBigEndian:
+      header += "binary_big_endian";
+      break;
   }
   header += " 1.0\ncomment written by humanfit\nelement vertex " + std::to_string(rows) + "\n";
   for (const char* name : {"x", "y", "z"}) header += std::string("property ") + value_type + " " + name + "\n";
@@ -689,7 +721,8 @@ void writePly(const MeshFileView& mesh, const MeshWriteOptions& options, std::os
   }
   if (with_colors) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   for (const auto& [name, values] : mesh.scalars) header += std::string("property ") + value_type + " " + name + "\n";
-  if (with_faces) header += "element face " + std::to_string(mesh.faces.rows()) + "\nproperty list uchar int vertex_indices\n";
+  if (with_faces)
+    header += "element face " + std::to_string(mesh.faces.rows()) + "\nproperty list uchar int vertex_indices\n";
   header += "end_header\n";
   stream.write(header.data(), static_cast<std::streamsize>(header.size()));
 

@@ -24,9 +24,9 @@ std::string formatVector(const Eigen::Vector3d& vector) {
 
 }  // namespace
 
-bool rayTriangleIntersection(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                             const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                             const Eigen::Vector3d& c, double& t, Eigen::Vector3d& barycentric) {
+bool rayTriangleIntersection(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const Eigen::Vector3d& a,
+                             const Eigen::Vector3d& b, const Eigen::Vector3d& c, double& t,
+                             Eigen::Vector3d& barycentric) {
   // Solve origin + t direction = a + u (b - a) + v (c - a) by Cramer's rule.
   const Eigen::Vector3d edge1 = b - a;
   const Eigen::Vector3d edge2 = c - a;
@@ -55,9 +55,8 @@ struct MeshRayCaster::Impl {
 
 MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
   if (mesh.numFaces() == 0 || mesh.numVertices() == 0) {
-    throw Error("MeshRayCaster: the mesh is empty (" + std::to_string(mesh.numVertices()) +
-                " vertices, " + std::to_string(mesh.numFaces()) +
-                " faces); ray casting needs at least one triangle");
+    throw Error("MeshRayCaster: the mesh is empty (" + std::to_string(mesh.numVertices()) + " vertices, " +
+                std::to_string(mesh.numFaces()) + " faces); ray casting needs at least one triangle");
   }
   requireFaceIndicesInRange(mesh.faces, mesh.numVertices(), "MeshRayCaster: ");
   requireFiniteRows(mesh.vertices, "MeshRayCaster: ");
@@ -77,8 +76,7 @@ RayHit MeshRayCaster::firstHit(const Eigen::Vector3d& origin, const Eigen::Vecto
   }
   const double length = direction.norm();
   if (!direction.allFinite() || !(length > 0.0)) {
-    throw Error("MeshRayCaster: the ray direction " + formatVector(direction) +
-                " must be finite and non-zero");
+    throw Error("MeshRayCaster: the ray direction " + formatVector(direction) + " must be finite and non-zero");
   }
   if (!(max_distance >= 0.0)) {
     throw Error("MeshRayCaster: max_distance must be >= 0, got " + std::to_string(max_distance));
@@ -86,8 +84,8 @@ RayHit MeshRayCaster::firstHit(const Eigen::Vector3d& origin, const Eigen::Vecto
   return impl_->tree.firstHit(origin, direction / length, max_distance);
 }
 
-void MeshRayCaster::firstHitAll(const Points& origins, const Points& directions,
-                                std::vector<RayHit>& hits, double max_distance) const {
+void MeshRayCaster::firstHitAll(const Points& origins, const Points& directions, std::vector<RayHit>& hits,
+                                double max_distance) const {
   if (origins.rows() != directions.rows()) {
     throw Error("MeshRayCaster::firstHitAll: " + std::to_string(origins.rows()) + " origins but " +
                 std::to_string(directions.rows()) + " directions; expected one of each per ray");

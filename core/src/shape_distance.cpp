@@ -17,7 +17,8 @@ Eigen::VectorXd distancesToSurface(const Points& points, const TriangleMesh& sha
   std::vector<SurfacePoint> hits;
   surface.closestAll(points, hits);
   Eigen::VectorXd distances(points.rows());
-  for (std::size_t i = 0; i < hits.size(); ++i) distances[static_cast<Eigen::Index>(i)] = std::sqrt(hits[i].squared_distance);
+  for (std::size_t i = 0; i < hits.size(); ++i)
+    distances[static_cast<Eigen::Index>(i)] = std::sqrt(hits[i].squared_distance);
   return distances;
 }
 

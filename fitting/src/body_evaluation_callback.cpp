@@ -139,50 +139,54 @@ void BodyEvaluationCallback::computeJacobians() {
       joint_position_shape[k] = joint_position_shape[parent] +
                                 parent_rotation * (joint_shape - joint_shape_directions_.middleRows(3 * parent, 3));
     }
-    shape_offsets[k] =
-        joint_position_shape[k] - state_.joint_transforms[k].leftCols<3>() * joint_shape;
+    shape_offsets[k] = joint_position_shape[k] - state_.joint_transforms[k].leftCols<3>() * joint_shape;
   }
 
   const int count = static_cast<int>(jacobian_vertices_.size());
-  parallelFor(count, 256, [&](int begin, int end) {
-    std::vector<Eigen::Vector3d> lever(num_joints);  // r_ij, indexed by joint
-    Eigen::MatrixXd shape_jacobian(3, num_shape);
-    for (int n = begin; n < end; ++n) {
-      const int i = jacobian_vertices_[n];
-      const int* joints = influencingJoints(i);
-      const int num_influencing = numInfluencingJoints(i);
-      for (int s = 0; s < num_influencing; ++s) lever[joints[s]].setZero();
-      const Eigen::Vector3d rest = state_.shaped_vertices.row(i).transpose();
-      Eigen::Vector3d unscaled = Eigen::Vector3d::Zero();
-      Eigen::Matrix3d blended_rotation = Eigen::Matrix3d::Zero();
-      shape_jacobian.setZero();
-      for (SparseMatrixRowMajor::InnerIterator it(model_.skinning_weights, i); it; ++it) {
-        const double weight = it.value();
-        if (weight == 0.0) continue;
-        const int k = static_cast<int>(it.col());
-        const RigidTransformOf<double>& skinning = state_.skinning_transforms[k];
-        const Eigen::Vector3d attached = skinning.leftCols<3>() * rest + skinning.col(3);  // x_ik
-        unscaled += weight * attached;
-        blended_rotation += weight * skinning.leftCols<3>();
-        if (num_shape > 0) shape_jacobian += weight * shape_offsets[k];
-        for (int j = k; j >= 0; j = model_.parents[j]) {
-          lever[j] += weight * (attached - state_.joint_transforms[j].col(3));
+  parallelFor(
+      count, 256,
+      [&](int begin, int end) {
+        std::vector<Eigen::Vector3d> lever(num_joints);  // r_ij, indexed by joint
+        Eigen::MatrixXd shape_jacobian(3, num_shape);
+        for (int n = begin; n < end; ++n) {
+          const int i = jacobian_vertices_[n];
+          const int* joints = influencingJoints(i);
+          const int num_influencing = numInfluencingJoints(i);
+          for (int s = 0; s < num_influencing; ++s) lever[joints[s]].setZero();
+          const Eigen::Vector3d rest = state_.shaped_vertices.row(i).transpose();
+          Eigen::Vector3d unscaled = Eigen::Vector3d::Zero();
+          Eigen::Matrix3d blended_rotation = Eigen::Matrix3d::Zero();
+          shape_jacobian.setZero();
+          for (SparseMatrixRowMajor::InnerIterator it(model_.skinning_weights, i); it; ++it) {
+            const double weight = it.value();
+            if (weight == 0.0) continue;
+            const int k = static_cast<int>(it.col());
+            const RigidTransformOf<double>& skinning = state_.skinning_transforms[k];
+            const Eigen::Vector3d attached = skinning.leftCols<3>() * rest + skinning.col(3);  // x_ik
+            unscaled += weight * attached;
+            blended_rotation += weight * skinning.leftCols<3>();
+            if (num_shape > 0) shape_jacobian += weight * shape_offsets[k];
+            for (int j = k; j >= 0; j = model_.parents[j]) {
+              lever[j] += weight * (attached - state_.joint_transforms[j].col(3));
+            }
+          }
+          for (int s = 0; s < num_influencing; ++s) {
+            Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> block(pose_jacobians_.data() +
+                                                                           9 * (offsets_[i] + s));
+            block = -scale * crossMatrix(lever[joints[s]]) * angular[joints[s]];
+          }
+          if (num_shape > 0) {
+            for (int c = 0; c < 3; ++c) {
+              shape_jacobian.row(c) +=
+                  blended_rotation.row(c) * model_.shape_directions.middleRows(3 * i, 3).leftCols(num_shape);
+            }
+            Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>(
+                shape_jacobians_.data() + 3 * num_shape * i, 3, num_shape) = scale * shape_jacobian;
+          }
+          Eigen::Map<Eigen::Vector3d>(scale_jacobians_.data() + 3 * i) = unscaled;
         }
-      }
-      for (int s = 0; s < num_influencing; ++s) {
-        Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> block(pose_jacobians_.data() + 9 * (offsets_[i] + s));
-        block = -scale * crossMatrix(lever[joints[s]]) * angular[joints[s]];
-      }
-      if (num_shape > 0) {
-        for (int c = 0; c < 3; ++c) {
-          shape_jacobian.row(c) += blended_rotation.row(c) * model_.shape_directions.middleRows(3 * i, 3).leftCols(num_shape);
-        }
-        Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>(
-            shape_jacobians_.data() + 3 * num_shape * i, 3, num_shape) = scale * shape_jacobian;
-      }
-      Eigen::Map<Eigen::Vector3d>(scale_jacobians_.data() + 3 * i) = unscaled;
-    }
-  }, num_threads_);
+      },
+      num_threads_);
 }
 
 }  // namespace humanfit

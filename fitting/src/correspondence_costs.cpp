@@ -83,8 +83,9 @@ bool CorrespondenceCost::Evaluate(double const* const* parameters, double* resid
     point_jacobian.setZero(3, 3);
     for (const JointTerm& term : terms_[b]) {
       const int vertex = model_point_.vertices[term.corner];
-      point_jacobian += model_point_.weights[term.corner] *
-                        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(body_.poseJacobian(vertex, term.slot));
+      point_jacobian +=
+          model_point_.weights[term.corner] *
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(body_.poseJacobian(vertex, term.slot));
     }
     store(point_jacobian, jacobians[b]);
   }
@@ -106,7 +107,8 @@ bool CorrespondenceCost::Evaluate(double const* const* parameters, double* resid
   if (jacobians[block] != nullptr) {
     point_jacobian.setZero(3, 1);
     for (int c = 0; c < model_point_.num_corners; ++c) {
-      point_jacobian += model_point_.weights[c] * Eigen::Map<const RowMajor3>(body_.scaleJacobian(model_point_.vertices[c]), 3, 1);
+      point_jacobian +=
+          model_point_.weights[c] * Eigen::Map<const RowMajor3>(body_.scaleJacobian(model_point_.vertices[c]), 3, 1);
     }
     store(point_jacobian, jacobians[block]);
   }

@@ -3,7 +3,6 @@
 
 #include <Eigen/Geometry>
 
-
 namespace humanfit {
 
 std::vector<Correspondence> scanToModelCorrespondences(const MeshClosestPoint& model_surface, const Points& vertices,

@@ -34,9 +34,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 void validateTerm(const DataTermOptions& term, const std::string& name) {
   if (!(term.weight >= 0.0) || !std::isfinite(term.weight)) {
@@ -254,9 +252,8 @@ struct FitSetup {
         joint_prior_weights(Eigen::VectorXd::Constant(model_in.numJoints(), options_in.pose_prior_weight)),
         joint_limits(defaultJointLimits(model_in)),
         cos_threshold(std::cos(options_in.normal_threshold_degrees * M_PI / 180.0)),
-        model_to_scan_weight(options_in.partial && options_in.partial_support_distance <= 0.0
-                                 ? 0.0
-                                 : options_in.model_to_scan.weight),
+        model_to_scan_weight(
+            options_in.partial && options_in.partial_support_distance <= 0.0 ? 0.0 : options_in.model_to_scan.weight),
         landmark_targets(input_in.landmarks.size(), 3),
         hand_regions(model_in, options_in.stiff_joint_prefixes) {
     for (int k = 1; k < model.numJoints(); ++k) {
@@ -301,7 +298,8 @@ std::optional<StageData> stageData(const FitSetup& setup, const FitStageOptions&
                                             setup.options.finger_min_scan_points);
   report.detail = hands.detail;
   if (hands.vertices.empty()) return std::nullopt;
-  data.scan = selectRows(setup.input, sortedUnion(stridedRows(setup.input.points.rows(), stage.max_points), hands.scan_rows));
+  data.scan =
+      selectRows(setup.input, sortedUnion(stridedRows(setup.input.points.rows(), stage.max_points), hands.scan_rows));
   data.model_vertices = sortedUnion(setup.model_to_scan_vertices, hands.vertices);
   for (int k = 1; k < setup.model.numJoints(); ++k) {
     if (hands.free_joint[k]) data.prior_weights[k] = std::min(data.prior_weights[k], setup.options.pose_prior_weight);
@@ -373,13 +371,15 @@ void holdStageConstants(const FitSetup& setup, const FitStageOptions& stage, Bod
   }
 }
 
-int numRounds(const FitStageOptions& stage) { return (stage.iterations + stage.refresh_every - 1) / stage.refresh_every; }
+int numRounds(const FitStageOptions& stage) {
+  return (stage.iterations + stage.refresh_every - 1) / stage.refresh_every;
+}
 
 // The stages in order from `start`, each a series of Ceres solves of refresh_every
 // iterations with fresh correspondences; reports (when given) get one entry per stage.
-BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOptions>& stages,
-                         const BodyParameters& start, const ProgressCallback& progress,
-                         const std::string& progress_prefix, std::vector<FitStageReport>* reports) {
+BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOptions>& stages, const BodyParameters& start,
+                         const ProgressCallback& progress, const std::string& progress_prefix,
+                         std::vector<FitStageReport>* reports) {
   const BodyModel& model = setup.model;
   const FitOptions& options = setup.options;
   BodyParameterBlocks blocks = BodyParameterBlocks::fromParameters(model, start, options.num_shape);
@@ -409,8 +409,9 @@ BodyParameters runStages(const FitSetup& setup, const std::vector<FitStageOption
     int iterations_left = stage.iterations;
     for (int round_index = 0; iterations_left > 0; ++round_index) {
       const double prior_scale =
-          stage.prior_scale * std::pow(stage.final_prior_scale / stage.prior_scale,
-                                       annealing_rounds == 0 ? 0.0 : std::min(1.0, double(round_index) / annealing_rounds));
+          stage.prior_scale *
+          std::pow(stage.final_prior_scale / stage.prior_scale,
+                   annealing_rounds == 0 ? 0.0 : std::min(1.0, double(round_index) / annealing_rounds));
       RoundProblem round(body, blocks);
       addDataTerms(setup, *data, body, model_surface, round);
       ceres::Problem& problem = round.problem();
@@ -538,7 +539,8 @@ void validateFitOptions(const FitOptions& options, const BodyModel& model) {
   }
   if (options.stages.empty()) throw Error("fit options: no stages");
   if (options.finger_min_scan_points < 0) {
-    throw Error("fit options: finger_min_scan_points must be >= 0, got " + std::to_string(options.finger_min_scan_points));
+    throw Error("fit options: finger_min_scan_points must be >= 0, got " +
+                std::to_string(options.finger_min_scan_points));
   }
   for (const FitStageOptions& stage : options.stages) {
     if (stage.iterations < 1 || stage.refresh_every < 1 || stage.max_points < 0) {

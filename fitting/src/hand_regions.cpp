@@ -30,7 +30,8 @@ HandRegions::HandRegions(const BodyModel& model, const std::vector<std::string>&
   }
   const std::vector<int> dominant = dominantJoints(model);
   hand_of_vertex.resize(dominant.size());
-  for (std::size_t v = 0; v < dominant.size(); ++v) hand_of_vertex[v] = dominant[v] >= 0 ? hand_of_joint[dominant[v]] : -1;
+  for (std::size_t v = 0; v < dominant.size(); ++v)
+    hand_of_vertex[v] = dominant[v] >= 0 ? hand_of_joint[dominant[v]] : -1;
 }
 
 ResolvedHands resolvedHands(const BodyModel& model, const HandRegions& regions, const Points& vertices,

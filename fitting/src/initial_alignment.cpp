@@ -38,7 +38,8 @@ double icpStep(const MeshClosestPoint& model_surface, const Points& scan, const 
   Points in_model_frame(count, 3);
   for (int i = 0; i < count; ++i) {
     in_model_frame.row(i) =
-        (transform.rotation.transpose() * (scan.row(i).transpose() - transform.translation) / transform.scale).transpose();
+        (transform.rotation.transpose() * (scan.row(i).transpose() - transform.translation) / transform.scale)
+            .transpose();
   }
   std::vector<SurfacePoint> closest;
   model_surface.closestAll(in_model_frame, closest);
@@ -111,8 +112,7 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
   }
   const Points scan_subset = evenlyStridedRows(scan, options.max_points);
   const Points normal_subset = scan_normals.rows() > 0 ? evenlyStridedRows(scan_normals, options.max_points) : Points();
-  const Points face_normals =
-      scan_normals.rows() > 0 ? faceNormals(start_mesh.vertices, start_mesh.faces) : Points();
+  const Points face_normals = scan_normals.rows() > 0 ? faceNormals(start_mesh.vertices, start_mesh.faces) : Points();
   const KdTree scan_tree(scan_subset);
   const Points model_subset = evenlyStridedRows(start_mesh.vertices, options.max_points);
 
@@ -167,8 +167,9 @@ InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, con
     }
   }
   if (candidates.empty()) {
-    throw Error("initial alignment: no candidate orientation keeps the model's +Y within the allowed angle of the "
-                "given up direction; check the up direction");
+    throw Error(
+        "initial alignment: no candidate orientation keeps the model's +Y within the allowed angle of the "
+        "given up direction; check the up direction");
   }
   const size_t best_index = static_cast<size_t>(std::min_element(scores.begin(), scores.end()) - scores.begin());
   // Facing (model +Z) of a candidate in the scan's frame.

@@ -39,7 +39,8 @@ bool leastMedianPlane(const Eigen::Ref<const LocalPoints>& local, const std::vec
     const int a = pick(random), b = pick(random), c = pick(random);
     if (a == b || b == c || a == c) continue;
     const Eigen::Vector3d pa = local.row(candidates[a]).transpose();
-    Eigen::Vector3d normal = (local.row(candidates[b]).transpose() - pa).cross(local.row(candidates[c]).transpose() - pa);
+    Eigen::Vector3d normal =
+        (local.row(candidates[b]).transpose() - pa).cross(local.row(candidates[c]).transpose() - pa);
     if (!(normal.norm() > 1e-300)) continue;
     normal.normalize();
     for (int j = 0; j < m; ++j) squared[j] = std::pow(distanceToPlane(local, candidates[j], pa, normal), 2);
@@ -59,7 +60,8 @@ bool leastMedianPlane(const Eigen::Ref<const LocalPoints>& local, const std::vec
 double lowQuantileScale(const Eigen::Ref<const LocalPoints>& local, const std::vector<int>& candidates,
                         const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
   std::vector<double> distances(candidates.size());
-  for (std::size_t c = 0; c < candidates.size(); ++c) distances[c] = distanceToPlane(local, candidates[c], point, normal);
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    distances[c] = distanceToPlane(local, candidates[c], point, normal);
   const std::size_t index = static_cast<std::size_t>(0.3 * (distances.size() - 1));
   std::nth_element(distances.begin(), distances.begin() + index, distances.end());
   return distances[index] / 0.3853;
@@ -97,13 +99,15 @@ LmsPlaneFit fitLmsPlane(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dyna
   std::vector<int> remaining(n);
   std::iota(remaining.begin(), remaining.end(), 0);
   std::vector<Region> regions;
-  while (static_cast<int>(regions.size()) < options.max_regions && static_cast<int>(remaining.size()) >= minimum_region) {
+  while (static_cast<int>(regions.size()) < options.max_regions &&
+         static_cast<int>(remaining.size()) >= minimum_region) {
     Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
     double median = 0.0;
     if (!leastMedianPlane(local, remaining, options.num_samples, random, point, normal, median)) break;
     Region region;
-    region.sigma = options.noise_scale > 0.0 ? options.noise_scale
-                                             : std::max(options.noise_floor, lowQuantileScale(local, remaining, point, normal));
+    region.sigma = options.noise_scale > 0.0
+                       ? options.noise_scale
+                       : std::max(options.noise_floor, lowQuantileScale(local, remaining, point, normal));
     // Forward search, grown in batches: every remaining point within the threshold of the
     // current fit joins, the region is refitted, until the membership no longer changes.
     // The LMS scale is the median residual of the whole neighbourhood, inflated (about 2x
@@ -125,9 +129,9 @@ LmsPlaneFit fitLmsPlane(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dyna
       if (options.noise_scale == 0.0 && members.size() > 3) {
         double squares = 0.0;
         for (int j : members) squares += std::pow(distanceToPlane(local, j, point, normal), 2);
-        region.sigma = std::max(options.noise_floor,
-                                std::sqrt(squares / (static_cast<double>(members.size() - 3) *
-                                                     truncatedVarianceFactor(options.inlier_threshold))));
+        region.sigma =
+            std::max(options.noise_floor, std::sqrt(squares / (static_cast<double>(members.size() - 3) *
+                                                               truncatedVarianceFactor(options.inlier_threshold))));
       }
     }
     if (static_cast<int>(region.members.size()) < minimum_region) break;
@@ -143,8 +147,7 @@ LmsPlaneFit fitLmsPlane(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dyna
   result.weights = Eigen::VectorXd::Zero(n);
   if (regions.empty()) {  // no consistent region (isotropic blob): plain weighted PCA
     result.plane = fitWeightedPlane(local, weights);
-    result.sigma_noise = std::max(options.noise_floor,
-                                  medianAbsoluteDeviationScaleOfPlane(local, result.plane));
+    result.sigma_noise = std::max(options.noise_floor, medianAbsoluteDeviationScaleOfPlane(local, result.plane));
     result.weights = weights;
     result.region_size = n;
     return result;
@@ -152,7 +155,8 @@ LmsPlaneFit fitLmsPlane(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dyna
   // The reference point (the origin) takes the region whose plane passes closest to it.
   const Region* chosen = &regions.front();
   for (const Region& region : regions) {
-    if (std::abs(region.plane.centroid.dot(region.plane.normal)) < std::abs(chosen->plane.centroid.dot(chosen->plane.normal))) {
+    if (std::abs(region.plane.centroid.dot(region.plane.normal)) <
+        std::abs(chosen->plane.centroid.dot(chosen->plane.normal))) {
       chosen = &region;
     }
   }

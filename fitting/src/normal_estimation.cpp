@@ -17,7 +17,6 @@
 #include "humanfit/fitting/lms_plane_fit.h"
 #include "humanfit/fitting/plane_fit.h"
 
-
 namespace humanfit {
 namespace {
 
@@ -40,15 +39,15 @@ struct PointFit {
 // Per-thread buffers of the per-point fits, allocated once per thread and reused for
 // every point (#N the neighbourhood size), so the hot loop does not touch the heap.
 struct Workspace {
-  std::vector<int> indices;             // #N neighbour indices (into the spatially ordered points)
+  std::vector<int> indices;               // #N neighbour indices (into the spatially ordered points)
   std::vector<double> squared_distances;  // #N
-  LocalPoints local;                    // #N by 3 neighbours relative to the query point
-  Eigen::VectorXd localization;         // #N localisation weights
-  Eigen::VectorXd weights;              // #N weights of the current fit
-  Eigen::VectorXd residuals;            // #N signed distances to the current plane
-  Eigen::VectorXd best_weights;         // #N adaptive_scales: the weights of the best candidate
-  std::vector<double> scratch;          // median absolute deviation
-  std::mt19937 random;                  // lms sampler, re-seeded per point
+  LocalPoints local;                      // #N by 3 neighbours relative to the query point
+  Eigen::VectorXd localization;           // #N localisation weights
+  Eigen::VectorXd weights;                // #N weights of the current fit
+  Eigen::VectorXd residuals;              // #N signed distances to the current plane
+  Eigen::VectorXd best_weights;           // #N adaptive_scales: the weights of the best candidate
+  std::vector<double> scratch;            // median absolute deviation
+  std::mt19937 random;                    // lms sampler, re-seeded per point
 };
 
 // MLS denoising: the weighted least-squares quadric height field
@@ -110,7 +109,8 @@ void validate(const Points& points, const NormalEstimationOptions& options) {
     throw Error("normal estimation: lms_samples must be >= 1, got " + std::to_string(options.lms_samples));
   }
   if (!(options.inlier_threshold > 0.0)) {
-    throw Error("normal estimation: inlier_threshold must be positive, got " + std::to_string(options.inlier_threshold));
+    throw Error("normal estimation: inlier_threshold must be positive, got " +
+                std::to_string(options.inlier_threshold));
   }
   if (points.rows() == 0) throw Error("normal estimation: the point cloud is empty");
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
@@ -146,7 +146,8 @@ void planeResiduals(const LocalPoints& local, const PlaneFit& plane, Eigen::Vect
   residuals.resize(local.rows());
   const double offset = plane.centroid.dot(plane.normal);
   for (Eigen::Index j = 0; j < local.rows(); ++j) {
-    residuals[j] = local(j, 0) * plane.normal.x() + local(j, 1) * plane.normal.y() + local(j, 2) * plane.normal.z() - offset;
+    residuals[j] =
+        local(j, 0) * plane.normal.x() + local(j, 1) * plane.normal.y() + local(j, 2) * plane.normal.z() - offset;
   }
 }
 
@@ -259,7 +260,8 @@ class NormalEstimator {
             Workspace workspace;
             int last_reported = 0;
             for (;;) {
-              const long long begin = static_cast<long long>(kChunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
+              const long long begin =
+                  static_cast<long long>(kChunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
               if (begin >= n_) break;
               const int end = static_cast<int>(std::min<long long>(n_, begin + kChunk));
               for (int position = static_cast<int>(begin); position < end; ++position) estimateAt(position, workspace);
@@ -339,8 +341,9 @@ class NormalEstimator {
       int kept = 0;
       for (int index : indices) kept += flagged_inliers_[index];
       if (kept >= 3) {
-        indices.erase(std::remove_if(indices.begin(), indices.end(), [&](int index) { return !flagged_inliers_[index]; }),
-                      indices.end());
+        indices.erase(
+            std::remove_if(indices.begin(), indices.end(), [&](int index) { return !flagged_inliers_[index]; }),
+            indices.end());
       }
     }
     const int count = static_cast<int>(indices.size());
@@ -355,7 +358,8 @@ class NormalEstimator {
     const int i = order_[position];
     const double sigma_loc = gatherNeighborhood(position, workspace);
     // The sampler's seed depends on the point only, so results do not depend on threads.
-    if (options_.method == NormalMethod::Lms) workspace.random.seed(options_.seed * 2654435761u + static_cast<unsigned>(i));
+    if (options_.method == NormalMethod::Lms)
+      workspace.random.seed(options_.seed * 2654435761u + static_cast<unsigned>(i));
     const bool consensus_pass = !flagged_inliers_.empty();
     const PointFit fit = fitPoint(workspace, sigma_loc, consensus_pass ? consensus_options_ : options_);
     const double own_residual = fit.plane.centroid.dot(fit.plane.normal);  // the origin's distance, signed
@@ -403,9 +407,12 @@ NormalMethod parseNormalMethod(const std::string& name) {
 
 std::string normalMethodName(NormalMethod method) {
   switch (method) {
-    case NormalMethod::Pca: return "pca";
-    case NormalMethod::Robust: return "robust";
-    case NormalMethod::Lms: return "lms";
+    case NormalMethod::Pca:
+      return "pca";
+    case NormalMethod::Robust:
+      return "robust";
+    case NormalMethod::Lms:
+      return "lms";
   }
   return "unknown";
 }

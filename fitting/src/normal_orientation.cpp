@@ -15,8 +15,8 @@ namespace {
 
 void requireRows(const Points& matrix, Eigen::Index rows, const std::string& what) {
   if (matrix.rows() != rows) {
-    throw Error("normal orientation: " + what + " has " + std::to_string(matrix.rows()) + " rows, expected one per point (" +
-                std::to_string(rows) + ")");
+    throw Error("normal orientation: " + what + " has " + std::to_string(matrix.rows()) +
+                " rows, expected one per point (" + std::to_string(rows) + ")");
   }
 }
 
@@ -132,8 +132,8 @@ void consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Poi
 
 // Makes the signs of normals consistent along a minimum spanning tree of the graph, one
 // tree per connected component, each seeded outward at its point farthest from its centroid.
-void orientAlongTree(const Points& points, Points& normals, const std::vector<std::vector<int>>& adjacency,
-                     bool sweeps, int& num_components) {
+void orientAlongTree(const Points& points, Points& normals, const std::vector<std::vector<int>>& adjacency, bool sweeps,
+                     int& num_components) {
   const int n = static_cast<int>(points.rows());
   std::vector<int> component_of(n, -1);
   std::vector<char> in_tree(n, 0);
@@ -220,7 +220,8 @@ NormalOrientationSummary orientNormals(const Points& points, Points& normals, co
       break;
     case OrientationMethod::Keep:
       requireRows(options.reference_normals, n, "the reference normals matrix");
-      for (int i = 0; i < n; ++i) summary.num_flipped += faceDirection(normals, i, options.reference_normals.row(i).transpose());
+      for (int i = 0; i < n; ++i)
+        summary.num_flipped += faceDirection(normals, i, options.reference_normals.row(i).transpose());
       break;
   }
   return summary;
@@ -240,8 +241,7 @@ Triangles consistentlyWoundFaces(const Triangles& faces) {
       if (a != b) half_edges.push_back({{std::min(a, b), std::max(a, b)}, f, a < b});
     }
   }
-  std::sort(half_edges.begin(), half_edges.end(),
-            [](const HalfEdge& x, const HalfEdge& y) { return x.edge < y.edge; });
+  std::sort(half_edges.begin(), half_edges.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.edge < y.edge; });
   std::vector<std::vector<std::pair<int, bool>>> across(faces.rows());  // (neighbour, same direction)
   for (std::size_t h = 0; h + 1 < half_edges.size(); ++h) {
     const HalfEdge& x = half_edges[h];

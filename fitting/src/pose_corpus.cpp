@@ -50,9 +50,12 @@ bool everyViewSeesAll(const Points& vertices, const VirtualScanOptions& options)
 
 std::string corpusScanKindName(CorpusScanKind kind) {
   switch (kind) {
-    case CorpusScanKind::Remesh: return "remesh";
-    case CorpusScanKind::Cloud: return "cloud";
-    case CorpusScanKind::Depth: return "depth";
+    case CorpusScanKind::Remesh:
+      return "remesh";
+    case CorpusScanKind::Cloud:
+      return "cloud";
+    case CorpusScanKind::Depth:
+      return "depth";
   }
   throw Error("corpusScanKindName: unknown scan kind " + std::to_string(static_cast<int>(kind)));
 }
@@ -87,8 +90,8 @@ std::vector<CorpusCase> corpusCases(const BodyModel& model, const std::vector<Co
     for (int k = 0; k < num_shape; ++k) c.truth.shape[k] = std::clamp(normal(random), -2.5, 2.5);
     const double heading = angle(random);
     c.truth.pose = pose.pose;
-    const Eigen::Matrix3d root = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-                                 axisAngleToRotation(pose.pose.data());
+    const Eigen::Matrix3d root =
+        Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY()).toRotationMatrix() * axisAngleToRotation(pose.pose.data());
     const Eigen::AngleAxisd root_axis_angle{Eigen::Quaterniond(root)};
     c.truth.pose.segment<3>(0) = root_axis_angle.angle() * root_axis_angle.axis();
     c.kind = options.kinds[i % options.kinds.size()];
@@ -151,7 +154,8 @@ VirtualScan scanCorpusCase(const BodyModel& model, const CorpusCase& c, const Co
 std::vector<bool> fingerVertices(const BodyModel& model) {
   const std::vector<int> joints = dominantJoints(model);
   std::vector<bool> fingers(model.numVertices(), false);
-  for (int v = 0; v < model.numVertices(); ++v) fingers[v] = joints[v] >= 0 && isFingerJoint(model.joint_names[joints[v]]);
+  for (int v = 0; v < model.numVertices(); ++v)
+    fingers[v] = joints[v] >= 0 && isFingerJoint(model.joint_names[joints[v]]);
   return fingers;
 }
 

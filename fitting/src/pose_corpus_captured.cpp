@@ -60,9 +60,11 @@ std::vector<CorpusPose> capturedPoses(const BodyModel& model, const std::string&
     const int frames = motion.numFrames();
     for (int part = 0; part < frames_per_take && part < frames; ++part) {
       const int first = static_cast<int>(static_cast<long long>(frames) * part / frames_per_take);
-      const int last = std::max(first, static_cast<int>(static_cast<long long>(frames) * (part + 1) / frames_per_take) - 1);
+      const int last =
+          std::max(first, static_cast<int>(static_cast<long long>(frames) * (part + 1) / frames_per_take) - 1);
       const int frame = std::uniform_int_distribution<int>(first, last)(random);
-      poses.push_back(retargetedPose(retargeter, frame, "cmu/" + file.stem().string() + "@f" + std::to_string(frame), "cmu"));
+      poses.push_back(
+          retargetedPose(retargeter, frame, "cmu/" + file.stem().string() + "@f" + std::to_string(frame), "cmu"));
     }
   }
   return poses;

@@ -87,7 +87,8 @@ class PoseBuilder {
   // rotations), from the values set so far.
   Eigen::Matrix3d worldRotation(int k) const {
     Eigen::Matrix3d rotation = rotationOf(pose_.segment<3>(3 * k));
-    for (int p = model_.parents[k]; p >= 0; p = model_.parents[p]) rotation = rotationOf(pose_.segment<3>(3 * p)) * rotation;
+    for (int p = model_.parents[k]; p >= 0; p = model_.parents[p])
+      rotation = rotationOf(pose_.segment<3>(3 * p)) * rotation;
     return rotation;
   }
 
@@ -97,7 +98,8 @@ class PoseBuilder {
     const int k = joint(name);
     const int c = joint(child);
     if (in_body_frame) direction = rotationOf(pose_.segment<3>(0)) * direction;
-    const Eigen::Matrix3d parent = model_.parents[k] >= 0 ? worldRotation(model_.parents[k]) : Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d parent =
+        model_.parents[k] >= 0 ? worldRotation(model_.parents[k]) : Eigen::Matrix3d::Identity();
     const Eigen::Vector3d rest_bone = (rest_joints_.row(c) - rest_joints_.row(k)).transpose();
     const Eigen::Matrix3d world = parent * rotationOf(pose_.segment<3>(3 * k));
     const Eigen::Vector3d now = world * rest_bone;
@@ -306,10 +308,18 @@ void oneLegRaised(PoseBuilder& b, int index) {
 void lyingDown(PoseBuilder& b, int index) {
   Eigen::Matrix3d base;
   switch (index % 4) {
-    case 0: base = aboutX(-kPi / 2); break;  // front up, head towards -Z
-    case 1: base = aboutX(kPi / 2); break;   // front down, head towards +Z
-    case 2: base = aboutZ(-kPi / 2); break;  // left side down, head towards +X
-    default: base = aboutZ(kPi / 2); break;  // right side down, head towards -X
+    case 0:
+      base = aboutX(-kPi / 2);
+      break;  // front up, head towards -Z
+    case 1:
+      base = aboutX(kPi / 2);
+      break;  // front down, head towards +Z
+    case 2:
+      base = aboutZ(-kPi / 2);
+      break;  // left side down, head towards +X
+    default:
+      base = aboutZ(kPi / 2);
+      break;  // right side down, head towards -X
   }
   // Off exactly horizontal by up to 10 degrees (a pillow, a slope).
   Eigen::Vector3d tilt_axis(b.uniform(-1.0, 1.0), 0.0, b.uniform(-1.0, 1.0));
@@ -350,7 +360,9 @@ void lyingDown(PoseBuilder& b, int index) {
       b.setHingeSide("calf", side, b.uniform(0.6, 1.8));
     } else {
       // Straight: on the back a little lifted, on the front a little raised behind.
-      const double thigh = variant == 0 ? b.uniform(-0.2, 0.0) : variant == 1 ? b.uniform(0.0, 0.2) : b.uniform(-0.2, 0.1);
+      const double thigh = variant == 0   ? b.uniform(-0.2, 0.0)
+                           : variant == 1 ? b.uniform(0.0, 0.2)
+                                          : b.uniform(-0.2, 0.1);
       b.setSide("thigh", side, thigh, b.uniform(-0.2, 0.2), spread);
       b.setHingeSide("calf", side, b.uniform(0.0, 0.3));
     }
@@ -415,10 +427,17 @@ struct Family {
 
 const std::vector<Family>& families() {
   static const std::vector<Family> all = {
-      {"arms_overhead", armsOverhead}, {"deep_squat", deepSquat}, {"sitting", sitting},
-      {"kneeling", kneeling},          {"crouching", crouching},  {"twisting", twisting},
-      {"one_leg_raised", oneLegRaised}, {"lying_down", lyingDown}, {"reaching", reaching},
-      {"t_pose", tPose},               {"jumping", jumping},
+      {"arms_overhead", armsOverhead},
+      {"deep_squat", deepSquat},
+      {"sitting", sitting},
+      {"kneeling", kneeling},
+      {"crouching", crouching},
+      {"twisting", twisting},
+      {"one_leg_raised", oneLegRaised},
+      {"lying_down", lyingDown},
+      {"reaching", reaching},
+      {"t_pose", tPose},
+      {"jumping", jumping},
   };
   return all;
 }

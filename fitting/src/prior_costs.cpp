@@ -35,7 +35,8 @@ class PosePriorCost : public ceres::CostFunction {
  public:
   PosePriorCost(const GaussianPosePrior& prior, const Eigen::VectorXd& joint_weights)
       : prior_(prior), root_weights_(prior.numPoseValues()) {
-    for (int k = 0; k < prior.numPoseValues() / 3; ++k) root_weights_.segment<3>(3 * k).setConstant(std::sqrt(joint_weights[k]));
+    for (int k = 0; k < prior.numPoseValues() / 3; ++k)
+      root_weights_.segment<3>(3 * k).setConstant(std::sqrt(joint_weights[k]));
     set_num_residuals(prior.numPoseValues());
     mutable_parameter_block_sizes()->assign(prior.numPoseValues() / 3, 3);
   }

@@ -11,8 +11,8 @@
 namespace humanfit {
 namespace {
 
-constexpr double kLeastPowerExponent = 1.2;     // Zhang 1997 suggests p = 1.2
-constexpr double kLeastPowerSmoothing = 1e-3;   // e / c: keeps rho'(0) finite
+constexpr double kLeastPowerExponent = 1.2;    // Zhang 1997 suggests p = 1.2
+constexpr double kLeastPowerSmoothing = 1e-3;  // e / c: keeps rho'(0) finite
 
 // 2w (sqrt(s + w^2) - w): the smoothed absolute value (small w) or L1-L2 (w = c).
 void evaluateSoftAbsolute(double s, double w, double out[3]) {
@@ -25,9 +25,9 @@ void evaluateSoftAbsolute(double s, double w, double out[3]) {
 }  // namespace
 
 const std::vector<std::string>& lossTypeNames() {
-  static const std::vector<std::string> names = {
-      "least-squares", "least-absolute", "l1-l2", "least-power", "fair",
-      "huber",         "cauchy",         "geman-mcclure", "welsch", "tukey"};
+  static const std::vector<std::string> names = {"least-squares", "least-absolute", "l1-l2",  "least-power",
+                                                 "fair",          "huber",          "cauchy", "geman-mcclure",
+                                                 "welsch",        "tukey"};
   return names;
 }
 
@@ -47,16 +47,26 @@ LossType parseLossType(const std::string& name) {
 
 double tuningConstant(LossType type) {
   switch (type) {
-    case LossType::LeastSquares: return 1.0;
-    case LossType::LeastAbsolute: return 0.01;
-    case LossType::L1L2: return 1.2871;
-    case LossType::LeastPower: return 1.0;
-    case LossType::Fair: return 1.3998;
-    case LossType::Huber: return 1.345;
-    case LossType::Cauchy: return 2.3849;
-    case LossType::GemanMcClure: return 3.7874;
-    case LossType::Welsch: return 2.9846;
-    case LossType::Tukey: return 4.6851;
+    case LossType::LeastSquares:
+      return 1.0;
+    case LossType::LeastAbsolute:
+      return 0.01;
+    case LossType::L1L2:
+      return 1.2871;
+    case LossType::LeastPower:
+      return 1.0;
+    case LossType::Fair:
+      return 1.3998;
+    case LossType::Huber:
+      return 1.345;
+    case LossType::Cauchy:
+      return 2.3849;
+    case LossType::GemanMcClure:
+      return 3.7874;
+    case LossType::Welsch:
+      return 2.9846;
+    case LossType::Tukey:
+      return 4.6851;
   }
   throw Error("tuningConstant: invalid loss type");
 }

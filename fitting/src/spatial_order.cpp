@@ -29,7 +29,8 @@ std::vector<int> mortonOrder(const Points& points) {
   std::vector<std::uint32_t> codes(n);
   for (int i = 0; i < n; ++i) {
     const Eigen::RowVector3d cell = (points.row(i) - lower) * (1023.0 / extent);
-    codes[i] = spreadBits(static_cast<std::uint32_t>(cell[0])) | (spreadBits(static_cast<std::uint32_t>(cell[1])) << 1) |
+    codes[i] = spreadBits(static_cast<std::uint32_t>(cell[0])) |
+               (spreadBits(static_cast<std::uint32_t>(cell[1])) << 1) |
                (spreadBits(static_cast<std::uint32_t>(cell[2])) << 2);
   }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return codes[a] < codes[b]; });

@@ -106,8 +106,7 @@ void validateVirtualScanOptions(const VirtualScanOptions& options) {
     require(o.max_incidence_degrees > 0.0 && o.max_incidence_degrees <= 90.0, "max_incidence_degrees",
             o.max_incidence_degrees, "in (0, 90]");
   } else if (o.partial) {
-    throw Error("VirtualScanOptions: partial (a single view) needs mode DepthViews, got mode " +
-                scanModeName(o.mode));
+    throw Error("VirtualScanOptions: partial (a single view) needs mode DepthViews, got mode " + scanModeName(o.mode));
   }
   if (o.mode == ScanMode::RemeshedSurface) {
     require(o.remesh_vertices >= 4, "remesh_vertices", o.remesh_vertices, ">= 4");
@@ -124,8 +123,9 @@ void validateVirtualScanOptions(const VirtualScanOptions& options) {
   require(o.near_surface_outlier_share >= 0.0 && o.near_surface_outlier_share <= 1.0, "near_surface_outlier_share",
           o.near_surface_outlier_share, "in [0, 1]");
   require(o.near_surface_outlier_min_mm >= 0.0, "near_surface_outlier_min_mm", o.near_surface_outlier_min_mm, ">= 0");
-  require(o.near_surface_outlier_max_mm >= o.near_surface_outlier_min_mm && std::isfinite(o.near_surface_outlier_max_mm),
-          "near_surface_outlier_max_mm", o.near_surface_outlier_max_mm, ">= near_surface_outlier_min_mm");
+  require(
+      o.near_surface_outlier_max_mm >= o.near_surface_outlier_min_mm && std::isfinite(o.near_surface_outlier_max_mm),
+      "near_surface_outlier_max_mm", o.near_surface_outlier_max_mm, ">= near_surface_outlier_min_mm");
   require(o.num_holes >= 0, "num_holes", o.num_holes, ">= 0");
   require(o.hole_radius > 0.0 && std::isfinite(o.hole_radius), "hole_radius", o.hole_radius, "> 0 metres");
 }
@@ -177,7 +177,8 @@ VirtualScan virtualScanOfMesh(const TriangleMesh& surface, const VirtualScanOpti
   Random sampling_random = virtual_scanner::stageRandom(options.seed, kSamplingStage);
   SourcePoints points;
   if (options.mode == ScanMode::SurfaceSamples) {
-    const int num_surface = options.num_points - static_cast<int>(std::lround(options.outlier_fraction * options.num_points));
+    const int num_surface =
+        options.num_points - static_cast<int>(std::lround(options.outlier_fraction * options.num_points));
     points = virtual_scanner::sampleSurface(surface, geometry, num_surface, sampling_random);
   } else if (options.mode == ScanMode::DepthViews) {
     scan.view_positions = virtual_scanner::depthViewPositions(geometry, options);
@@ -194,7 +195,8 @@ VirtualScan virtualScanOfMesh(const TriangleMesh& surface, const VirtualScanOpti
   scan.hole_centres.resize(options.num_holes, 3);
   scan.hole_normals.resize(options.num_holes, 3);
   for (int h = 0; h < options.num_holes; ++h) {
-    scan.hole_centres.row(h) = virtual_scanner::barycentricPoint(surface, centres.faces[h], centres.barycentric[h]).transpose();
+    scan.hole_centres.row(h) =
+        virtual_scanner::barycentricPoint(surface, centres.faces[h], centres.barycentric[h]).transpose();
     scan.hole_normals.row(h) = geometry.face_normals.row(centres.faces[h]);
   }
   if (options.num_holes > 0) {
@@ -258,9 +260,9 @@ VirtualScan virtualScanOfMesh(const TriangleMesh& surface, const VirtualScanOpti
     if (!is_outlier[i]) {
       const int s = next_surface++;
       const double offset = options.noise_mm > 0.0 ? noise(noise_random) : 0.0;
-      scan.cloud.points.row(i) =
-          (virtual_scanner::barycentricPoint(surface, points.faces[s], points.barycentric[s]) + offset * points.directions[s])
-              .transpose();
+      scan.cloud.points.row(i) = (virtual_scanner::barycentricPoint(surface, points.faces[s], points.barycentric[s]) +
+                                  offset * points.directions[s])
+                                     .transpose();
       scan.source_faces[i] = points.faces[s];
       scan.source_barycentric.row(i) = points.barycentric[s].transpose();
       if (options.include_normals) scan.cloud.normals.row(i) = geometry.face_normals.row(points.faces[s]);
@@ -271,16 +273,18 @@ VirtualScan virtualScanOfMesh(const TriangleMesh& surface, const VirtualScanOpti
     if (outliers_placed++ < num_near_surface) {
       // A flying pixel: a surface point pushed along its ray / normal.
       const int s = pick_surface_point(outlier_random);
-      const double distance = (options.near_surface_outlier_min_mm +
-                               uniform(outlier_random) * (options.near_surface_outlier_max_mm - options.near_surface_outlier_min_mm)) /
-                              1000.0;
+      const double distance =
+          (options.near_surface_outlier_min_mm +
+           uniform(outlier_random) * (options.near_surface_outlier_max_mm - options.near_surface_outlier_min_mm)) /
+          1000.0;
       const double sign = uniform(outlier_random) < 0.5 ? -1.0 : 1.0;
-      scan.cloud.points.row(i) =
-          (virtual_scanner::barycentricPoint(surface, points.faces[s], points.barycentric[s]) + sign * distance * points.directions[s])
-              .transpose();
+      scan.cloud.points.row(i) = (virtual_scanner::barycentricPoint(surface, points.faces[s], points.barycentric[s]) +
+                                  sign * distance * points.directions[s])
+                                     .transpose();
       if (depth) scan.view_indices[i] = points.view_indices[s];
     } else {
-      for (int axis = 0; axis < 3; ++axis) scan.cloud.points(i, axis) = box_lower[axis] + uniform(outlier_random) * box_extent[axis];
+      for (int axis = 0; axis < 3; ++axis)
+        scan.cloud.points(i, axis) = box_lower[axis] + uniform(outlier_random) * box_extent[axis];
       if (depth) scan.view_indices[i] = pick_view(outlier_random);
     }
     if (options.include_normals) scan.cloud.normals.row(i) = randomUnitVector(outlier_random).transpose();
@@ -291,7 +295,8 @@ VirtualScan virtualScanOfMesh(const TriangleMesh& surface, const VirtualScanOpti
   return scan;
 }
 
-VirtualScan virtualScanOfBody(const BodyModel& model, const BodyParameters& parameters, const VirtualScanOptions& options) {
+VirtualScan virtualScanOfBody(const BodyModel& model, const BodyParameters& parameters,
+                              const VirtualScanOptions& options) {
   validateVirtualScanOptions(options);
   VirtualScan scan = virtualScanOfMesh(posedMesh(model, parameters), options);
   scan.parameters = parameters;

@@ -27,7 +27,8 @@ Points pixelRays(const Eigen::Vector3d& position, const Eigen::Vector3d& target,
     const double y = half_height * (1.0 - 2.0 * (row + 0.5) / height);
     for (int column = 0; column < width; ++column) {
       const double x = half_width * (2.0 * (column + 0.5) / width - 1.0);
-      rays.row(static_cast<Eigen::Index>(row) * width + column) = (forward + x * right + y * up).normalized().transpose();
+      rays.row(static_cast<Eigen::Index>(row) * width + column) =
+          (forward + x * right + y * up).normalized().transpose();
     }
   }
   return rays;
@@ -81,8 +82,9 @@ SourcePoints castDepthViews(const TriangleMesh& surface, const SurfaceGeometry& 
     }
   }
   if (hits.faces.empty()) {
-    throw Error("virtual scanner: no depth view sees the surface; check camera_distance, camera_height_fraction and "
-                "vertical_field_of_view_degrees");
+    throw Error(
+        "virtual scanner: no depth view sees the surface; check camera_distance, camera_height_fraction and "
+        "vertical_field_of_view_degrees");
   }
   return hits;
 }

@@ -20,9 +20,9 @@ Random stageRandom(uint64_t seed, int stage);
 
 // Per-face data of the scanned mesh.
 struct SurfaceGeometry {
-  Points face_normals;            // #F by 3, unit (zero for degenerate faces)
+  Points face_normals;              // #F by 3, unit (zero for degenerate faces)
   Eigen::VectorXd cumulative_area;  // #F: area of faces 0..f
-  Eigen::Vector3d lower, upper;   // bounding box of the vertices used by faces
+  Eigen::Vector3d lower, upper;     // bounding box of the vertices used by faces
 };
 
 // Throws humanfit::Error on an empty mesh, an index out of range or a non-finite vertex,
@@ -31,10 +31,10 @@ SurfaceGeometry surfaceGeometry(const TriangleMesh& surface);
 
 // Surface points before noise, with what noise and outliers need.
 struct SourcePoints {
-  std::vector<int> faces;                   // source face per point
+  std::vector<int> faces;                    // source face per point
   std::vector<Eigen::Vector3d> barycentric;  // per point
   std::vector<Eigen::Vector3d> directions;   // unit noise direction per point
-  std::vector<int> view_indices;            // DepthViews only
+  std::vector<int> view_indices;             // DepthViews only
 };
 
 // The barycentric point of face f.
@@ -42,16 +42,15 @@ Eigen::Vector3d barycentricPoint(const TriangleMesh& surface, int face, const Ei
 
 // `count` points uniformly distributed by area (face by area, then the uniform
 // barycentric coordinates of Osada et al. 2002, eq. 1); directions = face normals.
-SourcePoints sampleSurface(const TriangleMesh& surface, const SurfaceGeometry& geometry, int count,
-                           Random& random);
+SourcePoints sampleSurface(const TriangleMesh& surface, const SurfaceGeometry& geometry, int count, Random& random);
 
 // The camera centres of the depth views, #views by 3 (see VirtualScanOptions).
 Points depthViewPositions(const SurfaceGeometry& geometry, const VirtualScanOptions& options);
 
 // The front-facing hits of every pixel ray of every view, view by view in pixel order
 // (rows top to bottom, columns left to right); directions = unit rays.
-SourcePoints castDepthViews(const TriangleMesh& surface, const SurfaceGeometry& geometry,
-                            const Points& view_positions, const VirtualScanOptions& options);
+SourcePoints castDepthViews(const TriangleMesh& surface, const SurfaceGeometry& geometry, const Points& view_positions,
+                            const VirtualScanOptions& options);
 
 // A mesh of another connectivity on the surface (see virtual_scanner.h): per new vertex
 // its source point, and the new triangles.
@@ -59,7 +58,7 @@ struct Remeshed {
   SourcePoints vertices;  // directions = source face normals
   Triangles faces;
 };
-Remeshed remeshSurface(const TriangleMesh& surface, const SurfaceGeometry& geometry,
-                       const VirtualScanOptions& options, Random& random);
+Remeshed remeshSurface(const TriangleMesh& surface, const SurfaceGeometry& geometry, const VirtualScanOptions& options,
+                       Random& random);
 
 }  // namespace humanfit::virtual_scanner

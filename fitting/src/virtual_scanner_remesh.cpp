@@ -26,8 +26,8 @@ using OpenMeshTriangles = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 // A triangulation on the surface: each face lies inside one source face, and each corner
 // is given by its barycentric coordinates in that source face.
 struct SurfaceTriangulation {
-  Triangles faces;                             // over vertices 0..#V-1
-  std::vector<int> source_faces;               // per face
+  Triangles faces;                              // over vertices 0..#V-1
+  std::vector<int> source_faces;                // per face
   std::vector<Eigen::Matrix3d> corner_weights;  // per face: row k = barycentric of corner k
   int num_vertices = 0;
 };
@@ -60,7 +60,8 @@ SurfaceTriangulation subdivideAtMidpoints(const SurfaceTriangulation& coarse) {
   for (int f = 0; f < num_faces; ++f) {
     const Eigen::Vector3i corner = coarse.faces.row(f).transpose();
     const Eigen::Matrix3d& weights = coarse.corner_weights[f];
-    const int middle[3] = {midpoint(corner[0], corner[1]), midpoint(corner[1], corner[2]), midpoint(corner[2], corner[0])};
+    const int middle[3] = {midpoint(corner[0], corner[1]), midpoint(corner[1], corner[2]),
+                           midpoint(corner[2], corner[0])};
     Eigen::Matrix3d middle_weights;
     for (int k = 0; k < 3; ++k) middle_weights.row(k) = 0.5 * (weights.row(k) + weights.row((k + 1) % 3));
     // Corner triangles (corner k, middle k, middle k-1) and the central one.

@@ -11,8 +11,7 @@
 namespace humanfit::virtual_scanner {
 
 Random stageRandom(uint64_t seed, int stage) {
-  std::seed_seq sequence{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
-                         static_cast<uint32_t>(stage)};
+  std::seed_seq sequence{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32), static_cast<uint32_t>(stage)};
   return Random(sequence);
 }
 
@@ -51,8 +50,7 @@ Eigen::Vector3d barycentricPoint(const TriangleMesh& surface, int face, const Ei
          barycentric[2] * surface.vertices.row(surface.faces(face, 2)).transpose();
 }
 
-SourcePoints sampleSurface(const TriangleMesh& surface, const SurfaceGeometry& geometry, int count,
-                           Random& random) {
+SourcePoints sampleSurface(const TriangleMesh& surface, const SurfaceGeometry& geometry, int count, Random& random) {
   const Eigen::VectorXd& cumulative = geometry.cumulative_area;
   const double total = cumulative[cumulative.size() - 1];
   std::uniform_real_distribution<double> uniform(0.0, 1.0);

@@ -106,8 +106,8 @@ BatchItemResult processLockedItem(const BatchItem& item, const BatchJob& job, co
 }  // namespace
 
 const std::vector<std::string>& batchSummaryFixedColumns() {
-  static const std::vector<std::string> columns = {"index",   "line",    "scan",    "output_dir",
-                                                   "status",  "seconds", "message", "resumed"};
+  static const std::vector<std::string> columns = {"index",  "line",    "scan",    "output_dir",
+                                                   "status", "seconds", "message", "resumed"};
   return columns;
 }
 

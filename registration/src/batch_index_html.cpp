@@ -112,7 +112,10 @@ std::string statusText(const BatchIndexRow& row) {
 
 void writeRow(std::ostream& out, const BatchIndexRow& row, int position, const fs::path& index_folder) {
   const std::string name = fs::path(row.item.output_dir).filename().string();
-  out << "<tr class=\"" << escaped(severity(row) == 0 ? "job-failed" : row.check.empty() ? row.batch_status : row.check)
+  out << "<tr class=\""
+      << escaped(severity(row) == 0  ? "job-failed"
+                 : row.check.empty() ? row.batch_status
+                                     : row.check)
       << "\">\n<td>" << position << "</td>\n<td>";
   if (row.has_preview) {
     const std::string preview = escaped(linkTo(index_folder, row.item.output_dir, kPreview));
@@ -120,8 +123,8 @@ void writeRow(std::ostream& out, const BatchIndexRow& row, int position, const f
         << "\" loading=\"lazy\" alt=\"" << escaped("preview of " + name) << "\"/></a>";
   }
   out << "</td>\n<td>" << escaped(row.item.scan_path) << "</td>\n<td>" << escaped(statusText(row))
-      << "</td>\n<td class=\"number\">"
-      << millimetres(row.mean_mm) << "</td>\n<td class=\"number\">" << millimetres(row.p95_mm) << "</td>\n<td>";
+      << "</td>\n<td class=\"number\">" << millimetres(row.mean_mm) << "</td>\n<td class=\"number\">"
+      << millimetres(row.p95_mm) << "</td>\n<td>";
   const auto link = [&](const char* file, const char* text) {
     out << "<a href=\"" << escaped(linkTo(index_folder, row.item.output_dir, file)) << "\">" << text << "</a>";
   };
@@ -172,9 +175,9 @@ BatchIndexRow finishedIndexRow(const BatchItemResult& result) {
 }
 
 std::string batchIndexPath(const std::string& output_root, const Shard& shard) {
-  const std::string name = shard.count == 1 ? "index.html"
-                                            : "index-" + std::to_string(shard.index) + "-of-" +
-                                                  std::to_string(shard.count) + ".html";
+  const std::string name =
+      shard.count == 1 ? "index.html"
+                       : "index-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".html";
   return (fs::path(output_root) / name).string();
 }
 

@@ -54,8 +54,7 @@ std::vector<ManifestLine> readScanLines(const std::string& manifest_path) {
     const auto [previous, inserted] = line_of_path.emplace(path, line);
     if (!inserted) {
       throw Error("manifest '" + manifest_path + "' lists the scan '" + path.string() + "' twice, on line " +
-                  std::to_string(previous->second) + " and line " + std::to_string(line) +
-                  "; remove one of them");
+                  std::to_string(previous->second) + " and line " + std::to_string(line) + "; remove one of them");
     }
     lines.push_back({line, path, path.stem().string()});
   }
@@ -121,8 +120,8 @@ std::vector<BatchItem> readManifest(const std::string& manifest_path, const std:
   std::vector<BatchItem> items;
   items.reserve(lines.size());
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    items.push_back({static_cast<int>(i), lines[i].line, lines[i].path.string(),
-                     (fs::path(output_root) / names[i]).string()});
+    items.push_back(
+        {static_cast<int>(i), lines[i].line, lines[i].path.string(), (fs::path(output_root) / names[i]).string()});
   }
   return items;
 }
@@ -157,8 +156,7 @@ std::vector<BatchItem> selectShard(const std::vector<BatchItem>& items, const Sh
 std::string batchSummaryPath(const std::string& output_root, const Shard& shard) {
   const fs::path root(output_root);
   if (shard.count == 1) return (root / "summary.csv").string();
-  return (root / ("summary-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".csv"))
-      .string();
+  return (root / ("summary-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".csv")).string();
 }
 
 }  // namespace humanfit

@@ -70,10 +70,14 @@ void writeBatchSummaryCsv(const std::string& path, const BatchSummary& summary) 
     header.insert(header.end(), extra_keys.begin(), extra_keys.end());
     writeRecord(stream, header);
     for (const BatchItemResult& result : summary.results) {
-      std::vector<std::string> record = {std::to_string(result.item.index), std::to_string(result.item.line),
-                                         result.item.scan_path,             result.item.output_dir,
-                                         batchStatusName(result.status),    fixedDecimals(result.seconds),
-                                         result.message,                    result.resumed ? "yes" : "no"};
+      std::vector<std::string> record = {std::to_string(result.item.index),
+                                         std::to_string(result.item.line),
+                                         result.item.scan_path,
+                                         result.item.output_dir,
+                                         batchStatusName(result.status),
+                                         fixedDecimals(result.seconds),
+                                         result.message,
+                                         result.resumed ? "yes" : "no"};
       record.resize(header.size());
       for (const auto& [key, value] : result.fields) record[fixed.size() + column_of_key.at(key)] = value;
       writeRecord(stream, record);

@@ -179,7 +179,8 @@ ExtremityResult findExtremitiesWithDetails(const TriangleMesh& shape, const Extr
   centroid /= static_cast<double>(component.size());
   int centre = component[0];
   for (int v : component) {
-    if ((shape.vertices.row(v) - centroid).squaredNorm() < (shape.vertices.row(centre) - centroid).squaredNorm()) centre = v;
+    if ((shape.vertices.row(v) - centroid).squaredNorm() < (shape.vertices.row(centre) - centroid).squaredNorm())
+      centre = v;
   }
   result.centre = centre;
 
@@ -228,8 +229,8 @@ Extremities findExtremities(const TriangleMesh& shape, const ExtremityOptions& o
 Extremities orderLeftRight(const Extremities& extremities, const Points& rest_vertices) {
   auto check = [&](int index, const char* what) {
     if (index < 0 || index >= rest_vertices.rows()) {
-      throw Error(std::string("orderLeftRight: the ") + what + " is vertex " + std::to_string(index) + ", outside [0, " +
-                  std::to_string(rest_vertices.rows()) + ")");
+      throw Error(std::string("orderLeftRight: the ") + what + " is vertex " + std::to_string(index) +
+                  ", outside [0, " + std::to_string(rest_vertices.rows()) + ")");
     }
   };
   check(extremities.head, "head");
@@ -239,8 +240,10 @@ Extremities orderLeftRight(const Extremities& extremities, const Points& rest_ve
   check(extremities.feet[1], "second foot");
   Extremities ordered = extremities;
   // The body's left is +X: the larger x goes first.
-  if (rest_vertices(ordered.hands[0], 0) < rest_vertices(ordered.hands[1], 0)) std::swap(ordered.hands[0], ordered.hands[1]);
-  if (rest_vertices(ordered.feet[0], 0) < rest_vertices(ordered.feet[1], 0)) std::swap(ordered.feet[0], ordered.feet[1]);
+  if (rest_vertices(ordered.hands[0], 0) < rest_vertices(ordered.hands[1], 0))
+    std::swap(ordered.hands[0], ordered.hands[1]);
+  if (rest_vertices(ordered.feet[0], 0) < rest_vertices(ordered.feet[1], 0))
+    std::swap(ordered.feet[0], ordered.feet[1]);
   return ordered;
 }
 

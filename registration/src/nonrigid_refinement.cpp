@@ -34,9 +34,7 @@ using nonrigid::MeshGraph;
 using nonrigid::SparseMatrix;
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 std::string number(double value) {
   std::ostringstream out;
@@ -68,7 +66,8 @@ void validateInputs(const TriangleMesh& start, const PointCloud& scan) {
   if (scan.numPoints() < 1) throw Error(where + "the scan has no points");
   requireFiniteRows(scan.points, where, "scan point");
   if (!scan.hasNormals()) {
-    throw Error(where + "the scan has no normals; estimate and orient them (out of the body) first "
+    throw Error(where +
+                "the scan has no normals; estimate and orient them (out of the body) first "
                 "(fitting/normal_estimation.h, normal_orientation.h)");
   }
   if (scan.normals.rows() != scan.points.rows()) {
@@ -85,9 +84,9 @@ void validateInputs(const TriangleMesh& start, const PointCloud& scan) {
 
 // One direction's pairs of a round: the point-to-plane targets' planes and IRLS weights.
 struct PlanePairs {
-  std::vector<int> index;              // model vertex (model to scan) or scan point (scan to model)
+  std::vector<int> index;  // model vertex (model to scan) or scan point (scan to model)
   std::vector<Eigen::Vector3d> plane_point, plane_normal;
-  std::vector<double> weight;          // normalised data weight times rho'(r^2)
+  std::vector<double> weight;  // normalised data weight times rho'(r^2)
   // scan to model only: the face corners and barycentric weights of the model point
   std::vector<Eigen::Vector3i> corners;
   std::vector<Eigen::Vector3d> barycentric;
@@ -104,11 +103,11 @@ double pointToPlane(const PlanePairs& pairs, size_t k, const Eigen::Vector3d& y)
 }
 
 // sum over pairs of scale * rho(r^2) at positions x.
-double dataEnergy(const PlanePairs& pairs, bool scan_to_model, const Points& x, const RobustLoss& loss,
-                  double scale) {
+double dataEnergy(const PlanePairs& pairs, bool scan_to_model, const Points& x, const RobustLoss& loss, double scale) {
   double energy = 0.0, out[3];
   for (size_t k = 0; k < pairs.index.size(); ++k) {
-    const Eigen::Vector3d y = scan_to_model ? modelPoint(pairs, k, x) : Eigen::Vector3d(x.row(pairs.index[k]).transpose());
+    const Eigen::Vector3d y =
+        scan_to_model ? modelPoint(pairs, k, x) : Eigen::Vector3d(x.row(pairs.index[k]).transpose());
     const double r = pointToPlane(pairs, k, y);
     loss.evaluateSquared(r * r, out);
     energy += scale * out[0];
@@ -119,7 +118,8 @@ double dataEnergy(const PlanePairs& pairs, bool scan_to_model, const Points& x, 
 }  // namespace
 
 void validateNonrigidOptions(const NonrigidOptions& options) {
-  if (options.rounds < 1) throw Error("non-rigid refinement: option rounds must be >= 1, got " + std::to_string(options.rounds));
+  if (options.rounds < 1)
+    throw Error("non-rigid refinement: option rounds must be >= 1, got " + std::to_string(options.rounds));
   if (options.iterations_per_round < 1) {
     throw Error("non-rigid refinement: option iterations_per_round must be >= 1, got " +
                 std::to_string(options.iterations_per_round));
@@ -146,8 +146,9 @@ void validateNonrigidOptions(const NonrigidOptions& options) {
   }
   if (options.arap_weight == 0.0 && options.laplacian_weight == 0.0 && options.edge_weight == 0.0 &&
       options.proximal_weight == 0.0) {
-    throw Error("non-rigid refinement: arap_weight, laplacian_weight, edge_weight and proximal_weight are all 0; "
-                "the problem is then ill-posed (give proximal_weight > 0 at least)");
+    throw Error(
+        "non-rigid refinement: arap_weight, laplacian_weight, edge_weight and proximal_weight are all 0; "
+        "the problem is then ill-posed (give proximal_weight > 0 at least)");
   }
 }
 
@@ -248,7 +249,8 @@ PlanePairs scanToModelPairs(const RefinementSetup& setup, const Points& x, const
   for (int s = 0; s < setup.num_points; ++s) {
     const int face = closest[s].face;
     const Eigen::Vector3d normal = face_normals.row(face).transpose();
-    if (normal.dot(setup.scan_normals.row(s).transpose()) < setup.cos_threshold || normal.squaredNorm() == 0.0) continue;
+    if (normal.dot(setup.scan_normals.row(s).transpose()) < setup.cos_threshold || normal.squaredNorm() == 0.0)
+      continue;
     pairs.index.push_back(s);
     pairs.plane_point.push_back(setup.scan.points.row(s).transpose());
     pairs.plane_normal.push_back(normal);
@@ -392,8 +394,8 @@ double meanDistance(const std::vector<SurfacePoint>& closest) {
 // scan's surface (model-to-scan pairs then go to its closest points, with the given
 // per-face unit normals scan_face_normals). Inputs are validated by the callers.
 NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const Triangles& scan_faces,
-                      const Points& scan_face_normals, const NonrigidOptions& options,
-                      const ProgressCallback& progress, Clock::time_point begin) {
+                      const Points& scan_face_normals, const NonrigidOptions& options, const ProgressCallback& progress,
+                      Clock::time_point begin) {
   const std::string stage = "non-rigid refinement";
   if (progress) progress(stage, 0.0);
   const RefinementSetup setup(start, scan, scan_faces, scan_face_normals, options);
@@ -415,7 +417,8 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
     if (round > 0) surface.update(x);
     surface.closestAll(scan.points, closest);
     report.mean_scan_to_model_distance = meanDistance(closest);
-    const PlanePairs scan_pairs = options.scan_to_model.weight > 0.0 ? scanToModelPairs(setup, x, closest) : PlanePairs();
+    const PlanePairs scan_pairs =
+        options.scan_to_model.weight > 0.0 ? scanToModelPairs(setup, x, closest) : PlanePairs();
     const PlanePairs model_pairs = options.model_to_scan.weight > 0.0 ? modelToScanPairs(setup, x) : PlanePairs();
     report.scan_to_model_pairs = static_cast<int>(scan_pairs.index.size());
     report.model_to_scan_pairs = static_cast<int>(model_pairs.index.size());
@@ -423,9 +426,8 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
 
     const Clock::time_point factorization_begin = Clock::now();
     // Vertices in no data pair this round are held at their start (the fit) by the anchor.
-    const std::vector<int> unpaired = coefficients.anchor > 0.0
-                                          ? unpairedVertices(setup.num_vertices, scan_pairs, model_pairs)
-                                          : std::vector<int>();
+    const std::vector<int> unpaired =
+        coefficients.anchor > 0.0 ? unpairedVertices(setup.num_vertices, scan_pairs, model_pairs) : std::vector<int>();
     const SparseMatrix system = systemMatrix(setup, coefficients, scan_pairs, model_pairs, unpaired);
     // The pattern is the same every round (the data couple only neighbours, which L holds),
     // so the fill-reducing ordering and symbolic factorisation are computed once.
@@ -438,7 +440,8 @@ NonrigidResult refine(const TriangleMesh& start, const PointCloud& scan, const T
     if (cholesky.info() != Eigen::Success) {
       throw Error("non-rigid refinement: the system matrix of round " + std::to_string(round + 1) +
                   " is not positive definite (vertices the data and regularisers leave free); "
-                  "raise proximal_weight (now " + number(options.proximal_weight) + ")");
+                  "raise proximal_weight (now " +
+                  number(options.proximal_weight) + ")");
     }
     report.factorization_seconds = secondsSince(factorization_begin);
 

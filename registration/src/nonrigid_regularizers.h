@@ -28,13 +28,13 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 // The vertex graph of a triangle mesh and its rest shape.
 struct MeshGraph {
   int num_vertices = 0;
-  Points rest;                              // p, #V by 3
-  std::vector<std::array<int, 2>> edges;    // unique undirected edges, first < second
-  std::vector<double> rest_lengths;         // per edge, |p_i - p_j|
-  std::vector<std::vector<int>> neighbors;  // one-ring per vertex, ascending
+  Points rest;                                             // p, #V by 3
+  std::vector<std::array<int, 2>> edges;                   // unique undirected edges, first < second
+  std::vector<double> rest_lengths;                        // per edge, |p_i - p_j|
+  std::vector<std::vector<int>> neighbors;                 // one-ring per vertex, ascending
   std::vector<std::vector<double>> neighbor_rest_lengths;  // |p_i - p_j| per neighbour
-  SparseMatrix laplacian;                   // L = D - W, #V by #V
-  SparseMatrix umbrella_gram;               // U^T U, #V by #V
+  SparseMatrix laplacian;                                  // L = D - W, #V by #V
+  SparseMatrix umbrella_gram;                              // U^T U, #V by #V
   int numHalfEdges() const { return 2 * static_cast<int>(edges.size()); }
 };
 

@@ -28,9 +28,12 @@ PartialMode parsePartialMode(const std::string& name) {
 
 std::string partialModeName(PartialMode mode) {
   switch (mode) {
-    case PartialMode::Auto: return "auto";
-    case PartialMode::Partial: return "partial";
-    case PartialMode::Whole: return "whole";
+    case PartialMode::Auto:
+      return "auto";
+    case PartialMode::Partial:
+      return "partial";
+    case PartialMode::Whole:
+      return "whole";
   }
   throw Error("unknown partial mode " + std::to_string(static_cast<int>(mode)));
 }
@@ -45,8 +48,8 @@ double normalMeanLength(const TriangleMesh& scan) {
       const Eigen::Vector3d c = scan.vertices.row(scan.faces(f, 2));
       Eigen::Vector3d area_normal = 0.5 * (b - a).cross(c - a);
       // Wound either way: turned to agree with the corners' outward normals.
-      const Eigen::Vector3d corners = scan.normals.row(scan.faces(f, 0)) + scan.normals.row(scan.faces(f, 1)) +
-                                      scan.normals.row(scan.faces(f, 2));
+      const Eigen::Vector3d corners =
+          scan.normals.row(scan.faces(f, 0)) + scan.normals.row(scan.faces(f, 1)) + scan.normals.row(scan.faces(f, 2));
       if (scan.normals.rows() == scan.numVertices() && area_normal.dot(corners) < 0.0) area_normal = -area_normal;
       sum += area_normal;
       weight += area_normal.norm();
@@ -85,9 +88,10 @@ PartialScan partialAfterFit(const SelfCheck& check, const SelfCheckOptions& opti
   if (m.unexplained_scan_fraction <= options.suspect_unexplained_scan &&
       m.unsupported_result_fraction > options.suspect_unsupported_result) {
     result.partial = true;
-    result.reason = "covers part of a body: the fitted body explains the scan (" + percent(m.unexplained_scan_fraction) +
-                    " of it farther than " + fixed(1000 * options.far_distance, 0) + " mm) but " +
-                    percent(m.unsupported_result_fraction) + " of the body has no scan that near";
+    result.reason = "covers part of a body: the fitted body explains the scan (" +
+                    percent(m.unexplained_scan_fraction) + " of it farther than " +
+                    fixed(1000 * options.far_distance, 0) + " mm) but " + percent(m.unsupported_result_fraction) +
+                    " of the body has no scan that near";
   }
   return result;
 }

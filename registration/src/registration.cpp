@@ -130,7 +130,8 @@ std::string RegistrationResult::summary() const {
   std::ostringstream out;
   out << std::fixed;
   for (const StageTiming& stage : stages) {
-    out << std::setprecision(1) << std::setw(7) << stage.seconds << " s  " << stage.name << ": " << stage.detail << "\n";
+    out << std::setprecision(1) << std::setw(7) << stage.seconds << " s  " << stage.name << ": " << stage.detail
+        << "\n";
   }
   out << std::setprecision(2) << "scan to fitted mesh: mean " << fitted_distances.mean * scan.scale * 1000
       << " mm, scan to registered mesh: mean " << registered_distances.mean * scan.scale * 1000 << " mm, 95% "
@@ -144,24 +145,24 @@ ExtremityResult scanExtremities(const PreparedScan& prepared, const ExtremityOpt
 }
 
 SpectralCorrespondences spectralStage(const RegistrationTemplate& model_template, const PreparedScan& prepared,
-                                      const Extremities& scan_extremities,
-                                      const SpectralInitialisationOptions& options, const ProgressCallback& progress) {
+                                      const Extremities& scan_extremities, const SpectralInitialisationOptions& options,
+                                      const ProgressCallback& progress) {
   // A mesh scan's working shape is a decimated mesh; a point cloud's a subsampled cloud.
-  SpectralShape scan_shape = prepared.working.numFaces() > 0
-                                 ? SpectralShape(prepared.working)
-                                 : SpectralShape::fromPointCloud(PointCloud{prepared.working.vertices,
-                                                                            prepared.working.normals, {}, {}});
+  SpectralShape scan_shape =
+      prepared.working.numFaces() > 0
+          ? SpectralShape(prepared.working)
+          : SpectralShape::fromPointCloud(PointCloud{prepared.working.vertices, prepared.working.normals, {}, {}});
   const Extremities& ordered = model_template.extremities();
   const ExtremityVertices template_landmarks = {ordered.head, ordered.hands[0], ordered.hands[1], ordered.feet[0],
                                                 ordered.feet[1]};
-  const ExtremityVertices scan_landmarks = {scan_extremities.head, scan_extremities.hands[0],
-                                            scan_extremities.hands[1], scan_extremities.feet[0],
-                                            scan_extremities.feet[1]};
+  const ExtremityVertices scan_landmarks = {scan_extremities.head, scan_extremities.hands[0], scan_extremities.hands[1],
+                                            scan_extremities.feet[0], scan_extremities.feet[1]};
   SpectralCorrespondences result =
       spectralCorrespondences(model_template.triples(), model_template.spectralShape(), scan_shape,
                               prepared.working.normals, template_landmarks, scan_landmarks, options, progress);
   for (Eigen::Index v = 0; v < result.template_to_scan.size(); ++v) {
-    if (result.template_to_scan[v] >= 0) result.template_to_scan[v] = prepared.working_to_mesh[result.template_to_scan[v]];
+    if (result.template_to_scan[v] >= 0)
+      result.template_to_scan[v] = prepared.working_to_mesh[result.template_to_scan[v]];
   }
   for (int& landmark : result.scan_landmarks) landmark = prepared.working_to_mesh[landmark];
   return result;
@@ -187,8 +188,8 @@ FitResult fitToCorrespondences(const BodyModel& model, const PreparedScan& prepa
   }
   Eigen::Matrix4d transform = rigidFit(from, to);
   if (from.rows() >= 10) {  // once more without the worst 20% of the pairs
-    const Points moved = ((from * transform.topLeftCorner<3, 3>().transpose()).rowwise() +
-                          transform.topRightCorner<3, 1>().transpose());
+    const Points moved =
+        ((from * transform.topLeftCorner<3, 3>().transpose()).rowwise() + transform.topRightCorner<3, 1>().transpose());
     const Eigen::VectorXd residual = (moved - to).rowwise().norm();
     std::vector<Eigen::Index> order(residual.size());
     std::iota(order.begin(), order.end(), 0);
@@ -251,11 +252,10 @@ std::optional<BodyParameters> spectralStart(const RegistrationTemplate& model_te
   correspondence_fit.num_threads = options.num_threads;
   result.correspondence_fit = fitToCorrespondences(model_template.model(), prepared, correspondences,
                                                    correspondence_fit, stageProgress(progress, "correspondence fit"));
-  result.stages.push_back({"correspondence fit", secondsSince(stage_start),
-                           std::to_string(correspondences.size()) + " map correspondences; " +
-                               std::to_string(reliable.size()) + " of " +
-                               std::to_string(result.spectral->template_to_scan.size()) +
-                               " template vertices reliable"});
+  result.stages.push_back(
+      {"correspondence fit", secondsSince(stage_start),
+       std::to_string(correspondences.size()) + " map correspondences; " + std::to_string(reliable.size()) + " of " +
+           std::to_string(result.spectral->template_to_scan.size()) + " template vertices reliable"});
   return result.correspondence_fit->parameters;
 }
 
@@ -327,13 +327,14 @@ class Finisher {
       cloud.normals = prepared_.mesh.normals;
       NonrigidOptions refinement = options_.refinement;
       refinement.num_threads = options_.num_threads;
-      candidate.refinement = refineNonrigid(candidate.registered, cloud, refinement, stageProgress(progress_, "refine"));
+      candidate.refinement =
+          refineNonrigid(candidate.registered, cloud, refinement, stageProgress(progress_, "refine"));
       candidate.registered = candidate.refinement->mesh;
     }
     candidate.refine_seconds = secondsSince(stage_start);
     stage_start = Clock::now();
-    candidate.check = checkRegistration(model_, prepared_.mesh, candidate.registered, candidate.fit.parameters,
-                                        options_.self_check);
+    candidate.check =
+        checkRegistration(model_, prepared_.mesh, candidate.registered, candidate.fit.parameters, options_.self_check);
     candidate.check_seconds = secondsSince(stage_start);
   }
 
@@ -398,8 +399,9 @@ std::optional<StartHypothesis> spectralHypothesis(const RegistrationTemplate& mo
   if (result.partial.partial) {
     result.stages.push_back({"spectral", 0.0, "skipped: the scan is partial, and the map needs a whole surface"});
     if (!options.hypotheses) {
-      throw Error("a partial scan has no spectral start and the start hypotheses are off; leave the hypotheses on, "
-                  "or give --landmarks, --initial or --init alignment");
+      throw Error(
+          "a partial scan has no spectral start and the start hypotheses are off; leave the hypotheses on, "
+          "or give --landmarks, --initial or --init alignment");
     }
     return std::nullopt;
   }
@@ -412,14 +414,15 @@ std::optional<StartHypothesis> spectralHypothesis(const RegistrationTemplate& mo
                   "); if the scan shows only part of a body give --partial, else try --init alignment, "
                   "--landmarks or --initial");
     }
-    result.stages.push_back({"spectral", 0.0,
-                             std::string("failed, so the canonical poses are the only starts: ") + error.what()});
+    result.stages.push_back(
+        {"spectral", 0.0, std::string("failed, so the canonical poses are the only starts: ") + error.what()});
     return std::nullopt;
   }
   if (!spectral && !options.hypotheses) {
-    throw Error("the spectral map found too few reliable correspondences on this scan to place the body; if "
-                "the scan shows only part of a body give --partial, else leave the start hypotheses on, or give "
-                "--landmarks or --initial");
+    throw Error(
+        "the spectral map found too few reliable correspondences on this scan to place the body; if "
+        "the scan shows only part of a body give --partial, else leave the start hypotheses on, or give "
+        "--landmarks or --initial");
   }
   if (!spectral) return std::nullopt;
   return StartHypothesis{"spectral", *spectral, {}, 0.0};
@@ -488,8 +491,8 @@ Registered lowestScore(std::vector<Registered> fitted, double seconds, Registrat
 // retry_fits of them; the best result is kept in `chosen`.
 void retryHypotheses(const Finisher& finishing, const RegistrationOptions& options, std::size_t next,
                      Registered& chosen, RegistrationResult& result) {
-  for (int retry = 0; retry < options.retry_fits && chosen.check.status != RegistrationStatus::Ok &&
-                      next < result.hypotheses.size();
+  for (int retry = 0;
+       retry < options.retry_fits && chosen.check.status != RegistrationStatus::Ok && next < result.hypotheses.size();
        ++retry, ++next) {
     Registered candidate = finishing.fit(result.hypotheses[next].name, result.hypotheses[next].coarse);
     finishing.finish(candidate);

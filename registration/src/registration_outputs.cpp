@@ -25,8 +25,8 @@ constexpr double kRedDistanceMetres = 0.01;
 constexpr const char* kPreviewFile = "preview.png";
 
 json statisticsJson(const DistanceStatistics& statistics) {
-  return {{"unit", "scan units"}, {"points", statistics.count}, {"mean", statistics.mean},
-          {"median", statistics.median}, {"p95", statistics.p95}, {"max", statistics.max}};
+  return {{"unit", "scan units"},        {"points", statistics.count}, {"mean", statistics.mean},
+          {"median", statistics.median}, {"p95", statistics.p95},      {"max", statistics.max}};
 }
 
 json selfCheckJson(const SelfCheck& check) {
@@ -70,8 +70,11 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
     const SymmetryReport& symmetry = result.spectral->symmetry;
     json regions = json::array();
     for (const RegionOrientation& region : symmetry.regions) {
-      regions.push_back({{"name", region.name}, {"triples", region.triples}, {"score_before", region.score_before},
-                         {"score_after", region.score_after}, {"action", region.action}});
+      regions.push_back({{"name", region.name},
+                         {"triples", region.triples},
+                         {"score_before", region.score_before},
+                         {"score_after", region.score_after},
+                         {"action", region.action}});
     }
     report["symmetry"] = {{"whole_body_before", symmetry.whole_body_before},
                           {"whole_body_after", symmetry.whole_body_after},
@@ -82,8 +85,12 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
   }
   json fit_stages = json::array();
   for (const FitStageReport& stage : result.fit.stages) {
-    fit_stages.push_back({{"name", stage.name}, {"initial_cost", stage.initial_cost}, {"final_cost", stage.final_cost},
-                          {"iterations", stage.iterations}, {"seconds", stage.seconds}, {"detail", stage.detail}});
+    fit_stages.push_back({{"name", stage.name},
+                          {"initial_cost", stage.initial_cost},
+                          {"final_cost", stage.final_cost},
+                          {"iterations", stage.iterations},
+                          {"seconds", stage.seconds},
+                          {"detail", stage.detail}});
   }
   report["chamfer_fit_stages"] = fit_stages;
   report["chosen_start"] = result.chosen_start;
@@ -96,7 +103,8 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
   if (result.refinement) {
     json rounds = json::array();
     for (const NonrigidRoundReport& round : result.refinement->rounds) {
-      rounds.push_back({{"cost", round.cost}, {"mean_scan_to_model_distance_m", round.mean_scan_to_model_distance},
+      rounds.push_back({{"cost", round.cost},
+                        {"mean_scan_to_model_distance_m", round.mean_scan_to_model_distance},
                         {"seconds", round.seconds}});
     }
     report["refinement_rounds"] = rounds;
@@ -128,8 +136,8 @@ void writeCorrespondences(const std::string& path, const TriangleMesh& registere
     for (Eigen::Index i = 0; i < scan_points.rows(); ++i) {
       const SurfacePoint& hit = hits[static_cast<std::size_t>(i)];
       distances[i] = std::sqrt(hit.squared_distance);
-      out << i << ' ' << hit.face << ' ' << hit.barycentric[0] << ' ' << hit.barycentric[1] << ' '
-          << hit.barycentric[2] << ' ' << distances[i] << '\n';
+      out << i << ' ' << hit.face << ' ' << hit.barycentric[0] << ' ' << hit.barycentric[1] << ' ' << hit.barycentric[2]
+          << ' ' << distances[i] << '\n';
     }
   });
 }
@@ -138,21 +146,25 @@ void writeCorrespondences(const std::string& path, const TriangleMesh& registere
 json previewJson(const RegistrationOutputOptions& options, const RegistrationPreviewOutcome& outcome) {
   if (!options.preview) return {{"file", nullptr}, {"reason", "turned off"}};
   if (!outcome.written) return {{"file", nullptr}, {"error", outcome.error}};
-  return {{"file", kPreviewFile}, {"width", outcome.file.width}, {"height", outcome.file.height},
-          {"bytes", outcome.file.bytes}, {"seconds", outcome.file.seconds}};
+  return {{"file", kPreviewFile},
+          {"width", outcome.file.width},
+          {"height", outcome.file.height},
+          {"bytes", outcome.file.bytes},
+          {"seconds", outcome.file.seconds}};
 }
 
 }  // namespace
 
 const std::vector<std::string>& registrationOutputFiles() {
-  static const std::vector<std::string> files = {"registered.ply",  "fitted.ply", "params.json",
-                                                 "correspondences.txt", "error.ply", "report.json"};
+  static const std::vector<std::string> files = {"registered.ply",      "fitted.ply", "params.json",
+                                                 "correspondences.txt", "error.ply",  "report.json"};
   return files;
 }
 
 RegistrationPreviewOutcome writeRegistrationOutputs(const std::string& directory,
-                                                    const RegistrationTemplate& model_template, const TriangleMesh& scan,
-                                                    const std::string& scan_path, const RegistrationResult& result,
+                                                    const RegistrationTemplate& model_template,
+                                                    const TriangleMesh& scan, const std::string& scan_path,
+                                                    const RegistrationResult& result,
                                                     const RegistrationOutputOptions& options) {
   const fs::path folder(directory);
   std::error_code error;
@@ -183,14 +195,15 @@ RegistrationPreviewOutcome writeRegistrationOutputs(const std::string& directory
   RegistrationPreviewOutcome preview;
   if (options.preview) {
     try {
-      preview.file = writeRegistrationPreview((folder / kPreviewFile).string(), result, scan_path, options.preview_options);
+      preview.file =
+          writeRegistrationPreview((folder / kPreviewFile).string(), result, scan_path, options.preview_options);
       preview.written = true;
     } catch (const Error& failure) {
       preview.error = failure.what();
     }
   }
   writeJsonFile((folder / "report.json").string(),
-            reportJson(model_template, scan_path, result, previewJson(options, preview)));
+                reportJson(model_template, scan_path, result, previewJson(options, preview)));
   return preview;
 }
 

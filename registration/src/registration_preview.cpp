@@ -22,10 +22,9 @@ PreviewFile writeRegistrationPreview(const std::string& path, const Registration
   std::string reasons;
   for (const std::string& reason : result.check.reasons) reasons += (reasons.empty() ? "" : "; ") + reason;
   const double to_metres = result.scan.scale;
-  const std::string title =
-      previewTitle(registrationStatusName(result.check.status), to_metres * result.registered_distances.mean,
-                   to_metres * result.registered_distances.p95, std::filesystem::path(scan_name).filename().string(),
-                   reasons);
+  const std::string title = previewTitle(
+      registrationStatusName(result.check.status), to_metres * result.registered_distances.mean,
+      to_metres * result.registered_distances.p95, std::filesystem::path(scan_name).filename().string(), reasons);
   return writeFittedBodyPreview(path, result.scan.mesh, registered, axisAngleToRotation(result.parameters.pose.data()),
                                 landmarks, title, options);
 }

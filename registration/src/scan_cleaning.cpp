@@ -15,9 +15,7 @@ namespace {
 // Union-find with path halving and union by size.
 class DisjointSets {
  public:
-  explicit DisjointSets(int count) : parent_(count), size_(count, 1) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
+  explicit DisjointSets(int count) : parent_(count), size_(count, 1) { std::iota(parent_.begin(), parent_.end(), 0); }
   int find(int a) {
     while (parent_[a] != a) {
       parent_[a] = parent_[parent_[a]];

@@ -70,12 +70,14 @@ ScaleChoice areaScale(const TriangleMesh& scan, const TriangleMesh& reference) {
   }
   requireReference(reference, true, "area");
   const double scan_area = surfaceArea(scan);
-  if (!(scan_area > 0)) throw Error("preprocessScan: the scan's faces have zero total area; it cannot be scaled by area");
+  if (!(scan_area > 0))
+    throw Error("preprocessScan: the scan's faces have zero total area; it cannot be scaled by area");
   const double reference_area = surfaceArea(reference);
   ScaleChoice choice;
   choice.scale = std::sqrt(reference_area / scan_area);
   choice.mode = ScaleMode::Area;
-  choice.reason = "area " + format("%.4g", scan_area) + " matched to the reference's " + format("%.4g m^2", reference_area);
+  choice.reason =
+      "area " + format("%.4g", scan_area) + " matched to the reference's " + format("%.4g m^2", reference_area);
   return choice;
 }
 
@@ -87,7 +89,8 @@ ScaleChoice heightScale(const TriangleMesh& scan, const TriangleMesh& reference)
   ScaleChoice choice;
   choice.scale = reference_height / scan_height;
   choice.mode = ScaleMode::Height;
-  choice.reason = "height " + format("%.4g", scan_height) + " matched to the reference's " + format("%.4g m", reference_height);
+  choice.reason =
+      "height " + format("%.4g", scan_height) + " matched to the reference's " + format("%.4g m", reference_height);
   return choice;
 }
 
@@ -107,12 +110,13 @@ ScaleChoice chooseScale(const TriangleMesh& scan, const TriangleMesh& reference,
     double factor;
     const char* name;
   };
-  static const std::array<Unit, 4> units{{{1.0, "metres"}, {0.01, "centimetres"}, {0.001, "millimetres"}, {0.0254, "inches"}}};
+  static const std::array<Unit, 4> units{
+      {{1.0, "metres"}, {0.01, "centimetres"}, {0.001, "millimetres"}, {0.0254, "inches"}}};
   const double height = principalHeight(scan.vertices);
   // A standing-size extent first, then a compact one (a crouching body, a crop).
-  for (const auto& [low, high, kind] : {std::make_tuple(options.min_plausible_height, options.max_plausible_height, ""),
-                                        std::make_tuple(options.min_compact_height, options.min_plausible_height,
-                                                        ", compact: crouching or cropped")}) {
+  for (const auto& [low, high, kind] :
+       {std::make_tuple(options.min_plausible_height, options.max_plausible_height, ""),
+        std::make_tuple(options.min_compact_height, options.min_plausible_height, ", compact: crouching or cropped")}) {
     for (const Unit& unit : units) {
       const double metres = unit.factor * height;
       if (metres >= low && metres <= high) {
@@ -165,9 +169,10 @@ void removeSmallComponents(TriangleMesh& mesh, std::vector<int>& index_in_input,
                            const PreprocessOptions& options, PreprocessSummary& summary) {
   const preprocessing::Components components =
       is_mesh ? preprocessing::meshComponents(mesh.faces, mesh.numVertices())
-              : preprocessing::cloudComponents(mesh.vertices, options.component_spacing_factor, options.component_neighbors);
-  const int largest = static_cast<int>(std::max_element(components.sizes.begin(), components.sizes.end()) -
-                                       components.sizes.begin());
+              : preprocessing::cloudComponents(mesh.vertices, options.component_spacing_factor,
+                                               options.component_neighbors);
+  const int largest =
+      static_cast<int>(std::max_element(components.sizes.begin(), components.sizes.end()) - components.sizes.begin());
   const double minimum = options.min_component_fraction * mesh.numVertices();
   std::vector<bool> keep_component(components.sizes.size());
   for (std::size_t c = 0; c < components.sizes.size(); ++c) {
@@ -204,13 +209,14 @@ void borrowMissingNormals(TriangleMesh& mesh, PreprocessSummary& summary) {
   if (missing.empty()) return;
   if (valid.empty()) throw Error("preprocessScan: no vertex of the scan has a normal (every face has zero area)");
   Points valid_points(static_cast<Eigen::Index>(valid.size()), 3);
-  for (std::size_t k = 0; k < valid.size(); ++k) valid_points.row(static_cast<Eigen::Index>(k)) = mesh.vertices.row(valid[k]);
+  for (std::size_t k = 0; k < valid.size(); ++k)
+    valid_points.row(static_cast<Eigen::Index>(k)) = mesh.vertices.row(valid[k]);
   const KdTree tree(valid_points);
   for (int v : missing) mesh.normals.row(v) = mesh.normals.row(valid[tree.nearest(mesh.vertices.row(v).transpose())]);
 }
 
-void computeNormals(TriangleMesh& mesh, bool is_mesh, const PreprocessOptions& options, const ProgressCallback& progress,
-                    PreprocessSummary& summary) {
+void computeNormals(TriangleMesh& mesh, bool is_mesh, const PreprocessOptions& options,
+                    const ProgressCallback& progress, PreprocessSummary& summary) {
   if (mesh.hasNormals()) {
     summary.normals_source = "input";  // normalised by borrowMissingNormals
     return;
@@ -230,7 +236,8 @@ void computeNormals(TriangleMesh& mesh, bool is_mesh, const PreprocessOptions& o
     return;
   }
   ProgressCallback forward;
-  if (progress) forward = [&progress](const std::string&, double fraction) { progress("preprocessing: normals", fraction); };
+  if (progress)
+    forward = [&progress](const std::string&, double fraction) { progress("preprocessing: normals", fraction); };
   mesh.normals = estimateNormals(mesh.vertices, options.normals, forward).normals;
   NormalOrientationOptions orientation;
   orientation.method = OrientationMethod::MinimumSpanningTree;
@@ -353,12 +360,13 @@ std::string PreprocessSummary::oneLine() const {
   if (is_mesh) line += " / " + std::to_string(output_faces);
   line += " (" + std::to_string(merged_duplicates) + " duplicates merged, " + std::to_string(removed_components) +
           " small components of " + std::to_string(removed_component_points) + " points removed";
-  if (is_mesh) line += ", " + std::to_string(unreferenced_vertices) + " unreferenced vertices, " +
-                       std::to_string(dropped_faces) + " collapsed faces";
+  if (is_mesh)
+    line += ", " + std::to_string(unreferenced_vertices) + " unreferenced vertices, " + std::to_string(dropped_faces) +
+            " collapsed faces";
   line += "), scale " + format("%.6g", scale) + " (" + scaleModeName(scale_mode) + ": " + scale_reason + "), height " +
           format("%.3f m", height) + ", normals " + normals_source +
-          (borrowed_normals > 0 ? " (" + std::to_string(borrowed_normals) + " borrowed from a neighbour)" : "") + ", working " + std::to_string(working_vertices) +
-          " vertices";
+          (borrowed_normals > 0 ? " (" + std::to_string(borrowed_normals) + " borrowed from a neighbour)" : "") +
+          ", working " + std::to_string(working_vertices) + " vertices";
   if (is_mesh) line += " / " + std::to_string(working_faces) + " faces";
   if (working_refused_faces > 0) line += " (" + std::to_string(working_refused_faces) + " non-manifold faces left out)";
   line += ", " + format("%.2f s", seconds);
@@ -408,7 +416,8 @@ PreparedScan preprocessScan(const TriangleMesh& scan, const TriangleMesh& refere
   summary.scale_reason = scale.reason;
   mesh.vertices *= scale.scale;
   summary.height = principalHeight(mesh.vertices);
-  prepared.source_index = Eigen::Map<const Eigen::VectorXi>(index_in_input.data(), static_cast<int>(index_in_input.size()));
+  prepared.source_index =
+      Eigen::Map<const Eigen::VectorXi>(index_in_input.data(), static_cast<int>(index_in_input.size()));
   summary.output_points = mesh.numVertices();
   summary.output_faces = mesh.numFaces();
   if (progress) progress("preprocessing: cleaning", 1.0);

@@ -29,9 +29,9 @@ Components cloudComponents(const Points& points, double spacing_factor, int neig
 double signedVolume(const Points& vertices, const Triangles& faces);
 
 struct DecimatedMesh {
-  TriangleMesh mesh;            // vertices and faces only
-  Eigen::VectorXi original;     // #mesh.vertices: index of each vertex in the input mesh
-  int refused_faces = 0;        // input faces OpenMesh could not add (non-manifold)
+  TriangleMesh mesh;         // vertices and faces only
+  Eigen::VectorXi original;  // #mesh.vertices: index of each vertex in the input mesh
+  int refused_faces = 0;     // input faces OpenMesh could not add (non-manifold)
 };
 
 // Quadric edge-collapse decimation to target_vertices (OpenMesh; no collapse turns a face

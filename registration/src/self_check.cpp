@@ -169,9 +169,9 @@ std::vector<bool> supportableVertices(const Points& vertices, const Triangles& f
   const double reach_squared = options.partial_reach_distance * options.partial_reach_distance;
   std::vector<bool> supportable(vertices.rows());
   for (Eigen::Index v = 0; v < vertices.rows(); ++v) {
-    supportable[v] = squared[v] <= reach_squared &&
-                     (scan.normals.rows() == 0 ||
-                      normals.row(v).dot(scan.normals.row(nearest[v])) > options.partial_normal_cosine);
+    supportable[v] =
+        squared[v] <= reach_squared &&
+        (scan.normals.rows() == 0 || normals.row(v).dot(scan.normals.row(nearest[v])) > options.partial_normal_cosine);
   }
   return supportable;
 }
@@ -299,9 +299,8 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   const Points body = evaluateBody(model, parameters, no_blend_shapes).vertices;
   const std::vector<int> part_of = vertexParts(model, jointParts(model, options.finger_prefixes));
   m.penetrations = penetrations(model, part_of, body, options);
-  const std::vector<bool> counted = options.partial
-                                        ? supportableVertices(body, model.faces, scan, *scan_tree, options)
-                                        : std::vector<bool>(body.rows(), true);
+  const std::vector<bool> counted = options.partial ? supportableVertices(body, model.faces, scan, *scan_tree, options)
+                                                    : std::vector<bool>(body.rows(), true);
   m.unsupported_parts = unsupportedParts(model, part_of, to_scan.of(body), counted, options);
   m.joints_at_limits = jointsAtLimits(model, parameters, options);
   m.prior_distance = priorDistance(model, parameters, options);

@@ -25,7 +25,8 @@ Eigen::MatrixXd permutedBlocks(const Eigen::MatrixXd& descriptors, const std::ar
   const Eigen::Index width = descriptors.cols() / 6;
   Eigen::MatrixXd result(descriptors.rows(), descriptors.cols());
   result.leftCols(width) = descriptors.leftCols(width);
-  for (int l = 0; l < 5; ++l) result.middleCols(width * (1 + l), width) = descriptors.middleCols(width * (1 + order[l]), width);
+  for (int l = 0; l < 5; ++l)
+    result.middleCols(width * (1 + l), width) = descriptors.middleCols(width * (1 + order[l]), width);
   return result;
 }
 
@@ -105,7 +106,8 @@ SpectralCorrespondences spectralCorrespondences(const OrientationTriples& triple
   auto zoomout_progress = [&](const std::string&, double fraction) {
     if (progress) progress("spectral: ZoomOut", fraction);
   };
-  result.zoomout = zoomOut(best_map, template_basis, template_shape.mass(), scan_basis, zoomout_options, zoomout_progress);
+  result.zoomout =
+      zoomOut(best_map, template_basis, template_shape.mass(), scan_basis, zoomout_options, zoomout_progress);
   result.template_to_scan = result.zoomout.point_map;
   result.symmetry = checkAndFixSymmetry(triples, scan_shape.mesh().vertices, scan_normals, result.template_to_scan,
                                         options.reliable_score);

@@ -32,8 +32,8 @@ ScoreSample::ScoreSample(const TriangleMesh& scan, int max_points)
 
 // Partial scans: a body vertex counts when its nearest scan point is within reach and
 // faces its way (a scan normal less than 90 degrees from the vertex normal).
-bool couldHaveBeenSeen(double squared_distance, const Eigen::RowVector3d& normal, int nearest,
-                       const ScoreSample& scan, const FitScoreOptions& options) {
+bool couldHaveBeenSeen(double squared_distance, const Eigen::RowVector3d& normal, int nearest, const ScoreSample& scan,
+                       const FitScoreOptions& options) {
   if (squared_distance > options.partial_reach * options.partial_reach) return false;
   return scan.allNormals().rows() == 0 || normal.dot(scan.allNormals().row(nearest)) > 0.0;
 }
@@ -56,7 +56,8 @@ double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScor
   }
   const Points body_sample = evenlyStridedRows(body.vertices, options.max_body_vertices);
   const Points body_normals =
-      options.partial ? evenlyStridedRows(vertexNormals(body.vertices, body.faces), options.max_body_vertices) : Points();
+      options.partial ? evenlyStridedRows(vertexNormals(body.vertices, body.faces), options.max_body_vertices)
+                      : Points();
   double body_side = 0.0;
   int counted = 0;
   const bool planes = scan.allNormals().rows() == scan.tree().size();
@@ -67,8 +68,8 @@ double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScor
     if (options.partial && !couldHaveBeenSeen(squared, body_normals.row(j), nearest, scan, options)) continue;
     ++counted;
     if (planes && squared < options.plane_radius * options.plane_radius) {
-      const double along_normal = (vertex - scan.tree().points().row(nearest).transpose()).dot(
-          scan.allNormals().row(nearest).transpose());
+      const double along_normal =
+          (vertex - scan.tree().points().row(nearest).transpose()).dot(scan.allNormals().row(nearest).transpose());
       squared = along_normal * along_normal;
     }
     body_side += gemanMcClure(squared, options.sigma);

@@ -17,11 +17,16 @@ enum Region { kCentre = 0, kUpperLeft, kUpperRight, kLowerLeft, kLowerRight, kNu
 
 int mirrorRegion(int region) {
   switch (region) {
-    case kUpperLeft: return kUpperRight;
-    case kUpperRight: return kUpperLeft;
-    case kLowerLeft: return kLowerRight;
-    case kLowerRight: return kLowerLeft;
-    default: return region;
+    case kUpperLeft:
+      return kUpperRight;
+    case kUpperRight:
+      return kUpperLeft;
+    case kLowerLeft:
+      return kLowerRight;
+    case kLowerRight:
+      return kLowerLeft;
+    default:
+      return region;
   }
 }
 
@@ -151,7 +156,9 @@ SymmetryReport checkAndFixSymmetry(const OrientationTriples& triples, const Poin
                   std::to_string(template_to_scan[v]) + ", outside 0.." + std::to_string(scan_vertices.rows() - 1));
     }
   }
-  auto score = [&](int region) { return orientationScore(triples, template_to_scan, scan_vertices, scan_normals, region); };
+  auto score = [&](int region) {
+    return orientationScore(triples, template_to_scan, scan_vertices, scan_normals, region);
+  };
 
   SymmetryReport report;
   report.whole_body_before = score(-1);

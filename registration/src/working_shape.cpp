@@ -49,7 +49,8 @@ DecimatedMesh decimateMesh(const TriangleMesh& input, int target_vertices, doubl
   mesh.add_property(original_index);
   std::vector<OpenMeshTriangles::VertexHandle> handles(input.numVertices());
   for (int v = 0; v < input.numVertices(); ++v) {
-    handles[v] = mesh.add_vertex(OpenMeshTriangles::Point(input.vertices(v, 0), input.vertices(v, 1), input.vertices(v, 2)));
+    handles[v] =
+        mesh.add_vertex(OpenMeshTriangles::Point(input.vertices(v, 0), input.vertices(v, 1), input.vertices(v, 2)));
     mesh.property(original_index, handles[v]) = v;
   }
   DecimatedMesh result;

@@ -55,7 +55,7 @@ Eigen::Matrix3d viewRotation(ViewDirection view, const ViewFrame& frame) {
     throw Error("view frame: the forward direction is zero or parallel to the up direction");
   }
   const Eigen::Vector3d forward = level_forward.normalized();
-  const Eigen::Vector3d left = up.cross(forward);  // the subject's left
+  const Eigen::Vector3d left = up.cross(forward);            // the subject's left
   Eigen::Vector3d toward_viewer = forward, picture_up = up;  // the front view's
   switch (view) {
     case ViewDirection::Front:

@@ -10,7 +10,8 @@ namespace humanfit {
 
 Rgb blueToRed(double fraction) {
   const double t = std::isnan(fraction) ? 1.0 : std::clamp(fraction, 0.0, 1.0);
-  return {static_cast<std::uint8_t>(std::lround(255.0 * t)), 0, static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - t)))};
+  return {static_cast<std::uint8_t>(std::lround(255.0 * t)), 0,
+          static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - t)))};
 }
 
 Colors distanceColors(const Eigen::VectorXd& distances, double red_distance) {

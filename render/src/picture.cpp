@@ -13,9 +13,9 @@
 namespace humanfit {
 namespace {
 
-constexpr int kEdge = 4;            // pixels between the picture's edge and its text
-constexpr int kPanelPadding = 2;    // pixels around each panel's drawing area
-constexpr int kShapeMargin = 6;     // pixels between the shapes' bounds and the drawing area's edge
+constexpr int kEdge = 4;          // pixels between the picture's edge and its text
+constexpr int kPanelPadding = 2;  // pixels around each panel's drawing area
+constexpr int kShapeMargin = 6;   // pixels between the shapes' bounds and the drawing area's edge
 constexpr int kMinPanelSide = 8;
 constexpr int kBarHeight = 12;
 constexpr int kBarBand = kBarHeight + 2 + kTextCellHeight + 8;
@@ -50,12 +50,12 @@ Layout layoutOf(const PictureSpec& spec) {
                           row_height - layout.label_height - kPanelPadding};
   if (first.width < kMinPanelSide || first.height < kMinPanelSide) {
     const int min_width = count * (kMinPanelSide + 2 * kPanelPadding);
-    const int min_height = layout.title_height + layout.bar_height + layout.label_height + kMinPanelSide + kPanelPadding;
+    const int min_height =
+        layout.title_height + layout.bar_height + layout.label_height + kMinPanelSide + kPanelPadding;
     throw Error("a picture of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                " pixels is too small for " +
-                std::to_string(count) + " panels" + (spec.title.empty() ? "" : " with a title") +
-                (spec.color_bar ? " and a colour bar" : "") + ": make it at least " + std::to_string(min_width) + "x" +
-                std::to_string(min_height));
+                " pixels is too small for " + std::to_string(count) + " panels" +
+                (spec.title.empty() ? "" : " with a title") + (spec.color_bar ? " and a colour bar" : "") +
+                ": make it at least " + std::to_string(min_width) + "x" + std::to_string(min_height));
   }
   for (int i = 0; i < count; ++i) {
     Viewport viewport = first;

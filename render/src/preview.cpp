@@ -57,8 +57,7 @@ PreviewInput fittedBodyPreview(const TriangleMesh& scan, const TriangleMesh& res
   PreviewInput input;
   input.scan = scan;
   input.result = result;
-  input.result_distances =
-      distancesToShape(result.vertices, scan, {}, vertexNormals(result.vertices, result.faces));
+  input.result_distances = distancesToShape(result.vertices, scan, {}, vertexNormals(result.vertices, result.faces));
   input.landmarks = landmarks;
   input.frame = ViewFrame::ofRotation(body_rotation);
   input.title = title;
@@ -74,9 +73,8 @@ std::string previewTitle(const std::string& status, double mean_distance, double
 }
 
 PreviewFile writeFittedBodyPreview(const std::string& path, const TriangleMesh& scan, const TriangleMesh& result,
-                                   const Eigen::Matrix3d& body_rotation,
-                                   const std::vector<Eigen::Vector3d>& landmarks, const std::string& title,
-                                   const PreviewOptions& options) {
+                                   const Eigen::Matrix3d& body_rotation, const std::vector<Eigen::Vector3d>& landmarks,
+                                   const std::string& title, const PreviewOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Picture picture = renderPreview(fittedBodyPreview(scan, result, body_rotation, landmarks, title), options);
   PreviewFile file;

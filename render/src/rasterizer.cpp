@@ -94,7 +94,8 @@ void DepthCanvas::drawMesh(const OrthographicCamera& camera, const TriangleMesh&
     const Eigen::Vector3d c0 = vertexColour(mesh, i0, uniform), c1 = vertexColour(mesh, i1, uniform),
                           c2 = vertexColour(mesh, i2, uniform);
     const bool flat = shading == Shading::Flat;
-    const Eigen::Vector3d n0 = normals.row(flat ? f : i0), n1 = normals.row(flat ? f : i1), n2 = normals.row(flat ? f : i2);
+    const Eigen::Vector3d n0 = normals.row(flat ? f : i0), n1 = normals.row(flat ? f : i1),
+                          n2 = normals.row(flat ? f : i2);
     const double flat_shade = flat ? lightShade(n0) : 0.0;
     for (int y = y_begin; y <= y_end; ++y) {
       const double cy = y + 0.5;

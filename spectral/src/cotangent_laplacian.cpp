@@ -24,8 +24,7 @@ double triangleQuality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
   return 4.0 * std::sqrt(3.0) * triangleArea(a, b, c) / squared_lengths;
 }
 
-SparseMatrix cotangentLaplacian(const TriangleMesh& mesh, const LaplacianOptions& options,
-                                LaplacianSummary* summary) {
+SparseMatrix cotangentLaplacian(const TriangleMesh& mesh, const LaplacianOptions& options, LaplacianSummary* summary) {
   requireValidMesh(mesh, "cotangentLaplacian: ");
   const int num_vertices = mesh.numVertices();
   LaplacianSummary local_summary;

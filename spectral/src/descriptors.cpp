@@ -67,8 +67,8 @@ Eigen::MatrixXd waveWeights(const Eigenbasis& basis, const DescriptorOptions& op
   return weights;
 }
 
-Eigen::MatrixXd landmarkMaps(const Eigenbasis& basis, const std::vector<int>& landmarks,
-                             const Eigen::MatrixXd& weights, const std::string& context) {
+Eigen::MatrixXd landmarkMaps(const Eigenbasis& basis, const std::vector<int>& landmarks, const Eigen::MatrixXd& weights,
+                             const std::string& context) {
   const int num_vertices = static_cast<int>(basis.eigenvectors.rows());
   const int scales = static_cast<int>(weights.cols());
   Eigen::MatrixXd maps(num_vertices, static_cast<int>(landmarks.size()) * scales);

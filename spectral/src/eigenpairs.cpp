@@ -23,8 +23,7 @@ namespace {
 class LdltShiftInvert {
  public:
   using Scalar = double;
-  LdltShiftInvert(const SparseMatrix& laplacian, const SparseMatrix& mass)
-      : laplacian_(laplacian), mass_(mass) {}
+  LdltShiftInvert(const SparseMatrix& laplacian, const SparseMatrix& mass) : laplacian_(laplacian), mass_(mass) {}
   Eigen::Index rows() const { return laplacian_.rows(); }
   Eigen::Index cols() const { return laplacian_.cols(); }
   void set_shift(double sigma) {
@@ -37,9 +36,10 @@ class LdltShiftInvert {
     factorised_ = false;
     solver_.factorize(shifted);
     if (solver_.info() != Eigen::Success) {
-      throw Error("laplacianEigenpairs: the sparse LDL^T factorisation of L - sigma M (sigma = " +
-                  std::to_string(sigma) + ") failed: L must be symmetric positive semi-definite and M "
-                  "positive definite (check for NaN coordinates or a Laplacian with the wrong sign)");
+      throw Error(
+          "laplacianEigenpairs: the sparse LDL^T factorisation of L - sigma M (sigma = " + std::to_string(sigma) +
+          ") failed: L must be symmetric positive semi-definite and M "
+          "positive definite (check for NaN coordinates or a Laplacian with the wrong sign)");
     }
     factorised_ = true;
     sigma_ = sigma;
@@ -89,8 +89,7 @@ double orthonormalityError(const Eigen::MatrixXd& eigenvectors, const SparseMatr
 double maxRelativeResidual(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& eigenvectors,
                            const SparseMatrix& laplacian, const SparseMatrix& mass) {
   const double scale = l1Norm(laplacian);
-  const Eigen::MatrixXd residual =
-      laplacian * eigenvectors - (mass * eigenvectors) * eigenvalues.asDiagonal();
+  const Eigen::MatrixXd residual = laplacian * eigenvectors - (mass * eigenvectors) * eigenvalues.asDiagonal();
   double worst = 0;
   for (int i = 0; i < eigenvectors.cols(); ++i) {
     worst = std::max(worst, residual.col(i).norm() / (scale * eigenvectors.col(i).norm()));
@@ -126,8 +125,7 @@ ShiftedRun nearestEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, doub
   const int subspace = lanczosSubspaceSize(options.subspace_size, count, n);
   if (subspace <= count) {
     throw Error("laplacianEigenpairs: " + std::to_string(count) + " eigenpairs of a " + std::to_string(n) +
-                "-vertex shape leave no room for the Lanczos subspace; ask for fewer than " +
-                std::to_string(n - 1));
+                "-vertex shape leave no room for the Lanczos subspace; ask for fewer than " + std::to_string(n - 1));
   }
   Spectra::SparseSymMatProd<double> mass_op(mass);
   Spectra::SymGEigsShiftSolver<LdltShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
@@ -138,10 +136,10 @@ ShiftedRun nearestEigenpairs(LdltShiftInvert& op, const SparseMatrix& mass, doub
   solver.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.tolerance,
                  Spectra::SortRule::SmallestAlge);
   if (solver.info() != Spectra::CompInfo::Successful) {
-    throw Error("laplacianEigenpairs: Spectra did not converge to " + std::to_string(count) +
-                " eigenpairs within " + std::to_string(options.max_iterations) + " restarts (subspace " +
-                std::to_string(subspace) + ", tolerance " + std::to_string(options.tolerance) +
-                ", shift " + std::to_string(sigma) + "); try a larger EigenpairOptions::subspace_size or "
+    throw Error("laplacianEigenpairs: Spectra did not converge to " + std::to_string(count) + " eigenpairs within " +
+                std::to_string(options.max_iterations) + " restarts (subspace " + std::to_string(subspace) +
+                ", tolerance " + std::to_string(options.tolerance) + ", shift " + std::to_string(sigma) +
+                "); try a larger EigenpairOptions::subspace_size or "
                 "max_iterations, a looser tolerance, or clean the mesh (tiny disconnected pieces create "
                 "many near-zero eigenvalues)");
   }
@@ -194,8 +192,7 @@ Eigen::Index eigenvaluesBelow(LdltShiftInvert& op, double sigma) {
 // bisection on the exact count (a factorisation each, cheap beside a Lanczos run) until
 // N lands in [seam - 1 + wanted / 4, seam - 1 + (wanted - margin) / 2]. Returns the best
 // shift seen; the caller checks the run it gives.
-double shiftAfterSeam(LdltShiftInvert& op, const std::vector<double>& values,
-                      int seam, int wanted, int margin) {
+double shiftAfterSeam(LdltShiftInvert& op, const std::vector<double>& values, int seam, int wanted, int margin) {
   const double band_high = seam - 1 + 0.5 * wanted - 0.5 * margin;
   const double band_low = std::min(seam - 1 + 0.25 * wanted, band_high - 1.0);
   const double known_index = static_cast<double>(values.size()) - 0.5, known_value = values.back();
@@ -224,8 +221,8 @@ double shiftAfterSeam(LdltShiftInvert& op, const std::vector<double>& values,
 // eigenvalues below the gap under the top taken cluster as the numbering says. (That
 // cluster may be cut by taken_end or by the run's size: its pairs are still eigenpairs of
 // that eigenvalue, mutually orthogonal.) Each count costs a factorisation.
-bool verifiedNumbering(LdltShiftInvert& op, const std::vector<double>& found, const ShiftedRun& run, int from,
-                       int seam, int taken_end, bool last_slice) {
+bool verifiedNumbering(LdltShiftInvert& op, const std::vector<double>& found, const ShiftedRun& run, int from, int seam,
+                       int taken_end, bool last_slice) {
   bool overlap_has_gap = false;
   for (int index = std::max(from, 0); index < seam; ++index) {
     const double expected = found[index], value = run.values[index - from];
@@ -374,8 +371,8 @@ Eigenbasis laplacianEigenpairs(const SparseMatrix& laplacian, const SparseMatrix
   }
   const int count = options.count;
   if (count < 1 || count >= n) {
-    throw Error("laplacianEigenpairs: asked for " + std::to_string(count) + " eigenpairs of a " +
-                std::to_string(n) + "-vertex shape; ask for 1 to " + std::to_string(n - 1));
+    throw Error("laplacianEigenpairs: asked for " + std::to_string(count) + " eigenpairs of a " + std::to_string(n) +
+                "-vertex shape; ask for 1 to " + std::to_string(n - 1));
   }
   double ratio_sum = 0;
   for (int v = 0; v < n; ++v) {

@@ -39,8 +39,8 @@ std::string FunctionalMapSummary::oneLine() const {
 Eigen::MatrixXd estimateFunctionalMap(const Eigenbasis& source, const SparseMatrix& source_mass, double source_area,
                                       const Eigen::MatrixXd& source_descriptors, const Eigenbasis& target,
                                       const SparseMatrix& target_mass, double target_area,
-                                      const Eigen::MatrixXd& target_descriptors,
-                                      const FunctionalMapOptions& options, FunctionalMapSummary* summary) {
+                                      const Eigen::MatrixXd& target_descriptors, const FunctionalMapOptions& options,
+                                      FunctionalMapSummary* summary) {
   const int ks = source.size(), kt = target.size();
   if (source_descriptors.cols() != target_descriptors.cols() || source_descriptors.cols() == 0) {
     throw Error("estimateFunctionalMap: " + std::to_string(source_descriptors.cols()) + " source and " +
@@ -50,8 +50,8 @@ Eigen::MatrixXd estimateFunctionalMap(const Eigenbasis& source, const SparseMatr
   if (source_descriptors.rows() != source.eigenvectors.rows() ||
       target_descriptors.rows() != target.eigenvectors.rows()) {
     throw Error("estimateFunctionalMap: descriptors need one row per vertex (source " +
-                std::to_string(source.eigenvectors.rows()) + ", target " +
-                std::to_string(target.eigenvectors.rows()) + ")");
+                std::to_string(source.eigenvectors.rows()) + ", target " + std::to_string(target.eigenvectors.rows()) +
+                ")");
   }
   const int d = static_cast<int>(source_descriptors.cols());
   const Eigen::MatrixXd source_functions = normalizedColumns(source_descriptors, source_mass);
@@ -112,7 +112,8 @@ Eigen::MatrixXd estimateFunctionalMap(const Eigenbasis& source, const SparseMatr
       normal.block(q * ks, q * ks, ks, ks) += w * source_squares;
     }
     for (int j = 0; j < kt; ++j) {
-      for (int i = 0; i < ks; ++i) normal(j * ks + i, j * ks + i) += options.laplacian_commutativity_weight * difference(i, j);
+      for (int i = 0; i < ks; ++i)
+        normal(j * ks + i, j * ks + i) += options.laplacian_commutativity_weight * difference(i, j);
     }
     const Eigen::VectorXd rhs = Eigen::Map<const Eigen::VectorXd>(abt.data(), n);
     const Eigen::VectorXd solution = normal.ldlt().solve(rhs);

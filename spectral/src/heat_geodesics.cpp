@@ -132,8 +132,8 @@ Eigen::VectorXd HeatGeodesics::distances(const std::vector<int>& sources) const 
   Eigen::VectorXd delta = Eigen::VectorXd::Zero(n);
   for (std::size_t s = 0; s < sources.size(); ++s) {
     if (sources[s] < 0 || sources[s] >= n) {
-      throw Error("HeatGeodesics::distances: source " + std::to_string(s) + " is vertex " +
-                  std::to_string(sources[s]) + " but the shape has " + std::to_string(n) + " vertices");
+      throw Error("HeatGeodesics::distances: source " + std::to_string(s) + " is vertex " + std::to_string(sources[s]) +
+                  " but the shape has " + std::to_string(n) + " vertices");
     }
     delta[sources[s]] = 1.0;
   }
@@ -142,12 +142,14 @@ Eigen::VectorXd HeatGeodesics::distances(const std::vector<int>& sources) const 
   Eigen::VectorXd divergence = Eigen::VectorXd::Zero(n);
   for (int k = 0; k < triangles_.rows(); ++k) {
     Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-    for (int c = 0; c < 3; ++c) gradient += heat[triangles_(k, c)] * corner_gradients_.block<1, 3>(k, 3 * c).transpose();
+    for (int c = 0; c < 3; ++c)
+      gradient += heat[triangles_(k, c)] * corner_gradients_.block<1, 3>(k, 3 * c).transpose();
     const double norm = gradient.norm();
     if (!(norm > 0)) continue;  // no heat reached this triangle (or a flat spot): X = 0
     const Eigen::Vector3d field = -gradient / norm;
     for (int c = 0; c < 3; ++c) {
-      divergence[triangles_(k, c)] += weighted_areas_[k] * field.dot(corner_gradients_.block<1, 3>(k, 3 * c).transpose());
+      divergence[triangles_(k, c)] +=
+          weighted_areas_[k] * field.dot(corner_gradients_.block<1, 3>(k, 3 * c).transpose());
     }
   }
   Eigen::VectorXd distance = poisson_solver_.solve(divergence);

@@ -31,9 +31,9 @@ Eigen::VectorXi pointMapFromFunctionalMap(const Eigen::MatrixXd& functional_map,
                                           const Eigen::MatrixXd& target_eigenvectors) {
   const int ks = static_cast<int>(functional_map.rows()), kt = static_cast<int>(functional_map.cols());
   if (ks < 1 || kt < 1 || ks > source_eigenvectors.cols() || kt > target_eigenvectors.cols()) {
-    throw Error("pointMapFromFunctionalMap: the functional map is " + std::to_string(ks) + " x " +
-                std::to_string(kt) + " but the bases have " + std::to_string(source_eigenvectors.cols()) +
-                " (source) and " + std::to_string(target_eigenvectors.cols()) + " (target) columns");
+    throw Error("pointMapFromFunctionalMap: the functional map is " + std::to_string(ks) + " x " + std::to_string(kt) +
+                " but the bases have " + std::to_string(source_eigenvectors.cols()) + " (source) and " +
+                std::to_string(target_eigenvectors.cols()) + " (target) columns");
   }
   const RowMatrix embedding = target_eigenvectors.leftCols(kt) * functional_map.transpose();  // #V_t by ks
   const RowMatrix queries = source_eigenvectors.leftCols(ks);

@@ -149,8 +149,8 @@ SparseMatrix weightedCotangentLaplacian(const Points& vertices, const Triangles&
   return laplacian;
 }
 
-SparseMatrix weightedBarycentricMass(const Points& vertices, const Triangles& triangles,
-                                     const Eigen::VectorXd& weights, double minimum_face_quality) {
+SparseMatrix weightedBarycentricMass(const Points& vertices, const Triangles& triangles, const Eigen::VectorXd& weights,
+                                     double minimum_face_quality) {
   validateTriangles(vertices, triangles, weights, "weightedBarycentricMass");
   const int n = static_cast<int>(vertices.rows());
   Eigen::VectorXd areas = Eigen::VectorXd::Zero(n);
@@ -261,13 +261,14 @@ PointCloudOperators pointCloudLaplacian(const PointCloud& cloud, const PointClou
   result.summary.mean_spacing = spacing / n;
   result.laplacian = weightedCotangentLaplacian(cloud.points, result.triangles, result.triangle_weights,
                                                 options.minimum_face_quality, &result.summary.negative_weight_edges);
-  result.mass = weightedBarycentricMass(cloud.points, result.triangles, result.triangle_weights,
-                                        options.minimum_face_quality);
+  result.mass =
+      weightedBarycentricMass(cloud.points, result.triangles, result.triangle_weights, options.minimum_face_quality);
   for (int i = 0; i < n; ++i) {
     if (!(result.mass.coeff(i, i) > 0)) {
       throw Error("pointCloudLaplacian: point " + std::to_string(i) +
                   " lies in no usable local triangle (isolated, duplicated or on a degenerate neighbourhood); "
-                  "remove duplicate points and outliers, or raise neighbors (now " + std::to_string(k) + ")");
+                  "remove duplicate points and outliers, or raise neighbors (now " +
+                  std::to_string(k) + ")");
     }
   }
   return result;

@@ -17,8 +17,10 @@ Eigen::MatrixXd everyNthColumn(const Eigen::MatrixXd& matrix, int step) {
 
 }  // namespace
 
-Eigen::MatrixXd matchingDescriptors(const Eigenbasis& basis, const std::vector<int>& landmarks, const MatchOptions& options) {
-  const Eigen::MatrixXd wks = everyNthColumn(waveKernelSignature(basis, options.descriptors), options.descriptor_subsample);
+Eigen::MatrixXd matchingDescriptors(const Eigenbasis& basis, const std::vector<int>& landmarks,
+                                    const MatchOptions& options) {
+  const Eigen::MatrixXd wks =
+      everyNthColumn(waveKernelSignature(basis, options.descriptors), options.descriptor_subsample);
   if (landmarks.empty()) return wks;
   Eigen::MatrixXd result(wks.rows(), wks.cols() * (1 + static_cast<int>(landmarks.size())));
   result.leftCols(wks.cols()) = wks;
@@ -36,15 +38,15 @@ std::string MatchResult::oneLine() const {
   return out.str();
 }
 
-MatchResult matchShapes(SpectralShape& source, SpectralShape& target,
-                        const std::vector<std::pair<int, int>>& landmarks, const MatchOptions& options,
-                        const ProgressCallback& progress) {
-  if (options.initial_size < 2 || options.final_size < options.initial_size ||
-      options.descriptor_basis_size < 2 || options.descriptor_subsample < 1) {
-    throw Error("matchShapes: need 2 <= initial_size <= final_size, descriptor_basis_size >= 2 and "
-                "descriptor_subsample >= 1 (got initial_size " + std::to_string(options.initial_size) +
-                ", final_size " + std::to_string(options.final_size) + ", descriptor_basis_size " +
-                std::to_string(options.descriptor_basis_size) + ")");
+MatchResult matchShapes(SpectralShape& source, SpectralShape& target, const std::vector<std::pair<int, int>>& landmarks,
+                        const MatchOptions& options, const ProgressCallback& progress) {
+  if (options.initial_size < 2 || options.final_size < options.initial_size || options.descriptor_basis_size < 2 ||
+      options.descriptor_subsample < 1) {
+    throw Error(
+        "matchShapes: need 2 <= initial_size <= final_size, descriptor_basis_size >= 2 and "
+        "descriptor_subsample >= 1 (got initial_size " +
+        std::to_string(options.initial_size) + ", final_size " + std::to_string(options.final_size) +
+        ", descriptor_basis_size " + std::to_string(options.descriptor_basis_size) + ")");
   }
   std::vector<int> source_landmarks, target_landmarks;
   for (std::size_t l = 0; l < landmarks.size(); ++l) {
@@ -70,15 +72,15 @@ MatchResult matchShapes(SpectralShape& source, SpectralShape& target,
       matchingDescriptors(truncateEigenbasis(target_basis, options.descriptor_basis_size), target_landmarks, options);
   MatchResult result;
   if (progress) progress("functional map", -1);
-  result.initial_functional_map = estimateFunctionalMap(
-      truncateEigenbasis(source_basis, options.initial_size), source.mass(), source.area(), source_descriptors,
-      truncateEigenbasis(target_basis, options.initial_size), target.mass(), target.area(), target_descriptors,
-      options.functional_map, &result.estimation);
+  result.initial_functional_map =
+      estimateFunctionalMap(truncateEigenbasis(source_basis, options.initial_size), source.mass(), source.area(),
+                            source_descriptors, truncateEigenbasis(target_basis, options.initial_size), target.mass(),
+                            target.area(), target_descriptors, options.functional_map, &result.estimation);
   ZoomOutOptions zoomout_options;
   zoomout_options.final_size = options.final_size;
   zoomout_options.step = options.zoomout_step;
-  result.zoomout = zoomOut(result.initial_functional_map, source_basis, source.mass(), target_basis, zoomout_options,
-                           progress);
+  result.zoomout =
+      zoomOut(result.initial_functional_map, source_basis, source.mass(), target_basis, zoomout_options, progress);
   result.functional_map = result.zoomout.functional_map;
   result.point_map = result.zoomout.point_map;
   return result;

@@ -108,9 +108,9 @@ std::uint64_t meshFingerprint(const TriangleMesh& mesh) {
 
 Eigenbasis EigenbasisCache::eigenbasis(const TriangleMesh& mesh, const EigenpairOptions& options,
                                        const SpectralShapeOptions& shape_options) {
-  const auto key = std::make_tuple(meshFingerprint(mesh), static_cast<int>(shape_options.mass_type),
-                                   shape_options.laplacian.minimum_face_quality,
-                                   shape_options.laplacian.clamp_negative_weights);
+  const auto key =
+      std::make_tuple(meshFingerprint(mesh), static_cast<int>(shape_options.mass_type),
+                      shape_options.laplacian.minimum_face_quality, shape_options.laplacian.clamp_negative_weights);
   auto found = entries_.find(key);
   if (found != entries_.end() && found->second.size() >= options.count) {
     return truncateEigenbasis(found->second, options.count);

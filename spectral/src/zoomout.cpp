@@ -26,8 +26,8 @@ ZoomOutResult zoomOut(const Eigen::MatrixXd& initial_map, const Eigenbasis& sour
                 std::to_string(initial_map.rows()) + " x " + std::to_string(initial_map.cols()));
   }
   if (k1 < k0 || options.step < 1) {
-    throw Error("zoomOut: final_size (" + std::to_string(k1) + ") must be >= the initial size (" +
-                std::to_string(k0) + ") and step >= 1");
+    throw Error("zoomOut: final_size (" + std::to_string(k1) + ") must be >= the initial size (" + std::to_string(k0) +
+                ") and step >= 1");
   }
   if (source.size() < k1 || target.size() < k1) {
     throw Error("zoomOut: final_size " + std::to_string(k1) + " needs that many eigenpairs, the bases have " +
@@ -38,7 +38,8 @@ ZoomOutResult zoomOut(const Eigen::MatrixXd& initial_map, const Eigenbasis& sour
   int size = k0;
   while (size < k1) {
     const int next = std::min(k1, size + options.step);
-    const Eigen::VectorXi map = pointMapFromFunctionalMap(result.functional_map, source.eigenvectors, target.eigenvectors);
+    const Eigen::VectorXi map =
+        pointMapFromFunctionalMap(result.functional_map, source.eigenvectors, target.eigenvectors);
     result.functional_map =
         functionalMapFromPointMap(map, source.eigenvectors, source_mass, next, target.eigenvectors, next);
     size = next;

@@ -118,7 +118,8 @@ TEST_F(BvhCliTest, BadFramesMapsAndFilesAreRefused) {
   EXPECT_THAT(result.output, HasSubstr("--frame requires --bvh"));
 
   writeText("pose.json", "{}");
-  result = run(cli() + " model pose --bvh " + path("motion.bvh") + " --pose " + path("pose.json") + " -o " + path("a.ply"));
+  result =
+      run(cli() + " model pose --bvh " + path("motion.bvh") + " --pose " + path("pose.json") + " -o " + path("a.ply"));
   EXPECT_NE(result.exit_code, 0);
   EXPECT_THAT(result.output, HasSubstr("excludes"));
 

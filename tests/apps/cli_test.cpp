@@ -149,8 +149,8 @@ TEST_F(CliTest, PoseWithBadShapeValuesFails) {
   result = run(cli() + " model pose --shape " + values + " -o " + path("body.ply"));
   EXPECT_NE(result.exit_code, 0);
   const int components = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL).numShapeComponents();
-  EXPECT_THAT(result.output,
-              HasSubstr("200 shape values given but the model has " + std::to_string(components) + " shape components"));
+  EXPECT_THAT(result.output, HasSubstr("200 shape values given but the model has " + std::to_string(components) +
+                                       " shape components"));
   EXPECT_FALSE(fs::exists(path("body.ply")));
 }
 

@@ -119,7 +119,8 @@ TEST_F(FitCliTest, FitsAVirtualScanWithinTheFittersBoundsAndWritesEveryFile) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("stage pose+shape"));
   std::vector<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator(output)) names.push_back(entry.path().filename().string());
+  for (const auto& entry : std::filesystem::directory_iterator(output))
+    names.push_back(entry.path().filename().string());
   std::sort(names.begin(), names.end());
   EXPECT_THAT(names, ElementsAre("fitted.ply", "params.json", "preview.png", "report.json", "residuals.ply"));
 
@@ -207,7 +208,8 @@ TEST_F(FitCliTest, ConfigReplacesTheStagesAndLandmarksAreAccepted) {
   const Points truth_vertices = evaluateBody(defaultModel(), simulatedScan().truth).vertices;
   nlohmann::json landmarks;
   for (int vertex : {0, 100}) {
-    landmarks[std::to_string(vertex)] = {truth_vertices(vertex, 0), truth_vertices(vertex, 1), truth_vertices(vertex, 2)};
+    landmarks[std::to_string(vertex)] = {truth_vertices(vertex, 0), truth_vertices(vertex, 1),
+                                         truth_vertices(vertex, 2)};
   }
   writeText(folder.file("landmarks.json"), landmarks.dump());
   const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file("out"),
@@ -232,8 +234,8 @@ TEST_F(FitCliTest, ConfigFitScaleOutliersAndStagesTakeEffect) {
   writeText(folder.file("scaled.json"), "{" + stages + R"(, "fit_scale": true, "outliers": true, "num_shape": 2})");
   writeText(folder.file("plain.json"), "{" + stages + "}");
   for (const std::string name : {"scaled", "plain"}) {
-    const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file(name),
-                                                "--config '" + folder.file(name + ".json") + "'"));
+    const CommandResult result =
+        run(fitCommand(folder.file("scan.ply"), folder.file(name), "--config '" + folder.file(name + ".json") + "'"));
     ASSERT_EQ(result.exit_code, 0) << result.output;
   }
   const nlohmann::json scaled = readJson(folder.file("scaled/params.json"));
@@ -268,8 +270,8 @@ TEST_F(FitCliTest, ConfigOutliersIsolationFactorTakesEffect) {
   writeText(folder.file("lenient.json"), "{" + stages + R"(, "outliers_isolation_factor": 1000})");
   std::map<std::string, int> isolated;
   for (const std::string name : {"default", "lenient"}) {
-    const CommandResult result = run(fitCommand(folder.file("scan.ply"), folder.file(name),
-                                                "--config '" + folder.file(name + ".json") + "'"));
+    const CommandResult result =
+        run(fitCommand(folder.file("scan.ply"), folder.file(name), "--config '" + folder.file(name + ".json") + "'"));
     ASSERT_EQ(result.exit_code, 0) << result.output;
     isolated[name] = readJson(folder.file(name + "/report.json")).at("isolated_points").get<int>();
   }
@@ -344,9 +346,9 @@ TEST_F(FitCliTest, PartialDropsTheModelToScanTerm) {
   writeText(folder.file("config.json"), "{" + stages + "}");
   writeText(folder.file("partial.json"), "{" + stages + R"(, "partial": true})");
   std::vector<double> initial_cost;
-  for (const std::string extra : {"--config '" + folder.file("config.json") + "'",
-                                  "--config '" + folder.file("config.json") + "' --partial",
-                                  "--config '" + folder.file("partial.json") + "'"}) {
+  for (const std::string extra :
+       {"--config '" + folder.file("config.json") + "'", "--config '" + folder.file("config.json") + "' --partial",
+        "--config '" + folder.file("partial.json") + "'"}) {
     const std::string output = folder.file("out" + std::to_string(initial_cost.size()));
     const CommandResult result = run(fitCommand(folder.file("scan.ply"), output, extra));
     ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -372,8 +374,9 @@ std::string refusedFitOutput(const testing::TemporaryDirectory& folder, const st
 
 TEST_F(FitCliTest, RefusesBadInputWithAClearMessageAndWritesNothing) {
   testing::TemporaryDirectory folder("humanfit_fit_cli");
-  writeText(folder.file("empty.ply"), "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-                                      "property float z\nend_header\n");
+  writeText(folder.file("empty.ply"),
+            "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+            "property float z\nend_header\n");
   EXPECT_THAT(refusedFitOutput(folder, folder.file("empty.ply")), HasSubstr("empty.ply: has no vertices"));
 
   writeText(folder.file("nan.xyz"), "0 0 0\n0 1 0\n1 0 0\n0 nan 1\n");
@@ -404,7 +407,8 @@ TEST_F(FitCliTest, ConfigValuesOfTheWrongJsonTypeAreRefusedNamingTheKey) {
       {R"({"num_shape": 4.5})", "config.json: num_shape: expected an integer, got 4.5"},
       {R"({"fit_scale": 1})", "config.json: fit_scale: expected true or false, got 1"},
       {R"({"distance_scale": "1cm"})", R"(config.json: distance_scale: expected a number, got "1cm")"},
-      {R"({"stiff_joint_prefixes": "hand"})", R"(config.json: stiff_joint_prefixes: expected a list of strings, got "hand")"},
+      {R"({"stiff_joint_prefixes": "hand"})",
+       R"(config.json: stiff_joint_prefixes: expected a list of strings, got "hand")"},
       {R"({"stiff_joint_prefixes": ["hand", 2]})", R"(expected a list of strings, got ["hand",2])"},
       {R"({"scan_to_model": {"loss": 3}})", "config.json: scan_to_model.loss: expected a string, got 3"},
       {R"({"scan_to_model": {"loss": "quadratic-ish"}})",
@@ -429,8 +433,8 @@ using FitScanExampleTest = testing::DefaultModelTest;
 TEST_F(FitScanExampleTest, FitsItsRandomBodyWithinTheFittersBound) {
   testing::TemporaryDirectory folder("humanfit_fit_scan");
   const std::string fitted_path = folder.file("fitted.ply");
-  const CommandResult result = run(std::string("'") + HUMANFIT_TEST_FIT_SCAN + "' '" + HUMANFIT_TEST_DEFAULT_MODEL +
-                                   "' '" + fitted_path + "'");
+  const CommandResult result =
+      run(std::string("'") + HUMANFIT_TEST_FIT_SCAN + "' '" + HUMANFIT_TEST_DEFAULT_MODEL + "' '" + fitted_path + "'");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   // The example's body, rebuilt here as it documents it (randomPlausibleBody seed 7), and
   // the fitted body it wrote: the error is measured here, not taken from its output.
@@ -442,7 +446,8 @@ TEST_F(FitScanExampleTest, FitsItsRandomBodyWithinTheFittersBound) {
   EXPECT_LT(error, kVertexBound);
   // What it prints is that error (float PLY coordinates: micrometres apart).
   std::smatch match;
-  ASSERT_TRUE(std::regex_search(result.output, match, std::regex("mean vertex error: ([0-9.eE+-]+) mm"))) << result.output;
+  ASSERT_TRUE(std::regex_search(result.output, match, std::regex("mean vertex error: ([0-9.eE+-]+) mm")))
+      << result.output;
   EXPECT_NEAR(std::stod(match[1]), 1000 * error, 0.01) << result.output;
 }
 

@@ -113,7 +113,8 @@ TEST_F(NormalsCliTest, ConsensusPassesImproveNormalsAmongNearSurfaceOutliers) {
   };
   const double plain = meanCleanErrorDegrees("");
   const double consensus = meanCleanErrorDegrees(" --consensus-passes 2");
-  std::cout << "clean points' mean normal error: plain " << plain << " deg, 2 consensus passes " << consensus << " deg\n";
+  std::cout << "clean points' mean normal error: plain " << plain << " deg, 2 consensus passes " << consensus
+            << " deg\n";
   EXPECT_LT(consensus, 0.85 * plain);
   const CommandResult refused = run(cli() + path("outliers.xyz") + " -o " + path("x.ply") + " --consensus-passes 11");
   EXPECT_NE(refused.exit_code, 0);
@@ -129,7 +130,8 @@ TEST_F(NormalsCliTest, MeshInputIsOrientedOverItsEdges) {
   const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
   const TriangleMesh body = posedMesh(model, BodyParameters::restPose(model));
   writeMesh(body, path("body.ply"));
-  const CommandResult result = run(cli() + path("body.ply") + " -o " + path("body_normals.ply") + " --method pca --k 16");
+  const CommandResult result =
+      run(cli() + path("body.ply") + " -o " + path("body_normals.ply") + " --method pca --k 16");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("(over the mesh's edges)"));
   const PointCloud written = readPointCloud(path("body_normals.ply"));

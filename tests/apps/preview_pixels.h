@@ -14,10 +14,10 @@
 namespace humanfit {
 
 struct PreviewColumnPixels {
-  int drawn = 0;  // not the white background
+  int drawn = 0;                // not the white background
   int bluish = 0, reddish = 0;  // distance colours: blue above red, red above blue (and above the green channel)
-  int grey = 0;   // the scan: equal channels
-  int landmark = 0;  // the landmarks' green
+  int grey = 0;                 // the scan: equal channels
+  int landmark = 0;             // the landmarks' green
 };
 
 // Pixels of column `column` (0..5) in the rows from `top` to `bottom` (the panels of the
@@ -51,7 +51,8 @@ inline std::vector<int> expectGreyScanAndBlueResult(const Image& image, double b
     EXPECT_GT(scan.grey, 0.9 * scan.drawn) << "view " << view;
     EXPECT_GT(result.drawn, 3000) << "view " << view;
     EXPECT_GT(result.bluish, blue_fraction * result.drawn) << "view " << view;
-    std::printf("preview view %d: %.1f%% of the result blue\n", view, 100.0 * result.bluish / std::max(1, result.drawn));
+    std::printf("preview view %d: %.1f%% of the result blue\n", view,
+                100.0 * result.bluish / std::max(1, result.drawn));
     landmarks.push_back(scan.landmark);
   }
   return landmarks;

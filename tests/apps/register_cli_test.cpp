@@ -2,8 +2,8 @@
 // unit is detected), its output folder checked file by file against the ground truth
 // (preview.png included); a batch whose manifest holds a corrupt file (the others
 // register, the failure is reported, index.html lists all three, a rerun resumes what is
-// complete and keeps its record in summary.csv); --no-preview; --shard, --init, --initial, --subdivide and --config; the
-// register_scan example; and bad arguments refused with a clear message.
+// complete and keeps its record in summary.csv); --no-preview; --shard, --init, --initial, --subdivide and --config;
+// the register_scan example; and bad arguments refused with a clear message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -76,7 +76,8 @@ TEST_F(RegisterCliTest, RegistersAMillimetreScanAndWritesEveryOutput) {
   const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "'"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("wrote registered.ply"));
-  for (const char* name : {"registered.ply", "fitted.ply", "params.json", "correspondences.txt", "error.ply", "report.json"}) {
+  for (const char* name :
+       {"registered.ply", "fitted.ply", "params.json", "correspondences.txt", "error.ply", "report.json"}) {
     EXPECT_TRUE(fs::exists(path("out/") + name)) << name;
   }
   const nlohmann::json report = readJson(path("out/report.json"));
@@ -130,8 +131,8 @@ TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes
   }
   writeText("broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
   writeText("list.txt", "# two bodies and a broken file\nbody31.ply\nbroken.ply\n\nbody32.ply\n");
-  const std::string command =
-      registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") + "' --jobs 2 --threads 1 --no-refine");
+  const std::string command = registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") +
+                                              "' --jobs 2 --threads 1 --no-refine");
 
   const CommandResult first = run(command);
   EXPECT_NE(first.exit_code, 0) << first.output;
@@ -213,8 +214,8 @@ TEST_F(RegisterCliTest, AStartTurnedRoundIsFlaggedAndStrictMakesItAnError) {
   writeMesh(input, path("scan.ply"));
   // The true body turned by half a turn about the vertical: the fit cannot turn it back.
   BodyParameters turned = truth;
-  const Eigen::Matrix3d root = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-                               axisAngleToRotation(truth.pose.data());
+  const Eigen::Matrix3d root =
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix() * axisAngleToRotation(truth.pose.data());
   const Eigen::AngleAxisd turned_root(root);
   turned.pose.segment<3>(0) = turned_root.angle() * turned_root.axis();
   writeText("turned.json", bodyParametersToJson(defaultModel(), turned).dump());
@@ -303,7 +304,8 @@ TEST_F(RegisterCliTest, ConfigSectionsTakeEffectAndWrongTypesAreRefused) {
   };
   for (const auto& [config, message] : refused) {
     writeText("bad.json", config);
-    const CommandResult bad = run(registerCommand(scan + "-o '" + path("bad") + "' --config '" + path("bad.json") + "'"));
+    const CommandResult bad =
+        run(registerCommand(scan + "-o '" + path("bad") + "' --config '" + path("bad.json") + "'"));
     EXPECT_NE(bad.exit_code, 0) << config;
     EXPECT_THAT(bad.output, HasSubstr(message)) << config;
     EXPECT_FALSE(fs::exists(path("bad"))) << config;
@@ -314,9 +316,9 @@ TEST_F(RegisterCliTest, SubdivideRefinesALoopSubdividedTemplate) {
   // From the initial fit, with one short refinement round (the topology is the point).
   writeInitialFitScenario(path("scan.ply"), path("initial.json"));
   writeText("config.json", R"({"refinement": {"rounds": 1, "iterations_per_round": 1}})");
-  const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "' --initial '" +
-                                                   path("initial.json") + "' --subdivide --no-preview --config '" +
-                                                   path("config.json") + "'"));
+  const CommandResult result =
+      run(registerCommand("'" + path("scan.ply") + "' -o '" + path("out") + "' --initial '" + path("initial.json") +
+                          "' --subdivide --no-preview --config '" + path("config.json") + "'"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_FALSE(fs::exists(path("out/preview.png")));
   EXPECT_EQ(readJson(path("out/report.json")).at("preview").at("reason"), "turned off");
@@ -339,16 +341,18 @@ TEST_F(RegisterCliTest, InitAlignmentSkipsTheSpectralStagesAndStartsFromTheAlign
   options.remesh_vertices = 2000;
   options.noise_mm = 1.0;
   options.seed = 51;
-  writeMesh(virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 51), options).mesh(), path("scan.ply"));
-  const std::string config = R"({"hypotheses": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
+  writeMesh(virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 51), options).mesh(),
+            path("scan.ply"));
+  const std::string config =
+      R"({"hypotheses": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
                                   "preprocess": {"working_vertices": 500})";
   // Asked for on the command line, and by the config's key alone.
   for (const std::string& way : {"flag", "config"}) {
     writeText("config.json", way == "flag" ? config + "}" : config + R"(, "initialisation": "alignment"})");
     const std::string output = path("out-" + way);
-    const CommandResult result = run(registerCommand("'" + path("scan.ply") + "' -o '" + output + "' " +
-                                                     (way == "flag" ? "--init alignment " : "") + "--config '" +
-                                                     path("config.json") + "'"));
+    const CommandResult result =
+        run(registerCommand("'" + path("scan.ply") + "' -o '" + output + "' " +
+                            (way == "flag" ? "--init alignment " : "") + "--config '" + path("config.json") + "'"));
     ASSERT_EQ(result.exit_code, 0) << result.output;
     const nlohmann::json report = readJson(output + "/report.json");
     EXPECT_EQ(report.at("chosen_start"), "alignment") << way;
@@ -380,13 +384,14 @@ TEST_F(RegisterCliTest, AShardTakesEveryNthEntryAndWritesItsOwnSummary) {
   EXPECT_EQ(row.rfind("index,line,scan,output_dir,status,seconds,message", 0), 0u) << row;
   while (std::getline(rows, row)) {
     for (int i = 0; i < 5; ++i) {
-      if (row.find("scan" + std::to_string(i) + ".xyz") != std::string::npos) scans.push_back("scan" + std::to_string(i));
+      if (row.find("scan" + std::to_string(i) + ".xyz") != std::string::npos)
+        scans.push_back("scan" + std::to_string(i));
     }
     EXPECT_THAT(row, HasSubstr(",failed,"));
   }
   EXPECT_EQ(scans, (std::vector<std::string>{"scan1", "scan3"}));
-  const CommandResult bad = run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") +
-                                                "' --shard 2/2"));
+  const CommandResult bad =
+      run(registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") + "' --shard 2/2"));
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_THAT(bad.output, HasSubstr("shard '2/2': the shard index must be in 0..1"));
 }
@@ -398,14 +403,16 @@ TEST_F(RegisterCliTest, TheRegisterScanExampleRegistersItsSimulatedScan) {
   const CommandResult result = run(std::string("'") + HUMANFIT_TEST_REGISTER_SCAN + "' --simulate '" + path("out") +
                                    "' '" + HUMANFIT_TEST_DEFAULT_MODEL + "'");
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  for (const char* name : {"registered.ply", "fitted.ply", "params.json", "correspondences.txt", "error.ply", "report.json"}) {
+  for (const char* name :
+       {"registered.ply", "fitted.ply", "params.json", "correspondences.txt", "error.ply", "report.json"}) {
     EXPECT_TRUE(fs::exists(path("out/") + name)) << name;
   }
   VirtualScanOptions options;
   options.mode = ScanMode::RemeshedSurface;
   options.remesh_vertices = 8000;
   options.noise_mm = 2.0;
-  const Points truth = virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 3), options).surface.vertices;
+  const Points truth =
+      virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 3), options).surface.vertices;
   const TriangleMesh registered = readMesh(path("out/registered.ply"));
   ASSERT_EQ(registered.numVertices(), truth.rows());
   const double error = (registered.vertices - truth).rowwise().norm().mean();
@@ -437,21 +444,21 @@ TEST_F(RegisterCliTest, RefusesBadArguments) {
   }
   EXPECT_FALSE(fs::exists(path("out")));
   writeText("bad.json", "{\"refinement\": {\"stifness\": 2}}");
-  const CommandResult config = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" +
-                                                   path("bad.json") + "'"));
+  const CommandResult config =
+      run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" + path("bad.json") + "'"));
   EXPECT_NE(config.exit_code, 0);
   EXPECT_THAT(config.output, HasSubstr("unknown key 'stifness'"));
   EXPECT_FALSE(fs::exists(path("out")));
   // The start hypotheses' keys; the race they replaced is gone.
   writeText("race.json", "{\"race_alignment\": true}");
-  const CommandResult race = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" +
-                                                 path("race.json") + "'"));
+  const CommandResult race =
+      run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" + path("race.json") + "'"));
   EXPECT_NE(race.exit_code, 0);
   EXPECT_THAT(race.output, HasSubstr("unknown key 'race_alignment'"));
   EXPECT_THAT(race.output, HasSubstr("hypotheses (true/false), full_fits, retry_fits"));
   writeText("fits.json", "{\"full_fits\": 0}");
-  const CommandResult fits = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" +
-                                                 path("fits.json") + "'"));
+  const CommandResult fits =
+      run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --config '" + path("fits.json") + "'"));
   EXPECT_NE(fits.exit_code, 0);
   EXPECT_THAT(fits.output, HasSubstr("full_fits must be >= 1"));
   const CommandResult init = run(registerCommand("'" + path("scan.xyz") + "' -o '" + path("out") + "' --init random"));

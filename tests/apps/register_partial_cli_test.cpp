@@ -87,7 +87,8 @@ TEST_F(RegisterPartialCliTest, WholeKeepsTheSpectralStageOnAView) {
   EXPECT_FALSE(report.at("partial").at("partial").get<bool>());
   EXPECT_THAT(report.at("partial").at("reason").get<std::string>(), HasSubstr("given as whole"));
   EXPECT_TRUE(report.contains("symmetry"));  // the spectral map ran
-  const CommandResult both = run(registerCommand("'" + path("view.ply") + "' -o '" + path("out2") + "' --whole --partial"));
+  const CommandResult both =
+      run(registerCommand("'" + path("view.ply") + "' -o '" + path("out2") + "' --whole --partial"));
   EXPECT_NE(both.exit_code, 0);
   EXPECT_THAT(both.output, HasSubstr("excludes"));
 }
@@ -106,8 +107,8 @@ TEST_F(RegisterPartialCliTest, DistancesAreOverTheKeptPointsWithTheSetAsideCount
   const int set_aside = errors.at("set_aside_points").get<int>();
   const nlohmann::json& kept = errors.at("scan_to_registered");
   const nlohmann::json& all = errors.at("all_input_points_to_registered");
-  std::cout << set_aside << " of " << scan.numPoints() << " points set aside; kept mean " << 1000 * kept.at("mean").get<double>()
-            << " mm, all " << 1000 * all.at("mean").get<double>() << " mm\n";
+  std::cout << set_aside << " of " << scan.numPoints() << " points set aside; kept mean "
+            << 1000 * kept.at("mean").get<double>() << " mm, all " << 1000 * all.at("mean").get<double>() << " mm\n";
   // Most of the 500 scattered outliers are small components, set aside by preprocessing
   // (measured 485; kept points 1.8 mm from the result, every input point 31 mm).
   EXPECT_GT(set_aside, 300);

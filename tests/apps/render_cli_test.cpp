@@ -67,9 +67,9 @@ TEST_F(RenderCliTest, DrawsAPointCloud) {
 TEST_F(RenderCliTest, ColoursByDistanceToAnotherShape) {
   writeMesh(ball(0.1), path("inner.ply"));
   writeMesh(ball(0.105), path("outer.ply"));
-  const CommandResult result = run(renderCommand("'" + path("inner.ply") + "' -o '" + path("distance.png") +
-                                                 "' --color-by distance --to '" + path("outer.ply") +
-                                                 "' --views front --size 300x300"));
+  const CommandResult result =
+      run(renderCommand("'" + path("inner.ply") + "' -o '" + path("distance.png") + "' --color-by distance --to '" +
+                        path("outer.ply") + "' --views front --size 300x300"));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const Image image = readPng(path("distance.png"));
   // 5 mm of 10: every vertex half red, half blue (shaded alike), so red and blue are equal.

@@ -76,7 +76,8 @@ TEST_F(ScanFormatsCliTest, NormalsReadsAnStlScanWelded) {
 
 TEST_F(ScanFormatsCliTest, SpectrumRefusesAGltfWithoutTriangles) {
   // Three points (mode 0), positions in a base64 buffer: (0,0,0), (1,0,0), (0,1,0).
-  writeText("points.gltf", R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+  writeText("points.gltf",
+            R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}],
   "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
   "bufferViews": [{"buffer": 0, "byteLength": 36}],
@@ -84,8 +85,8 @@ TEST_F(ScanFormatsCliTest, SpectrumRefusesAGltfWithoutTriangles) {
   const CommandResult result = run(cli() + "spectrum " + path("points.gltf") + " -k 3 -o " + path("spectrum.npz"));
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_THAT(result.output, HasSubstr(path("points.gltf") + ": glTF: metres and +Y up by definition\n"));
-  EXPECT_THAT(result.output,
-              HasSubstr("error: " + path("points.gltf") + ": has no faces; point-cloud spectra are not implemented yet"));
+  EXPECT_THAT(result.output, HasSubstr("error: " + path("points.gltf") +
+                                       ": has no faces; point-cloud spectra are not implemented yet"));
 }
 
 TEST_F(ScanFormatsCliTest, HelpOfEveryCommandTakingAScanListsTheFormats) {

@@ -32,8 +32,8 @@ class SpectralCliTest : public CliTestFixture {
 
 TEST_F(SpectralCliTest, SpectrumTextAndNpzMatchTheSphere) {
   writeMesh(test::icosphere(4), path("sphere.ply"), {PlyEncoding::BinaryLittleEndian, PlyValueType::Float64});
-  CommandResult result = run(cli() + "spectrum " + path("sphere.ply") + " -k 9 -o " + path("spectrum.txt") +
-                             " --ply " + path("colored.ply") + " --color-function 1");
+  CommandResult result = run(cli() + "spectrum " + path("sphere.ply") + " -k 9 -o " + path("spectrum.txt") + " --ply " +
+                             path("colored.ply") + " --color-function 1");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("9 eigenpairs"));
   std::ifstream in(path("spectrum.txt"));
@@ -130,9 +130,9 @@ TEST_F(SpectralCliTest, MatchTemplateToPosedBody) {
   landmarks << "# source target\n";
   for (Eigen::Index l : {top, left, right, front, back}) landmarks << l << " " << l << "\n";
   landmarks.close();
-  const CommandResult result = run(cli() + "match " + path("template.ply") + " " + path("posed.ply") + " -o " +
-                                   path("map.txt") + " --landmarks " + path("landmarks.txt") +
-                                   " --k 40 --zoomout 20:40 --step 10");
+  const CommandResult result =
+      run(cli() + "match " + path("template.ply") + " " + path("posed.ply") + " -o " + path("map.txt") +
+          " --landmarks " + path("landmarks.txt") + " --k 40 --zoomout 20:40 --step 10");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("ZoomOut to 40 x 40"));
   std::ifstream in(path("map.txt"));

@@ -24,9 +24,9 @@
 namespace humanfit {
 namespace {
 
+using testing::errorMessage;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using testing::errorMessage;
 
 const std::string kAssets = HUMANFIT_TEST_ASSETS;
 const std::string kMakeHumanPoses = kAssets + "/poses/bvh";
@@ -217,12 +217,12 @@ TEST(BvhKinematics, HandComputedPositionsAtRightAngles) {
   const BvhMotion motion = parseBvh(kText, "test.bvh");
   const BvhSkeletonPose pose = bvhForwardKinematics(motion, 0);
   EXPECT_LT((row(pose.positions, 0) - Eigen::Vector3d(11, 2, 3)).norm(), 1e-12);
-  EXPECT_LT((row(pose.positions, 1) - Eigen::Vector3d(1, 2, 3)).norm(), 1e-12);    // + Rz90 (0 10 0)
-  EXPECT_LT((row(pose.positions, 2) - Eigen::Vector3d(-7, 2, 4)).norm(), 1e-12);   // + Rz90 (0 8 1)
-  EXPECT_LT((row(pose.end_sites, 2) - Eigen::Vector3d(-7, 2, 6)).norm(), 1e-12);   // + Rz90 Rx90 (0 2 0)
-  EXPECT_LT((row(pose.positions, 3) - Eigen::Vector3d(12, 4, 3)).norm(), 1e-12);   // + Rz90 (2 -1 0)
-  EXPECT_LT((row(pose.end_sites, 3) - Eigen::Vector3d(16, 4, 3)).norm(), 1e-12);   // + Rz90 (0 -4 0)
-  EXPECT_LT((row(pose.end_sites, 1) - row(pose.positions, 1)).norm(), 1e-15);      // no End Site
+  EXPECT_LT((row(pose.positions, 1) - Eigen::Vector3d(1, 2, 3)).norm(), 1e-12);   // + Rz90 (0 10 0)
+  EXPECT_LT((row(pose.positions, 2) - Eigen::Vector3d(-7, 2, 4)).norm(), 1e-12);  // + Rz90 (0 8 1)
+  EXPECT_LT((row(pose.end_sites, 2) - Eigen::Vector3d(-7, 2, 6)).norm(), 1e-12);  // + Rz90 Rx90 (0 2 0)
+  EXPECT_LT((row(pose.positions, 3) - Eigen::Vector3d(12, 4, 3)).norm(), 1e-12);  // + Rz90 (2 -1 0)
+  EXPECT_LT((row(pose.end_sites, 3) - Eigen::Vector3d(16, 4, 3)).norm(), 1e-12);  // + Rz90 (0 -4 0)
+  EXPECT_LT((row(pose.end_sites, 1) - row(pose.positions, 1)).norm(), 1e-15);     // no End Site
   EXPECT_LT((pose.world_rotations[2] - rotationZ(90) * rotationX(90)).norm(), 1e-12);
   EXPECT_LT((bvhLocalTranslation(motion, 0, 2) - Eigen::Vector3d(0, 8, 1)).norm(), 1e-15);
 }
@@ -268,7 +268,7 @@ TEST(BvhKinematics, PositionChannelsAddToTheOffsetAxisByAxis) {
 TEST(BvhKinematics, RestPoseAccumulatesOffsets) {
   const BvhMotion motion = parseBvh(kText, "test.bvh");
   const BvhSkeletonPose rest = bvhRestPose(motion);
-  EXPECT_EQ(row(rest.positions, 0), Eigen::Vector3d(1, 2, 3));   // position channels ignored
+  EXPECT_EQ(row(rest.positions, 0), Eigen::Vector3d(1, 2, 3));  // position channels ignored
   EXPECT_EQ(row(rest.positions, 1), Eigen::Vector3d(1, 12, 3));
   EXPECT_EQ(row(rest.positions, 2), Eigen::Vector3d(1, 17, 4));
   EXPECT_EQ(row(rest.positions, 3), Eigen::Vector3d(3, 1, 3));
@@ -416,11 +416,10 @@ TEST(BvhRealFiles, CmuTakesHaveTheDocumentedLayout) {
   if (!std::filesystem::exists(kCmu + "/131_01.bvh")) GTEST_SKIP() << "no CMU takes at " << kCmu;
   using C = BvhChannel;
   const std::vector<std::string> names = {
-      "Hips",      "LHipJoint",  "LeftHip",    "LeftKnee",  "LeftAnkle",    "LeftToe",       "RHipJoint",
-      "RightHip",  "RightKnee",  "RightAnkle", "RightToe",  "lowerback",    "Chest",         "Chest2",
-      "lowerneck", "Neck",       "Head",       "LeftCollar", "LeftShoulder", "LeftElbow",    "LeftWrist",
-      "lhand",     "LFingers",   "LThumb",     "RightCollar", "RightShoulder", "RightElbow", "RightWrist",
-      "rhand",     "RFingers",   "RThumb"};
+      "Hips",        "LHipJoint",     "LeftHip",      "LeftKnee",   "LeftAnkle", "LeftToe",  "RHipJoint", "RightHip",
+      "RightKnee",   "RightAnkle",    "RightToe",     "lowerback",  "Chest",     "Chest2",   "lowerneck", "Neck",
+      "Head",        "LeftCollar",    "LeftShoulder", "LeftElbow",  "LeftWrist", "lhand",    "LFingers",  "LThumb",
+      "RightCollar", "RightShoulder", "RightElbow",   "RightWrist", "rhand",     "RFingers", "RThumb"};
   const std::vector<std::pair<std::string, int>> takes = {{"131_01", 994}, {"131_02", 1247}, {"131_03", 1102}};
   for (const auto& [take, frames] : takes) {
     SCOPED_TRACE(take);
@@ -500,7 +499,8 @@ TEST(BvhRealFiles, MakeHumanPositionChannelsAreDisplacementsFromTheRestSkeleton)
 TEST(BvhMalformed, MissingHierarchy) {
   EXPECT_THAT(parseError(kText.substr(kText.find('\n') + 1)),
               HasSubstr("test.bvh: line 1: expected 'HIERARCHY' as the first line of a BVH file, found 'ROOT hips'"));
-  EXPECT_THAT(parseError(replaced(kText, "HIERARCHY", "hierarchy")), HasSubstr("test.bvh: line 1: expected 'HIERARCHY'"));
+  EXPECT_THAT(parseError(replaced(kText, "HIERARCHY", "hierarchy")),
+              HasSubstr("test.bvh: line 1: expected 'HIERARCHY'"));
 }
 
 TEST(BvhMalformed, UnknownKeyword) {
@@ -521,30 +521,37 @@ TEST(BvhMalformed, OffsetWithTwoNumbers) {
 }
 
 TEST(BvhMalformed, BadChannelName) {
-  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 3 Zrotation Xrotation Yrotation", "CHANNELS 3 Zrotation Xrotation Wrotation")),
+  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 3 Zrotation Xrotation Yrotation",
+                                  "CHANNELS 3 Zrotation Xrotation Wrotation")),
               HasSubstr("test.bvh: line 9: CHANNELS of joint 'spine': unknown channel name 'Wrotation'"));
   // Names are case-sensitive, as in the format's definition.
-  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 3 Zrotation Xrotation Yrotation", "CHANNELS 3 zrotation Xrotation Yrotation")),
+  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 3 Zrotation Xrotation Yrotation",
+                                  "CHANNELS 3 zrotation Xrotation Yrotation")),
               HasSubstr("test.bvh: line 9: CHANNELS of joint 'spine': unknown channel name 'zrotation'"));
 }
 
 TEST(BvhMalformed, RepeatedChannel) {
-  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 3 Zrotation Xrotation Yrotation", "CHANNELS 3 Zrotation Xrotation Zrotation")),
+  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 3 Zrotation Xrotation Yrotation",
+                                  "CHANNELS 3 Zrotation Xrotation Zrotation")),
               HasSubstr("test.bvh: line 9: CHANNELS of joint 'spine': the channel 'Zrotation' appears twice"));
 }
 
 TEST(BvhMalformed, ChannelsCountMismatch) {
-  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 2 Yposition Xrotation", "CHANNELS 3 Yposition Xrotation")),
-              HasSubstr("test.bvh: line 13: CHANNELS of joint 'head': CHANNELS 3 declares 3 channels but 2 names follow"));
-  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 2 Yposition Xrotation", "CHANNELS 1 Yposition Xrotation")),
-              HasSubstr("test.bvh: line 13: CHANNELS of joint 'head': CHANNELS 1 declares 1 channels but 2 names follow"));
+  EXPECT_THAT(
+      parseError(replaced(kText, "CHANNELS 2 Yposition Xrotation", "CHANNELS 3 Yposition Xrotation")),
+      HasSubstr("test.bvh: line 13: CHANNELS of joint 'head': CHANNELS 3 declares 3 channels but 2 names follow"));
+  EXPECT_THAT(
+      parseError(replaced(kText, "CHANNELS 2 Yposition Xrotation", "CHANNELS 1 Yposition Xrotation")),
+      HasSubstr("test.bvh: line 13: CHANNELS of joint 'head': CHANNELS 1 declares 1 channels but 2 names follow"));
 }
 
 TEST(BvhMalformed, HugeChannelCount) {
-  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 0", "CHANNELS 1000000")),
-              HasSubstr("test.bvh: line 23: CHANNELS of joint 'leg': '1000000' channels, but a joint has 0 to 6 channels"));
-  EXPECT_THAT(parseError(replaced(kText, "CHANNELS 0", "CHANNELS 99999999999999999999999")),
-              HasSubstr("test.bvh: line 23: CHANNELS of joint 'leg': expected 'CHANNELS <n> <names>' with n an integer"));
+  EXPECT_THAT(
+      parseError(replaced(kText, "CHANNELS 0", "CHANNELS 1000000")),
+      HasSubstr("test.bvh: line 23: CHANNELS of joint 'leg': '1000000' channels, but a joint has 0 to 6 channels"));
+  EXPECT_THAT(
+      parseError(replaced(kText, "CHANNELS 0", "CHANNELS 99999999999999999999999")),
+      HasSubstr("test.bvh: line 23: CHANNELS of joint 'leg': expected 'CHANNELS <n> <names>' with n an integer"));
   EXPECT_THAT(parseError(replaced(kText, "CHANNELS 0", "CHANNELS -1")),
               HasSubstr("test.bvh: line 23: CHANNELS of joint 'leg': '-1' channels, but a joint has 0 to 6 channels"));
 }
@@ -552,7 +559,8 @@ TEST(BvhMalformed, HugeChannelCount) {
 TEST(BvhMalformed, DuplicateOrEmptyJointName) {
   EXPECT_THAT(parseError(replaced(kText, "JOINT leg", "JOINT spine")),
               HasSubstr("test.bvh: line 20: the joint name 'spine' is used twice (first on line 6)"));
-  EXPECT_THAT(parseError(replaced(kText, "JOINT leg", "JOINT   ")), HasSubstr("test.bvh: line 20: JOINT without a name"));
+  EXPECT_THAT(parseError(replaced(kText, "JOINT leg", "JOINT   ")),
+              HasSubstr("test.bvh: line 20: JOINT without a name"));
 }
 
 TEST(BvhMalformed, UnclosedBrace) {
@@ -588,23 +596,27 @@ TEST(BvhMalformed, EndSiteWithAJointInside) {
                         "Site of joint 'head', found 'JOINT nose'"));
   EXPECT_THAT(parseError(replaced(kText, "\t\t\t\tOFFSET 0 2 0\n", "\t\t\t\tOFFSET 0 2 0\n\t\t\t\tCHANNELS 0\n")),
               HasSubstr("test.bvh: line 17: an End Site holds only an OFFSET"));
-  EXPECT_THAT(parseError(replaced(kText, "\t\t\t}\n\t\t}\n\t}\n", "\t\t\t}\n\t\t\tEnd Site\n\t\t\t{\n\t\t\t\tOFFSET 0 1 0\n\t\t\t}\n\t\t}\n\t}\n")),
+  EXPECT_THAT(parseError(replaced(kText, "\t\t\t}\n\t\t}\n\t}\n",
+                                  "\t\t\t}\n\t\t\tEnd Site\n\t\t\t{\n\t\t\t\tOFFSET 0 1 0\n\t\t\t}\n\t\t}\n\t}\n")),
               HasSubstr("test.bvh: line 18: joint 'head' has a second End Site"));
 }
 
 TEST(BvhMalformed, MissingMotion) {
   EXPECT_THAT(parseError(replaced(kText, "MOTION\n", "")),
               HasSubstr("test.bvh: line 30: expected MOTION after the hierarchy, found 'Frames: 2'"));
-  EXPECT_THAT(parseError(kSkeleton), HasSubstr("test.bvh: line 29: the file ended after the hierarchy (expected MOTION)"));
+  EXPECT_THAT(parseError(kSkeleton),
+              HasSubstr("test.bvh: line 29: the file ended after the hierarchy (expected MOTION)"));
   EXPECT_THAT(parseError(kSkeleton + "MOTION\n"), HasSubstr("test.bvh: line 30: the file ended after MOTION"));
 }
 
 TEST(BvhMalformed, FrameCountNegativeOrNotANumber) {
-  EXPECT_THAT(parseError(replaced(kText, "Frames: 2", "Frames: -2")), HasSubstr("test.bvh: line 31: the frame count -2 is negative"));
+  EXPECT_THAT(parseError(replaced(kText, "Frames: 2", "Frames: -2")),
+              HasSubstr("test.bvh: line 31: the frame count -2 is negative"));
   EXPECT_THAT(parseError(replaced(kText, "Frames: 2", "Frames: two")),
               HasSubstr("test.bvh: line 31: expected 'Frames: <count>' with the count a non-negative integer, found "
                         "'Frames: two'"));
-  EXPECT_THAT(parseError(replaced(kText, "Frames: 2", "Frames: 2.5")), HasSubstr("test.bvh: line 31: expected 'Frames: <count>'"));
+  EXPECT_THAT(parseError(replaced(kText, "Frames: 2", "Frames: 2.5")),
+              HasSubstr("test.bvh: line 31: expected 'Frames: <count>'"));
   EXPECT_THAT(parseError(replaced(kText, "Frames: 2", "Frames 2")),
               HasSubstr("test.bvh: line 31: expected 'Frames: <count>' after MOTION, found 'Frames 2'"));
 }
@@ -643,10 +655,12 @@ TEST(BvhMalformed, TooFewValues) {
   EXPECT_THAT(parseError(replaced(kText, " -60 -1 15\n", "\n")),
               HasSubstr("test.bvh: line 34: the motion data ends in frame 2 of 2, after 8 of its 11 values"));
   // The file was cut after the first frame (blank lines after it do not count).
-  EXPECT_THAT(parseError(replaced(kText, "0.5 -1 2 30 -20 45 10 25 -60 -1 15\n", "\n\n")),
-              HasSubstr("test.bvh: line 33: the motion data ends in frame 2 of 2, after 0 of its 11 values (is the file "
-                        "truncated, or 'Frames: 2' on line 31 wrong?)"));
-  EXPECT_THAT(parseError(kSkeleton + "MOTION\nFrames: 0\n"), HasSubstr("test.bvh: line 31: the file ended after 'Frames:'"));
+  EXPECT_THAT(
+      parseError(replaced(kText, "0.5 -1 2 30 -20 45 10 25 -60 -1 15\n", "\n\n")),
+      HasSubstr("test.bvh: line 33: the motion data ends in frame 2 of 2, after 0 of its 11 values (is the file "
+                "truncated, or 'Frames: 2' on line 31 wrong?)"));
+  EXPECT_THAT(parseError(kSkeleton + "MOTION\nFrames: 0\n"),
+              HasSubstr("test.bvh: line 31: the file ended after 'Frames:'"));
 }
 
 TEST(BvhMalformed, TooManyValues) {
@@ -693,7 +707,8 @@ TEST(BvhMalformed, DeepNestingIsBounded) {
 TEST(BvhMalformed, EmptyFile) {
   EXPECT_THAT(parseError(""), HasSubstr("test.bvh: line 1: the file is empty (expected 'HIERARCHY')"));
   EXPECT_THAT(parseError(" \r\n\t\n\n"), HasSubstr("test.bvh: line 1: the file is empty (expected 'HIERARCHY')"));
-  EXPECT_THAT(parseError("HIERARCHY\n"), HasSubstr("test.bvh: line 1: the file ended after HIERARCHY (expected 'ROOT <name>')"));
+  EXPECT_THAT(parseError("HIERARCHY\n"),
+              HasSubstr("test.bvh: line 1: the file ended after HIERARCHY (expected 'ROOT <name>')"));
 }
 
 TEST(BvhMalformed, MissingFileOrFolder) {
@@ -733,7 +748,8 @@ TEST(BvhMalformed, CorruptedBytesNeverCrash) {
   int refused = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     std::string text = kText;
-    for (int change = 0; change < 1 + trial % 3; ++change) text[position(generator)] = static_cast<char>(byte(generator));
+    for (int change = 0; change < 1 + trial % 3; ++change)
+      text[position(generator)] = static_cast<char>(byte(generator));
     try {
       parseBvh(text, "corrupt.bvh");
     } catch (const Error& error) {

@@ -25,9 +25,12 @@ BodyModel smallRandomModel(unsigned seed) {
   model.parents = {-1, 0, 1, 0, 3};
   for (int k = 0; k < num_joints; ++k) model.joint_names.push_back("joint" + std::to_string(k));
   model.template_vertices = Points::NullaryExpr(num_vertices, 3, [&] { return uniform(random); });
-  model.shape_directions = Eigen::MatrixXd::NullaryExpr(3 * num_vertices, num_shape, [&] { return 0.1 * uniform(random); });
-  model.pose_directions = PoseDirections(Eigen::MatrixXf::NullaryExpr(3 * num_vertices, 9 * (num_joints - 1), [&] { return static_cast<float>(0.05 * uniform(random)); }));
-  Eigen::MatrixXd weights = Eigen::MatrixXd::NullaryExpr(num_vertices, num_joints, [&] { return uniform(random) > 0.2 ? 0.0 : 1.0 + uniform(random); });
+  model.shape_directions =
+      Eigen::MatrixXd::NullaryExpr(3 * num_vertices, num_shape, [&] { return 0.1 * uniform(random); });
+  model.pose_directions = PoseDirections(Eigen::MatrixXf::NullaryExpr(
+      3 * num_vertices, 9 * (num_joints - 1), [&] { return static_cast<float>(0.05 * uniform(random)); }));
+  Eigen::MatrixXd weights = Eigen::MatrixXd::NullaryExpr(
+      num_vertices, num_joints, [&] { return uniform(random) > 0.2 ? 0.0 : 1.0 + uniform(random); });
   for (int i = 0; i < num_vertices; ++i) {
     weights(i, i % num_joints) += 1.0;
     weights.row(i) /= weights.row(i).sum();
@@ -45,9 +48,8 @@ BodyModel smallRandomModel(unsigned seed) {
 }
 
 // Independent reference: dense matrices, 4x4 homogeneous transforms, Eigen::AngleAxisd.
-Eigen::MatrixXd referenceVertices(const BodyModel& model, const Eigen::VectorXd& shape,
-                                  const Eigen::VectorXd& pose, const Eigen::Vector3d& translation,
-                                  double scale, bool pose_blend_shapes) {
+Eigen::MatrixXd referenceVertices(const BodyModel& model, const Eigen::VectorXd& shape, const Eigen::VectorXd& pose,
+                                  const Eigen::Vector3d& translation, double scale, bool pose_blend_shapes) {
   const int nv = model.numVertices(), nj = model.numJoints();
   const Eigen::MatrixXd regressor = Eigen::MatrixXd(model.joint_regressor);
   const Eigen::MatrixXd weights = Eigen::MatrixXd(model.skinning_weights);
@@ -68,8 +70,8 @@ Eigen::MatrixXd referenceVertices(const BodyModel& model, const Eigen::VectorXd&
   std::vector<Eigen::Matrix3d> rotations(nj);
   for (int k = 0; k < nj; ++k) {
     const Eigen::Vector3d w = pose.segment<3>(3 * k);
-    rotations[k] = w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()
-                                : Eigen::Matrix3d::Identity();
+    rotations[k] =
+        w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
   }
   std::vector<double> posed_rest = shaped;
   if (pose_blend_shapes && model.hasPoseBlendShapes()) {
@@ -109,7 +111,7 @@ BodyParameters randomParameters(const BodyModel& model, std::mt19937& random, do
   for (Eigen::Index k = 0; k < parameters.shape.size(); ++k) parameters.shape[k] = normal(random);
   for (Eigen::Index k = 0; k < parameters.pose.size(); ++k) parameters.pose[k] = pose_scale * normal(random);
   parameters.translation = Eigen::Vector3d(normal(random), normal(random), normal(random));
-  parameters.scale = 0.8 + 0.4 * std::abs(normal(random)) ;
+  parameters.scale = 0.8 + 0.4 * std::abs(normal(random));
   return parameters;
 }
 
@@ -121,16 +123,14 @@ void expectMatchesReference(const BodyModel& model, unsigned seed, double pose_s
       ForwardOptions options;
       options.use_pose_blend_shapes = blend;
       const Points vertices = evaluateBody(model, parameters, options).vertices;
-      const Eigen::MatrixXd expected = referenceVertices(model, parameters.shape, parameters.pose,
-                                                         parameters.translation, parameters.scale, blend);
+      const Eigen::MatrixXd expected =
+          referenceVertices(model, parameters.shape, parameters.pose, parameters.translation, parameters.scale, blend);
       EXPECT_LT((vertices - expected).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial << " blend " << blend;
     }
   }
 }
 
-TEST(Forward, SmallModelMatchesIndependentImplementation) {
-  expectMatchesReference(smallRandomModel(3), 11, 0.5);
-}
+TEST(Forward, SmallModelMatchesIndependentImplementation) { expectMatchesReference(smallRandomModel(3), 11, 0.5); }
 
 TEST(Forward, RestPoseZeroShapeIsTheTemplateExactly) {
   const BodyModel model = smallRandomModel(4);
@@ -166,7 +166,8 @@ TEST(Forward, PosedJointsFollowTheirTransforms) {
   // the posed joint: check via the transform itself, G_k applied to the origin of the joint.
   for (int k = 0; k < model.numJoints(); ++k) {
     const Eigen::Vector3d from_skinning =
-        state.skinning_transforms[k].leftCols<3>() * state.rest_joints.row(k).transpose() + state.skinning_transforms[k].col(3);
+        state.skinning_transforms[k].leftCols<3>() * state.rest_joints.row(k).transpose() +
+        state.skinning_transforms[k].col(3);
     const Eigen::Vector3d posed = parameters.scale * from_skinning + parameters.translation;
     EXPECT_LT((posed - state.posed_joints.row(k).transpose()).norm(), 1e-12);
   }
@@ -188,8 +189,7 @@ TEST(Forward, RejectsWrongParameterSizes) {
 
 // Jet derivatives of every posed vertex coordinate with respect to each parameter (pose,
 // shape, translation, scale), against central finite differences.
-void expectJetDerivativesMatchFiniteDifferences(const BodyModel& model, const BodyParameters& at,
-                                                double tolerance) {
+void expectJetDerivativesMatchFiniteDifferences(const BodyModel& model, const BodyParameters& at, double tolerance) {
   constexpr int kChunk = 4;
   using Jet = ceres::Jet<double, kChunk>;
   // Flat parameter vector: shape, pose, translation, scale.
@@ -251,14 +251,15 @@ class DefaultModelForward : public testing::DefaultModelTest {
   static void SetUpTestSuite() {
     if (testing::haveDefaultModel()) model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
   }
-  static void TearDownTestSuite() { delete model_; model_ = nullptr; }
+  static void TearDownTestSuite() {
+    delete model_;
+    model_ = nullptr;
+  }
   static BodyModel* model_;
 };
 BodyModel* DefaultModelForward::model_ = nullptr;
 
-TEST_F(DefaultModelForward, MatchesIndependentImplementation) {
-  expectMatchesReference(*model_, 21, 0.3);
-}
+TEST_F(DefaultModelForward, MatchesIndependentImplementation) { expectMatchesReference(*model_, 21, 0.3); }
 
 TEST_F(DefaultModelForward, RestPoseZeroShapeIsTheTemplateExactly) {
   const Points vertices = evaluateBody(*model_, BodyParameters::restPose(*model_)).vertices;
@@ -318,7 +319,8 @@ TEST_F(BodyTransformTest, TransformedParametersPoseTheTransformedBody) {
   const double scale = 0.8;
   const Eigen::Vector3d translation(-1.0, 2.0, 0.3);
   const Points before = posedMesh(model, parameters).vertices;
-  const Points after = posedMesh(model, transformBodyParameters(model, parameters, rotation, scale, translation)).vertices;
+  const Points after =
+      posedMesh(model, transformBodyParameters(model, parameters, rotation, scale, translation)).vertices;
   const Points expected = ((scale * before * rotation.transpose()).rowwise() + translation.transpose()).eval();
   EXPECT_LT((after - expected).cwiseAbs().maxCoeff(), 1e-9);
 }

@@ -37,7 +37,6 @@ using ::testing::HasSubstr;
 
 const std::string kAssets = HUMANFIT_TEST_ASSETS;
 
-
 // The model under test is the default model exactly as the build wrote it (default
 // options: 1500 training and 200 held-out bodies, 20 components), with its report.
 class MakeHumanModelTest : public testing::DefaultModelTest {
@@ -46,7 +45,8 @@ class MakeHumanModelTest : public testing::DefaultModelTest {
     if (!testing::haveDefaultModel()) return;
     built_ = std::make_unique<MakeHumanModel>();
     built_->model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
-    built_->report = readMakeHumanReport(std::string(HUMANFIT_TEST_BINARY_DIR) + "/models/humanfit-default.report.json");
+    built_->report =
+        readMakeHumanReport(std::string(HUMANFIT_TEST_BINARY_DIR) + "/models/humanfit-default.report.json");
   }
   static void TearDownTestSuite() { built_.reset(); }
   static const BodyModel& model() { return built_->model; }
@@ -65,7 +65,9 @@ TEST_F(MakeHumanModelTest, SkeletonIsTheGameEngineRigWithoutRoot) {
   EXPECT_EQ(body.parents[0], -1);
   for (int k = 1; k < body.numJoints(); ++k) EXPECT_LT(body.parents[k], k) << body.joint_names[k];
   EXPECT_EQ(std::count(body.joint_names.begin(), body.joint_names.end(), "Root"), 0);
-  const auto parentName = [&](const std::string& joint) { return body.joint_names[body.parents[body.jointIndex(joint)]]; };
+  const auto parentName = [&](const std::string& joint) {
+    return body.joint_names[body.parents[body.jointIndex(joint)]];
+  };
   EXPECT_EQ(parentName("calf_l"), "thigh_l");
   EXPECT_EQ(parentName("thigh_r"), "pelvis");
   EXPECT_EQ(parentName("spine_01"), "pelvis");
@@ -277,8 +279,9 @@ TEST(MakeHumanAssets, RigDefaultPositionsMatchTheDefaultBody) {
     EXPECT_LT((position - skeleton.default_positions[joint]).norm(), 1e-5) << skeleton.joint_names[joint];
   }
   // The base mesh alone is not the default body (the race targets move it).
-  EXPECT_GT((assets.base_mesh.vertices.row(skeleton.head_vertices[0][0]).transpose() -
-             skeleton.default_positions[0]).norm(), 1e-3);
+  EXPECT_GT(
+      (assets.base_mesh.vertices.row(skeleton.head_vertices[0][0]).transpose() - skeleton.default_positions[0]).norm(),
+      1e-3);
 }
 
 TEST(MakeHumanAssets, MacroWeightsFollowMakeHuman) {

@@ -50,7 +50,8 @@ void expectIdentical(const BodyModel& expected, const BodyModel& actual) {
 
 // Saves `model`, lets `edit` change the file's arrays, writes them back and returns the
 // message of loading the result.
-std::string loadErrorAfterEdit(const BodyModel& model, const std::function<void(std::map<std::string, NpyArray>&)>& edit) {
+std::string loadErrorAfterEdit(const BodyModel& model,
+                               const std::function<void(std::map<std::string, NpyArray>&)>& edit) {
   TemporaryDirectory folder;
   const std::string path = folder.file("model.npz");
   saveBodyModel(model, path);
@@ -135,7 +136,8 @@ TEST(ModelIo, LoadsFloat32FilesWithUint32RootParent) {
   // float32 keeps ~7 significant digits.
   EXPECT_LT((loaded.template_vertices - model.template_vertices).cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_LT((loaded.shape_directions - model.shape_directions).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((Eigen::MatrixXd(loaded.skinning_weights) - Eigen::MatrixXd(model.skinning_weights)).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((Eigen::MatrixXd(loaded.skinning_weights) - Eigen::MatrixXd(model.skinning_weights)).cwiseAbs().maxCoeff(),
+            1e-7);
   EXPECT_EQ(static_cast<float>(loaded.pose_directions(5, 6)), static_cast<float>(model.pose_directions(5, 6)));
 }
 
@@ -157,8 +159,8 @@ TEST(ModelIo, KintreeIdsMapToColumnsAsInSmpl) {
 }
 
 TEST(ModelIo, StandardSmplJointNamesWhenTheTreeMatches) {
-  const std::vector<int> smpl_parents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
-                                         9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
+  const std::vector<int> smpl_parents = {-1, 0, 0, 0,  1,  2,  3,  4,  5,  6,  7,  8,
+                                         9,  9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
   TemporaryDirectory folder;
   const std::string path = folder.file("smpl.npz");
   saveBodyModel(randomModel(smpl_parents, 60, 2, false), path);
@@ -258,9 +260,8 @@ TEST(ModelIo, DominantJointIsEachVertexsLargestWeight) {
 // ---- file errors ---------------------------------------------------------------------
 
 TEST(ModelIoErrors, MissingKeyListsThePresentOnes) {
-  const std::string message = loadErrorAfterEdit(randomModel(kFourJoints), [](auto& arrays) {
-    arrays.erase("weights");
-  });
+  const std::string message =
+      loadErrorAfterEdit(randomModel(kFourJoints), [](auto& arrays) { arrays.erase("weights"); });
   EXPECT_THAT(message, HasSubstr("model.npz: no array 'weights', which a body model needs; the file holds: "
                                  "J_regressor, f, joint_names, kintree_table, mirror, posedirs, "
                                  "shape_explained_variance, shape_std, shapedirs, v_template"));
@@ -268,50 +269,58 @@ TEST(ModelIoErrors, MissingKeyListsThePresentOnes) {
 
 TEST(ModelIoErrors, WrongShapesAndTypes) {
   const BodyModel model = randomModel(kFourJoints);
-  EXPECT_THAT(loadErrorAfterEdit(model, [](auto& arrays) {
-                arrays.at("v_template").shape = {25, 6};
-              }),
+  EXPECT_THAT(loadErrorAfterEdit(model,
+                                 [](auto& arrays) {
+                                   arrays.at("v_template").shape = {25, 6};
+                                 }),
               HasSubstr("'v_template' is 25x6 float64; expected numbers of shape (V, 3)"));
-  EXPECT_THAT(loadErrorAfterEdit(model, [](auto& arrays) {
-                NpyArray& shapes = arrays.at("shapedirs");
-                shapes.shape[0] = 49;
-                shapes.numbers.resize(49 * 3 * 3);
-              }),
+  EXPECT_THAT(loadErrorAfterEdit(model,
+                                 [](auto& arrays) {
+                                   NpyArray& shapes = arrays.at("shapedirs");
+                                   shapes.shape[0] = 49;
+                                   shapes.numbers.resize(49 * 3 * 3);
+                                 }),
               HasSubstr("shape directions (shapedirs) has 49 rows of vertices but the template (v_template) has 50"));
-  EXPECT_THAT(loadErrorAfterEdit(model, [](auto& arrays) {
-                NpyArray& poses = arrays.at("posedirs");
-                poses.shape[2] = 10;
-                poses.numbers.resize(50 * 3 * 10);
-              }),
+  EXPECT_THAT(loadErrorAfterEdit(model,
+                                 [](auto& arrays) {
+                                   NpyArray& poses = arrays.at("posedirs");
+                                   poses.shape[2] = 10;
+                                   poses.numbers.resize(50 * 3 * 10);
+                                 }),
               HasSubstr("pose directions (posedirs) have 10 columns; expected 9 x (4 joints - 1) = 27"));
-  EXPECT_THAT(loadErrorAfterEdit(model, [](auto& arrays) {
-                NpyArray& weights = arrays.at("weights");
-                weights.shape = {50, 3};
-                weights.numbers.resize(150, 1.0 / 3.0);
-              }),
+  EXPECT_THAT(loadErrorAfterEdit(model,
+                                 [](auto& arrays) {
+                                   NpyArray& weights = arrays.at("weights");
+                                   weights.shape = {50, 3};
+                                   weights.numbers.resize(150, 1.0 / 3.0);
+                                 }),
               HasSubstr("skinning weights (weights) are 50x3; expected 50 vertices x 4 joints"));
-  EXPECT_THAT(loadErrorAfterEdit(model, [](auto& arrays) {
-                NpyArray& regressor = arrays.at("J_regressor");
-                regressor.shape = {4, 49};
-                regressor.numbers.resize(4 * 49);
-              }),
+  EXPECT_THAT(loadErrorAfterEdit(model,
+                                 [](auto& arrays) {
+                                   NpyArray& regressor = arrays.at("J_regressor");
+                                   regressor.shape = {4, 49};
+                                   regressor.numbers.resize(4 * 49);
+                                 }),
               HasSubstr("the joint regressor (J_regressor) is 4x49; expected 4 joints x 50 vertices"));
-  EXPECT_THAT(loadErrorAfterEdit(model, [](auto& arrays) {
-                arrays.at("f").type = NpyArray::Type::Float64;
-                arrays.at("f").numbers[4] = 2.5;
-              }),
+  EXPECT_THAT(loadErrorAfterEdit(model,
+                                 [](auto& arrays) {
+                                   arrays.at("f").type = NpyArray::Type::Float64;
+                                   arrays.at("f").numbers[4] = 2.5;
+                                 }),
               HasSubstr("'f' element 4 is 2.5; expected an integer index"));
-  EXPECT_THAT(loadErrorAfterEdit(model, [](auto& arrays) {
-                arrays.at("joint_names").strings.pop_back();
-                arrays.at("joint_names").shape = {3};
-              }),
+  EXPECT_THAT(loadErrorAfterEdit(model,
+                                 [](auto& arrays) {
+                                   arrays.at("joint_names").strings.pop_back();
+                                   arrays.at("joint_names").shape = {3};
+                                 }),
               HasSubstr("there are 3 joint names (joint_names) for 4 joints"));
-  EXPECT_THAT(loadErrorAfterEdit(model, [](auto& arrays) {
-                NpyArray numbers;
-                numbers.shape = {4};
-                numbers.numbers = {1, 2, 3, 4};
-                arrays["joint_names"] = numbers;
-              }),
+  EXPECT_THAT(loadErrorAfterEdit(model,
+                                 [](auto& arrays) {
+                                   NpyArray numbers;
+                                   numbers.shape = {4};
+                                   numbers.numbers = {1, 2, 3, 4};
+                                   arrays["joint_names"] = numbers;
+                                 }),
               HasSubstr("'joint_names' is 4 float64; expected (J,) strings"));
 }
 
@@ -333,17 +342,14 @@ TEST(ModelIoErrors, WeightRowNotSummingToOne) {
 }
 
 TEST(ModelIoErrors, FaceOutOfRange) {
-  const std::string message = loadErrorAfterEdit(randomModel(kFourJoints), [](auto& arrays) {
-    arrays.at("f").numbers[12 * 3 + 1] = 7000;
-  });
+  const std::string message =
+      loadErrorAfterEdit(randomModel(kFourJoints), [](auto& arrays) { arrays.at("f").numbers[12 * 3 + 1] = 7000; });
   EXPECT_THAT(message, HasSubstr("face 12 (f) refers to vertex 7000 of 50"));
 }
 
 TEST(ModelIoErrors, SaveToAnUnwritableFolderLeavesNothing) {
   TemporaryDirectory folder;
-  {
-    std::ofstream(folder.file("not_a_folder")) << "x";
-  }
+  { std::ofstream(folder.file("not_a_folder")) << "x"; }
   const std::string path = folder.file("not_a_folder") + "/model.npz";
   EXPECT_THAT(errorMessage([&] { saveBodyModel(randomModel(kFourJoints), path); }), HasSubstr(path));
   EXPECT_EQ(folder.fileNames(), std::vector<std::string>{"not_a_folder"});

@@ -17,7 +17,10 @@ class PoseIoTest : public testing::DefaultModelTest {
   static void SetUpTestSuite() {
     if (testing::haveDefaultModel()) model_ = new BodyModel(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
   }
-  static void TearDownTestSuite() { delete model_; model_ = nullptr; }
+  static void TearDownTestSuite() {
+    delete model_;
+    model_ = nullptr;
+  }
   static BodyModel* model_;
 };
 BodyModel* PoseIoTest::model_ = nullptr;
@@ -47,7 +50,8 @@ TEST_F(PoseIoTest, ShapeListParsesAndRefusesBadValues) {
   EXPECT_THAT(testing::errorMessage([&] { parseShapeList(*model_, "1,nan"); }), HasSubstr("not a finite number"));
   std::string list = "0";
   for (int k = 0; k < model_->numShapeComponents(); ++k) list += ",0";
-  EXPECT_THAT(testing::errorMessage([&] { parseShapeList(*model_, list); }), HasSubstr("shape values given but the model has"));
+  EXPECT_THAT(testing::errorMessage([&] { parseShapeList(*model_, list); }),
+              HasSubstr("shape values given but the model has"));
 }
 
 TEST_F(PoseIoTest, BodyParametersJsonRoundTripsExactly) {

@@ -49,9 +49,13 @@ TEST(EstimatePosePrior, SampleMeanAndSpreadWithAFloorAndNoRootPrior) {
 TEST(EstimatePosePrior, RefusesTooFewOrUnequalPoses) {
   EXPECT_THAT(testing::errorMessage([] { estimatePosePrior({Eigen::VectorXd::Zero(6)}); }),
               HasSubstr("at least two poses"));
-  EXPECT_THAT(testing::errorMessage([] { estimatePosePrior({Eigen::VectorXd::Zero(6), Eigen::VectorXd::Zero(9)}); }),
+  EXPECT_THAT(testing::errorMessage([] {
+                estimatePosePrior({Eigen::VectorXd::Zero(6), Eigen::VectorXd::Zero(9)});
+              }),
               HasSubstr("different sizes"));
-  EXPECT_THAT(testing::errorMessage([] { estimatePosePrior({Eigen::VectorXd::Zero(6), Eigen::VectorXd::Zero(6)}, 0.0); }),
+  EXPECT_THAT(testing::errorMessage([] {
+                estimatePosePrior({Eigen::VectorXd::Zero(6), Eigen::VectorXd::Zero(6)}, 0.0);
+              }),
               HasSubstr("must be positive"));
 }
 
@@ -109,7 +113,8 @@ TEST_F(PosePriorJson, RefusesMalformedFiles) {
   Eigen::MatrixXd covariance = Eigen::MatrixXd::Identity(n, n);
   covariance(3, 4) = covariance(4, 3) = 0.5;
   EXPECT_THAT(testing::errorMessage([&] {
-                writePosePriorJson(model, GaussianPosePrior::fromCovariance(Eigen::VectorXd::Zero(n), covariance), path);
+                writePosePriorJson(model, GaussianPosePrior::fromCovariance(Eigen::VectorXd::Zero(n), covariance),
+                                   path);
               }),
               HasSubstr("only a diagonal pose prior"));
 }

@@ -114,7 +114,11 @@ TEST_F(DefaultPoseLimits, HingesBendTheAnatomicalWayOnly) {
   EXPECT_EQ(prior.mahalanobisSquared(parameters.pose), 0.0);
   const BodyState<double> rest = evaluateBody(model, parameters);
 
-  struct Hinge { const char* joint; const char* end; double forward_sign; };
+  struct Hinge {
+    const char* joint;
+    const char* end;
+    double forward_sign;
+  };
   // Knee flexion moves the foot backwards (-Z); elbow flexion moves the hand forwards (+Z).
   for (const Hinge& hinge : {Hinge{"calf_l", "foot_l", -1}, Hinge{"calf_r", "foot_r", -1},
                              Hinge{"lowerarm_l", "hand_l", 1}, Hinge{"lowerarm_r", "hand_r", 1}}) {

@@ -52,11 +52,13 @@ bool haveAssets() {
 
 // The default model and the cmu_mb rig model, built once for the whole file.
 const BodyModel& defaultModel() {
-  static const std::unique_ptr<BodyModel> model = std::make_unique<BodyModel>(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
+  static const std::unique_ptr<BodyModel> model =
+      std::make_unique<BodyModel>(loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL));
   return *model;
 }
 const BodyModel& cmuRigModel() {
-  static const std::unique_ptr<BodyModel> model = std::make_unique<BodyModel>(buildMakeHumanRigModel(kAssets, "cmu_mb"));
+  static const std::unique_ptr<BodyModel> model =
+      std::make_unique<BodyModel>(buildMakeHumanRigModel(kAssets, "cmu_mb"));
   return *model;
 }
 
@@ -92,8 +94,8 @@ double mean(const std::vector<double>& values) {
 
 // The cmu_mb rig's map from CMU's names (mocap/README.md), with the roles cmuSkeletonMap()
 // gives the default model's joints: the trunk, the neck, the head, the collars and the hand
-// segments only drive rotations; the limbs are the same place, aligned to their bone. LHipJoint and RHipJoint, which the default model lacks, are driven
-// by CMU's (whose channels are zero in these takes: they turn with the hips).
+// segments only drive rotations; the limbs are the same place, aligned to their bone. LHipJoint and RHipJoint, which
+// the default model lacks, are driven by CMU's (whose channels are zero in these takes: they turn with the hips).
 SkeletonMap cmuRigMap() {
   SkeletonMap map;
   const SkeletonMap reference = cmuSkeletonMap();
@@ -137,7 +139,8 @@ SkeletonMap cmuRigMap() {
 std::vector<std::string> bodyParts(const BodyModel& model) {
   const auto part = [](const std::string& joint) -> std::string {
     const auto starts = [&](const char* prefix) { return joint.rfind(prefix, 0) == 0; };
-    if (starts("thumb_") || starts("index_") || starts("middle_") || starts("ring_") || starts("pinky_")) return "fingers";
+    if (starts("thumb_") || starts("index_") || starts("middle_") || starts("ring_") || starts("pinky_"))
+      return "fingers";
     if (starts("hand_")) return "hands";
     if (starts("upperarm_") || starts("lowerarm_")) return "arms";
     if (starts("pelvis") || starts("spine_") || starts("clavicle_")) return "torso";
@@ -238,8 +241,10 @@ TEST(MakeHumanRigModel, GameEngineRigHasTheDefaultModelsJointsAndWeights) {
       worst_joint = body.joint_names[k];
     }
   }
-  std::printf("game_engine rig joints on the base mesh vs the default model's at zero shape: mean %.1f mm, "
-              "max %.1f mm (%s)\n", 1000 * total / body.numJoints(), 1000 * worst, worst_joint.c_str());
+  std::printf(
+      "game_engine rig joints on the base mesh vs the default model's at zero shape: mean %.1f mm, "
+      "max %.1f mm (%s)\n",
+      1000 * total / body.numJoints(), 1000 * worst, worst_joint.c_str());
   // Measured 41.0 mm mean, 51.1 mm max (middle_03_r): the base mesh is not the population's
   // mean body (their joints differ by (0.1, 22.7, -14.5) mm on average, the fingers by 5 cm).
   EXPECT_LT(total / body.numJoints(), 0.044);
@@ -259,14 +264,15 @@ TEST(MakeHumanRigModel, GameEngineRigHasTheDefaultModelsJointsAndWeights) {
 }
 
 TEST(MakeHumanRigModel, ErrorsNameTheFileAtFault) {
-  using ::testing::HasSubstr;
   using makehuman::RigBone;
+  using ::testing::HasSubstr;
   if (std::filesystem::exists(kAssets + "/3dobjs/base.obj")) {
     EXPECT_THAT(testing::errorMessage([] { buildMakeHumanRigModel(kAssets, "no_such_rig"); }),
                 HasSubstr("rigs/standard/rig.no_such_rig.json' does not exist"));
   }
   // The whole-rig skeleton, on a made-up rig of three bones and two vertices.
-  const std::vector<RigBone> bones = {{"a", "", {0}, "MEAN", {}}, {"b", "a", {1}, "MEAN", {}}, {"c", "a", {1}, "MEAN", {}}};
+  const std::vector<RigBone> bones = {
+      {"a", "", {0}, "MEAN", {}}, {"b", "a", {1}, "MEAN", {}}, {"c", "a", {1}, "MEAN", {}}};
   const makehuman::BoneWeights weights = {{"a", {{0, 1.0}}}, {"b", {{1, 0.5}}}, {"c", {{1, 0.5}}}};
   const makehuman::Skeleton skeleton = makehuman::buildRigSkeleton(bones, weights, 2, "rig.json", "weights.json");
   EXPECT_EQ(skeleton.joint_names, (std::vector<std::string>{"a", "b", "c"}));
@@ -274,18 +280,23 @@ TEST(MakeHumanRigModel, ErrorsNameTheFileAtFault) {
   EXPECT_NEAR(skeleton.skinning_weights.coeff(1, 2), 0.5, 1e-12);
   std::vector<RigBone> two_roots = bones;
   two_roots[2].parent.clear();
-  EXPECT_THAT(testing::errorMessage([&] { makehuman::buildRigSkeleton(two_roots, weights, 2, "rig.json", "weights.json"); }),
-              HasSubstr("'rig.json': the rig must have one root bone, it has 2"));
+  EXPECT_THAT(
+      testing::errorMessage([&] { makehuman::buildRigSkeleton(two_roots, weights, 2, "rig.json", "weights.json"); }),
+      HasSubstr("'rig.json': the rig must have one root bone, it has 2"));
   std::vector<RigBone> orphan = bones;
   orphan[2].parent = "z";
-  EXPECT_THAT(testing::errorMessage([&] { makehuman::buildRigSkeleton(orphan, weights, 2, "rig.json", "weights.json"); }),
-              HasSubstr("'rig.json': rig bone 'c' has the unknown parent 'z'"));
+  EXPECT_THAT(
+      testing::errorMessage([&] { makehuman::buildRigSkeleton(orphan, weights, 2, "rig.json", "weights.json"); }),
+      HasSubstr("'rig.json': rig bone 'c' has the unknown parent 'z'"));
   std::vector<RigBone> cycle = bones;
   cycle[1].parent = "c";
   cycle[2].parent = "b";
-  EXPECT_THAT(testing::errorMessage([&] { makehuman::buildRigSkeleton(cycle, weights, 2, "rig.json", "weights.json"); }),
-              HasSubstr("'rig.json': 2 rig bones do not descend from the root bone 'a'"));
-  EXPECT_THAT(testing::errorMessage([&] { makehuman::buildRigSkeleton(bones, {{"a", {{0, 1.0}}}}, 2, "rig.json", "weights.json"); }),
+  EXPECT_THAT(
+      testing::errorMessage([&] { makehuman::buildRigSkeleton(cycle, weights, 2, "rig.json", "weights.json"); }),
+      HasSubstr("'rig.json': 2 rig bones do not descend from the root bone 'a'"));
+  EXPECT_THAT(testing::errorMessage([&] {
+                makehuman::buildRigSkeleton(bones, {{"a", {{0, 1.0}}}}, 2, "rig.json", "weights.json");
+              }),
               HasSubstr("'weights.json': body vertex 1 has no skinning weight"));
 }
 
@@ -303,7 +314,7 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
   rig_options.fit_shape = false;  // the rig model has no shape space
 
   std::vector<double> all_errors;
-  std::vector<double> all_body_errors;  // without the fingers
+  std::vector<double> all_body_errors;                        // without the fingers
   std::map<std::string, std::pair<double, int>> part_errors;  // sum, count
   double worst_rig_joint = 0;
   double worst_frame_mean = 0;
@@ -351,7 +362,8 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
       EXPECT_LT(rig_frame.meanJointError(), 0.024) << take << " frame " << frame;
       EXPECT_LT(rig_frame.maxJointError(), 0.053) << take << " frame " << frame;
 
-      const Eigen::VectorXd distances = centredDistances(rig_state.vertices, posedMesh(body, body_frame.parameters).vertices);
+      const Eigen::VectorXd distances =
+          centredDistances(rig_state.vertices, posedMesh(body, body_frame.parameters).vertices);
       std::vector<double> errors(distances.data(), distances.data() + distances.size());
       std::vector<double> body_errors;
       for (int v = 0; v < body.numVertices(); ++v) {
@@ -363,11 +375,12 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
       const double frame_p95 = quantile(errors, 0.95);
       const double frame_body_mean = mean(body_errors);
       const double frame_body_p95 = quantile(body_errors, 0.95);
-      std::printf("%s frame %4d: vertices mean %5.1f p95 %5.1f mm; without fingers mean %5.1f p95 %5.1f mm; "
-                  "rig joints to BVH mean %4.1f max %4.1f mm; default model joints mean %4.1f max %4.1f mm\n",
-                  take, frame, 1000 * frame_mean, 1000 * frame_p95, 1000 * frame_body_mean, 1000 * frame_body_p95,
-                  1000 * rig_frame.meanJointError(), 1000 * rig_frame.maxJointError(),
-                  1000 * body_frame.meanJointError(), 1000 * body_frame.maxJointError());
+      std::printf(
+          "%s frame %4d: vertices mean %5.1f p95 %5.1f mm; without fingers mean %5.1f p95 %5.1f mm; "
+          "rig joints to BVH mean %4.1f max %4.1f mm; default model joints mean %4.1f max %4.1f mm\n",
+          take, frame, 1000 * frame_mean, 1000 * frame_p95, 1000 * frame_body_mean, 1000 * frame_body_p95,
+          1000 * rig_frame.meanJointError(), 1000 * rig_frame.maxJointError(), 1000 * body_frame.meanJointError(),
+          1000 * body_frame.maxJointError());
       // Measured at worst 34.3 mm mean, 76.9 mm p95; without the fingers 31.9 and 48.1 mm.
       EXPECT_LT(frame_mean, 0.037) << take << " frame " << frame;
       EXPECT_LT(frame_p95, 0.081) << take << " frame " << frame;
@@ -390,11 +403,12 @@ TEST(RetargetSkinned, CmuTakesOnTheDefaultModelAgainstTheCmuRigsOwnSkinning) {
   const double overall_p95 = quantile(all_errors, 0.95);
   const double overall_body_mean = mean(all_body_errors);
   const double overall_body_p95 = quantile(all_body_errors, 0.95);
-  std::printf("all takes: vertices mean %.1f p95 %.1f mm; without fingers mean %.1f p95 %.1f mm; worst frame: "
-              "mean %.1f p95 %.1f mm, without fingers mean %.1f p95 %.1f mm; rig joints to BVH max %.1f mm\n",
-              1000 * overall_mean, 1000 * overall_p95, 1000 * overall_body_mean, 1000 * overall_body_p95,
-              1000 * worst_frame_mean, 1000 * worst_frame_p95, 1000 * worst_frame_body_mean,
-              1000 * worst_frame_body_p95, 1000 * worst_rig_joint);
+  std::printf(
+      "all takes: vertices mean %.1f p95 %.1f mm; without fingers mean %.1f p95 %.1f mm; worst frame: "
+      "mean %.1f p95 %.1f mm, without fingers mean %.1f p95 %.1f mm; rig joints to BVH max %.1f mm\n",
+      1000 * overall_mean, 1000 * overall_p95, 1000 * overall_body_mean, 1000 * overall_body_p95,
+      1000 * worst_frame_mean, 1000 * worst_frame_p95, 1000 * worst_frame_body_mean, 1000 * worst_frame_body_p95,
+      1000 * worst_rig_joint);
   std::printf("mean by body part (mm):");
   for (const auto& [part, sum] : part_errors) std::printf(" %s %.1f;", part.c_str(), 1000 * sum.first / sum.second);
   std::printf("\n");

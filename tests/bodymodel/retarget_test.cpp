@@ -236,11 +236,15 @@ TEST(SkeletonMapFile, RefusesMalformedMaps) {
   EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips"}, "units": 1})"), HasSubstr("unknown key \"units\""));
   EXPECT_THAT(error(R"({"joints": {"pelvis": 3}})"), HasSubstr("joints[\"pelvis\"] must be the name of a BVH joint"));
   EXPECT_THAT(error(R"({"joints": {"pelvis": {"joint": "Hips", "weight": 2}}})"), HasSubstr("unknown key \"weight\""));
-  EXPECT_THAT(error(R"({"joints": {"pelvis": {"joint": "Hips", "same_place": 1}}})"), HasSubstr("must be true or false"));
-  EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips", "spine_01": "Hips"}})"), HasSubstr("\"Hips\" is mapped to more than one"));
-  EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips"}, "up": "Y"})"), HasSubstr("\"up\" must be one of +X -X +Y -Y +Z -Z"));
+  EXPECT_THAT(error(R"({"joints": {"pelvis": {"joint": "Hips", "same_place": 1}}})"),
+              HasSubstr("must be true or false"));
+  EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips", "spine_01": "Hips"}})"),
+              HasSubstr("\"Hips\" is mapped to more than one"));
+  EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips"}, "up": "Y"})"),
+              HasSubstr("\"up\" must be one of +X -X +Y -Y +Z -Z"));
   EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips"}, "up": "+Y", "forward": "-Y"})"), HasSubstr("different axes"));
-  EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips"}, "metres_per_unit": -1})"), HasSubstr("must be a positive number"));
+  EXPECT_THAT(error(R"({"joints": {"pelvis": "Hips"}, "metres_per_unit": -1})"),
+              HasSubstr("must be a positive number"));
   EXPECT_THAT(testing::errorMessage([] { readSkeletonMap("/nonexistent/map.json"); }),
               HasSubstr("/nonexistent/map.json: cannot open"));
 }
@@ -265,7 +269,8 @@ TEST(RetargetOtherModel, AnSmplTreeModelThroughAMapFileRecoversItsPose) {
   EXPECT_THAT(testing::errorMessage([&] { builtinSkeletonMap(model, motion, "smpl.bvh"); }), HasSubstr("--joint-map"));
   testing::TemporaryDirectory directory;
   const std::string map_path = (directory.path() / "map.json").string();
-  std::ofstream(map_path) << nlohmann::json({{"joints", joints}, {"up", "+Y"}, {"forward", "+Z"}, {"metres_per_unit", 1.0}}).dump();
+  std::ofstream(map_path)
+      << nlohmann::json({{"joints", joints}, {"up", "+Y"}, {"forward", "+Z"}, {"metres_per_unit", 1.0}}).dump();
   const BvhRetargeter retargeter(model, motion, skeletonMapFor(model, motion, "smpl.bvh", map_path));
   const RetargetedFrame result = retargeter.retarget(0);
   EXPECT_LT(result.maxJointError(), 1e-4);

@@ -39,10 +39,12 @@ TEST(AtomicWriteLeftovers, RemovesOnlyTheTemporariesOfTheFolderItself) {
 
 TEST(AtomicWriteLeftovers, AWriteThatFailsLeavesNoTemporary) {
   testing::TemporaryDirectory folder("humanfit_leftovers");
-  EXPECT_THROW(writeFileAtomically(folder.file("a.txt"), [](std::ostream& out) {
-    out << "half";
-    throw std::runtime_error("interrupted");
-  }), std::runtime_error);
+  EXPECT_THROW(writeFileAtomically(folder.file("a.txt"),
+                                   [](std::ostream& out) {
+                                     out << "half";
+                                     throw std::runtime_error("interrupted");
+                                   }),
+               std::runtime_error);
   EXPECT_TRUE(folder.fileNames().empty());
 }
 

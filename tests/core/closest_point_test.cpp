@@ -18,8 +18,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 using testing::randomPoints;
 
 // A latitude-longitude sphere of the given radius whose vertex radii are scaled by a
@@ -48,8 +48,7 @@ TriangleMesh noisySphere(int rings, int segments, double radius, double noise, u
     faces.emplace_back(num_vertices - 1, vertex(rings - 1, segment), vertex(rings - 1, segment + 1));
     for (int ring = 1; ring + 1 < rings; ++ring) {
       faces.emplace_back(vertex(ring, segment), vertex(ring, segment + 1), vertex(ring + 1, segment));
-      faces.emplace_back(vertex(ring, segment + 1), vertex(ring + 1, segment + 1),
-                         vertex(ring + 1, segment));
+      faces.emplace_back(vertex(ring, segment + 1), vertex(ring + 1, segment + 1), vertex(ring + 1, segment));
     }
   }
   mesh.faces.resize(static_cast<int>(faces.size()), 3);
@@ -67,8 +66,8 @@ SurfacePoint bruteForceClosest(const TriangleMesh& mesh, const Eigen::Vector3d& 
   best.squared_distance = std::numeric_limits<double>::infinity();
   for (int f = 0; f < mesh.numFaces(); ++f) {
     Eigen::Vector3d barycentric;
-    const Eigen::Vector3d point = closestPointOnTriangle(query, corner(mesh, f, 0), corner(mesh, f, 1),
-                                                         corner(mesh, f, 2), &barycentric);
+    const Eigen::Vector3d point =
+        closestPointOnTriangle(query, corner(mesh, f, 0), corner(mesh, f, 1), corner(mesh, f, 2), &barycentric);
     const double squared_distance = (point - query).squaredNorm();
     if (squared_distance < best.squared_distance) best = {f, barycentric, point, squared_distance};
   }
@@ -76,8 +75,7 @@ SurfacePoint bruteForceClosest(const TriangleMesh& mesh, const Eigen::Vector3d& 
 }
 
 // The tree's answer equals brute force in distance and is a consistent point of its face.
-void expectMatchesBruteForce(const TriangleMesh& mesh, const Eigen::Vector3d& query,
-                             const SurfacePoint& found) {
+void expectMatchesBruteForce(const TriangleMesh& mesh, const Eigen::Vector3d& query, const SurfacePoint& found) {
   const SurfacePoint expected = bruteForceClosest(mesh, query);
   ASSERT_GE(found.face, 0);
   ASSERT_LT(found.face, mesh.numFaces());
@@ -205,8 +203,8 @@ TEST(MeshClosestPoint, FollowsMovedVertices) {
   for (int v = 0; v < mesh.numVertices(); ++v) {
     const Eigen::Vector3d p = mesh.vertices.row(v).transpose();
     const double angle = 4.0 * p.y();
-    mesh.vertices.row(v) << 3.0 * (std::cos(angle) * p.x() - std::sin(angle) * p.z()) + 0.3,
-        p.y() - 0.2, std::sin(angle) * p.x() + std::cos(angle) * p.z();
+    mesh.vertices.row(v) << 3.0 * (std::cos(angle) * p.x() - std::sin(angle) * p.z()) + 0.3, p.y() - 0.2,
+        std::sin(angle) * p.x() + std::cos(angle) * p.z();
   }
   closest.update(mesh.vertices);
   closest.closestAll(queries, found);
@@ -252,7 +250,8 @@ TEST(MeshClosestPoint, ReportsInvalidInput) {
   EXPECT_THAT(errorMessage([&] { MeshClosestPoint closest(mesh); }), HasSubstr("refers to vertex -1"));
   mesh.faces(1, 2) = 6;
   mesh.vertices(5, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(errorMessage([&] { MeshClosestPoint closest(mesh); }), HasSubstr("vertex 5 has a non-finite coordinate ("));
+  EXPECT_THAT(errorMessage([&] { MeshClosestPoint closest(mesh); }),
+              HasSubstr("vertex 5 has a non-finite coordinate ("));
   mesh.vertices(5, 2) = 0.0;
 
   MeshClosestPoint closest(mesh);

@@ -20,8 +20,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 
 // A unit right triangle (area 1/2) and a 2 by 3 rectangle in the plane z = 1 (area 6).
 TriangleMesh twoPieces() {
@@ -73,7 +73,7 @@ TEST(Statistics, QuantileIsTheElementAtFloorOfPTimesN) {
   EXPECT_EQ(quantile(values, 0.9), 10);   // index floor(9.0) = 9
   EXPECT_EQ(quantile(values, 0.85), 9);   // index floor(8.5) = 8
   EXPECT_EQ(quantile(values, 1.0), 10);
-  EXPECT_EQ(median(values), 6);           // upper middle of an even count
+  EXPECT_EQ(median(values), 6);  // upper middle of an even count
   EXPECT_EQ(median({4, 1, 3}), 3);
   EXPECT_EQ(median({2.5}), 2.5);
 }

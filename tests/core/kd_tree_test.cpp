@@ -20,8 +20,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 using testing::randomPoints;
 
 // Squared distance summed in the same order as nanoflann's L2 metric.
@@ -237,14 +237,10 @@ TEST(KdTree, ReportsInvalidInput) {
   std::vector<double> distances;
   EXPECT_THAT(errorMessage([&] { tree.kNearest(Eigen::Vector3d::Zero(), 0, indices, distances); }),
               HasSubstr("k must be at least 1, got 0"));
-  EXPECT_THAT(errorMessage([&] { tree.kNearestAll(randomPoints(3, 18), -2); }),
-              HasSubstr("got -2"));
-  EXPECT_THAT(
-      errorMessage([&] { tree.radiusSearch(Eigen::Vector3d::Zero(), -0.1, indices, distances); }),
-      HasSubstr("radius must be a finite distance >= 0"));
-  EXPECT_THAT(errorMessage([&] {
-                tree.radiusSearch(Eigen::Vector3d::Zero(), std::nan(""), indices, distances);
-              }),
+  EXPECT_THAT(errorMessage([&] { tree.kNearestAll(randomPoints(3, 18), -2); }), HasSubstr("got -2"));
+  EXPECT_THAT(errorMessage([&] { tree.radiusSearch(Eigen::Vector3d::Zero(), -0.1, indices, distances); }),
+              HasSubstr("radius must be a finite distance >= 0"));
+  EXPECT_THAT(errorMessage([&] { tree.radiusSearch(Eigen::Vector3d::Zero(), std::nan(""), indices, distances); }),
               HasSubstr("radius"));
   const Eigen::Vector3d bad_query(0, std::numeric_limits<double>::infinity(), 0);
   EXPECT_THAT(errorMessage([&] { tree.nearest(bad_query); }), HasSubstr("query point (0, inf, 0)"));

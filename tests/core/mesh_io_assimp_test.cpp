@@ -21,10 +21,10 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
-using ::testing::StartsWith;
 using testing::ByteBuilder;
 using testing::errorMessage;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
 using testing::TemporaryDirectory;
 using testing::writeFileBytes;
 
@@ -46,7 +46,8 @@ std::string asciiStl() {
   for (const auto& facet : kTetrahedron) {
     const Eigen::Vector3d normal = facetNormal(facet);
     text << "  facet normal " << normal.x() << " " << normal.y() << " " << normal.z() << "\n    outer loop\n";
-    for (const Eigen::Vector3d& corner : facet) text << "      vertex " << corner.x() << " " << corner.y() << " " << corner.z() << "\n";
+    for (const Eigen::Vector3d& corner : facet)
+      text << "      vertex " << corner.x() << " " << corner.y() << " " << corner.z() << "\n";
     text << "    endloop\n  endfacet\n";
   }
   text << "endsolid tetrahedron\n";
@@ -131,8 +132,9 @@ std::string cubeBuffer() {
     for (int side = 0; side < 2; ++side) {
       const Eigen::Vector3d base = side * Eigen::Vector3d::Unit(axis);
       // Counter-clockwise seen from outside: u then v on the +axis side, v then u on the other.
-      const std::array<Eigen::Vector3d, 4> corners = side ? std::array<Eigen::Vector3d, 4>{base, base + u, base + u + v, base + v}
-                                                          : std::array<Eigen::Vector3d, 4>{base, base + v, base + u + v, base + u};
+      const std::array<Eigen::Vector3d, 4> corners =
+          side ? std::array<Eigen::Vector3d, 4>{base, base + u, base + u + v, base + v}
+               : std::array<Eigen::Vector3d, 4>{base, base + v, base + u + v, base + u};
       const std::uint16_t first = static_cast<std::uint16_t>((axis * 2 + side) * 4);
       for (const Eigen::Vector3d& corner : corners) {
         for (int c = 0; c < 3; ++c) positions.put(static_cast<float>(corner[c]));
@@ -150,7 +152,8 @@ std::string cubeGltfJson(const std::string& buffer) {
   return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
   "nodes": [{"scale": [2, 2, 2], "children": [1]}, {"translation": [1, 0, 0], "mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
-  "buffers": [)" + buffer + R"(],
+  "buffers": [)" +
+         buffer + R"(],
   "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 288}, {"buffer": 0, "byteOffset": 288, "byteLength": 288},
                   {"buffer": 0, "byteOffset": 576, "byteLength": 72}],
   "accessors": [{"bufferView": 0, "componentType": 5126, "count": 24, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 1]},
@@ -169,7 +172,9 @@ std::string cubeGlb() {
   json.resize((json.size() + 3) / 4 * 4, ' ');
   const std::string buffer = cubeBuffer();  // 648 bytes, a multiple of 4
   ByteBuilder bytes(false);
-  bytes.put<std::uint32_t>(0x46546C67).put<std::uint32_t>(2).put<std::uint32_t>(12 + 8 + json.size() + 8 + buffer.size());
+  bytes.put<std::uint32_t>(0x46546C67)
+      .put<std::uint32_t>(2)
+      .put<std::uint32_t>(12 + 8 + json.size() + 8 + buffer.size());
   bytes.put<std::uint32_t>(json.size()).put<std::uint32_t>(0x4E4F534A);
   std::string glb = bytes.bytes() + json;
   ByteBuilder chunk(false);
@@ -233,7 +238,8 @@ TEST(AssimpRead, GltfWithOnlyPointsIsAPointCloudWithItsColours) {
   for (const float value : {1.f, 0.f, 0.f, 1.f, 0.f, 1.f, 0.f, 1.f, .5f, .5f, .5f, 1.f}) buffer.put(value);
   writeFileBytes(path, R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1}, "mode": 0}]}],
-  "buffers": [{"byteLength": 84, "uri": "data:application/octet-stream;base64,)" + base64(buffer.bytes()) + R"("}],
+  "buffers": [{"byteLength": 84, "uri": "data:application/octet-stream;base64,)" +
+                           base64(buffer.bytes()) + R"("}],
   "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 48}],
   "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
                 {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC4"}]})");
@@ -453,14 +459,16 @@ TEST(AssimpRead, UnknownExtensionsNameTheAssimpFormatsAndAssimpFormatsAreNotWrit
   TemporaryDirectory folder;
   const std::string path = folder.file("scan.abc");
   writeFileBytes(path, "x");
-  EXPECT_EQ(errorMessage([&] { readMesh(path); }),
-            "cannot read a mesh from '" + path +
-                "': unknown extension '.abc' (expected .ply .obj .off, or a format Assimp reads such as .stl .gltf .glb "
-                ".fbx .3mf .dae)");
+  EXPECT_EQ(
+      errorMessage([&] { readMesh(path); }),
+      "cannot read a mesh from '" + path +
+          "': unknown extension '.abc' (expected .ply .obj .off, or a format Assimp reads such as .stl .gltf .glb "
+          ".fbx .3mf .dae)");
   const std::string stl = folder.file("out.stl");
   EXPECT_EQ(errorMessage([&] { writeMesh(testing::sampleMesh(), stl); }),
-            "cannot write a mesh to '" + stl + "': unknown extension '.stl' (expected .ply .obj .off); .stl files are read, "
-            "not written");
+            "cannot write a mesh to '" + stl +
+                "': unknown extension '.stl' (expected .ply .obj .off); .stl files are read, "
+                "not written");
 }
 
 }  // namespace

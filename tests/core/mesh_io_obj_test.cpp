@@ -10,8 +10,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 using testing::sampleMesh;
 using testing::TemporaryDirectory;
 using testing::writeFileBytes;

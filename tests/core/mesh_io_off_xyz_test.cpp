@@ -9,8 +9,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 using testing::sampleMesh;
 using testing::TemporaryDirectory;
 using testing::writeFileBytes;
@@ -23,17 +23,17 @@ TEST(OffRead, CommentsPolygonsAndFaceColours) {
   TemporaryDirectory folder;
   const std::string path = folder.file("square.off");
   writeFileBytes(path,
-                "OFF\n"
-                "# a square and a triangle\n"
-                "5 2 0\n"
-                "\n"
-                "0 0 0\n"
-                "1 0 0  # trailing comment\n"
-                "1 1 0\n"
-                "0 1 0\n"
-                "0.5 2 0\n"
-                "4 0 1 2 3\n"
-                "3 3 2 4 255 0 0\n");
+                 "OFF\n"
+                 "# a square and a triangle\n"
+                 "5 2 0\n"
+                 "\n"
+                 "0 0 0\n"
+                 "1 0 0  # trailing comment\n"
+                 "1 1 0\n"
+                 "0 1 0\n"
+                 "0.5 2 0\n"
+                 "4 0 1 2 3\n"
+                 "3 3 2 4 255 0 0\n");
   EXPECT_TRUE(fileHasFaces(path));
   const TriangleMesh mesh = readMesh(path);
   Triangles expected(3, 3);
@@ -78,7 +78,8 @@ TEST(OffWrite, HeaderKeywordNamesTheVertexData) {
 
 TEST(OffReadErrors, HeaderCountsAndIndices) {
   TemporaryDirectory folder;
-  EXPECT_THAT(readError(folder, "a.off", "PLY\n3 1 0\n"), HasSubstr("line 1: not an OFF file: expected the header 'OFF'"));
+  EXPECT_THAT(readError(folder, "a.off", "PLY\n3 1 0\n"),
+              HasSubstr("line 1: not an OFF file: expected the header 'OFF'"));
   EXPECT_THAT(readError(folder, "a.off", "4OFF\n3 1 0\n"), HasSubstr("the OFF variant '4OFF' is not supported"));
   EXPECT_THAT(readError(folder, "a.off", "OFF\n3 x 0\n"), HasSubstr("line 2: expected the counts"));
   EXPECT_THAT(readError(folder, "a.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n"), HasSubstr("ended after 2 of 4 vertices"));
@@ -121,7 +122,8 @@ TEST(XyzRead, WithAndWithoutNormals) {
 
 TEST(XyzReadErrors, InconsistentLinesAndBadNumbers) {
   TemporaryDirectory folder;
-  EXPECT_THAT(readError(folder, "a.xyz", "0 0 0\n1 2 3 0 0 1\n"), HasSubstr("line 2: expected 3 values as on line 1, found 6"));
+  EXPECT_THAT(readError(folder, "a.xyz", "0 0 0\n1 2 3 0 0 1\n"),
+              HasSubstr("line 2: expected 3 values as on line 1, found 6"));
   EXPECT_THAT(readError(folder, "a.xyz", "0 0\n"), HasSubstr("line 1: expected 3 values (x y z) or 6"));
   EXPECT_THAT(readError(folder, "a.xyz", "0 0 0\n1 2,5 3\n"), HasSubstr("line 2: cannot parse '2,5' as a number"));
   EXPECT_THAT(readError(folder, "a.xyz", "0 0 0 0 nan 1\n"), HasSubstr("vertex 0 has a non-finite normal"));

@@ -14,9 +14,9 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::ByteBuilder;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 using testing::roundedToFloat;
 using testing::sampleMesh;
 using testing::TemporaryDirectory;
@@ -33,7 +33,7 @@ struct PlyCase {
 void expectHoldsTheNearestFloats(const Points& read, const Points& written) {
   ASSERT_EQ(read.rows(), written.rows());
   EXPECT_EQ(read.cast<float>(), written.cast<float>());
-  EXPECT_NE(read, written);  // 0.1 is not a float: the values did go through floats
+  EXPECT_NE(read, written);                                 // 0.1 is not a float: the values did go through floats
   EXPECT_LT((read - written).cwiseAbs().maxCoeff(), 1e-2);  // 1e5 + 0.123 keeps ~7 digits
 }
 
@@ -145,34 +145,34 @@ TEST(PlyRead, AsciiWithCommentsPolygonsFloatColoursAndSkippedElements) {
   TemporaryDirectory folder;
   const std::string path = folder.file("hand.ply");
   writeFileBytes(path,
-                "ply\r\n"
-                "format ascii 1.0\r\n"
-                "comment made by hand\r\n"
-                "obj_info a test\r\n"
-                "element vertex 5\r\n"
-                "property float32 x\r\n"
-                "property float32 y\r\n"
-                "property float32 z\r\n"
-                "property float red\r\n"
-                "property float green\r\n"
-                "property float blue\r\n"
-                "property uchar quality\r\n"
-                "element face 2\r\n"
-                "property list uchar uint vertex_index\r\n"
-                "property list uchar float texcoord\r\n"
-                "element edge 1\r\n"
-                "property int vertex1\r\n"
-                "property list int int more\r\n"
-                "end_header\r\n"
-                "0 0 0 1 0 0.5 7\r\n"
-                "1 0 0 0 1 0 8\r\n"
-                "\r\n"
-                "1 1 0 0 0 1 9\r\n"
-                "0 1 0 -0.5 2 0.25 10\r\n"
-                "0.5 2 0 0 0 0 11\r\n"
-                "4 0 1 2 3 0\r\n"
-                "5 3 2 4 0 1 2 0.5 0.5\r\n"
-                "0 3 1 2 3\r\n");
+                 "ply\r\n"
+                 "format ascii 1.0\r\n"
+                 "comment made by hand\r\n"
+                 "obj_info a test\r\n"
+                 "element vertex 5\r\n"
+                 "property float32 x\r\n"
+                 "property float32 y\r\n"
+                 "property float32 z\r\n"
+                 "property float red\r\n"
+                 "property float green\r\n"
+                 "property float blue\r\n"
+                 "property uchar quality\r\n"
+                 "element face 2\r\n"
+                 "property list uchar uint vertex_index\r\n"
+                 "property list uchar float texcoord\r\n"
+                 "element edge 1\r\n"
+                 "property int vertex1\r\n"
+                 "property list int int more\r\n"
+                 "end_header\r\n"
+                 "0 0 0 1 0 0.5 7\r\n"
+                 "1 0 0 0 1 0 8\r\n"
+                 "\r\n"
+                 "1 1 0 0 0 1 9\r\n"
+                 "0 1 0 -0.5 2 0.25 10\r\n"
+                 "0.5 2 0 0 0 0 11\r\n"
+                 "4 0 1 2 3 0\r\n"
+                 "5 3 2 4 0 1 2 0.5 0.5\r\n"
+                 "0 3 1 2 3\r\n");
   const PointCloud cloud = readPointCloud(path);
   ASSERT_EQ(cloud.numPoints(), 5);
   EXPECT_EQ(cloud.points.row(4), Eigen::RowVector3d(0.5, 2, 0));
@@ -276,13 +276,15 @@ std::string readMeshError(const TemporaryDirectory& folder, const std::string& c
 
 TEST(PlyReadErrors, MissingFileAndUnknownExtension) {
   TemporaryDirectory folder;
-  EXPECT_THAT(errorMessage([&] { readMesh(folder.file("absent.ply")); }), HasSubstr("absent.ply': the file does not exist"));
+  EXPECT_THAT(errorMessage([&] { readMesh(folder.file("absent.ply")); }),
+              HasSubstr("absent.ply': the file does not exist"));
   std::filesystem::create_directory(folder.file("folder.ply"));
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("folder.ply")); }), HasSubstr("it is a folder, not a file"));
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("mesh")); }), HasSubstr("the file name has no extension"));
   const std::string unknown = folder.file("mesh.abc");
   writeFileBytes(unknown, "solid");
-  EXPECT_THAT(errorMessage([&] { readMesh(unknown); }), HasSubstr("unknown extension '.abc' (expected .ply .obj .off, or"));
+  EXPECT_THAT(errorMessage([&] { readMesh(unknown); }),
+              HasSubstr("unknown extension '.abc' (expected .ply .obj .off, or"));
   EXPECT_THAT(errorMessage([&] { readPointCloud(unknown); }), HasSubstr("unknown extension '.abc'"));
   EXPECT_THAT(errorMessage([&] { readMesh(folder.file("cloud.xyz")); }), HasSubstr(".xyz files hold point clouds"));
 }
@@ -290,7 +292,8 @@ TEST(PlyReadErrors, MissingFileAndUnknownExtension) {
 TEST(PlyReadErrors, BadHeaders) {
   TemporaryDirectory folder;
   EXPECT_THAT(readMeshError(folder, "PLY\nformat ascii 1.0\n"), HasSubstr("the first line is not 'ply'"));
-  EXPECT_THAT(readMeshError(folder, "ply\nformat binary 1.0\nend_header\n"), HasSubstr("line 2: unknown PLY format 'binary'"));
+  EXPECT_THAT(readMeshError(folder, "ply\nformat binary 1.0\nend_header\n"),
+              HasSubstr("line 2: unknown PLY format 'binary'"));
   EXPECT_THAT(readMeshError(folder, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float16 x\nend_header\n"),
               HasSubstr("line 4: unknown property type 'float16'"));
   EXPECT_THAT(readMeshError(folder, "ply\nformat ascii 1.0\nelement vertex -3\nend_header\n"),
@@ -299,13 +302,15 @@ TEST(PlyReadErrors, BadHeaders) {
               HasSubstr("has no 'end_header' line"));
   EXPECT_THAT(readMeshError(folder, "ply\nformat ascii 1.0\nelemnt vertex 3\nend_header\n"),
               HasSubstr("line 3: unknown PLY header keyword 'elemnt'"));
-  EXPECT_THAT(readMeshError(folder, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float z\n"
-                                    "end_header\n1 2\n"),
+  EXPECT_THAT(readMeshError(folder,
+                            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float z\n"
+                            "end_header\n1 2\n"),
               HasSubstr("the 'vertex' element has no 'y' property"));
   EXPECT_THAT(readMeshError(folder, "ply\nformat ascii 1.0\nelement face 0\nend_header\n"),
               HasSubstr("has no 'vertex' element"));
-  EXPECT_THAT(readMeshError(folder, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                                    "property float z\nproperty float nx\nend_header\n1 2 3 4\n"),
+  EXPECT_THAT(readMeshError(folder,
+                            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                            "property float z\nproperty float nx\nend_header\n1 2 3 4\n"),
               HasSubstr("some but not all of the normal properties"));
 }
 
@@ -385,9 +390,10 @@ TEST(PlyReadErrors, NonFiniteCoordinatesAndEmptyFiles) {
 
 TEST(PlyReadErrors, IntegerColourOutOfRange) {
   TemporaryDirectory folder;
-  EXPECT_THAT(readMeshError(folder, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                                    "property float z\nproperty ushort red\nproperty ushort green\n"
-                                    "property ushort blue\nend_header\n0 0 0 1 300 2\n"),
+  EXPECT_THAT(readMeshError(folder,
+                            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                            "property float z\nproperty ushort red\nproperty ushort green\n"
+                            "property ushort blue\nend_header\n0 0 0 1 300 2\n"),
               HasSubstr("vertex 0 has green = 300, outside 0..255"));
 }
 

@@ -36,10 +36,10 @@ inline std::string pointCloudReadError(const TemporaryDirectory& folder, const s
 inline TriangleMesh sampleMesh() {
   TriangleMesh mesh;
   mesh.vertices.resize(5, 3);
-  mesh.vertices << 0.1, 0.2, 0.3,  //
+  mesh.vertices << 0.1, 0.2, 0.3,             //
       1.0 / 3.0, -2.5e-7, 1e5 + 0.123456789,  //
-      -1.75, 2.0 / 7.0, 0.0,  //
-      3.14159265358979, -0.0000123, 42.0,  //
+      -1.75, 2.0 / 7.0, 0.0,                  //
+      3.14159265358979, -0.0000123, 42.0,     //
       -0.5, 0.5, 1.0 / 9.0;
   mesh.faces.resize(4, 3);
   mesh.faces << 0, 1, 2, 0, 2, 3, 1, 3, 4, 4, 3, 2;

@@ -14,9 +14,9 @@ namespace humanfit {
 namespace {
 
 using ::testing::ElementsAre;
+using testing::errorMessage;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
-using testing::errorMessage;
 using testing::sampleMesh;
 using testing::TemporaryDirectory;
 
@@ -45,7 +45,8 @@ TEST(MeshWriteErrors, InvalidMeshesCreateNoFile) {
 
   TriangleMesh no_faces = sampleMesh();
   no_faces.faces.resize(0, 3);
-  EXPECT_THAT(errorMessage([&] { writeMesh(no_faces, path); }), HasSubstr("the mesh has no faces; write it as a point cloud"));
+  EXPECT_THAT(errorMessage([&] { writeMesh(no_faces, path); }),
+              HasSubstr("the mesh has no faces; write it as a point cloud"));
   EXPECT_THAT(errorMessage([&] { writeMesh(TriangleMesh{}, path); }), HasSubstr("there are no vertices"));
 
   TriangleMesh huge = sampleMesh();
@@ -120,7 +121,8 @@ TEST(AtomicFile, WritesReplacesAndCleansUpOnFailure) {
   EXPECT_THAT(folder.fileNames(), ElementsAre("notes.txt"));
 
   EXPECT_THAT(errorMessage([&] {
-                writeFileAtomically(folder.file("no/such/folder/notes.txt"), [](std::ostream& stream) { stream << "x"; });
+                writeFileAtomically(folder.file("no/such/folder/notes.txt"),
+                                    [](std::ostream& stream) { stream << "x"; });
               }),
               HasSubstr("cannot create the temporary file"));
 }

@@ -144,16 +144,15 @@ std::map<std::string, NpyArray> everyNumericDtype() {
   arrays["uint32"] = numericArray(Type::UInt32, {2}, {0, 4294967295.0});
   arrays["uint64"] = numericArray(Type::UInt64, {2}, {0, two53});
   arrays["float32"] = numericArray(Type::Float32, {2, 3}, {1.5, -0.25, 3.0e38, 1.0e-40, 0, -7});
-  arrays["float64"] = numericArray(Type::Float64, {2, 2, 2},
-                                   {M_PI, -1e-300, 1e300, std::numeric_limits<double>::infinity(),
-                                    -0.0, 1.0 / 3.0, 5e-324, 42});
+  arrays["float64"] =
+      numericArray(Type::Float64, {2, 2, 2},
+                   {M_PI, -1e-300, 1e300, std::numeric_limits<double>::infinity(), -0.0, 1.0 / 3.0, 5e-324, 42});
   arrays["scalar"] = numericArray(Type::Float64, {}, {2.5});
   arrays["empty"] = numericArray(Type::Int32, {5, 0}, {});
   return arrays;
 }
 
-void expectSameArrays(const std::map<std::string, NpyArray>& expected,
-                      const std::map<std::string, NpyArray>& actual) {
+void expectSameArrays(const std::map<std::string, NpyArray>& expected, const std::map<std::string, NpyArray>& actual) {
   ASSERT_EQ(actual.size(), expected.size());
   for (const auto& [name, array] : expected) {
     SCOPED_TRACE(name);
@@ -165,8 +164,8 @@ void expectSameArrays(const std::map<std::string, NpyArray>& expected,
     ASSERT_EQ(read.numbers.size(), array.numbers.size());
     for (std::size_t i = 0; i < array.numbers.size(); ++i) {
       // float32 values round to float; everything else is exact.
-      const double want = array.type == Type::Float32 ? static_cast<double>(static_cast<float>(array.numbers[i]))
-                                                      : array.numbers[i];
+      const double want =
+          array.type == Type::Float32 ? static_cast<double>(static_cast<float>(array.numbers[i])) : array.numbers[i];
       EXPECT_EQ(read.numbers[i], want) << "element " << i;
       EXPECT_EQ(std::signbit(read.numbers[i]), std::signbit(want)) << "element " << i;
     }
@@ -212,8 +211,15 @@ TEST(Npz, UnicodeAndBytesRoundTrip) {
   TemporaryDirectory folder;
   std::map<std::string, NpyArray> arrays;
   arrays["names"] = stringArray(Type::Unicode, {5},
-                                {"pelvis", "\xc3\xbc" "n" "\xc3\xaf" "c" "\xc3\xb6" "d" "\xc3\xa9", "\xe6\x97\xa5\xe6\x9c\xac",
-                                 "\xf0\x9f\x98\x80 smile", ""});
+                                {"pelvis",
+                                 "\xc3\xbc"
+                                 "n"
+                                 "\xc3\xaf"
+                                 "c"
+                                 "\xc3\xb6"
+                                 "d"
+                                 "\xc3\xa9",
+                                 "\xe6\x97\xa5\xe6\x9c\xac", "\xf0\x9f\x98\x80 smile", ""});
   arrays["labels"] = stringArray(Type::Bytes, {2, 2}, {"ab", "", "xyz", "q"});
   const std::string path = folder.file("strings.npz");
   writeNpz(path, arrays);
@@ -245,15 +251,14 @@ TEST(Npz, WriteReplacesAnExistingFileAndLeavesNoTemporary) {
 TEST(Npz, ReadsFortranOrderArraysInCOrder) {
   TemporaryDirectory folder;
   // a[i][j] = 10 i + j for shape (2, 3), stored column-major.
-  const std::string matrix = craftNpy("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3), }",
-                                      bytesOf<double>({0, 10, 1, 11, 2, 12}));
+  const std::string matrix =
+      craftNpy("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3), }", bytesOf<double>({0, 10, 1, 11, 2, 12}));
   // b[i][j][k] = 100 i + 10 j + k for shape (2, 3, 2), first index fastest.
   std::vector<std::int32_t> fortran;
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 2; ++i) fortran.push_back(100 * i + 10 * j + k);
-  const std::string cube = craftNpy("{'descr': '<i4', 'fortran_order': True, 'shape': (2, 3, 2), }",
-                                    bytesOf(fortran));
+  const std::string cube = craftNpy("{'descr': '<i4', 'fortran_order': True, 'shape': (2, 3, 2), }", bytesOf(fortran));
   const std::string path = folder.file("fortran.npz");
   writeFileBytes(path, craftStoredZip({{"matrix.npy", matrix}, {"cube.npy", cube}}));
 
@@ -272,15 +277,17 @@ TEST(Npz, ReadsBigEndianArrays) {
   TemporaryDirectory folder;
   const std::string integers = craftNpy("{'descr': '>i4', 'fortran_order': False, 'shape': (3,), }",
                                         bytesOf<std::int32_t>({1, -2, 70000}, true));
-  const std::string doubles = craftNpy("{'descr': '>f8', 'fortran_order': False, 'shape': (2,), }",
-                                       bytesOf<double>({M_PI, -0.5}, true));
+  const std::string doubles =
+      craftNpy("{'descr': '>f8', 'fortran_order': False, 'shape': (2,), }", bytesOf<double>({M_PI, -0.5}, true));
   const std::string unsigned64 = craftNpy("{'descr': '>u8', 'fortran_order': False, 'shape': (1,), }",
                                           bytesOf<std::uint64_t>({4294967295ull}, true));
   const std::string text = craftNpy("{'descr': '>U2', 'fortran_order': False, 'shape': (2,), }",
                                     bytesOf<std::uint32_t>({'h', 'i', 0x263A, 0}, true));
   const std::string path = folder.file("big.npz");
-  writeFileBytes(path, craftStoredZip({{"integers.npy", integers}, {"doubles.npy", doubles},
-                                   {"unsigned64.npy", unsigned64}, {"text.npy", text}}));
+  writeFileBytes(
+      path,
+      craftStoredZip(
+          {{"integers.npy", integers}, {"doubles.npy", doubles}, {"unsigned64.npy", unsigned64}, {"text.npy", text}}));
   const auto read = readNpz(path);
   EXPECT_EQ(read.at("integers").numbers, (std::vector<double>{1, -2, 70000}));
   EXPECT_EQ(read.at("doubles").numbers, (std::vector<double>{M_PI, -0.5}));
@@ -291,13 +298,12 @@ TEST(Npz, ReadsBigEndianArrays) {
 TEST(Npz, ReadsFormatVersions2And3AndPython2Headers) {
   const std::string data = bytesOf<std::int64_t>({-1, 5});
   for (int major : {2, 3}) {
-    const NpyArray array = decodeNpy(
-        craftNpy("{'descr': '<i8', 'fortran_order': False, 'shape': (2,), }", data, major), "v");
+    const NpyArray array =
+        decodeNpy(craftNpy("{'descr': '<i8', 'fortran_order': False, 'shape': (2,), }", data, major), "v");
     EXPECT_EQ(array.numbers, (std::vector<double>{-1, 5}));
   }
   // Python 2's numpy wrote long integers as 2L and keys in any order.
-  const NpyArray legacy = decodeNpy(
-      craftNpy("{'shape': (1L, 2L), 'fortran_order': False, 'descr': '<i8'}", data), "v");
+  const NpyArray legacy = decodeNpy(craftNpy("{'shape': (1L, 2L), 'fortran_order': False, 'descr': '<i8'}", data), "v");
   EXPECT_EQ(legacy.shape, (std::vector<std::size_t>{1, 2}));
   const NpyArray boolean = decodeNpy(
       craftNpy("{'descr': '|b1', 'fortran_order': False, 'shape': (3,), }", std::string("\x00\x01\x02", 3)), "v");
@@ -308,8 +314,8 @@ TEST(Npz, SkipsMembersThatAreNotArrays) {
   TemporaryDirectory folder;
   const std::string path = folder.file("mixed.npz");
   writeFileBytes(path, craftStoredZip({{"readme.txt", "hello"},
-                                   {"a.npy", craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (), }",
-                                                      bytesOf<double>({3.0}))}}));
+                                       {"a.npy", craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (), }",
+                                                          bytesOf<double>({3.0}))}}));
   const auto read = readNpz(path);
   ASSERT_EQ(read.size(), 1u);
   EXPECT_EQ(read.at("a").numbers, std::vector<double>{3.0});
@@ -352,16 +358,14 @@ TEST(NpzErrors, UnsupportedDtypeIsNamed) {
   for (const auto& [descr, detail] : cases) {
     SCOPED_TRACE(descr);
     const std::string message = errorMessage([&] {
-      decodeNpy(craftNpy("{'descr': '" + descr + "', 'fortran_order': False, 'shape': (1,), }",
-                         std::string(16, '\0')),
+      decodeNpy(craftNpy("{'descr': '" + descr + "', 'fortran_order': False, 'shape': (1,), }", std::string(16, '\0')),
                 "model.npz: member 'x'");
     });
     EXPECT_THAT(message, HasSubstr("model.npz: member 'x': unsupported dtype '" + descr + "'"));
     EXPECT_THAT(message, HasSubstr(detail));
   }
   const std::string structured = errorMessage([&] {
-    decodeNpy(craftNpy("{'descr': [('a', '<f8')], 'fortran_order': False, 'shape': (1,), }",
-                       std::string(8, '\0')),
+    decodeNpy(craftNpy("{'descr': [('a', '<f8')], 'fortran_order': False, 'shape': (1,), }", std::string(8, '\0')),
               "m");
   });
   EXPECT_THAT(structured, HasSubstr("structured dtype"));
@@ -370,20 +374,23 @@ TEST(NpzErrors, UnsupportedDtypeIsNamed) {
 TEST(NpzErrors, DataLengthDisagreesWithHeader) {
   TemporaryDirectory folder;
   const std::string path = folder.file("short.npz");
-  writeFileBytes(path, craftStoredZip({{"shapedirs.npy",
-                                    craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (6890, 3, 10), }",
-                                             std::string(1000, '\0'))}}));
+  writeFileBytes(
+      path,
+      craftStoredZip({{"shapedirs.npy", craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (6890, 3, 10), }",
+                                                 std::string(1000, '\0'))}}));
   EXPECT_EQ(errorMessage([&] { readNpz(path); }),
-            path + ": member 'shapedirs': header says 6890x3x10 float64 = 1653600 bytes but the "
-                   "member has 1000 bytes");
+            path +
+                ": member 'shapedirs': header says 6890x3x10 float64 = 1653600 bytes but the "
+                "member has 1000 bytes");
 }
 
 // Shapes and dtypes whose element count the data cannot bound: refused before anything is
 // allocated (a wrapped element count would otherwise match the data's length).
 TEST(NpzErrors, ElementCountsTheDataCannotBoundAreRefused) {
   EXPECT_THAT(errorMessage([&] {
-                decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 4294967296, 3), }", ""),
-                          "m");
+                decodeNpy(
+                    craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 4294967296, 3), }", ""),
+                    "m");
               }),
               HasSubstr("m: the npy header's shape 4294967296x4294967296x3 has more elements than"));
   EXPECT_THAT(errorMessage([&] {
@@ -396,9 +403,10 @@ TEST(NpzErrors, ElementCountsTheDataCannotBoundAreRefused) {
               }),
               HasSubstr("unsupported dtype '|S0' (strings of no characters) for 1000000000000 elements"));
   // An empty array of any shape is fine.
-  EXPECT_EQ(decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 0, 4294967296), }", ""),
-                      "m").size(),
-            0u);
+  EXPECT_EQ(
+      decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 0, 4294967296), }", ""), "m")
+          .size(),
+      0u);
 }
 
 // A one-member zip archive whose member "a.npy" is deflated (one stored deflate block of
@@ -441,14 +449,19 @@ TEST(NpzErrors, AMemberDeclaringBillionsOfBytesAllocatesNothingForThem) {
 }
 
 TEST(NpzErrors, MalformedHeaders) {
-  EXPECT_THAT(errorMessage([&] { decodeNpy(craftNpy("{'descr': '<f8', 'shape': (1,), }", bytesOf<double>({1})), "m"); }),
-              HasSubstr("no 'fortran_order'"));
-  EXPECT_THAT(errorMessage([&] { decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,)",
-                                               bytesOf<double>({1})), "m"); }),
+  EXPECT_THAT(
+      errorMessage([&] { decodeNpy(craftNpy("{'descr': '<f8', 'shape': (1,), }", bytesOf<double>({1})), "m"); }),
+      HasSubstr("no 'fortran_order'"));
+  EXPECT_THAT(errorMessage([&] {
+                decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,)", bytesOf<double>({1})),
+                          "m");
+              }),
               HasSubstr("npy header"));
-  EXPECT_THAT(errorMessage([&] { decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }",
-                                               bytesOf<double>({1}), 4), "m"); }),
-              HasSubstr("unsupported .npy format version 4.0"));
+  EXPECT_THAT(
+      errorMessage([&] {
+        decodeNpy(craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }", bytesOf<double>({1}), 4), "m");
+      }),
+      HasSubstr("unsupported .npy format version 4.0"));
   std::string truncated = craftNpy("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }", "");
   truncated.resize(40);
   EXPECT_THAT(errorMessage([&] { decodeNpy(truncated, "m"); }), HasSubstr("header says it is 118 bytes long"));
@@ -457,19 +470,31 @@ TEST(NpzErrors, MalformedHeaders) {
 TEST(NpzErrors, ValuesThatDoNotFitTheDtype) {
   TemporaryDirectory folder;
   const std::string path = folder.file("bad.npz");
-  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"f", numericArray(Type::Int32, {2}, {1, 3.5})}}); }),
+  EXPECT_THAT(errorMessage([&] {
+                writeNpz(path, {{"f", numericArray(Type::Int32, {2}, {1, 3.5})}});
+              }),
               HasSubstr("array 'f': value 3.5 at element 1 is not representable as int32"));
-  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"u", numericArray(Type::UInt8, {1}, {256})}}); }),
+  EXPECT_THAT(errorMessage([&] {
+                writeNpz(path, {{"u", numericArray(Type::UInt8, {1}, {256})}});
+              }),
               HasSubstr("value 256 at element 0 is not representable as uint8"));
-  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"u", numericArray(Type::UInt32, {1}, {-1})}}); }),
+  EXPECT_THAT(errorMessage([&] {
+                writeNpz(path, {{"u", numericArray(Type::UInt32, {1}, {-1})}});
+              }),
               HasSubstr("not representable as uint32"));
-  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"n", numericArray(Type::Float64, {2, 2}, {1, 2, 3})}}); }),
+  EXPECT_THAT(errorMessage([&] {
+                writeNpz(path, {{"n", numericArray(Type::Float64, {2, 2}, {1, 2, 3})}});
+              }),
               HasSubstr("array 'n': shape 2x2 has 4 elements but 3 numbers were given"));
   NpyArray short_strings = stringArray(Type::Unicode, {1}, {"abcd"});
   short_strings.string_length = 2;
-  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"s", short_strings}}); }),
+  EXPECT_THAT(errorMessage([&] {
+                writeNpz(path, {{"s", short_strings}});
+              }),
               HasSubstr("does not fit the declared length 2"));
-  EXPECT_THAT(errorMessage([&] { writeNpz(path, {{"s", stringArray(Type::Unicode, {1}, {"\xff"})}}); }),
+  EXPECT_THAT(errorMessage([&] {
+                writeNpz(path, {{"s", stringArray(Type::Unicode, {1}, {"\xff"})}});
+              }),
               HasSubstr("not valid UTF-8"));
   EXPECT_TRUE(folder.fileNames().empty());
 }

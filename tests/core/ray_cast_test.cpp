@@ -14,29 +14,29 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 using testing::unitSquare;
 
 TEST(RayTriangleIntersection, HitPointAndBarycentricCoordinates) {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   double t = 0.0;
   Eigen::Vector3d barycentric;
-  ASSERT_TRUE(rayTriangleIntersection(Eigen::Vector3d(0.2, 0.3, 2.0), Eigen::Vector3d(0, 0, -2.0), a, b, c, t,
-                                      barycentric));
+  ASSERT_TRUE(
+      rayTriangleIntersection(Eigen::Vector3d(0.2, 0.3, 2.0), Eigen::Vector3d(0, 0, -2.0), a, b, c, t, barycentric));
   EXPECT_DOUBLE_EQ(t, 1.0);  // in units of the (non-unit) direction
   EXPECT_NEAR(barycentric[0], 0.5, 1e-15);
   EXPECT_NEAR(barycentric[1], 0.2, 1e-15);
   EXPECT_NEAR(barycentric[2], 0.3, 1e-15);
   // Behind the origin, outside the triangle, parallel to it, degenerate triangle.
-  EXPECT_FALSE(rayTriangleIntersection(Eigen::Vector3d(0.2, 0.3, 2.0), Eigen::Vector3d(0, 0, 1), a, b, c, t,
-                                       barycentric));
-  EXPECT_FALSE(rayTriangleIntersection(Eigen::Vector3d(0.8, 0.3, 2.0), Eigen::Vector3d(0, 0, -1), a, b, c, t,
-                                       barycentric));
-  EXPECT_FALSE(rayTriangleIntersection(Eigen::Vector3d(0.2, 0.3, 0.0), Eigen::Vector3d(1, 0, 0), a, b, c, t,
-                                       barycentric));
-  EXPECT_FALSE(rayTriangleIntersection(Eigen::Vector3d(0.2, 0.0, 1.0), Eigen::Vector3d(0, 0, -1), a, b, b, t,
-                                       barycentric));
+  EXPECT_FALSE(
+      rayTriangleIntersection(Eigen::Vector3d(0.2, 0.3, 2.0), Eigen::Vector3d(0, 0, 1), a, b, c, t, barycentric));
+  EXPECT_FALSE(
+      rayTriangleIntersection(Eigen::Vector3d(0.8, 0.3, 2.0), Eigen::Vector3d(0, 0, -1), a, b, c, t, barycentric));
+  EXPECT_FALSE(
+      rayTriangleIntersection(Eigen::Vector3d(0.2, 0.3, 0.0), Eigen::Vector3d(1, 0, 0), a, b, c, t, barycentric));
+  EXPECT_FALSE(
+      rayTriangleIntersection(Eigen::Vector3d(0.2, 0.0, 1.0), Eigen::Vector3d(0, 0, -1), a, b, b, t, barycentric));
 }
 
 TEST(MeshRayCaster, NearestHitAndMaximumDistance) {
@@ -97,8 +97,8 @@ TEST(MeshRayCaster, MatchesBruteForceOnATriangleSoup) {
       double t = 0.0;
       Eigen::Vector3d barycentric;
       if (rayTriangleIntersection(origin, direction, soup.vertices.row(3 * f).transpose(),
-                                  soup.vertices.row(3 * f + 1).transpose(), soup.vertices.row(3 * f + 2).transpose(),
-                                  t, barycentric)) {
+                                  soup.vertices.row(3 * f + 1).transpose(), soup.vertices.row(3 * f + 2).transpose(), t,
+                                  barycentric)) {
         best = std::min(best, t);
       }
     }

@@ -25,7 +25,7 @@ TriangleMesh grid(bool with_normals) {
 TEST(ShapeDistance, ToAMeshIsToItsSurface) {
   Points queries(3, 3);
   queries << 0.3, 0.6, 0.2,  // above the square
-      2.0, 0.5, 0.0,        // beside it, 1 from the edge x = 1
+      2.0, 0.5, 0.0,         // beside it, 1 from the edge x = 1
       0.5, 0.5, -0.4;
   const Eigen::VectorXd distances = distancesToShape(queries, testing::unitSquare());
   EXPECT_NEAR(distances[0], 0.2, 1e-12);

@@ -17,9 +17,9 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::defaultModel;
 using testing::defaultModelMesh;
+using ::testing::HasSubstr;
 
 BodyParameters bodyWithPosedFingers(uint64_t seed) {
   RandomBodyOptions options;

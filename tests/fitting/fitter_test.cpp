@@ -94,8 +94,8 @@ TEST_F(FitterTest, FitsAUniformScanOfARandomBodyWithinTheIssuesBounds) {
   const Fitter fitter(defaultModel());
   const FitResult fit = fitter.fit(scan.input);
   const Errors errors = fitErrors(scan.truth, fit);
-  std::cout << fit.summary() << "vertex error " << 1000 * errors.vertex << " mm, joint error "
-            << 1000 * errors.joint << " mm\n";
+  std::cout << fit.summary() << "vertex error " << 1000 * errors.vertex << " mm, joint error " << 1000 * errors.joint
+            << " mm\n";
   // The issue's vertex bound (measured 2.2 mm; other seeds in the fitter's report). The
   // joints measured 2.3 mm (1.8 mm on an earlier build): 4 mm leaves room for compiler
   // differences.

@@ -19,9 +19,7 @@ namespace {
 
 using testing::defaultModel;
 
-Eigen::Matrix3d rootRotation(const BodyParameters& parameters) {
-  return axisAngleToRotation(parameters.pose.data());
-}
+Eigen::Matrix3d rootRotation(const BodyParameters& parameters) { return axisAngleToRotation(parameters.pose.data()); }
 
 double angleBetweenDegrees(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / M_PI;
@@ -49,9 +47,9 @@ TEST(InitialAlignment, RecoversATiltedTurnAndTheTranslationAndNamesTheReversedCa
   const Eigen::Vector3d facing = rootRotation(alignment.parameters) * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d reversed_facing = rootRotation(alignment.reversed) * Eigen::Vector3d::UnitZ();
   const double reversed_angle = std::acos(std::clamp(facing.dot(reversed_facing), -1.0, 1.0)) * 180.0 / M_PI;
-  std::cout << "rotation error " << rotation_error << " deg, vertex error " << 1000 * vertex_error
-            << " mm, score " << alignment.score << ", reversed " << reversed_angle << " deg away, score "
-            << alignment.reversed_score << "\n";
+  std::cout << "rotation error " << rotation_error << " deg, vertex error " << 1000 * vertex_error << " mm, score "
+            << alignment.score << ", reversed " << reversed_angle << " deg away, score " << alignment.reversed_score
+            << "\n";
   // Measured 0.46 degrees and 3.6 mm (4 ICP iterations on 1500 points); 1.5 degrees and
   // 8 mm leave room for compiler differences, a wrong facing is tens of degrees off.
   EXPECT_LT(rotation_error, 1.5);

@@ -12,8 +12,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::angleErrorsDegrees;
+using ::testing::HasSubstr;
 using testing::mean;
 using testing::SyntheticScan;
 
@@ -34,7 +34,8 @@ TEST(NormalEstimationTest, PcaOnCleanSmoothSurfacesIsUnderOneDegree) {
   const SyntheticScan cylinder = testing::sampleCylinder(8000);
   const double sphere_error = meanError(sphere, NormalMethod::Pca, 20);
   const double cylinder_error = meanError(cylinder, NormalMethod::Pca, 20);
-  std::cout << "clean, k=20, PCA mean error: sphere " << sphere_error << " deg, cylinder " << cylinder_error << " deg\n";
+  std::cout << "clean, k=20, PCA mean error: sphere " << sphere_error << " deg, cylinder " << cylinder_error
+            << " deg\n";
   EXPECT_LT(sphere_error, 1.0);
   EXPECT_LT(cylinder_error, 1.0);
 }
@@ -57,9 +58,9 @@ void expectRobustBeatsPcaWithOutliers(SyntheticScan scan, double noise, const st
   NormalEstimationOptions consensus = methodOptions(NormalMethod::Robust, 30);
   consensus.consensus_passes = 2;
   const double robust_consensus = mean(angleErrorsDegrees(scan, estimateNormals(scan.points, consensus).normals));
-  std::cout << name << ", noise " << noise * 100 << "%, 20%+10% outliers, k=30: PCA " << pca << " deg, robust " << robust
-            << " deg (ratio " << robust / pca << "), with 2 consensus passes " << robust_consensus << " deg (ratio "
-            << robust_consensus / pca << ")\n";
+  std::cout << name << ", noise " << noise * 100 << "%, 20%+10% outliers, k=30: PCA " << pca << " deg, robust "
+            << robust << " deg (ratio " << robust / pca << "), with 2 consensus passes " << robust_consensus
+            << " deg (ratio " << robust_consensus / pca << ")\n";
   if (noise < 0.002) {
     EXPECT_LT(robust, 0.5 * pca) << name;
   }
@@ -264,9 +265,9 @@ TEST(NormalEstimationTest, LmsKeepsPointsNearCubeEdgesOnTheirOwnSide) {
     const double pca_failures = edgeFailureFraction(cube, pca);
     const double lms_failures = edgeFailureFraction(cube, lms);
     std::cout << "cube, noise " << noise * 100 << "%, k=30, points near edges off by > 10 deg: PCA " << pca_failures
-              << ", robust " << edgeFailureFraction(cube, robust) << ", LMS " << lms_failures
-              << "; mean error PCA " << mean(angleErrorsDegrees(cube, pca)) << ", robust "
-              << mean(angleErrorsDegrees(cube, robust)) << ", LMS " << mean(angleErrorsDegrees(cube, lms)) << " deg\n";
+              << ", robust " << edgeFailureFraction(cube, robust) << ", LMS " << lms_failures << "; mean error PCA "
+              << mean(angleErrorsDegrees(cube, pca)) << ", robust " << mean(angleErrorsDegrees(cube, robust))
+              << ", LMS " << mean(angleErrorsDegrees(cube, lms)) << " deg\n";
     // The target: at most a third of PCA's. Measured: 0.047 vs 0.915 (0.1% noise)
     // and 0.255 vs 0.913 (0.5%: the noise is 16% of the point spacing); 0.058 and 0.403
     // with the median (LMS) scale that let a region grow across the edge.

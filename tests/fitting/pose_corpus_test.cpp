@@ -51,7 +51,9 @@ class Posed {
   }
   double floor() const { return joints_.col(1).minCoeff(); }
   // Angle between thigh and shin, degrees (0: straight leg).
-  double kneeFlexion(const std::string& s) const { return angle(at("calf" + s) - at("thigh" + s), at("foot" + s) - at("calf" + s)); }
+  double kneeFlexion(const std::string& s) const {
+    return angle(at("calf" + s) - at("thigh" + s), at("foot" + s) - at("calf" + s));
+  }
   // Elevation of the thigh (hip to knee) above horizontal, degrees (-90: hanging).
   double thighElevation(const std::string& s) const { return elevation(at("calf" + s) - at("thigh" + s)); }
   // Distance from shoulder (upperarm joint) to hand.
@@ -71,8 +73,8 @@ class Posed {
 };
 
 struct Reference {
-  double arm_length;      // shoulder to elbow plus elbow to wrist, rest skeleton
-  double pelvis_height;   // pelvis above the lowest joint, standing at rest
+  double arm_length;     // shoulder to elbow plus elbow to wrist, rest skeleton
+  double pelvis_height;  // pelvis above the lowest joint, standing at rest
 };
 
 Reference reference(const BodyModel& model) {
@@ -100,7 +102,7 @@ bool startsWith(const std::string& name, const char* prefix) { return name.rfind
 using PoseCorpusTest = testing::DefaultModelTest;
 
 TEST_F(PoseCorpusTest, ElevenFamiliesNamedAndOrdered) {
-  const std::vector<std::string> expected = {"arms_overhead", "deep_squat", "sitting",  "kneeling",
+  const std::vector<std::string> expected = {"arms_overhead", "deep_squat", "sitting",        "kneeling",
                                              "crouching",     "twisting",   "one_leg_raised", "lying_down",
                                              "reaching",      "t_pose",     "jumping"};
   EXPECT_EQ(corpusPoseFamilies(), expected);
@@ -150,7 +152,7 @@ TEST_F(PoseCorpusTest, DeepSquatIsLowWithKneesBentAndHeelsDown) {
     EXPECT_LT(body.y("pelvis") - body.floor(), 0.45 * ref.pelvis_height) << index;
     for (const std::string s : {"_l", "_r"}) {
       EXPECT_GT(body.kneeFlexion(s), 125.0) << index << s;
-      EXPECT_GT(body.thighElevation(s), 0.0) << index << s;             // knees above the hips
+      EXPECT_GT(body.thighElevation(s), 0.0) << index << s;                     // knees above the hips
       EXPECT_LT(body.y("foot" + s) - body.y("ball" + s), 0.085) << index << s;  // heel down (rest 0.063)
     }
     EXPECT_TRUE(startsWith(defaultModel().joint_names[body.lowest()], "ball_")) << index;
@@ -219,10 +221,18 @@ TEST_F(PoseCorpusTest, LyingDownIsHorizontalOnTheBackFrontAndSides) {
     EXPECT_LT(std::abs(Posed::elevation(body.at("head") - body.at("pelvis"))), 30.0) << index;
     const Eigen::Vector3d front = body.front(), left = body.left();
     switch (index % 4) {
-      case 0: EXPECT_GT(front.y(), 0.8) << index; break;   // on the back: facing up
-      case 1: EXPECT_LT(front.y(), -0.8) << index; break;  // on the front
-      case 2: EXPECT_LT(left.y(), -0.7) << index; break;   // on the left side
-      default: EXPECT_GT(left.y(), 0.7) << index; break;   // on the right side
+      case 0:
+        EXPECT_GT(front.y(), 0.8) << index;
+        break;  // on the back: facing up
+      case 1:
+        EXPECT_LT(front.y(), -0.8) << index;
+        break;  // on the front
+      case 2:
+        EXPECT_LT(left.y(), -0.7) << index;
+        break;  // on the left side
+      default:
+        EXPECT_GT(left.y(), 0.7) << index;
+        break;  // on the right side
     }
   }
 }

@@ -52,7 +52,8 @@ TEST(RobustLossTest, PsiIsTheDerivativeOfRho) {
         if (std::abs(std::abs(r) - 0.7) < 0.02) continue;
         SCOPED_TRACE(lossTypeName(type) + " r=" + std::to_string(r));
         const double h = 1e-6;
-        EXPECT_NEAR(loss.psi(r), (loss.rho(r + h) - loss.rho(r - h)) / (2 * h), 1e-6 * std::max(1.0, std::abs(loss.psi(r))));
+        EXPECT_NEAR(loss.psi(r), (loss.rho(r + h) - loss.rho(r - h)) / (2 * h),
+                    1e-6 * std::max(1.0, std::abs(loss.psi(r))));
       }
     }
   }

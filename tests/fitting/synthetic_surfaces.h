@@ -16,10 +16,10 @@
 namespace humanfit::testing {
 
 struct SyntheticScan {
-  Points points;        // #P by 3
-  Points true_normals;  // #P by 3 outward unit normals (of the surface point a sample came from)
+  Points points;            // #P by 3
+  Points true_normals;      // #P by 3 outward unit normals (of the surface point a sample came from)
   std::vector<char> clean;  // #P 1 for surface samples (noise only), 0 for outliers
-  double size = 1.0;    // largest bounding-box extent of the surface
+  double size = 1.0;        // largest bounding-box extent of the surface
 };
 
 // Area-weighted vertex normals of a mesh (outward for a consistently wound closed mesh),

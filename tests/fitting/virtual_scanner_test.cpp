@@ -25,8 +25,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 
 class VirtualScannerTest : public testing::DefaultModelTest {
  protected:
@@ -212,7 +212,8 @@ TEST_F(VirtualScannerTest, DepthViewsSeeTheNearestFrontFacingSurface) {
       if (f == result.source_faces[i]) continue;
       if (rayTriangleIntersection(sensor, ray, result.surface.vertices.row(result.surface.faces(f, 0)).transpose(),
                                   result.surface.vertices.row(result.surface.faces(f, 1)).transpose(),
-                                  result.surface.vertices.row(result.surface.faces(f, 2)).transpose(), t, barycentric)) {
+                                  result.surface.vertices.row(result.surface.faces(f, 2)).transpose(), t,
+                                  barycentric)) {
         ASSERT_GE(t, distance - 1e-9) << "point " << i << " is hidden by face " << f;
       }
     }
@@ -340,7 +341,7 @@ TEST_F(VirtualScannerTest, RemeshHasAnotherConnectivityOnTheBody) {
     const Eigen::Vector3d b = remeshed.vertices.row(remeshed.faces(f, 1)).transpose();
     const Eigen::Vector3d c = remeshed.vertices.row(remeshed.faces(f, 2)).transpose();
     for (const Eigen::Vector3d& sample : {Eigen::Vector3d((a + b + c) / 3.0), Eigen::Vector3d(0.5 * (a + b)),
-                                         Eigen::Vector3d(0.5 * (b + c)), Eigen::Vector3d(0.5 * (c + a))}) {
+                                          Eigen::Vector3d(0.5 * (b + c)), Eigen::Vector3d(0.5 * (c + a))}) {
       distances.push_back(std::sqrt(body.closest(sample).squared_distance));
     }
   }

@@ -32,7 +32,8 @@ std::string wellFormedProblem(const std::string& page) {
     if (page[at] == '&') {
       std::smatch match;
       const std::string rest = page.substr(at, 8);
-      if (!std::regex_search(rest, match, entity) || match.position(0) != 0) return "a bare '&' at " + std::to_string(at);
+      if (!std::regex_search(rest, match, entity) || match.position(0) != 0)
+        return "a bare '&' at " + std::to_string(at);
       at += match.length(0);
       continue;
     }
@@ -139,16 +140,17 @@ TEST_F(BatchIndexTest, ListsEveryScanOnceWorstFirstAndEveryLinkResolves) {
   EXPECT_THAT(page, HasSubstr("<title>batch &lt;1&gt;</title>"));
   EXPECT_THAT(page, HasSubstr("odd name &amp; &lt;more&gt;"));
   EXPECT_THAT(page, HasSubstr("job failed: the &#39;vertex&#39; element has no &#39;y&#39; property &amp; more"));
-  EXPECT_THAT(page, HasSubstr("http-equiv=\"refresh\""));  // a scan is pending
+  EXPECT_THAT(page, HasSubstr("http-equiv=\"refresh\""));                   // a scan is pending
   EXPECT_THAT(page, HasSubstr("ok: a reason (complete before this run)"));  // the resumed one
   // Each scan once, in the order: job failed, check failed, suspect, ok by p95, pending.
   std::vector<std::string> order;
   const std::regex scan_cell("<td>scans/([^<]*)\\.ply</td>");
-  for (auto match = std::sregex_iterator(page.begin(), page.end(), scan_cell); match != std::sregex_iterator(); ++match) {
+  for (auto match = std::sregex_iterator(page.begin(), page.end(), scan_cell); match != std::sregex_iterator();
+       ++match) {
     order.push_back((*match)[1]);
   }
-  EXPECT_EQ(order, (std::vector<std::string>{"broken", "bad", "odd name &amp; &lt;more&gt;", "millimetres", "good",
-                                              "later"}));
+  EXPECT_EQ(order,
+            (std::vector<std::string>{"broken", "bad", "odd name &amp; &lt;more&gt;", "millimetres", "good", "later"}));
   // Every link and thumbnail resolves: the four finished folders' preview (link and image)
   // and report.
   const std::vector<std::string> targets = links(page);

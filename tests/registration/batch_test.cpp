@@ -29,8 +29,8 @@ namespace humanfit {
 namespace {
 
 using ::testing::ElementsAre;
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 using testing::readFileBytes;
 using testing::TemporaryDirectory;
 using testing::writeFileBytes;
@@ -122,9 +122,9 @@ TEST(BatchManifest, MissingEmptyOrFolderManifestsAndFolderLinesAreErrorsNamingTh
 
   const std::string empty = folder.file("empty.txt");
   writeFileBytes(empty, "# only a comment\n\n   \n");
-  EXPECT_EQ(errorMessage([&] { readManifest(empty, "out"); }),
-            "manifest '" + empty +
-                "' lists no scans (every line is blank or a '#' comment); put one scan path per line");
+  EXPECT_EQ(
+      errorMessage([&] { readManifest(empty, "out"); }),
+      "manifest '" + empty + "' lists no scans (every line is blank or a '#' comment); put one scan path per line");
 
   const std::string zero_bytes = folder.file("zero.txt");
   writeFileBytes(zero_bytes, "");
@@ -173,7 +173,8 @@ TEST(BatchShard, ShardsCoverEveryItemExactlyOnceForOneToFourMachines) {
   for (int count = 1; count <= 4; ++count) {
     std::vector<int> times_taken(items.size(), 0);
     for (int index = 0; index < count; ++index) {
-      const std::vector<BatchItem> shard = selectShard(items, parseShard(std::to_string(index) + "/" + std::to_string(count)));
+      const std::vector<BatchItem> shard =
+          selectShard(items, parseShard(std::to_string(index) + "/" + std::to_string(count)));
       int previous = -1;
       for (const BatchItem& item : shard) {
         EXPECT_EQ(item.index % count, index);
@@ -197,7 +198,9 @@ TEST(BatchShard, ShardsCoverEveryItemExactlyOnceForOneToFourMachines) {
 
 TEST(BatchShard, SelectShardRejectsAnInvalidShard) {
   const std::vector<BatchItem> items = fakeItems(3);
-  EXPECT_EQ(errorMessage([&] { selectShard(items, Shard{2, 2}); }),
+  EXPECT_EQ(errorMessage([&] {
+              selectShard(items, Shard{2, 2});
+            }),
             "shard '2/2': the shard index must be in 0..1 (shards are 0-based: I/N with 0 <= I < N)");
   EXPECT_EQ(errorMessage([&] { selectShard(items, Shard{0, 0}); }), "shard '0/0': the shard count must be at least 1");
 }
@@ -225,8 +228,8 @@ TEST(BatchRun, OneFailingJobDoesNotStopTheOthersAndItsMessageReachesTheCsv) {
     EXPECT_EQ(summary.registered, 2);
     EXPECT_EQ(summary.resumed, 0);
     EXPECT_EQ(summary.failed, 2);
-    EXPECT_THAT(statuses(summary),
-                ElementsAre(BatchStatus::Registered, BatchStatus::Failed, BatchStatus::Failed, BatchStatus::Registered));
+    EXPECT_THAT(statuses(summary), ElementsAre(BatchStatus::Registered, BatchStatus::Failed, BatchStatus::Failed,
+                                               BatchStatus::Registered));
     EXPECT_EQ(summary.results[1].message, "cannot read scan 'scan1.ply': line 7 has 2 coordinates, expected 3");
     EXPECT_EQ(summary.results[2].message, "out of memory, \"roughly\"");
     EXPECT_TRUE(summary.results[1].fields.empty());
@@ -241,11 +244,18 @@ TEST(BatchRun, OneFailingJobDoesNotStopTheOthersAndItsMessageReachesTheCsv) {
   const std::string root = folder.path().string();
   EXPECT_EQ(readFileBytes(csv_path),
             "index,line,scan,output_dir,status,seconds,message,resumed,mean_error_mm\r\n"
-            "0,1,scan0.ply," + root + "/scan0,registered,0.250,,no,0.5\r\n"
-            "1,2,scan1.ply," + root + "/scan1,failed,0.250,"
-            "\"cannot read scan 'scan1.ply': line 7 has 2 coordinates, expected 3\",no,\r\n"
-            "2,3,scan2.ply," + root + "/scan2,failed,0.250,\"out of memory, \"\"roughly\"\"\",no,\r\n"
-            "3,4,scan3.ply," + root + "/scan3,registered,0.250,,no,3.5\r\n");
+            "0,1,scan0.ply," +
+                root +
+                "/scan0,registered,0.250,,no,0.5\r\n"
+                "1,2,scan1.ply," +
+                root +
+                "/scan1,failed,0.250,"
+                "\"cannot read scan 'scan1.ply': line 7 has 2 coordinates, expected 3\",no,\r\n"
+                "2,3,scan2.ply," +
+                root +
+                "/scan2,failed,0.250,\"out of memory, \"\"roughly\"\"\",no,\r\n"
+                "3,4,scan3.ply," +
+                root + "/scan3,registered,0.250,,no,3.5\r\n");
 }
 
 TEST(BatchRun, ASecondRunResumesCompletedItemsWithTheirRecordsWithoutCallingTheJob) {
@@ -307,7 +317,8 @@ TEST(BatchRun, ACompletionCheckThatThrowsFailsOnlyThatItem) {
     if (item.index == 0) throw Error("report.json of scan0 is not JSON");
     return std::nullopt;
   };
-  const BatchSummary summary = runBatch(items, [](const BatchItem&) { return BatchFields{}; }, check);
+  const BatchSummary summary = runBatch(
+      items, [](const BatchItem&) { return BatchFields{}; }, check);
   EXPECT_THAT(statuses(summary), ElementsAre(BatchStatus::Failed, BatchStatus::Registered, BatchStatus::Registered));
   EXPECT_EQ(summary.results[0].message, "completion check failed: report.json of scan0 is not JSON");
 }
@@ -471,7 +482,8 @@ TEST(BatchRunLocked, AFolderThatCannotBeLockedFailsOnlyItsItem) {
   std::vector<BatchItem> items = fakeItems(2, folder.path().string());
   writeFileBytes(folder.file("blocker"), "a file where a folder should be");
   items[0].output_dir = folder.file("blocker/scan0");
-  const BatchSummary summary = runBatch(items, [](const BatchItem&) { return BatchFields{}; }, {}, batchOptions(2, true));
+  const BatchSummary summary = runBatch(
+      items, [](const BatchItem&) { return BatchFields{}; }, {}, batchOptions(2, true));
   EXPECT_THAT(statuses(summary), ElementsAre(BatchStatus::Failed, BatchStatus::Registered));
   EXPECT_THAT(summary.results[0].message, HasSubstr("cannot create the folder '" + folder.file("blocker/scan0") + "'"));
 }
@@ -551,12 +563,22 @@ TEST(BatchProgress, ACallbackThatThrowsStopsStartingItemsAndIsRethrown) {
 TEST(BatchSummaryCsv, QuotesCommasQuotesAndNewlinesAndTakesTheUnionOfFieldsInFirstSeenOrder) {
   TemporaryDirectory folder;
   BatchSummary summary;
-  summary.results.push_back({BatchItem{0, 2, "/scans/a,b.ply", "out/a,b"}, BatchStatus::Registered, 12.3456, "",
+  summary.results.push_back({BatchItem{0, 2, "/scans/a,b.ply", "out/a,b"},
+                             BatchStatus::Registered,
+                             12.3456,
+                             "",
                              {{"mean_mm", "3.1"}, {"p95_mm", "7.0"}}});
-  summary.results.push_back({BatchItem{1, 3, "/scans/say \"hi\".ply", "out/say \"hi\""}, BatchStatus::Failed, 0.5,
-                             "stage 'landmarks' failed:\nno head found\r\nretry", {}});
-  summary.results.push_back({BatchItem{2, 5, "/scans/c.ply", "out/c"}, BatchStatus::Registered, 4.25, "",
-                             {{"note", "kept, as is"}, {"mean_mm", "2.0"}}, true});
+  summary.results.push_back({BatchItem{1, 3, "/scans/say \"hi\".ply", "out/say \"hi\""},
+                             BatchStatus::Failed,
+                             0.5,
+                             "stage 'landmarks' failed:\nno head found\r\nretry",
+                             {}});
+  summary.results.push_back({BatchItem{2, 5, "/scans/c.ply", "out/c"},
+                             BatchStatus::Registered,
+                             4.25,
+                             "",
+                             {{"note", "kept, as is"}, {"mean_mm", "2.0"}},
+                             true});
   summary.registered = 1;
   summary.failed = 1;
   summary.resumed = 1;

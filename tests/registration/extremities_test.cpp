@@ -91,8 +91,10 @@ void expectNearJoints(const char* what, const Points& vertices, const Extremitie
   const double head = distance(vertices, found.head, joint_positions, joints().head);
   const double hands = pairDistance(vertices, found.hands, joint_positions, joints().hands);
   const double feet = pairDistance(vertices, found.feet, joint_positions, joints().feet);
-  std::printf("%s: head %.1f mm from the head top (%.1f mm from the head joint), hands %.1f mm, feet %.1f mm from "
-              "their joints\n", what, 1000 * head_top, 1000 * head, 1000 * hands, 1000 * feet);
+  std::printf(
+      "%s: head %.1f mm from the head top (%.1f mm from the head joint), hands %.1f mm, feet %.1f mm from "
+      "their joints\n",
+      what, 1000 * head_top, 1000 * head, 1000 * hands, 1000 * feet);
   EXPECT_LT(head_top, kHeadTopTolerance) << what;
   EXPECT_LT(head, kHeadJointTolerance) << what;
   EXPECT_LT(hands, hand_tolerance) << what;
@@ -114,9 +116,10 @@ TEST(Extremities, DefaultTemplateExtremitiesAreLabelledAndOrdered) {
     limbs[side] = distance(mesh.vertices, ordered.hands[side], rest_joints, joints().hands[side]);
     limbs[2 + side] = distance(mesh.vertices, ordered.feet[side], rest_joints, joints().feet[side]);
   }
-  std::printf("template: head %.1f mm from the head top (%.1f mm from the head joint), hands %.1f / %.1f mm, "
-              "feet %.1f / %.1f mm from their joints\n", 1000 * head_top, 1000 * head, 1000 * limbs[0], 1000 * limbs[1],
-              1000 * limbs[2], 1000 * limbs[3]);
+  std::printf(
+      "template: head %.1f mm from the head top (%.1f mm from the head joint), hands %.1f / %.1f mm, "
+      "feet %.1f / %.1f mm from their joints\n",
+      1000 * head_top, 1000 * head, 1000 * limbs[0], 1000 * limbs[1], 1000 * limbs[2], 1000 * limbs[3]);
   EXPECT_LT(head_top, kHeadTopTolerance);
   EXPECT_LT(head, kHeadJointTolerance);
   EXPECT_LT(limbs[0], kMeshHandTolerance);
@@ -148,8 +151,8 @@ TEST(Extremities, RemeshedPosedBody) {
   const TriangleMesh mesh = scan.mesh();
   ASSERT_GT(mesh.numFaces(), 0);
   const Points joint_positions = evaluateBody(model(), scan.parameters).posed_joints;
-  expectNearJoints("remeshed posed body", mesh.vertices, findExtremities(mesh), joint_positions,
-                   scan.surface.vertices, kMeshHandTolerance);
+  expectNearJoints("remeshed posed body", mesh.vertices, findExtremities(mesh), joint_positions, scan.surface.vertices,
+                   kMeshHandTolerance);
 }
 
 TEST(Extremities, PointCloudOfPosedBody) {

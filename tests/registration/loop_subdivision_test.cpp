@@ -23,8 +23,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 
 // The unit icosahedron (12 vertices on the unit sphere, 20 outward faces).
 TriangleMesh icosahedron() {
@@ -115,8 +115,9 @@ TEST_F(LoopSubdivision, SubdividedIcosahedronApproachesASphere) {
     // Outward normals: every face normal points away from the centre.
     const Points normals = faceNormals(mesh.vertices, mesh.faces);
     for (int f = 0; f < mesh.numFaces(); ++f) {
-      const Eigen::RowVector3d centre =
-          (mesh.vertices.row(mesh.faces(f, 0)) + mesh.vertices.row(mesh.faces(f, 1)) + mesh.vertices.row(mesh.faces(f, 2))) / 3.0;
+      const Eigen::RowVector3d centre = (mesh.vertices.row(mesh.faces(f, 0)) + mesh.vertices.row(mesh.faces(f, 1)) +
+                                         mesh.vertices.row(mesh.faces(f, 2))) /
+                                        3.0;
       ASSERT_GT(normals.row(f).dot(centre.normalized()), 0.9) << "face " << f << " at level " << level;
     }
   }
@@ -165,7 +166,8 @@ TEST_F(LoopSubdivision, RejectsInvalidMeshes) {
   EXPECT_THAT(errorMessage([] { loopSubdivide(TriangleMesh{}); }), HasSubstr("needs at least 3 vertices, it has 0"));
   TriangleMesh bad = icosahedron();
   bad.faces(4, 2) = 12;
-  EXPECT_THAT(errorMessage([&] { loopSubdivide(bad); }), HasSubstr("face 4 refers to vertex 12 but there are 12 vertices"));
+  EXPECT_THAT(errorMessage([&] { loopSubdivide(bad); }),
+              HasSubstr("face 4 refers to vertex 12 but there are 12 vertices"));
   bad = icosahedron();
   bad.faces(3, 1) = bad.faces(3, 0);
   EXPECT_THAT(errorMessage([&] { loopSubdivide(bad); }), HasSubstr("face 3 repeats a corner"));

@@ -26,8 +26,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 
 const BodyModel& defaultModel() {
   static const BodyModel model = loadBodyModel(HUMANFIT_TEST_DEFAULT_MODEL);
@@ -37,11 +37,11 @@ const BodyModel& defaultModel() {
 // The truth body A, a start mesh of the same pose with another shape, and scans of A.
 struct Scenario {
   BodyParameters truth_parameters;
-  TriangleMesh truth;  // A
-  TriangleMesh start;  // A's pose, betas moved
-  PointCloud remeshed_scan;  // RemeshedSurface, 8000 vertices, 2 mm noise, normals of the scan mesh
+  TriangleMesh truth;          // A
+  TriangleMesh start;          // A's pose, betas moved
+  PointCloud remeshed_scan;    // RemeshedSurface, 8000 vertices, 2 mm noise, normals of the scan mesh
   TriangleMesh remeshed_mesh;  // the same scan as a mesh, without normals
-  PointCloud sampled_scan;   // SurfaceSamples, 2 mm noise, true normals
+  PointCloud sampled_scan;     // SurfaceSamples, 2 mm noise, true normals
 };
 
 const Scenario& scenario() {
@@ -199,8 +199,8 @@ TEST_F(NonrigidRefinement, HugeRegularisersKeepTheStartShape) {
   const Points untranslated = stiff.mesh.vertices.rowwise() - translation;
   const double moved = meanDisplacementMm(s.start, untranslated);
   const double free_moved = meanDisplacementMm(s.start, refineNonrigid(s.start, s.remeshed_scan).mesh.vertices);
-  std::cout << "huge regularisers: translation " << 1000.0 * translation.norm() << " mm, then "
-            << moved << " mm; default weights: " << free_moved << " mm\n";
+  std::cout << "huge regularisers: translation " << 1000.0 * translation.norm() << " mm, then " << moved
+            << " mm; default weights: " << free_moved << " mm\n";
   EXPECT_LT(moved, 0.05);
   EXPECT_GT(free_moved, 5.0);
   EXPECT_LT(translation.norm(), 0.01);
@@ -237,10 +237,11 @@ TEST_F(NonrigidRefinement, ScheduleRelaxesTheRegularisersAndReportsProgress) {
   options.iterations_per_round = 1;
   options.stiffness_start = 9.0;
   std::vector<double> fractions;
-  const NonrigidResult result = refineNonrigid(s.start, s.remeshed_scan, options, [&](const std::string& stage, double f) {
-    EXPECT_EQ(stage, "non-rigid refinement");
-    fractions.push_back(f);
-  });
+  const NonrigidResult result =
+      refineNonrigid(s.start, s.remeshed_scan, options, [&](const std::string& stage, double f) {
+        EXPECT_EQ(stage, "non-rigid refinement");
+        fractions.push_back(f);
+      });
   ASSERT_EQ(result.rounds.size(), 3u);
   EXPECT_DOUBLE_EQ(result.rounds[0].regularizer_scale, 9.0);
   EXPECT_DOUBLE_EQ(result.rounds[1].regularizer_scale, 3.0);
@@ -305,21 +306,24 @@ TEST_F(NonrigidRefinement, RejectsInvalidInputs) {
               HasSubstr("start mesh face 2 refers to vertex 4 but there are 4 vertices"));
   TriangleMesh nan_vertex = mesh;
   nan_vertex.vertices(3, 0) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(errorMessage([&] { refineNonrigid(nan_vertex, scan); }), HasSubstr("start mesh vertex 3 has a non-finite coordinate"));
+  EXPECT_THAT(errorMessage([&] { refineNonrigid(nan_vertex, scan); }),
+              HasSubstr("start mesh vertex 3 has a non-finite coordinate"));
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, PointCloud{}); }), HasSubstr("the scan has no points"));
   PointCloud no_normals = scan;
   no_normals.normals.resize(0, 3);
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, no_normals); }), HasSubstr("the scan has no normals"));
   PointCloud few_normals = scan;
   few_normals.normals.conservativeResize(3, 3);
-  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, few_normals); }), HasSubstr("the scan has 3 normals for 4 points"));
+  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, few_normals); }),
+              HasSubstr("the scan has 3 normals for 4 points"));
   PointCloud zero_normal = scan;
   zero_normal.normals.row(1).setZero();
   EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, zero_normal); }),
               HasSubstr("scan normal 1 is not a finite non-zero vector"));
   PointCloud nan_point = scan;
   nan_point.points(2, 2) = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, nan_point); }), HasSubstr("scan point 2 has a non-finite coordinate"));
+  EXPECT_THAT(errorMessage([&] { refineNonrigid(mesh, nan_point); }),
+              HasSubstr("scan point 2 has a non-finite coordinate"));
 }
 
 TEST_F(NonrigidRefinement, RejectsInvalidScanMeshes) {
@@ -363,11 +367,11 @@ TEST_F(NonrigidRefinement, RejectsInvalidOptions) {
               HasSubstr("option arap_weight must be finite and >= 0, got nan"));
   EXPECT_THAT(message([](NonrigidOptions& o) { o.stiffness_start = 0.5; }),
               HasSubstr("option stiffness_start must be finite and >= 1, got 0.5"));
-  EXPECT_THAT(message([](NonrigidOptions& o) { o.num_threads = 0; }), HasSubstr("option num_threads must be >= 1, got 0"));
-  EXPECT_THAT(message([](NonrigidOptions& o) {
-                o.arap_weight = o.laplacian_weight = o.edge_weight = o.proximal_weight = 0.0;
-              }),
-              HasSubstr("give proximal_weight > 0 at least"));
+  EXPECT_THAT(message([](NonrigidOptions& o) { o.num_threads = 0; }),
+              HasSubstr("option num_threads must be >= 1, got 0"));
+  EXPECT_THAT(
+      message([](NonrigidOptions& o) { o.arap_weight = o.laplacian_weight = o.edge_weight = o.proximal_weight = 0.0; }),
+      HasSubstr("give proximal_weight > 0 at least"));
 }
 
 }  // namespace

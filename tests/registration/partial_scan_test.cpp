@@ -30,7 +30,8 @@ TriangleMesh sphereCap(int count, double min_z, uint64_t seed) {
   cloud.vertices.resize(count, 3);
   for (int i = 0; i < count; ++i) {
     const double z = z_of(random), angle = angle_of(random), r = std::sqrt(1.0 - z * z);
-    cloud.vertices.row(i) << r * std::cos(angle), r * std::sin(angle), z;  // Archimedes: uniform in z is uniform by area
+    cloud.vertices.row(i) << r * std::cos(angle), r * std::sin(angle),
+        z;  // Archimedes: uniform in z is uniform by area
   }
   cloud.normals = cloud.vertices;
   return cloud;
@@ -154,8 +155,8 @@ TEST_F(PartialScanTest, TheSelfCheckJudgesAViewByWhatItCouldHaveSeen) {
 // A unit sphere mesh (an icosahedron subdivided `levels` times, projected).
 TriangleMesh unitSphere(int levels) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   std::vector<Eigen::Vector3i> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},

@@ -26,8 +26,8 @@ void writeOutputs(const testing::TemporaryDirectory& folder, const std::string& 
 
 TEST(RegistrationOutputs, TheFileListEndsWithTheReport) {
   const std::vector<std::string>& names = registrationOutputFiles();
-  EXPECT_THAT(names, ::testing::UnorderedElementsAre("registered.ply", "fitted.ply", "params.json", "correspondences.txt",
-                                                     "error.ply", "report.json"));
+  EXPECT_THAT(names, ::testing::UnorderedElementsAre("registered.ply", "fitted.ply", "params.json",
+                                                     "correspondences.txt", "error.ply", "report.json"));
   EXPECT_EQ(names.back(), "report.json");
 }
 
@@ -61,9 +61,12 @@ TEST(RegistrationOutputs, TheRecordIsReadBackFromTheReport) {
                            "errors": {"scan_to_registered": {"mean": 0.0021, "p95": 0.0063}, "set_aside_points": 4}})");
   const BatchRecord record = registrationRecord(folder.file(""));
   EXPECT_EQ(record.seconds, 12.5);
-  EXPECT_EQ(record.fields, (BatchFields{{"check", "suspect"}, {"check_reasons", "arm penetrates torso; far from scan"},
-                                        {"mean_distance", "0.0021"}, {"p95_distance", "0.0063"},
-                                        {"set_aside_points", "4"}, {"partial", "no"}}));
+  EXPECT_EQ(record.fields, (BatchFields{{"check", "suspect"},
+                                        {"check_reasons", "arm penetrates torso; far from scan"},
+                                        {"mean_distance", "0.0021"},
+                                        {"p95_distance", "0.0063"},
+                                        {"set_aside_points", "4"},
+                                        {"partial", "no"}}));
   writeOutputs(folder, R"({"status": "ok", "self_check": {"reasons": []}})");
   EXPECT_EQ(registrationRecord(folder.file("")).seconds, 0.0);
   EXPECT_EQ(registrationRecord(folder.file("")).fields, (BatchFields{{"check", "ok"}, {"check_reasons", ""}}));

@@ -32,9 +32,9 @@ const BodyModel& model() { return testing::defaultModel(); }
 const RegistrationTemplate& registrationTemplate() { return testing::defaultRegistrationTemplate(); }
 
 struct SimulatedScan {
-  TriangleMesh scan;    // what the pipeline sees (rotated)
-  Points truth;         // the true body's vertices, in the scan's frame
-  VirtualScan source;   // the scanner's output before the rotation
+  TriangleMesh scan;   // what the pipeline sees (rotated)
+  Points truth;        // the true body's vertices, in the scan's frame
+  VirtualScan source;  // the scanner's output before the rotation
 };
 
 Eigen::Matrix3d randomRotation(uint64_t seed) {
@@ -190,7 +190,8 @@ TEST_F(RegistrationTest, GivenLandmarksReplaceTheSpectralStage) {
   const SimulatedScan simulated = simulate(18, remeshedScan(18));
   RegistrationOptions options;
   const Extremities& ordered = registrationTemplate().extremities();
-  for (int vertex : {ordered.head, ordered.hands[0], ordered.hands[1], ordered.feet[0], ordered.feet[1], 0, 5000, 9000}) {
+  for (int vertex :
+       {ordered.head, ordered.hands[0], ordered.hands[1], ordered.feet[0], ordered.feet[1], 0, 5000, 9000}) {
     options.landmarks[vertex] = simulated.truth.row(vertex).transpose();
   }
   const RegistrationResult result = registerScan(registrationTemplate(), simulated.scan, options);

@@ -122,8 +122,8 @@ TriangleMesh boxMesh(const Eigen::Vector3d& size, const Eigen::Matrix3d& rotatio
     box.vertices.row(v) = (rotation * corner).transpose();
   }
   box.faces.resize(12, 3);
-  box.faces << 0, 1, 3, 0, 3, 2, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 3, 7, 1,
-      7, 5;
+  box.faces << 0, 1, 3, 0, 3, 2, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 3, 7, 1, 7,
+      5;
   for (int f = 0; f < 12; ++f) {
     const Eigen::Vector3d a = box.vertices.row(box.faces(f, 0)), b = box.vertices.row(box.faces(f, 1)),
                           c = box.vertices.row(box.faces(f, 2));
@@ -165,8 +165,7 @@ TriangleMesh boxCloud(const Eigen::Vector3d& size, double spacing,
   return cloud;
 }
 
-const Eigen::Matrix3d kTurned =
-    Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
+const Eigen::Matrix3d kTurned = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
 
 // Surface area of a box of the given edge lengths.
 double boxArea(const Eigen::Vector3d& size) {
@@ -190,9 +189,19 @@ TEST_F(ScanPreprocessing, AutoTakesAUnitUpToTheEdgesOfThePlausibleHeights) {
     double height;  // in the scan's units
     double expected_unit;
   };
-  for (const Case& test : std::vector<Case>{{1.001, 1.0}, {2.299, 1.0}, {100.1, 0.01}, {229.9, 0.01}, {2299.0, 0.001},
-                                            {1001.0, 0.001}, {1.001 / 0.0254, 0.0254}, {0.999, 1.0}, {0.301, 1.0},
-                                            {99.9, 0.01}, {30.1, 0.01}, {999.0, 0.001}, {301.0, 0.001}}) {
+  for (const Case& test : std::vector<Case>{{1.001, 1.0},
+                                            {2.299, 1.0},
+                                            {100.1, 0.01},
+                                            {229.9, 0.01},
+                                            {2299.0, 0.001},
+                                            {1001.0, 0.001},
+                                            {1.001 / 0.0254, 0.0254},
+                                            {0.999, 1.0},
+                                            {0.301, 1.0},
+                                            {99.9, 0.01},
+                                            {30.1, 0.01},
+                                            {999.0, 0.001},
+                                            {301.0, 0.001}}) {
     SCOPED_TRACE(test.height);
     const Eigen::Vector3d size(0.3 * test.height / 1.7, test.height, 0.2 * test.height / 1.7);
     const PreparedScan prepared = preprocessScan(boxMesh(size, kTurned), reference_box);
@@ -322,7 +331,8 @@ TEST_F(ScanPreprocessing, DuplicatesAreMergedAndFacesReindexed) {
   // The welded faces are the template's faces (same corners up to the 20 um moves).
   for (int f = 0; f < mesh.numFaces(); f += 97) {
     for (int c = 0; c < 3; ++c) {
-      EXPECT_LT((prepared.mesh.vertices.row(prepared.mesh.faces(f, c)) - mesh.vertices.row(mesh.faces(f, c))).norm(), 3e-5);
+      EXPECT_LT((prepared.mesh.vertices.row(prepared.mesh.faces(f, c)) - mesh.vertices.row(mesh.faces(f, c))).norm(),
+                3e-5);
     }
   }
 
@@ -484,7 +494,8 @@ TEST_F(ScanPreprocessing, WorkingCloudIsAnEvenSubsample) {
 
 TEST_F(ScanPreprocessing, InvalidScansAreRejectedNamingTheElement) {
   using testing::errorMessage;
-  EXPECT_EQ(errorMessage([] { preprocessScan(TriangleMesh(), reference()); }), "preprocessScan: the scan has no points");
+  EXPECT_EQ(errorMessage([] { preprocessScan(TriangleMesh(), reference()); }),
+            "preprocessScan: the scan has no points");
   TriangleMesh bad = reference();
   bad.vertices(3, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT(errorMessage([&] { preprocessScan(bad, reference()); }),
@@ -505,7 +516,8 @@ TEST_F(ScanPreprocessing, InvalidScansAreRejectedNamingTheElement) {
   EXPECT_EQ(errorMessage([&] { preprocessScan(cloud, reference(), options); }),
             "preprocessScan: area scaling needs a mesh, but the scan is a point cloud (use scale mode height)");
   EXPECT_EQ(parseScaleMode("Height"), ScaleMode::Height);
-  EXPECT_EQ(errorMessage([] { parseScaleMode("feet"); }), "unknown scale mode 'feet'; expected auto, area, height or none");
+  EXPECT_EQ(errorMessage([] { parseScaleMode("feet"); }),
+            "unknown scale mode 'feet'; expected auto, area, height or none");
 }
 
 }  // namespace

@@ -25,9 +25,7 @@ using ::testing::HasSubstr;
 
 using testing::defaultRegistrationTemplate;
 
-ExtremityVertices landmarksOf(const Extremities& e) {
-  return {e.head, e.hands[0], e.hands[1], e.feet[0], e.feet[1]};
-}
+ExtremityVertices landmarksOf(const Extremities& e) { return {e.head, e.hands[0], e.hands[1], e.feet[0], e.feet[1]}; }
 
 // The template as its own scan: mesh, normals, ordered landmarks, and as the scan's
 // spectral shape the template's own (its cached eigenbasis saves computing it twice). Built
@@ -58,8 +56,8 @@ TEST_F(SpectralInitialisation, TheTemplateMatchedToItselfWithSwappedLabelsIsRela
   ExtremityVertices swapped = ordered;
   std::swap(swapped[1], swapped[2]);
   std::swap(swapped[3], swapped[4]);
-  const SpectralCorrespondences map = spectralCorrespondences(shared.triples(), shared.spectralShape(), scan_shape,
-                                                              normals, ordered, swapped);
+  const SpectralCorrespondences map =
+      spectralCorrespondences(shared.triples(), shared.spectralShape(), scan_shape, normals, ordered, swapped);
   std::printf("%s\n", map.oneLine().c_str());
   // Relabelled as (head, left hand, right hand, left foot, right foot): the template's own.
   EXPECT_EQ(map.scan_landmarks, ordered);

@@ -72,8 +72,7 @@ TEST_F(CanonicalPosesTest, SixPosesInsideTheLimitsForTheDefaultRigStandingForOth
     EXPECT_TRUE(limits.contains(pose.pose, 1e-9)) << pose.name;
     EXPECT_EQ(pose.pose.size(), 3 * model().numJoints());
   }
-  EXPECT_THAT(names,
-              ::testing::ElementsAre("standing", "arms_up", "sitting", "kneeling", "squatting", "crouching"));
+  EXPECT_THAT(names, ::testing::ElementsAre("standing", "arms_up", "sitting", "kneeling", "squatting", "crouching"));
   EXPECT_TRUE(poses[0].pose.isZero());
   // Squatting: the thighs lifted well above horizontal (the knees higher than the hips).
   BodyParameters squat = BodyParameters::restPose(model());
@@ -93,8 +92,8 @@ using RankStartsTest = testing::DefaultModelTest;
 TEST_F(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
   // A deep squat of the pose corpus, turned to a heading away from the rest pose's.
   const std::vector<CorpusPose> squats = wideRandomPoses(model(), 1, 3);
-  const auto squat = std::find_if(squats.begin(), squats.end(),
-                                  [](const CorpusPose& pose) { return pose.family == "deep_squat"; });
+  const auto squat =
+      std::find_if(squats.begin(), squats.end(), [](const CorpusPose& pose) { return pose.family == "deep_squat"; });
   ASSERT_NE(squat, squats.end());
   BodyParameters truth = BodyParameters::restPose(model());
   truth.pose = squat->pose;
@@ -112,8 +111,8 @@ TEST_F(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
   // A squat is closest to the starts with the thighs raised (sitting, squatting, crouching).
   EXPECT_THAT(ranked.front().name,
               ::testing::AnyOf(StartsWith("squatting"), StartsWith("sitting"), StartsWith("crouching")));
-  const auto standing = std::find_if(ranked.begin(), ranked.end(),
-                                     [](const StartHypothesis& h) { return h.name == "standing"; });
+  const auto standing =
+      std::find_if(ranked.begin(), ranked.end(), [](const StartHypothesis& h) { return h.name == "standing"; });
   ASSERT_NE(standing, ranked.end());
   EXPECT_LT(ranked.front().score, standing->score - 0.3);
 }

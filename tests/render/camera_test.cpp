@@ -20,7 +20,8 @@ Eigen::Vector3d onPicture(ViewDirection view, const ViewFrame& frame, const Eige
 
 TEST(ViewDirections, PutTheSubjectsSidesWhereAViewerSeesThem) {
   const ViewFrame frame;  // +Y up, facing +Z, so its left is +X
-  const Eigen::Vector3d left = Eigen::Vector3d::UnitX(), up = Eigen::Vector3d::UnitY(), front = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitX(), up = Eigen::Vector3d::UnitY(),
+                        front = Eigen::Vector3d::UnitZ();
   EXPECT_TRUE(onPicture(ViewDirection::Front, frame, left).isApprox(Eigen::Vector3d(1, 0, 0)));
   EXPECT_TRUE(onPicture(ViewDirection::Front, frame, front).isApprox(Eigen::Vector3d(0, 0, 1)));
   EXPECT_TRUE(onPicture(ViewDirection::Front, frame, up).isApprox(Eigen::Vector3d(0, 1, 0)));

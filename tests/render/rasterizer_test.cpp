@@ -85,11 +85,13 @@ TEST(Rasterizer, TheDepthBufferShowsTheNearerSphereWhateverTheDrawingOrder) {
     const Image decoded = throughPng(image);
     for (const auto& [x, y] : {std::pair{100, 100}, {80, 110}, {125, 90}}) {  // within 40 px of the centre
       const Rgb pixel = decoded.at(x, y);
-      EXPECT_TRUE(pixel.r > 0 && pixel.g == 0 && pixel.b == 0) << "red first: " << red_first << " at " << x << ", " << y;
+      EXPECT_TRUE(pixel.r > 0 && pixel.g == 0 && pixel.b == 0)
+          << "red first: " << red_first << " at " << x << ", " << y;
     }
     for (const auto& [x, y] : {std::pair{100, 40}, {160, 100}, {50, 150}}) {  // 50-70 px out: the blue one alone
       const Rgb pixel = decoded.at(x, y);
-      EXPECT_TRUE(pixel.b > 0 && pixel.r == 0 && pixel.g == 0) << "red first: " << red_first << " at " << x << ", " << y;
+      EXPECT_TRUE(pixel.b > 0 && pixel.r == 0 && pixel.g == 0)
+          << "red first: " << red_first << " at " << x << ", " << y;
     }
   }
   // From the back the blue sphere is the nearer and hides the red one.
@@ -143,8 +145,8 @@ TEST(Rasterizer, PointsAreDiscsAtTheirOwnDepthAndMarkersBehindSurfacesAreHollow)
   canvas.drawMesh(frontCamera(), sphere(0.5, Eigen::Vector3d::Zero()), kBlue, Shading::Flat);
   TriangleMesh points;
   points.vertices.resize(2, 3);
-  points.vertices << -0.3, 0.0, 1.0,   // in front of the sphere
-      0.3, 0.0, -1.0;                  // behind it
+  points.vertices << -0.3, 0.0, 1.0,  // in front of the sphere
+      0.3, 0.0, -1.0;                 // behind it
   canvas.drawPoints(frontCamera(), points, kRed, 3.0);
   // The front point: a disc of radius 3 around pixel (70, 100) in red (unlit: 0.85 of it).
   EXPECT_EQ(image.at(70, 100), (Rgb{217, 0, 0}));
@@ -166,7 +168,9 @@ TEST(Rasterizer, PointsAreDiscsAtTheirOwnDepthAndMarkersBehindSurfacesAreHollow)
 
 TEST(Rasterizer, RefusesViewportsOutsideTheImageAndMalformedShapes) {
   Image image(50, 40);
-  EXPECT_THAT(testing::errorMessage([&] { DepthCanvas(image, {10, 0, 50, 40}); }),
+  EXPECT_THAT(testing::errorMessage([&] {
+                DepthCanvas(image, {10, 0, 50, 40});
+              }),
               ::testing::HasSubstr("outside the 50x40 image"));
   DepthCanvas canvas(image, {0, 0, 50, 40});
   TriangleMesh mesh = sphere(0.1, Eigen::Vector3d::Zero());

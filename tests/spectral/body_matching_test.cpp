@@ -63,13 +63,15 @@ TriangleMesh remeshed(const TriangleMesh& posed, Points& rest_points) {
     }
     const Eigen::Vector3i first(a, q, p), second(q, b, p);
     if (triangleQuality(position(a), position(q), position(p)) < 0.4 ||
-        triangleQuality(position(q), position(b), position(p)) < 0.4) continue;
+        triangleQuality(position(q), position(b), position(p)) < 0.4)
+      continue;
     mesh.faces.row(faces[0]) = first.transpose();
     mesh.faces.row(faces[1]) = second.transpose();
     used[faces[0]] = used[faces[1]] = true;
   }
   double edge_length = 0;
-  for (int f = 0; f < posed.numFaces(); ++f) edge_length += (position(posed.faces(f, 0)) - position(posed.faces(f, 1))).norm();
+  for (int f = 0; f < posed.numFaces(); ++f)
+    edge_length += (position(posed.faces(f, 0)) - position(posed.faces(f, 1))).norm();
   edge_length /= posed.numFaces();
   const MeshClosestPoint surface(posed);
   std::normal_distribution<double> normal(0, 0.15 * edge_length);
@@ -136,10 +138,11 @@ TEST_F(BodyMatching, SameConnectivityOtherPoseAndShape) {
   Eigen::VectorXi identity(source_mesh.numVertices());
   std::iota(identity.data(), identity.data() + identity.size(), 0);
   const MapQuality quality = mapGeodesicError(target_mesh, result.point_map, identity);
-  const MapQuality initial = mapGeodesicError(
-      target_mesh, pointMapFromFunctionalMap(result.initial_functional_map, source.eigenbasis(50).eigenvectors,
-                                             target.eigenbasis(50).eigenvectors),
-      identity);
+  const MapQuality initial =
+      mapGeodesicError(target_mesh,
+                       pointMapFromFunctionalMap(result.initial_functional_map, source.eigenbasis(50).eigenvectors,
+                                                 target.eigenbasis(50).eigenvectors),
+                       identity);
   const double same_side = sameSideFraction(result.point_map, model().template_vertices);
   std::printf("same connectivity: initial k=20 %s\n  ZoomOut 20->50 %s\n  same side %.4f; %s\n",
               initial.oneLine().c_str(), quality.oneLine().c_str(), same_side, result.oneLine().c_str());

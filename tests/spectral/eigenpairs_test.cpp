@@ -62,7 +62,8 @@ TEST(LaplacianEigenpairs, FlatRectangleMatchesNeumannEigenvalues) {
   expectAccurateBasis(basis, laplacian, mass);
   std::vector<double> analytic;
   for (int m = 0; m < 20; ++m) {
-    for (int n = 0; n < 20; ++n) analytic.push_back(M_PI * M_PI * (m * m / (width * width) + n * n / (height * height)));
+    for (int n = 0; n < 20; ++n)
+      analytic.push_back(M_PI * M_PI * (m * m / (width * width) + n * n / (height * height)));
   }
   std::sort(analytic.begin(), analytic.end());
   double worst = 0;
@@ -131,7 +132,10 @@ TEST(LaplacianEigenpairs, ThreeHundredPairsInSlicesMatchOneRun) {
   expectAccurateBasis(sliced, laplacian, mass);
   options.slice_size = 0;
   const Eigenbasis single = laplacianEigenpairs(laplacian, mass, options);
-  EXPECT_LT(((sliced.eigenvalues - single.eigenvalues).array().abs() / single.eigenvalues.array().max(1e-9)).tail(299).maxCoeff(), 1e-9);
+  EXPECT_LT(((sliced.eigenvalues - single.eigenvalues).array().abs() / single.eigenvalues.array().max(1e-9))
+                .tail(299)
+                .maxCoeff(),
+            1e-9);
   std::printf("300 pairs, 4617 vertices: %d slices %.2f s, one run %.2f s\n", sliced.summary.slices,
               sliced.summary.seconds, single.summary.seconds);
 }

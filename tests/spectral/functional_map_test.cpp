@@ -27,23 +27,26 @@ TEST(MapConversion, IdentityRoundTrips) {
   SpectralShape shape(test::rectangle(1.0, 0.6, 30, 18));
   const Eigenbasis basis = shape.eigenbasis(15);
   const Eigen::VectorXi identity = identityMap(shape.numVertices());
-  const Eigen::MatrixXd c = functionalMapFromPointMap(identity, basis.eigenvectors, shape.mass(), 15, basis.eigenvectors, 10);
+  const Eigen::MatrixXd c =
+      functionalMapFromPointMap(identity, basis.eigenvectors, shape.mass(), 15, basis.eigenvectors, 10);
   ASSERT_EQ(c.rows(), 15);
   ASSERT_EQ(c.cols(), 10);
   EXPECT_LT((c - Eigen::MatrixXd::Identity(15, 10)).cwiseAbs().maxCoeff(), 1e-10);
-  const Eigen::VectorXi back = pointMapFromFunctionalMap(Eigen::MatrixXd::Identity(15, 15), basis.eigenvectors,
-                                                         basis.eigenvectors);
+  const Eigen::VectorXi back =
+      pointMapFromFunctionalMap(Eigen::MatrixXd::Identity(15, 15), basis.eigenvectors, basis.eigenvectors);
   EXPECT_EQ(back, identity);
   Eigen::VectorXi bad = identity;
   bad[3] = shape.numVertices();
-  EXPECT_THAT([&] {
-    try {
-      functionalMapFromPointMap(bad, basis.eigenvectors, shape.mass(), 5, basis.eigenvectors, 5);
-    } catch (const Error& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  }(), HasSubstr("source vertex 3 maps to 589 but the target has 589 vertices"));
+  EXPECT_THAT(
+      [&] {
+        try {
+          functionalMapFromPointMap(bad, basis.eigenvectors, shape.mass(), 5, basis.eigenvectors, 5);
+        } catch (const Error& error) {
+          return std::string(error.what());
+        }
+        return std::string();
+      }(),
+      HasSubstr("source vertex 3 maps to 589 but the target has 589 vertices"));
 }
 
 TEST(Descriptors, InvariantToEigenvectorSigns) {

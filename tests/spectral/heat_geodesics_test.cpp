@@ -19,8 +19,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 
 // Mean of |computed - exact| / exact over vertices with exact >= min_distance.
 double meanRelativeError(const Eigen::VectorXd& computed, const Eigen::VectorXd& exact, double min_distance) {
@@ -80,9 +80,10 @@ TEST(HeatGeodesics, UnitSphereMeshMatchesGreatCircles) {
   const double dijkstra_error = meanRelativeError(dijkstra, exact, 0.1);
   double heat_bias = 0;
   for (int v = 0; v < exact.size(); ++v) heat_bias += distance[v] - exact[v];
-  std::printf("sphere mesh (10242 vertices, t = %.3g): heat mean relative error %.3g%% (mean signed %.3g), "
-              "Dijkstra %.3g%%\n",
-              heat.time(), 100 * heat_error, heat_bias / exact.size(), 100 * dijkstra_error);
+  std::printf(
+      "sphere mesh (10242 vertices, t = %.3g): heat mean relative error %.3g%% (mean signed %.3g), "
+      "Dijkstra %.3g%%\n",
+      heat.time(), 100 * heat_error, heat_bias / exact.size(), 100 * dijkstra_error);
   EXPECT_LT(heat_error, 0.03);
   EXPECT_LT(heat_error, dijkstra_error);
   // Edge paths are never shorter than the surface geodesic (up to the chord/arc difference).
@@ -153,7 +154,9 @@ TEST(HeatGeodesics, RefusesBadInput) {
   const TriangleMesh sphere = test::icosphere(1);
   const HeatGeodesics heat(sphere);
   EXPECT_THAT(errorMessage([&] { heat.distances({}); }), HasSubstr("no source vertex given"));
-  EXPECT_THAT(errorMessage([&] { heat.distances({3, 42}); }),
+  EXPECT_THAT(errorMessage([&] {
+                heat.distances({3, 42});
+              }),
               HasSubstr("source 1 is vertex 42 but the shape has 42 vertices"));
   TriangleMesh unreferenced = sphere;
   unreferenced.vertices.conservativeResize(sphere.numVertices() + 1, 3);

@@ -21,8 +21,8 @@
 namespace humanfit {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::errorMessage;
+using ::testing::HasSubstr;
 
 // `count` points uniform on the unit sphere (normalised Gaussians), seeded.
 PointCloud sphereCloud(int count, unsigned seed) {
@@ -100,10 +100,11 @@ TEST(PointCloudLaplacian, UnitSphereSpectrumMatchesSphericalHarmonics) {
   EXPECT_NEAR(basis.eigenvalues[0], 0.0, 1e-8);
   const double worst15 = maxRelativeError(basis.eigenvalues.head(16), {analytic.begin(), analytic.begin() + 16});
   const double worst25 = maxRelativeError(basis.eigenvalues, analytic);
-  std::printf("sphere cloud (6000 points, k=30): area %.4f (4 pi = %.4f), eigenvalues 1..15 max relative error "
-              "%.3g%%, 1..24 %.3g%%; %d triangles, %d negative-weight edges\n",
-              operators.mass.sum(), 4 * M_PI, 100 * worst15, 100 * worst25, operators.summary.local_triangles,
-              operators.summary.negative_weight_edges);
+  std::printf(
+      "sphere cloud (6000 points, k=30): area %.4f (4 pi = %.4f), eigenvalues 1..15 max relative error "
+      "%.3g%%, 1..24 %.3g%%; %d triangles, %d negative-weight edges\n",
+      operators.mass.sum(), 4 * M_PI, 100 * worst15, 100 * worst25, operators.summary.local_triangles,
+      operators.summary.negative_weight_edges);
   EXPECT_LT(worst15, 0.05);
   EXPECT_LT(worst25, 0.05);
 }
@@ -120,7 +121,8 @@ TEST(PointCloudLaplacian, GivenNormalsGiveTheSameSpectrumAsPca) {
   const PointCloudOperators with_pca = pointCloudLaplacian(cloud, pca);
   double worst_angle = 0;
   for (int i = 0; i < cloud.numPoints(); ++i) {
-    worst_angle = std::max(worst_angle, std::acos(std::min(1.0, std::abs(with_pca.normals.row(i).dot(cloud.points.row(i))))));
+    worst_angle =
+        std::max(worst_angle, std::acos(std::min(1.0, std::abs(with_pca.normals.row(i).dot(cloud.points.row(i))))));
   }
   EXPECT_LT(worst_angle * 180 / M_PI, 5.0);  // PCA of 31 random points on a unit sphere: 3.5 degrees measured
   EigenpairOptions options;
@@ -140,7 +142,8 @@ TEST(PointCloudLaplacian, FlatRectangleMatchesNeumannEigenvalues) {
   EXPECT_NEAR(operators.mass.sum(), width * height, 0.03 * width * height);
   std::vector<double> analytic;
   for (int m = 0; m < 12; ++m) {
-    for (int n = 0; n < 12; ++n) analytic.push_back(M_PI * M_PI * (m * m / (width * width) + n * n / (height * height)));
+    for (int n = 0; n < 12; ++n)
+      analytic.push_back(M_PI * M_PI * (m * m / (width * width) + n * n / (height * height)));
   }
   std::sort(analytic.begin(), analytic.end());
   analytic.resize(15);
@@ -166,9 +169,9 @@ TEST(PointCloudLaplacian, WeightedSoupWithUnitWeightsIsTheMeshLaplacian) {
                 .norm(),
             1e-12);
   const Eigen::VectorXd halves = Eigen::VectorXd::Constant(4, 0.5);
-  EXPECT_LT((weightedCotangentLaplacian(mesh.vertices, mesh.faces, halves, 1e-12) - 0.5 * cotangentLaplacian(mesh))
-                .norm(),
-            1e-12);
+  EXPECT_LT(
+      (weightedCotangentLaplacian(mesh.vertices, mesh.faces, halves, 1e-12) - 0.5 * cotangentLaplacian(mesh)).norm(),
+      1e-12);
   EXPECT_THAT(errorMessage([&] { weightedCotangentLaplacian(mesh.vertices, mesh.faces, Eigen::VectorXd(3), 0); }),
               HasSubstr("4 triangles but 3 weights"));
 }

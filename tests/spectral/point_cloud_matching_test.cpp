@@ -113,10 +113,11 @@ TEST_F(PointCloudMatching, TemplateToPosedBodyPointCloud) {
     if ((x > 0) == (rest_points(result.point_map[i], 0) > 0)) ++same;
   }
   const double same_side = static_cast<double>(same) / lateral;
-  std::printf("point cloud (3000 points, %d local triangles): ZoomOut 20->50 %s\n  scoring floor %s\n"
-              "  on the cloud's local triangles %s\n  same side %.4f; %s\n",
-              target.pointCloudOperators().summary.local_triangles, quality.oneLine().c_str(),
-              floor.oneLine().c_str(), on_cloud.oneLine().c_str(), same_side, result.oneLine().c_str());
+  std::printf(
+      "point cloud (3000 points, %d local triangles): ZoomOut 20->50 %s\n  scoring floor %s\n"
+      "  on the cloud's local triangles %s\n  same side %.4f; %s\n",
+      target.pointCloudOperators().summary.local_triangles, quality.oneLine().c_str(), floor.oneLine().c_str(),
+      on_cloud.oneLine().c_str(), same_side, result.oneLine().c_str());
   EXPECT_LT(quality.mean_error, 0.07);
   EXPECT_LT(on_cloud.mean_error, 0.07);
   EXPECT_GT(same_side, 0.97);

@@ -17,16 +17,16 @@ namespace humanfit::testing {
 
 inline bool haveDefaultModel() { return std::filesystem::exists(HUMANFIT_TEST_DEFAULT_MODEL); }
 
-#define HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL()                                                             \
-  do {                                                                                                  \
-    if (std::getenv("HUMANFIT_TEST_UNIT") != nullptr) {                                                 \
-      FAIL() << "this test needs the default model, so it is no quick unit test: list it among the "    \
-                "end-to-end tests of its folder in tests/CMakeLists.txt";                               \
-    }                                                                                                   \
-    if (!::humanfit::testing::haveDefaultModel()) {                                                     \
-      GTEST_SKIP() << "needs the default model, which is absent: " << HUMANFIT_TEST_DEFAULT_MODEL       \
-                   << " (build the target default_model)";                                              \
-    }                                                                                                   \
+#define HUMANFIT_SKIP_WITHOUT_DEFAULT_MODEL()                                                        \
+  do {                                                                                               \
+    if (std::getenv("HUMANFIT_TEST_UNIT") != nullptr) {                                              \
+      FAIL() << "this test needs the default model, so it is no quick unit test: list it among the " \
+                "end-to-end tests of its folder in tests/CMakeLists.txt";                            \
+    }                                                                                                \
+    if (!::humanfit::testing::haveDefaultModel()) {                                                  \
+      GTEST_SKIP() << "needs the default model, which is absent: " << HUMANFIT_TEST_DEFAULT_MODEL    \
+                   << " (build the target default_model)";                                           \
+    }                                                                                                \
   } while (false)
 
 class DefaultModelTest : public ::testing::Test {

@@ -93,7 +93,13 @@ inline std::string binaryFbx(const TriangleMesh& mesh, double unit_scale_factor)
   header.child("FBXVersion").integer(7400);
   FbxNode& settings = nodes.emplace_back("GlobalSettings");
   settings.child("Version").integer(1000);
-  settings.child("Properties70").child("P").text("UnitScaleFactor").text("double").text("Number").text("").number(unit_scale_factor);
+  settings.child("Properties70")
+      .child("P")
+      .text("UnitScaleFactor")
+      .text("double")
+      .text("Number")
+      .text("")
+      .number(unit_scale_factor);
   FbxNode& objects = nodes.emplace_back("Objects");
   FbxNode& geometry = objects.child("Geometry").id(1).text(std::string("Torus\0\1Geometry", 15)).text("Mesh");
   geometry.child("Vertices").array('d', positions);

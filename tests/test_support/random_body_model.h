@@ -27,8 +27,9 @@ inline BodyModel randomModel(const std::vector<int>& parents, int num_vertices =
   for (int i = 0; i < model.faces.size(); ++i) model.faces.data()[i] = static_cast<int>(generator() % num_vertices);
   model.shape_directions = Eigen::MatrixXd(3 * num_vertices, num_shapes);
   for (int i = 0; i < model.shape_directions.size(); ++i) model.shape_directions.data()[i] = normal(generator);
-  model.pose_directions = PoseDirections(Eigen::MatrixXf::NullaryExpr(
-      3 * num_vertices, pose_blend_shapes ? 9 * (num_joints - 1) : 0, [&] { return static_cast<float>(normal(generator)); }));
+  model.pose_directions =
+      PoseDirections(Eigen::MatrixXf::NullaryExpr(3 * num_vertices, pose_blend_shapes ? 9 * (num_joints - 1) : 0,
+                                                  [&] { return static_cast<float>(normal(generator)); }));
 
   auto randomRows = [&](int rows, int columns, double zero_fraction) {
     Eigen::MatrixXd dense(rows, columns);

@@ -36,7 +36,8 @@ class TemporaryDirectory {
   // The names of the entries (files and folders) in the folder, sorted.
   std::vector<std::string> fileNames() const {
     std::vector<std::string> names;
-    for (const auto& entry : std::filesystem::directory_iterator(path_)) names.push_back(entry.path().filename().string());
+    for (const auto& entry : std::filesystem::directory_iterator(path_))
+      names.push_back(entry.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
   }

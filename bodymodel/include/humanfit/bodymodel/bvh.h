@@ -42,8 +42,8 @@ constexpr int kBvhMaxNesting = 1000;
 
 // One joint (ROOT or JOINT) of the hierarchy.
 struct BvhJoint {
-  std::string name;                                    // unique, non-empty, no surrounding white space
-  int parent = -1;                                     // index into BvhMotion::joints, -1 for the root; parents come before children
+  std::string name;  // unique, non-empty, no surrounding white space
+  int parent = -1;   // index into BvhMotion::joints, -1 for the root; parents come before children
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();    // OFFSET, in the file's units, in the parent's frame
   std::vector<BvhChannel> channels;                    // in file order, 0..6, each kind at most once
   int first_channel = 0;                               // column of its first channel in BvhMotion::frames
@@ -56,7 +56,7 @@ struct BvhJoint {
 // channels follow those of the joints before it.
 struct BvhMotion {
   std::vector<BvhJoint> joints;
-  double frame_time = 0;  // seconds per frame
+  double frame_time = 0;   // seconds per frame
   Eigen::MatrixXd frames;  // #frames by #channels, values as in the file (rotations in degrees)
 
   int numFrames() const;    // rows of `frames`

@@ -34,20 +34,19 @@ struct ForwardOptions {
 // Everything the forward pass computes. Sizes: #V vertices, #J joints.
 template <typename T>
 struct BodyState {
-  PointsOf<T> shaped_vertices;  // #V by 3: V_s = T + S b (rest pose, no scale/translation)
-  PointsOf<T> rest_joints;      // #J by 3: J = R V_s
+  PointsOf<T> shaped_vertices;                           // #V by 3: V_s = T + S b (rest pose, no scale/translation)
+  PointsOf<T> rest_joints;                               // #J by 3: J = R V_s
   std::vector<RigidTransformOf<T>> joint_transforms;     // #J: G_k (world, before scale/translation)
   std::vector<RigidTransformOf<T>> skinning_transforms;  // #J: A_k = G_k translate(-J_k)
-  PointsOf<T> posed_joints;  // #J by 3: scale * (translation part of G_k) + translation
-  PointsOf<T> vertices;      // #V by 3: posed vertices (empty if !compute_vertices)
+  PointsOf<T> posed_joints;                              // #J by 3: scale * (translation part of G_k) + translation
+  PointsOf<T> vertices;                                  // #V by 3: posed vertices (empty if !compute_vertices)
 };
 
 // Evaluates the model. shape: num_shape betas (num_shape <= #K; the rest are zero);
 // pose: 3#J axis-angle values; translation: 3 values; scale: global scale about the origin.
 template <typename T>
-void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T* pose,
-                  const T* translation, const T& scale, BodyState<T>& state,
-                  const ForwardOptions& options = {});
+void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T* pose, const T* translation,
+                  const T& scale, BodyState<T>& state, const ForwardOptions& options = {});
 
 // Plain double parameters for callers that do not need derivatives.
 struct BodyParameters {
@@ -64,16 +63,14 @@ BodyState<double> evaluateBody(const BodyModel& model, const BodyParameters& par
                                const ForwardOptions& options = {});
 
 // The posed body as a triangle mesh with the model's faces.
-TriangleMesh posedMesh(const BodyModel& model, const BodyParameters& parameters,
-                       const ForwardOptions& options = {});
+TriangleMesh posedMesh(const BodyModel& model, const BodyParameters& parameters, const ForwardOptions& options = {});
 
 // ---------------------------------------------------------------------------------------
 // Implementation.
 
 template <typename T>
-void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T* pose,
-                  const T* translation, const T& scale, BodyState<T>& state,
-                  const ForwardOptions& options) {
+void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T* pose, const T* translation,
+                  const T& scale, BodyState<T>& state, const ForwardOptions& options) {
   const int num_vertices = model.numVertices();
   const int num_joints = model.numJoints();
   if (num_shape < 0 || num_shape > model.numShapeComponents()) {
@@ -83,8 +80,7 @@ void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T
 
   // V_s = T + S b
   state.shaped_vertices = model.template_vertices.template cast<T>();
-  forward_detail::addLinearCombination(model.shape_directions, shape, num_shape,
-                                       state.shaped_vertices.data());
+  forward_detail::addLinearCombination(model.shape_directions, shape, num_shape, state.shaped_vertices.data());
 
   // J = R V_s
   state.rest_joints.setZero(num_joints, 3);
@@ -112,8 +108,8 @@ void evaluateBody(const BodyModel& model, const T* shape, int num_shape, const T
     } else {
       const RigidTransformOf<T>& parent_skinning = state.skinning_transforms[parent];
       skinning.template leftCols<3>() = parent_skinning.template leftCols<3>() * local_rotations[k];
-      skinning.col(3) = parent_skinning.col(3) +
-                        (parent_skinning.template leftCols<3>() - skinning.template leftCols<3>()) * joint;
+      skinning.col(3) =
+          parent_skinning.col(3) + (parent_skinning.template leftCols<3>() - skinning.template leftCols<3>()) * joint;
     }
     RigidTransformOf<T>& world = state.joint_transforms[k];
     world.template leftCols<3>() = skinning.template leftCols<3>();

@@ -68,8 +68,7 @@ struct MakeHumanModel {
 };
 
 // Throws humanfit::Error naming the missing or malformed asset file.
-MakeHumanModel buildMakeHumanModel(const MakeHumanModelOptions& options,
-                                   const ProgressCallback& progress = {});
+MakeHumanModel buildMakeHumanModel(const MakeHumanModelOptions& options, const ProgressCallback& progress = {});
 
 // A body model of one MakeHuman rig on the base mesh, without shape space or pose blend
 // shapes, for checking retargeting against a rig's own skinning (the CMU rig, cmu_mb):

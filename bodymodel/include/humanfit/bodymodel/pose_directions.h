@@ -75,7 +75,8 @@ void PoseDirections::addProductTo(const T* x, T* out) const {
     const float* block = values_.data() + static_cast<std::size_t>(tile * columns_ * kTileRows);
     sums.fill(T(0));
     for (Eigen::Index c = 0; c < columns_; ++c) {
-      for (Eigen::Index lane = 0; lane < kTileRows; ++lane) sums[lane] += static_cast<double>(block[c * kTileRows + lane]) * x[c];
+      for (Eigen::Index lane = 0; lane < kTileRows; ++lane)
+        sums[lane] += static_cast<double>(block[c * kTileRows + lane]) * x[c];
     }
     const Eigen::Index first = tile * kTileRows;
     const Eigen::Index count = std::min(kTileRows, rows_ - first);

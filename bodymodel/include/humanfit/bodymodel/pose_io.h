@@ -19,8 +19,7 @@ namespace humanfit {
 Eigen::VectorXd readPoseJson(const BodyModel& model, const std::string& path);
 
 // Same, from JSON text; `source` names it in error messages.
-Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text,
-                              const std::string& source);
+Eigen::VectorXd parsePoseJson(const BodyModel& model, const std::string& text, const std::string& source);
 
 // Body parameters as JSON, the layout of `humanfit fit`'s params.json and of a simulated
 // scan's truth file: {"shape": [betas], "pose": {joint name: [x, y, z]} (a pose file),
@@ -29,8 +28,7 @@ nlohmann::json bodyParametersToJson(const BodyModel& model, const BodyParameters
 
 // The inverse; `source` names the file in error messages. Missing "translation" and
 // "scale" mean none; the pose must name model joints only.
-BodyParameters bodyParametersFromJson(const BodyModel& model, const nlohmann::json& json,
-                                      const std::string& source);
+BodyParameters bodyParametersFromJson(const BodyModel& model, const nlohmann::json& json, const std::string& source);
 
 // Parses comma-separated betas ("0.5,-1,0"); throws on a non-number or more values than
 // the model's shape components.

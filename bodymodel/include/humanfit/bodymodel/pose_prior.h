@@ -107,7 +107,8 @@ class JointLimits {
 // `minimum_standard_deviation` radians (values the examples never move, such as fingers in
 // a walk, would otherwise get an arbitrarily stiff prior). The root carries no prior (mean
 // 0, variance 1). poses: each 3#J values; at least two.
-GaussianPosePrior estimatePosePrior(const std::vector<Eigen::VectorXd>& poses, double minimum_standard_deviation = 0.05);
+GaussianPosePrior estimatePosePrior(const std::vector<Eigen::VectorXd>& poses,
+                                    double minimum_standard_deviation = 0.05);
 
 // A diagonal prior as JSON: {"mean": {joint: [x, y, z]}, "standard_deviation": {joint: [x, y, z]}}
 // over the non-root joints (radians). Writing throws if the prior is not diagonal; reading

@@ -66,7 +66,7 @@ struct SkeletonMapJoint {
 };
 
 struct SkeletonMap {
-  std::string name;  // "makehuman-default", "cmu", or the map file's name
+  std::string name;                      // "makehuman-default", "cmu", or the map file's name
   std::vector<SkeletonMapJoint> joints;  // each model joint and each BVH joint at most once
   // humanfit axes from the BVH's: v_humanfit = metres_per_unit * to_humanfit * v_bvh.
   Eigen::Matrix3d to_humanfit = Eigen::Matrix3d::Identity();
@@ -147,8 +147,7 @@ class BvhRetargeter {
  public:
   // Throws humanfit::Error when a map names a joint the model or the motion does not have,
   // names one twice, or leaves the model's root unmapped.
-  BvhRetargeter(const BodyModel& model, const BvhMotion& motion, SkeletonMap map,
-                const RetargetOptions& options = {});
+  BvhRetargeter(const BodyModel& model, const BvhMotion& motion, SkeletonMap map, const RetargetOptions& options = {});
 
   RetargetedFrame retarget(int frame) const;
 
@@ -163,7 +162,7 @@ class BvhRetargeter {
   struct MappedJoint {
     int model_joint;
     int source_joint;
-    int driver;                        // BVH joint whose world rotation is copied
+    int driver;  // BVH joint whose world rotation is copied
     bool same_place;
     bool align_to_bone;                // with one mapped child only
     std::vector<int> mapped_children;  // indices into joints_ of mapped model descendants
@@ -180,7 +179,7 @@ class BvhRetargeter {
   Eigen::VectorXd analyticPose(const Points& positions, const std::vector<Eigen::Matrix3d>& rotations) const;
   // The translation putting the posed mapped joints on the BVH's on average.
   Eigen::Vector3d meanOffset(const Points& source_positions, const Eigen::VectorXd& pose) const;
-  std::vector<int> comparedModelJoints() const;                  // same-place model joints
+  std::vector<int> comparedModelJoints() const;                // same-place model joints
   Points sourceTargets(const Points& source_positions) const;  // their BVH joints' positions
 
   const BodyModel& model_;

@@ -23,16 +23,15 @@ namespace humanfit {
 //   barycentric  (optional) weights (wa, wb, wc), each in [0, 1], summing to 1, with
 //                result = wa * a + wb * b + wc * c
 // Returns the closest point.
-Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                                       Eigen::Vector3d* barycentric = nullptr);
+Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c, Eigen::Vector3d* barycentric = nullptr);
 
 // A point on a mesh surface.
 struct SurfacePoint {
-  int face = -1;                                       // row of the mesh's faces
+  int face = -1;                                          // row of the mesh's faces
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  // weights of the face's corners 0, 1, 2
   Eigen::Vector3d point = Eigen::Vector3d::Zero();        // the position on the face
-  double squared_distance = 0.0;                       // from the query, square metres
+  double squared_distance = 0.0;                          // from the query, square metres
 };
 
 // Closest-point queries on one triangle mesh.

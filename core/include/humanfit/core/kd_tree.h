@@ -72,14 +72,12 @@ class KdTree {
   // nearest() for every row of queries (#Q by 3), computed on several threads.
   // Returns #Q nearest point indices; squared_distances (if given) is resized to #Q.
   // Throws humanfit::Error naming the first non-finite query row.
-  Eigen::VectorXi nearestIndices(const Points& queries,
-                                 Eigen::VectorXd* squared_distances = nullptr) const;
+  Eigen::VectorXi nearestIndices(const Points& queries, Eigen::VectorXd* squared_distances = nullptr) const;
 
   // kNearest() for every row of queries (#Q by 3), computed on several threads.
   // Returns #Q by min(k, #P) indices, each row nearest first; squared_distances (if
   // given) is resized to the same shape. Throws as kNearest and nearestIndices.
-  NeighborIndices kNearestAll(const Points& queries, int k,
-                              NeighborDistances* squared_distances = nullptr) const;
+  NeighborIndices kNearestAll(const Points& queries, int k, NeighborDistances* squared_distances = nullptr) const;
 
  private:
   struct Impl;

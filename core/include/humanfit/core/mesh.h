@@ -9,8 +9,8 @@
 
 namespace humanfit {
 
-using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;     // #P by 3
-using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;     // #F by 3, vertex indices
+using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;         // #P by 3
+using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;         // #F by 3, vertex indices
 using Colors = Eigen::Matrix<unsigned char, Eigen::Dynamic, 3, Eigen::RowMajor>;  // #P by 3, RGB 0..255
 
 // A triangle mesh. normals and colors are either empty or have one row per vertex.

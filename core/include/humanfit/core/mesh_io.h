@@ -55,7 +55,7 @@ namespace humanfit {
 enum class PlyEncoding {
   BinaryLittleEndian,  // compact and fast; the default
   BinaryBigEndian,
-  Ascii,               // human-readable
+  Ascii,  // human-readable
 };
 
 enum class PlyValueType {

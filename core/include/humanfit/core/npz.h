@@ -21,7 +21,17 @@ namespace humanfit {
 // exact; larger 64-bit integers are rounded), string dtypes in `strings` (UTF-8).
 struct NpyArray {
   enum class Type {
-    Bool, Int8, Int16, Int32, Int64, UInt8, UInt16, UInt32, UInt64, Float32, Float64,
+    Bool,
+    Int8,
+    Int16,
+    Int32,
+    Int64,
+    UInt8,
+    UInt16,
+    UInt32,
+    UInt64,
+    Float32,
+    Float64,
     Unicode,  // numpy '<U n': fixed-length UTF-32 strings
     Bytes,    // numpy '|S n': fixed-length byte strings
   };
@@ -59,8 +69,7 @@ std::map<std::string, NpyArray> readNpz(const std::string& path);
 // representable in it (integral and in range for integer types). Writes a temporary
 // file in the same folder and renames it over `path`, so a failure leaves neither a
 // partial `path` nor the temporary. Throws humanfit::Error naming the file and member.
-void writeNpz(const std::string& path, const std::map<std::string, NpyArray>& arrays,
-              bool compress = true);
+void writeNpz(const std::string& path, const std::map<std::string, NpyArray>& arrays, bool compress = true);
 
 // The bytes of one .npy file holding `array` (used by writeNpz; `name` is for messages).
 std::string encodeNpy(const NpyArray& array, const std::string& name);

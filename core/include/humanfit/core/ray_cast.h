@@ -19,9 +19,9 @@ namespace humanfit {
 
 // The nearest intersection of a ray with a mesh.
 struct RayHit {
-  int face = -1;                                           // row of the mesh's faces; -1: no hit
-  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();   // weights of the face's corners 0, 1, 2
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();         // origin + distance * direction
+  int face = -1;                                              // row of the mesh's faces; -1: no hit
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();      // weights of the face's corners 0, 1, 2
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();            // origin + distance * direction
   double distance = std::numeric_limits<double>::infinity();  // along the unit direction, metres
 
   bool hit() const { return face >= 0; }
@@ -36,9 +36,9 @@ struct RayHit {
 //   t            ray parameter of the hit, >= 0 (the distance when direction is unit)
 //   barycentric  (wa, wb, wc), each in [0, 1], summing to 1; hit = wa a + wb b + wc c
 // Returns true on a hit. Both sides of the triangle count.
-bool rayTriangleIntersection(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                             const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                             const Eigen::Vector3d& c, double& t, Eigen::Vector3d& barycentric);
+bool rayTriangleIntersection(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const Eigen::Vector3d& a,
+                             const Eigen::Vector3d& b, const Eigen::Vector3d& c, double& t,
+                             Eigen::Vector3d& barycentric);
 
 // Nearest-hit ray queries on one triangle mesh. Queries are const and safe to run from
 // several threads at once. The object keeps its own copy of the mesh.

@@ -48,8 +48,8 @@ namespace humanfit {
 struct DataTermOptions {
   double weight = 1.0;
   LossType loss = LossType::Cauchy;
-  double loss_sigma = 0.01;     // noise scale of the loss, metres
-  bool point_to_plane = true;   // false: point-to-point
+  double loss_sigma = 0.01;    // noise scale of the loss, metres
+  bool point_to_plane = true;  // false: point-to-point
 };
 
 struct FitStageOptions {
@@ -169,10 +169,10 @@ struct FitOptions {
 };
 
 struct FitInput {
-  Points points;                  // #P by 3 scan points (required, finite)
-  Points normals;                 // empty or #P by 3 unit normals pointing out of the body
-  Eigen::VectorXd confidences;    // empty or #P weights >= 0 of the scan-to-model pairs
-  Triangles faces;                // empty or the scan's triangles (not used by the fit yet)
+  Points points;                             // #P by 3 scan points (required, finite)
+  Points normals;                            // empty or #P by 3 unit normals pointing out of the body
+  Eigen::VectorXd confidences;               // empty or #P weights >= 0 of the scan-to-model pairs
+  Triangles faces;                           // empty or the scan's triangles (not used by the fit yet)
   std::map<int, Eigen::Vector3d> landmarks;  // model vertex -> 3D scan position
   std::optional<BodyParameters> initial;     // start here instead of aligning the rest pose
 };
@@ -184,16 +184,16 @@ struct FitStageReport {
   int iterations = 0;         // Ceres iterations run
   int refreshes = 0;          // correspondence updates
   double seconds = 0.0;
-  std::string detail;         // a fingers stage: which hands it fitted, and why
+  std::string detail;  // a fingers stage: which hands it fitted, and why
 };
 
 struct FitResult {
   BodyParameters parameters;
-  TriangleMesh mesh;                  // the fitted body (model faces)
-  Eigen::VectorXd residual_distances; // #P: distance of each scan point to the fitted mesh, metres
+  TriangleMesh mesh;                   // the fitted body (model faces)
+  Eigen::VectorXd residual_distances;  // #P: distance of each scan point to the fitted mesh, metres
   std::vector<FitStageReport> stages;
   double alignment_seconds = 0.0;
-  int isolated_points = 0;            // outliers mode: scan points set aside as isolated
+  int isolated_points = 0;  // outliers mode: scan points set aside as isolated
 
   // One line per stage plus the residual statistics.
   std::string summary() const;

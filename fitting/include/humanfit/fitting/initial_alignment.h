@@ -48,11 +48,11 @@ struct InitialAlignmentOptions {
 };
 
 struct InitialAlignment {
-  BodyParameters parameters;  // start with the root rotation, translation, scale replaced
-  double score = 0.0;         // trimmed mean squared distance of the best candidate, m^2
-  BodyParameters reversed;    // the best candidate facing away from `parameters` (the same
+  BodyParameters parameters;    // start with the root rotation, translation, scale replaced
+  double score = 0.0;           // trimmed mean squared distance of the best candidate, m^2
+  BodyParameters reversed;      // the best candidate facing away from `parameters` (the same
   double reversed_score = 0.0;  // as parameters, with an infinite score, if none faces away)
-  double height_ratio = 1.0;  // scan extent along the up axis / model extent along +Y
+  double height_ratio = 1.0;    // scan extent along the up axis / model extent along +Y
 };
 
 // Inputs:

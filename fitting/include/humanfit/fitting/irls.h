@@ -28,7 +28,7 @@ struct IrlsOptions {
 };
 
 struct LineIrlsResult {
-  double slope = 0.0;      // y = slope * x + intercept
+  double slope = 0.0;  // y = slope * x + intercept
   double intercept = 0.0;
   Eigen::VectorXd weights;  // #P final IRLS weights (loss weight, 0 for rejected points)
   double sigma = 0.0;       // final noise scale

@@ -93,22 +93,22 @@ struct NormalEstimationOptions {
 struct NormalEstimationSummary {
   int num_points = 0;
   NormalMethod method = NormalMethod::Robust;
-  double mean_neighbors = 0.0;     // mean neighbourhood size
-  int num_radius_fallbacks = 0;    // radius neighbourhoods too small, replaced by the k nearest
+  double mean_neighbors = 0.0;   // mean neighbourhood size
+  int num_radius_fallbacks = 0;  // radius neighbourhoods too small, replaced by the k nearest
   int num_inliers = 0;
   double mean_confidence = 0.0;
-  double median_noise_scale = 0.0; // median over points of sigma_noise (metres)
+  double median_noise_scale = 0.0;  // median over points of sigma_noise (metres)
   double seconds = 0.0;
   // "robust normals: 12000 points, 20.0 neighbours, 96.1% inliers, confidence 0.93, ..."
   std::string oneLine() const;
 };
 
 struct NormalEstimationResult {
-  Points normals;              // #P by 3 unit normals, unoriented
-  Eigen::VectorXd confidence;  // #P planarity of the final fit, 0..1 (PlaneFit::planarity)
+  Points normals;                                // #P by 3 unit normals, unoriented
+  Eigen::VectorXd confidence;                    // #P planarity of the final fit, 0..1 (PlaneFit::planarity)
   Eigen::Array<bool, Eigen::Dynamic, 1> inlier;  // #P see inlier_threshold
-  Eigen::VectorXd noise_scale; // #P sigma_noise used per point (metres)
-  Points denoised;             // #P by 3 MLS projections when options.denoise, else empty
+  Eigen::VectorXd noise_scale;                   // #P sigma_noise used per point (metres)
+  Points denoised;                               // #P by 3 MLS projections when options.denoise, else empty
   NormalEstimationSummary summary;
 };
 

@@ -52,8 +52,8 @@ struct NormalOrientationOptions {
 };
 
 struct NormalOrientationSummary {
-  int num_flipped = 0;     // normals whose sign changed
-  int num_components = 0;  // spanning trees (MinimumSpanningTree), else 0
+  int num_flipped = 0;      // normals whose sign changed
+  int num_components = 0;   // spanning trees (MinimumSpanningTree), else 0
   bool mesh_edges = false;  // MinimumSpanningTree over NormalOrientationOptions::faces
   std::string oneLine() const;
 };

@@ -26,7 +26,7 @@
 namespace humanfit {
 
 struct RandomBodyOptions {
-  int num_shape = 10;                    // betas drawn (at most the model's; the rest stay 0)
+  int num_shape = 10;  // betas drawn (at most the model's; the rest stay 0)
   double shape_standard_deviation = 0.8;
   double shape_clip = 2.0;
   double pose_scale = 0.5;               // times the pose prior's standard deviations

@@ -34,10 +34,10 @@ namespace humanfit {
 
 // One scan of a manifest.
 struct BatchItem {
-  int index = 0;            // 0-based position among the manifest's scans (the shard key)
-  int line = 0;             // 1-based line of the manifest it was read from
-  std::string scan_path;    // the scan file, relative paths resolved against the manifest's folder
-  std::string output_dir;   // OUTDIR/<stem>, unique within the manifest
+  int index = 0;           // 0-based position among the manifest's scans (the shard key)
+  int line = 0;            // 1-based line of the manifest it was read from
+  std::string scan_path;   // the scan file, relative paths resolved against the manifest's folder
+  std::string output_dir;  // OUTDIR/<stem>, unique within the manifest
 };
 
 // Reads the manifest at `manifest_path` and assigns every scan its output folder under
@@ -95,9 +95,9 @@ struct BatchItemResult {
   // Registered by this run: the job's wall time (until it returned or threw). Resumed: the
   // record's seconds.
   double seconds = 0.0;
-  std::string message;     // failed: the exception's what(); otherwise "" or a note (see runBatch)
-  BatchFields fields;      // registered: what the job returned, or the record's fields
-  bool resumed = false;    // registered before this run (the completion check's record)
+  std::string message;   // failed: the exception's what(); otherwise "" or a note (see runBatch)
+  BatchFields fields;    // registered: what the job returned, or the record's fields
+  bool resumed = false;  // registered before this run (the completion check's record)
 };
 
 // Processes one item: writes its outputs under item.output_dir (creating the folder is the
@@ -161,9 +161,8 @@ struct BatchSummary {
 // Throws humanfit::Error if options.jobs < 1 or job is empty (before running anything).
 // If on_item_done or on_wait throws, no further items are started, the running ones finish,
 // and the first such exception is rethrown after all threads have joined.
-BatchSummary runBatch(const std::vector<BatchItem>& items, const BatchJob& job,
-                      const CompletionCheck& is_complete, const BatchOptions& options = {},
-                      const BatchItemCallback& on_item_done = {});
+BatchSummary runBatch(const std::vector<BatchItem>& items, const BatchJob& job, const CompletionCheck& is_complete,
+                      const BatchOptions& options = {}, const BatchItemCallback& on_item_done = {});
 
 // The summary's first columns, in order: index, line, scan, output_dir, status, seconds,
 // message, resumed.

@@ -68,8 +68,8 @@ struct ExtremityResult {
   Eigen::VectorXd distance_to_samples;
   // 5 by 5 geodesic distances between [head, hand 0, hand 1, foot 0, foot 1].
   Eigen::Matrix<double, 5, 5> pairwise_geodesic = Eigen::Matrix<double, 5, 5>::Zero();
-  int centre = -1;                  // the seed vertex
-  int component_vertices = 0;       // vertices of the largest component
+  int centre = -1;             // the seed vertex
+  int component_vertices = 0;  // vertices of the largest component
 };
 
 // Finds and labels the five extremities (see the file comment).

@@ -51,16 +51,16 @@ namespace humanfit {
 
 // One direction of the chamfer data term.
 struct NonrigidDataTerm {
-  double weight = 1.0;           // >= 0; 0 switches the direction off
+  double weight = 1.0;  // >= 0; 0 switches the direction off
   LossType loss = LossType::Cauchy;
-  double sigma = 0.005;          // metres, > 0: the loss scale is tuningConstant(loss) * sigma
+  double sigma = 0.005;  // metres, > 0: the loss scale is tuningConstant(loss) * sigma
 };
 
 struct NonrigidOptions {
-  int rounds = 8;                 // correspondence updates, >= 1
-  int iterations_per_round = 4;   // local/global iterations per round, >= 1
-  NonrigidDataTerm scan_to_model;  // scan point to the closest point of the mesh, face normal
-  NonrigidDataTerm model_to_scan;  // model vertex to the nearest scan point, scan normal
+  int rounds = 8;                          // correspondence updates, >= 1
+  int iterations_per_round = 4;            // local/global iterations per round, >= 1
+  NonrigidDataTerm scan_to_model;          // scan point to the closest point of the mesh, face normal
+  NonrigidDataTerm model_to_scan;          // model vertex to the nearest scan point, scan normal
   double normal_threshold_degrees = 60.0;  // in (0, 180]; pairs whose normals differ more are dropped
   // Partial scans: model vertices farther than this (metres) from their scan point get no
   // model-to-scan pair, so only the vertices the scan saw are pulled to it. 0: no limit.
@@ -89,24 +89,25 @@ struct NonrigidOptions {
 
 // What one round did.
 struct NonrigidRoundReport {
-  double cost = 0.0;                       // E(x) at the end of the round (its correspondences)
-  double data_cost = 0.0;                  // the two data terms of cost
-  double regularizer_cost = 0.0;           // ARAP + Laplacian + edge terms (scheduled weights)
-  double mean_scan_to_model_distance = 0.0;  // metres: mean distance of the scan points to the mesh at the round's start
-  int scan_to_model_pairs = 0;             // pairs kept after the normal test
+  double cost = 0.0;              // E(x) at the end of the round (its correspondences)
+  double data_cost = 0.0;         // the two data terms of cost
+  double regularizer_cost = 0.0;  // ARAP + Laplacian + edge terms (scheduled weights)
+  double mean_scan_to_model_distance =
+      0.0;                      // metres: mean distance of the scan points to the mesh at the round's start
+  int scan_to_model_pairs = 0;  // pairs kept after the normal test
   int model_to_scan_pairs = 0;
-  double regularizer_scale = 1.0;          // the schedule's multiplier of the regulariser weights
-  double seconds = 0.0;                    // wall-clock seconds of the round, of which
-  double correspondence_seconds = 0.0;     //   closest points, nearest neighbours, IRLS weights
-  double factorization_seconds = 0.0;      //   assembling and factoring the system matrix
-  double iteration_seconds = 0.0;          //   the local/global iterations
+  double regularizer_scale = 1.0;       // the schedule's multiplier of the regulariser weights
+  double seconds = 0.0;                 // wall-clock seconds of the round, of which
+  double correspondence_seconds = 0.0;  //   closest points, nearest neighbours, IRLS weights
+  double factorization_seconds = 0.0;   //   assembling and factoring the system matrix
+  double iteration_seconds = 0.0;       //   the local/global iterations
 };
 
 struct NonrigidResult {
   TriangleMesh mesh;  // the refined mesh: the start's faces, moved vertices, vertex normals
   std::vector<NonrigidRoundReport> rounds;
   double final_mean_scan_to_model_distance = 0.0;  // metres, scan points to the refined mesh
-  double seconds = 0.0;  // wall-clock seconds of the whole refinement
+  double seconds = 0.0;                            // wall-clock seconds of the whole refinement
   // One line per round and a total, for logs.
   std::string summary() const;
 };
@@ -128,8 +129,7 @@ void validateNonrigidOptions(const NonrigidOptions& options);
 // Returns the refined mesh and per-round reports.
 // Throws humanfit::Error on invalid options, an empty or non-finite mesh or scan, missing
 // or wrongly sized or non-finite or zero scan normals, or face indices out of range.
-NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
-                              const NonrigidOptions& options = {},
+NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan, const NonrigidOptions& options = {},
                               const ProgressCallback& progress = {});
 
 // The same against a scan mesh (any connectivity, #F >= 1): model-to-scan pairs go to the
@@ -141,7 +141,6 @@ NonrigidResult refineNonrigid(const TriangleMesh& start, const PointCloud& scan,
 // Throws as above, and on a scan face index out of range or (without normals) a vertex in
 // no face of non-zero area.
 NonrigidResult refineNonrigid(const TriangleMesh& start, const TriangleMesh& scan_mesh,
-                              const NonrigidOptions& options = {},
-                              const ProgressCallback& progress = {});
+                              const NonrigidOptions& options = {}, const ProgressCallback& progress = {});
 
 }  // namespace humanfit

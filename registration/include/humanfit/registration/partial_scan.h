@@ -39,7 +39,7 @@ struct PartialDetectionOptions {
 
 struct PartialScan {
   bool partial = false;
-  std::string reason;       // why it was (or was not) taken as partial
+  std::string reason;        // why it was (or was not) taken as partial
   double normal_mean = 0.0;  // |mean unit normal|, area-weighted for meshes
 };
 

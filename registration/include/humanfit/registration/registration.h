@@ -142,7 +142,7 @@ struct DistanceStatistics {
 DistanceStatistics distanceStatistics(const Eigen::VectorXd& distances);
 
 struct RegistrationResult {
-  PreparedScan scan;  // the preprocessed scan every stage worked on
+  PreparedScan scan;    // the preprocessed scan every stage worked on
   PartialScan partial;  // whether the scan was treated as partial, and why
   std::optional<ExtremityResult> scan_extremities;
   std::optional<SpectralCorrespondences> spectral;
@@ -162,7 +162,7 @@ struct RegistrationResult {
   DistanceStatistics registered_distances;
   DistanceStatistics registered_distances_all_input;
   int set_aside_points = 0;
-  SelfCheck check;                           // on the preprocessed scan (metres)
+  SelfCheck check;  // on the preprocessed scan (metres)
   std::vector<StageTiming> stages;
   double seconds = 0;
   std::string summary() const;  // one line per stage

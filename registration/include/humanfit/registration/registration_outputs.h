@@ -61,8 +61,9 @@ struct RegistrationPreviewOutcome {
 // preview.error) rather than thrown, so the registration's outputs are kept.
 // Throws humanfit::Error when a file cannot be written.
 RegistrationPreviewOutcome writeRegistrationOutputs(const std::string& directory,
-                                                    const RegistrationTemplate& model_template, const TriangleMesh& scan,
-                                                    const std::string& scan_path, const RegistrationResult& result,
+                                                    const RegistrationTemplate& model_template,
+                                                    const TriangleMesh& scan, const std::string& scan_path,
+                                                    const RegistrationResult& result,
                                                     const RegistrationOutputOptions& options = {});
 
 // True when directory/report.json parses, has "status" ok, suspect or failed (a registration

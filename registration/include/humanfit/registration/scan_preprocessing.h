@@ -108,37 +108,37 @@ struct PreprocessSummary {
   int input_points = 0;
   int input_faces = 0;
   bool is_mesh = false;
-  int merged_duplicates = 0;          // points merged into an earlier one
-  int dropped_faces = 0;              // faces collapsed by merging (or unused by OpenMesh), removed
-  int unreferenced_vertices = 0;      // mesh vertices used by no face, removed
-  int removed_components = 0;         // small components removed ...
-  int removed_component_points = 0;   // ... and their points
+  int merged_duplicates = 0;         // points merged into an earlier one
+  int dropped_faces = 0;             // faces collapsed by merging (or unused by OpenMesh), removed
+  int unreferenced_vertices = 0;     // mesh vertices used by no face, removed
+  int removed_components = 0;        // small components removed ...
+  int removed_component_points = 0;  // ... and their points
   int output_points = 0;
   int output_faces = 0;
   double scale = 1.0;
   ScaleMode scale_mode = ScaleMode::None;  // how the scale was chosen (Auto resolves to the mode used)
-  std::string scale_reason;           // e.g. "unit millimetres (height 1742.1 -> 1.742 m)"
-  double height = 0.0;                // largest principal extent after scaling, metres
-  std::string normals_source;         // "input", "faces", "faces (flipped)", "faces (N rewound)",
-                                      // "faces (N rewound, flipped)", "estimated" or
-                                      // "estimated (flipped by the flux test)"
-  int borrowed_normals = 0;           // vertices without a normal of their own (faces of no area, zero input
-                                      // normals) that took the nearest vertex's
+  std::string scale_reason;                // e.g. "unit millimetres (height 1742.1 -> 1.742 m)"
+  double height = 0.0;                     // largest principal extent after scaling, metres
+  std::string normals_source;              // "input", "faces", "faces (flipped)", "faces (N rewound)",
+                                           // "faces (N rewound, flipped)", "estimated" or
+                                           // "estimated (flipped by the flux test)"
+  int borrowed_normals = 0;                // vertices without a normal of their own (faces of no area, zero input
+                                           // normals) that took the nearest vertex's
   int working_vertices = 0;
   int working_faces = 0;
-  int working_refused_faces = 0;      // faces OpenMesh refused (non-manifold), not in the working mesh
+  int working_refused_faces = 0;  // faces OpenMesh refused (non-manifold), not in the working mesh
   double seconds = 0.0;
   // "preprocess: 50000 points -> 49810 (12 duplicates, 1 component of 178 points), scale 0.001 (...), ..."
   std::string oneLine() const;
 };
 
 struct PreparedScan {
-  TriangleMesh mesh;               // cleaned, scaled scan: vertices, faces (empty for point clouds), unit outward
-                                   // normals, and the scan's colours when it has one per point
-  Eigen::VectorXi source_index;    // #mesh.vertices: index of each cleaned vertex in the input scan
-  double scale = 1.0;              // mesh.vertices = scale * input vertices (rows source_index)
-  TriangleMesh working;            // spectral-stage shape (decimated mesh, or subsample without faces), with normals
-  Eigen::VectorXi working_to_mesh; // #working.vertices: the cleaned vertex each working vertex is (equal positions)
+  TriangleMesh mesh;                // cleaned, scaled scan: vertices, faces (empty for point clouds), unit outward
+                                    // normals, and the scan's colours when it has one per point
+  Eigen::VectorXi source_index;     // #mesh.vertices: index of each cleaned vertex in the input scan
+  double scale = 1.0;               // mesh.vertices = scale * input vertices (rows source_index)
+  TriangleMesh working;             // spectral-stage shape (decimated mesh, or subsample without faces), with normals
+  Eigen::VectorXi working_to_mesh;  // #working.vertices: the cleaned vertex each working vertex is (equal positions)
   PreprocessSummary summary;
 };
 

@@ -88,9 +88,9 @@ struct SelfCheckMeasures {
   double scan_to_result_mean = 0, scan_to_result_p95 = 0;
   double unexplained_scan_fraction = 0;
   double result_to_scan_mean = 0, result_to_scan_p95 = 0;
-  double unsupported_result_fraction = 0;  // partial: of the vertices the scan could have seen
+  double unsupported_result_fraction = 0;          // partial: of the vertices the scan could have seen
   std::vector<UnsupportedPart> unsupported_parts;  // past suspect_unsupported_part, worst first
-  std::vector<PenetratingParts> penetrations;  // worst first
+  std::vector<PenetratingParts> penetrations;      // worst first
   std::vector<std::string> joints_at_limits;
   double prior_distance = 0;
 };

@@ -49,10 +49,10 @@ class ScoreSample {
 };
 
 struct FitScoreOptions {
-  double sigma = 0.03;                 // metres
-  int max_body_vertices = 3000;        // an evenly strided subset of the body's vertices
+  double sigma = 0.03;           // metres
+  int max_body_vertices = 3000;  // an evenly strided subset of the body's vertices
   double max_normal_angle_degrees = 90;
-  double plane_radius = 0.02;          // metres
+  double plane_radius = 0.02;  // metres
   // Partial scans: the body's side counts only the vertices the scan could have seen, those
   // whose nearest scan point is within partial_reach (metres) and faces their way (normals
   // less than 90 degrees apart), and is their mean (0 when none is); canonicalStarts then
@@ -78,10 +78,10 @@ struct CanonicalPose {
 std::vector<CanonicalPose> canonicalPoses(const BodyModel& model);
 
 struct StartHypothesis {
-  std::string name;          // "spectral", "standing", "sitting, reversed", ...
-  BodyParameters start;      // as given
-  BodyParameters coarse;     // after the coarse fit
-  double score = 0.0;        // fitScore of the coarse fit
+  std::string name;       // "spectral", "standing", "sitting, reversed", ...
+  BodyParameters start;   // as given
+  BodyParameters coarse;  // after the coarse fit
+  double score = 0.0;     // fitScore of the coarse fit
 };
 
 // The coarse fit's stages: rigid (10 iterations, refresh every 2, 1000 points), then pose

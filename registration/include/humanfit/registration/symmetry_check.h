@@ -38,9 +38,9 @@ namespace humanfit {
 // Orientation triples on a rest template, computed once per model.
 struct OrientationTriples {
   Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> triples;  // (v, a, b) per row
-  Eigen::VectorXi regions;     // region of each triple (index into regionNames())
-  Eigen::VectorXi vertex_regions;  // #V region of each template vertex
-  std::vector<int> mirror;     // #V mirror vertex (the model's, or nearest to the reflected position)
+  Eigen::VectorXi regions;                                         // region of each triple (index into regionNames())
+  Eigen::VectorXi vertex_regions;                                  // #V region of each template vertex
+  std::vector<int> mirror;  // #V mirror vertex (the model's, or nearest to the reflected position)
 };
 
 // "centre", "upper left", "upper right", "lower left", "lower right".
@@ -55,10 +55,10 @@ OrientationTriples orientationTriples(const BodyModel& model, double triple_radi
 
 struct RegionOrientation {
   std::string name;
-  int triples = 0;         // triples scored (their three corners mapped)
-  double score_before = 0; // fraction keeping their turn, before the fixes
-  double score_after = 0;  // and after
-  std::string action;      // "kept", "swapped with its mirror", "unreliable"
+  int triples = 0;          // triples scored (their three corners mapped)
+  double score_before = 0;  // fraction keeping their turn, before the fixes
+  double score_after = 0;   // and after
+  std::string action;       // "kept", "swapped with its mirror", "unreliable"
 };
 
 struct SymmetryReport {

@@ -45,9 +45,9 @@ Eigen::Matrix3d viewRotation(ViewDirection view, const ViewFrame& frame);
 
 struct OrthographicCamera {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // world to camera
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();         // world point drawn at (pixel_x, pixel_y)
-  double pixel_x = 0.0, pixel_y = 0.0;                      // pixel coordinates of `centre`
-  double pixels_per_unit = 1.0;                             // pixels per world unit (> 0)
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();        // world point drawn at (pixel_x, pixel_y)
+  double pixel_x = 0.0, pixel_y = 0.0;                     // pixel coordinates of `centre`
+  double pixels_per_unit = 1.0;                            // pixels per world unit (> 0)
 
   // (pixel x, pixel y, depth): depth is the camera z of the point relative to `centre`, in
   // world units, larger toward the viewer.

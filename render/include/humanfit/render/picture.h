@@ -46,9 +46,9 @@ struct PictureMarker {
 
 struct PicturePanel {
   ViewDirection view = ViewDirection::Front;
-  std::vector<int> shapes;              // indices into PictureSpec::shapes, drawn in this order
-  std::vector<PictureMarker> markers;   // drawn over the shapes, hollow where they hide them
-  std::string label;                    // drawn above the panel ("" for none)
+  std::vector<int> shapes;             // indices into PictureSpec::shapes, drawn in this order
+  std::vector<PictureMarker> markers;  // drawn over the shapes, hollow where they hide them
+  std::string label;                   // drawn above the panel ("" for none)
 };
 
 // A horizontal bar of the blueToRed scale (color_map.h) from 0 to max_value, labelled at

@@ -62,8 +62,7 @@ struct PreviewFile {
 // fittedBodyPreview, renderPreview, then the PNG written atomically to `path`.
 // Throws humanfit::Error as those do, or naming the file when it cannot be written.
 PreviewFile writeFittedBodyPreview(const std::string& path, const TriangleMesh& scan, const TriangleMesh& result,
-                                   const Eigen::Matrix3d& body_rotation,
-                                   const std::vector<Eigen::Vector3d>& landmarks, const std::string& title,
-                                   const PreviewOptions& options = {});
+                                   const Eigen::Matrix3d& body_rotation, const std::vector<Eigen::Vector3d>& landmarks,
+                                   const std::string& title, const PreviewOptions& options = {});
 
 }  // namespace humanfit

@@ -48,9 +48,9 @@ struct LaplacianOptions {
 };
 
 struct LaplacianSummary {
-  int skipped_faces = 0;         // faces below minimum_face_quality
-  int negative_weight_edges = 0; // edges whose summed cotangent weight is negative
-  int clamped_edges = 0;         // of those, clamped to zero (clamp_negative_weights)
+  int skipped_faces = 0;          // faces below minimum_face_quality
+  int negative_weight_edges = 0;  // edges whose summed cotangent weight is negative
+  int clamped_edges = 0;          // of those, clamped to zero (clamp_negative_weights)
 };
 
 // Cotangent Laplacian, L_ij = -(cot a_ij + cot b_ij) / 2 summed over the faces containing

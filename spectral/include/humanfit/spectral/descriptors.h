@@ -19,8 +19,8 @@
 namespace humanfit {
 
 struct DescriptorOptions {
-  int num_scales = 100;         // times (HKS) or energies (WKS) per descriptor
-  double variance_factor = 7.0; // WKS bandwidth, in units of the energy spacing (Aubry et al.)
+  int num_scales = 100;          // times (HKS) or energies (WKS) per descriptor
+  double variance_factor = 7.0;  // WKS bandwidth, in units of the energy spacing (Aubry et al.)
 };
 
 // #V by num_scales.

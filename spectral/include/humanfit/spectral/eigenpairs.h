@@ -39,10 +39,10 @@ struct EigenpairOptions {
 
 struct EigenpairSummary {
   int count = 0;
-  int iterations = 0;             // Lanczos restarts
-  int operator_applications = 0;  // solves with the factorisations
-  int slices = 0;                 // shift-invert runs (see EigenpairOptions::slice_size)
-  double shift = 0;               // sigma of the first run
+  int iterations = 0;                   // Lanczos restarts
+  int operator_applications = 0;        // solves with the factorisations
+  int slices = 0;                       // shift-invert runs (see EigenpairOptions::slice_size)
+  double shift = 0;                     // sigma of the first run
   double max_orthonormality_error = 0;  // max |Phi^T M Phi - I|
   double max_relative_residual = 0;     // max_i |L phi_i - lambda_i M phi_i|_2 / (|L|_1 |phi_i|_2)
   double seconds = 0;

@@ -33,7 +33,7 @@ class EdgeGraph {
   Eigen::VectorXd distancesFrom(const std::vector<int>& sources, double max_distance) const;
 
  private:
-  std::vector<int> offsets_;     // CSR adjacency
+  std::vector<int> offsets_;  // CSR adjacency
   std::vector<int> neighbors_;
   std::vector<double> lengths_;
 };

@@ -77,11 +77,11 @@ class HeatGeodesics {
   HeatGeodesics(const Points& points, const PointCloudOperators& operators, const HeatGeodesicOptions& options);
 
   Points vertices_;
-  Triangles triangles_;                  // kept triangles only
+  Triangles triangles_;  // kept triangles only
   Eigen::VectorXd weights_;
   Eigen::Matrix<double, Eigen::Dynamic, 9> corner_gradients_;  // per triangle, grad psi_0..2 (3D each)
-  Eigen::VectorXd weighted_areas_;       // weight * area per triangle
-  Eigen::VectorXi component_;            // connected component of each vertex
+  Eigen::VectorXd weighted_areas_;                             // weight * area per triangle
+  Eigen::VectorXi component_;                                  // connected component of each vertex
   int num_components_ = 0;
   double time_ = 0;
   double mean_edge_length_ = 0;

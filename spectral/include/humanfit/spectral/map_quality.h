@@ -14,10 +14,10 @@
 namespace humanfit {
 
 struct MapQuality {
-  double mean_error = 0;        // mean geodesic error / sqrt(target area)
+  double mean_error = 0;  // mean geodesic error / sqrt(target area)
   double median_error = 0;
   double max_error = 0;
-  double exact_fraction = 0;    // fraction of vertices mapped to exactly the true vertex
+  double exact_fraction = 0;  // fraction of vertices mapped to exactly the true vertex
   double target_area = 0;
   std::string oneLine() const;
 };

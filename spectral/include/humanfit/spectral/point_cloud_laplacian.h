@@ -57,11 +57,11 @@ struct PointCloudLaplacianSummary {
 
 // The triangle soup of step 4 with its weights (1/3 per appearance) and the operators.
 struct PointCloudOperators {
-  SparseMatrix laplacian;         // #P by #P, symmetric PSD, rows sum to zero
-  SparseMatrix mass;              // #P by #P diagonal, positive (square metres)
-  Triangles triangles;            // #T by 3 point indices, each distinct triangle once
+  SparseMatrix laplacian;            // #P by #P, symmetric PSD, rows sum to zero
+  SparseMatrix mass;                 // #P by #P diagonal, positive (square metres)
+  Triangles triangles;               // #T by 3 point indices, each distinct triangle once
   Eigen::VectorXd triangle_weights;  // #T, (appearances) / 3, in {1/3, 2/3, 1}
-  Points normals;                 // #P by 3 unit normals used for the tangent planes
+  Points normals;                    // #P by 3 unit normals used for the tangent planes
   PointCloudLaplacianSummary summary;
 };
 
@@ -83,7 +83,7 @@ PointCloudOperators pointCloudLaplacian(const PointCloud& cloud, const PointClou
 SparseMatrix weightedCotangentLaplacian(const Points& vertices, const Triangles& triangles,
                                         const Eigen::VectorXd& weights, double minimum_face_quality,
                                         int* negative_weight_edges = nullptr);
-SparseMatrix weightedBarycentricMass(const Points& vertices, const Triangles& triangles,
-                                     const Eigen::VectorXd& weights, double minimum_face_quality);
+SparseMatrix weightedBarycentricMass(const Points& vertices, const Triangles& triangles, const Eigen::VectorXd& weights,
+                                     double minimum_face_quality);
 
 }  // namespace humanfit

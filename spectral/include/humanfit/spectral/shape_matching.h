@@ -34,11 +34,11 @@ struct MatchOptions {
 };
 
 struct MatchResult {
-  Eigen::VectorXi point_map;             // #V_s target vertex per source vertex
+  Eigen::VectorXi point_map;               // #V_s target vertex per source vertex
   Eigen::MatrixXd initial_functional_map;  // k0 x k0
-  Eigen::MatrixXd functional_map;        // k1 x k1 after ZoomOut
+  Eigen::MatrixXd functional_map;          // k1 x k1 after ZoomOut
   FunctionalMapSummary estimation;
-  ZoomOutResult zoomout;                 // (its point_map equals point_map)
+  ZoomOutResult zoomout;  // (its point_map equals point_map)
   std::string oneLine() const;
 };
 
@@ -51,8 +51,7 @@ Eigen::MatrixXd matchingDescriptors(const Eigenbasis& basis, const std::vector<i
 //   source, target  shapes (their eigenbases are computed and cached on them)
 //   landmarks       corresponding (source vertex, target vertex) pairs; may be empty
 // Throws humanfit::Error on invalid options or landmarks.
-MatchResult matchShapes(SpectralShape& source, SpectralShape& target,
-                        const std::vector<std::pair<int, int>>& landmarks, const MatchOptions& options = {},
-                        const ProgressCallback& progress = {});
+MatchResult matchShapes(SpectralShape& source, SpectralShape& target, const std::vector<std::pair<int, int>>& landmarks,
+                        const MatchOptions& options = {}, const ProgressCallback& progress = {});
 
 }  // namespace humanfit

@@ -43,12 +43,12 @@ class SpectralShape {
   int numVertices() const { return mesh_.numVertices(); }
   const SpectralShapeOptions& options() const { return options_; }
 
-  const SparseMatrix& laplacian();  // #V by #V, PSD
-  const SparseMatrix& mass();       // #V by #V
+  const SparseMatrix& laplacian();             // #V by #V, PSD
+  const SparseMatrix& mass();                  // #V by #V
   const LaplacianSummary& laplacianSummary();  // (all zero for a point cloud)
   // For a point cloud: the local triangles and their summary; throws for a mesh.
   const PointCloudOperators& pointCloudOperators();
-  double area();                    // sum of the mass matrix (area of the faces kept)
+  double area();  // sum of the mass matrix (area of the faces kept)
 
   // The first `count` eigenpairs. Computed once for the largest count asked so far; a
   // smaller count returns the leading columns of the cached basis (eigenpairs are sorted,

@@ -9,10 +9,10 @@
 namespace humanfit {
 
 struct WeldResult {
-  TriangleMesh mesh;                // welded vertices (first occurrence kept), faces re-indexed;
-                                    // faces that collapse (two equal corners) are dropped
-  Eigen::VectorXi welded_index;     // #V_in: index in mesh.vertices of each input vertex
-  int merged_vertices = 0;          // #V_in - #V_out
+  TriangleMesh mesh;             // welded vertices (first occurrence kept), faces re-indexed;
+                                 // faces that collapse (two equal corners) are dropped
+  Eigen::VectorXi welded_index;  // #V_in: index in mesh.vertices of each input vertex
+  int merged_vertices = 0;       // #V_in - #V_out
   int dropped_faces = 0;
 };
 

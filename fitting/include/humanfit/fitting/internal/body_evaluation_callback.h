@@ -42,8 +42,7 @@ struct BodyParameterBlocks {
 
   // num_shape betas taken from parameters.shape (zero-padded or truncated).
   // Throws humanfit::Error if the pose does not have 3#J values.
-  static BodyParameterBlocks fromParameters(const BodyModel& model, const BodyParameters& parameters,
-                                            int num_shape);
+  static BodyParameterBlocks fromParameters(const BodyModel& model, const BodyParameters& parameters, int num_shape);
   BodyParameters toParameters() const;
   double* jointBlock(int joint) { return pose.data() + 3 * joint; }
 };
@@ -91,8 +90,8 @@ class BodyEvaluationCallback : public ceres::EvaluationCallback {
   const BodyModel& model_;
   BodyParameterBlocks& blocks_;
   BodyState<double> state_;
-  std::vector<int> offsets_;            // #V + 1, CSR over joints_of_vertex_
-  std::vector<int> joints_of_vertex_;   // influencing joints per vertex, ascending
+  std::vector<int> offsets_;                // #V + 1, CSR over joints_of_vertex_
+  std::vector<int> joints_of_vertex_;       // influencing joints per vertex, ascending
   Eigen::MatrixXd joint_shape_directions_;  // 3#J by num_shape: dJ/db = R S
   std::vector<int> jacobian_vertices_;
   std::vector<double> pose_jacobians_;   // 9 per (vertex, influencing joint)

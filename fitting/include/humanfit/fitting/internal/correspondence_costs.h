@@ -22,7 +22,7 @@
 namespace humanfit {
 
 struct ModelPoint {
-  int num_corners = 1;                  // 1 (a vertex) or 3 (a point on a triangle)
+  int num_corners = 1;  // 1 (a vertex) or 3 (a point on a triangle)
   int vertices[3] = {-1, -1, -1};
   double weights[3] = {1.0, 0.0, 0.0};  // barycentrics, summing to one
 };
@@ -31,8 +31,8 @@ class CorrespondenceCost : public ceres::CostFunction {
  public:
   // body must outlive the cost; its Jacobian vertices must include the corners.
   // normal: nullptr for point-to-point, else the unit plane normal (point-to-plane).
-  CorrespondenceCost(const BodyEvaluationCallback& body, const ModelPoint& model_point,
-                     const Eigen::Vector3d& target, const Eigen::Vector3d* normal, double distance_scale);
+  CorrespondenceCost(const BodyEvaluationCallback& body, const ModelPoint& model_point, const Eigen::Vector3d& target,
+                     const Eigen::Vector3d* normal, double distance_scale);
 
   // The parameter-block pointers in this cost's order.
   std::vector<double*> parameterBlocks(BodyParameterBlocks& blocks) const;
@@ -53,8 +53,8 @@ class CorrespondenceCost : public ceres::CostFunction {
   bool point_to_plane_;
   Eigen::Vector3d normal_;
   double inverse_scale_;
-  std::vector<int> joints_;                     // joint of each joint block
-  std::vector<std::vector<JointTerm>> terms_;   // per joint block
+  std::vector<int> joints_;                    // joint of each joint block
+  std::vector<std::vector<JointTerm>> terms_;  // per joint block
 };
 
 }  // namespace humanfit
