@@ -67,7 +67,7 @@ std::vector<FitStageOptions> readStages(const json& list, const std::string& whe
       else {
         throw Error(at + ": unknown key '" + key +
                     "' (valid: name, fit_pose, fit_shape, iterations, refresh_every, prior_scale, final_prior_scale, "
-                    "max_points)");
+                    "max_points, fit_fingers)");
       }
     }
     stages.push_back(stage);
@@ -149,6 +149,5 @@ std::map<int, Eigen::Vector3d> readLandmarks(const std::string& path, const Body
   }
   return result;
 }
-
 
 }  // namespace humanfit::cli
