@@ -1,6 +1,7 @@
 #include "humanfit/fitting/normal_orientation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <queue>
@@ -8,6 +9,7 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/core/statistics.h"
 #include "humanfit/fitting/fit_correspondences.h"
 
 namespace humanfit {
@@ -130,27 +132,111 @@ void consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Poi
   }
 }
 
+// Point i's local geometry in the graph: the median distance to its neighbours (its spacing)
+// and the mean of |n_i . (p_j - p_i)| / |p_j - p_i|, the sine of their elevation above the
+// plane through p_i with normal n_i (small on the surface; large at a point off it whose
+// normal was fitted to a neighbourhood it does not lie on).
+struct LocalGeometry {
+  double spacing = 0.0;
+  double off_plane = 1.0;
+};
+
+LocalGeometry localGeometry(const Points& points, const Points& normals, const std::vector<int>& neighbours, int i) {
+  std::vector<double> distances;
+  double elevation = 0.0;
+  for (int j : neighbours) {
+    const Eigen::RowVector3d offset = points.row(j) - points.row(i);
+    const double length = offset.norm();
+    if (length == 0.0) continue;
+    distances.push_back(length);
+    elevation += std::abs(normals.row(i).dot(offset)) / length;
+  }
+  if (distances.empty()) return {};
+  return {median(distances), elevation / static_cast<double>(distances.size())};
+}
+
+// The point whose normal, turned away from the centroid c, gives the component its sign: the
+// farthest from c among the points on the surface, where outward is unambiguous. On a closed
+// smooth surface the farthest point's normal is parallel to p - c; on a scan the points
+// farthest from c are often outliers with normals of no meaning, whose sign would be a coin
+// toss. A point counts as on the surface when its spacing is at most twice the component's
+// median spacing (outliers are sparse), its neighbours lie near its tangent plane (off_plane
+// at most the component's median) and its normal is within 30 degrees of p - c. When no
+// point qualifies, the farthest point.
+int signSeed(const Points& points, const Points& normals, const std::vector<std::vector<int>>& adjacency,
+             const std::vector<int>& members, const Eigen::Vector3d& centroid) {
+  std::vector<LocalGeometry> local(members.size());
+  std::vector<double> spacings(members.size()), off_planes(members.size());
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    local[m] = localGeometry(points, normals, adjacency[members[m]], members[m]);
+    spacings[m] = local[m].spacing;
+    off_planes[m] = local[m].off_plane;
+  }
+  const double max_spacing = 2.0 * median(spacings);
+  const double max_off_plane = median(off_planes);
+  const double min_cosine = std::cos(30.0 * M_PI / 180.0);
+  int farthest = members.front(), farthest_on_surface = -1;
+  double farthest_distance = -1.0, farthest_on_surface_distance = -1.0;
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const int i = members[m];
+    const Eigen::Vector3d away = points.row(i).transpose() - centroid;
+    const double distance = away.norm();
+    if (distance > farthest_distance) {
+      farthest_distance = distance;
+      farthest = i;
+    }
+    const double normal_length = normals.row(i).norm();
+    const bool on_surface = normal_length > 0.0 && local[m].spacing <= max_spacing &&
+                            local[m].off_plane <= max_off_plane &&
+                            std::abs(normals.row(i).dot(away)) >= min_cosine * distance * normal_length;
+    if (on_surface && distance > farthest_on_surface_distance) {
+      farthest_on_surface_distance = distance;
+      farthest_on_surface = i;
+    }
+  }
+  return farthest_on_surface >= 0 ? farthest_on_surface : farthest;
+}
+
+// A single view sees only surfaces that face the camera, so its normals point, on the whole,
+// one way, and so must those of its every component; a component's own seed cannot tell
+// (outward is ambiguous on an open patch). When the largest component's |mean normal| is
+// above one_sided_mean, each other component turns to agree with that mean direction m:
+// sum_i n_i . m >= 0. A closed surface's mean normal is near zero, which leaves it be.
+void alignWithOneSidedLargest(const std::vector<std::vector<int>>& components, double one_sided_mean, Points& normals) {
+  if (components.size() < 2) return;
+  const auto largest = std::max_element(components.begin(), components.end(),
+                                        [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  Eigen::RowVector3d mean = Eigen::RowVector3d::Zero();
+  for (int i : *largest) mean += normals.row(i).normalized();
+  mean /= static_cast<double>(largest->size());
+  if (mean.norm() <= one_sided_mean) return;
+  for (const std::vector<int>& members : components) {
+    double agreement = 0.0;
+    for (int i : members) agreement += normals.row(i).dot(mean);
+    if (agreement < 0.0) {
+      for (int i : members) normals.row(i) *= -1.0;
+    }
+  }
+}
+
 // Makes the signs of normals consistent along a minimum spanning tree of the graph, one
-// tree per connected component, each seeded outward at its point farthest from its centroid.
+// tree per connected component, each seeded outward at signSeed.
 void orientAlongTree(const Points& points, Points& normals, const std::vector<std::vector<int>>& adjacency, bool sweeps,
-                     int& num_components) {
+                     double one_sided_mean, int& num_components) {
   const int n = static_cast<int>(points.rows());
   std::vector<int> component_of(n, -1);
   std::vector<char> in_tree(n, 0);
   num_components = 0;
   using Candidate = std::pair<double, std::pair<int, int>>;  // cost, (tree point, new point)
+  std::vector<std::vector<int>> components;
   for (int start = 0; start < n; ++start) {
     if (component_of[start] >= 0) continue;
-    const std::vector<int> members = component(adjacency, start, num_components++, component_of);
+    components.push_back(component(adjacency, start, num_components++, component_of));
+    const std::vector<int>& members = components.back();
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (int i : members) centroid += points.row(i).transpose();
     centroid /= static_cast<double>(members.size());
-    int seed = members.front();
-    double farthest = -1.0;
-    for (int i : members) {
-      const double distance = (points.row(i).transpose() - centroid).squaredNorm();
-      if (distance > farthest) farthest = distance, seed = i;
-    }
+    const int seed = signSeed(points, normals, adjacency, members, centroid);
     faceDirection(normals, seed, points.row(seed).transpose() - centroid);
     // Prim's algorithm; each point, when reached, takes the sign of its tree parent.
     std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> queue;
@@ -170,6 +256,7 @@ void orientAlongTree(const Points& points, Points& normals, const std::vector<st
     }
   }
   if (sweeps) consistencySweeps(adjacency, points, normals);
+  alignWithOneSidedLargest(components, one_sided_mean, normals);
 }
 
 }  // namespace
@@ -197,12 +284,13 @@ NormalOrientationSummary orientNormals(const Points& points, Points& normals, co
           // passes on a random sign); each normal then takes its vertex's side.
           const std::vector<std::vector<int>> adjacency = meshGraph(n, options.faces);
           Points guides = vertexNormals(points, consistentlyWoundFaces(options.faces));
-          orientAlongTree(points, guides, adjacency, options.consistency_sweeps, summary.num_components);
+          orientAlongTree(points, guides, adjacency, options.consistency_sweeps, options.one_sided_mean,
+                          summary.num_components);
           for (Eigen::Index i = 0; i < n; ++i) faceDirection(normals, static_cast<int>(i), guides.row(i).transpose());
           summary.mesh_edges = true;
         } else {
           orientAlongTree(points, normals, neighborGraph(points, options.k), options.consistency_sweeps,
-                          summary.num_components);
+                          options.one_sided_mean, summary.num_components);
         }
         summary.num_flipped = static_cast<int>((normals.cwiseProduct(input).rowwise().sum().array() < 0.0).count());
       }

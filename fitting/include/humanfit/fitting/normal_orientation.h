@@ -8,14 +8,18 @@
 //       The cost adds (|n_i . e| + |n_j . e|) / 2, e the unit edge direction, which keeps
 //       the tree from jumping across thin gaps (opposite sheets have parallel normals).
 //       One tree per connected component of the graph, seeded at the component's point
-//       farthest from the component's centroid, whose normal is turned away from the
-//       centroid (at that point the surface's outward normal is parallel to p - centroid).
+//       farthest from the component's centroid whose normal is within 30 degrees of
+//       p - centroid and whose neighbours lie near its tangent plane (not an outlier off
+//       the surface); that normal is turned away from the centroid (at the farthest point
+//       of a closed smooth surface the outward normal is parallel to p - centroid).
 //       Then majority consistency sweeps (on by default): a point flips while the graph
 //       neighbours that disagree with its sign outweigh those that agree (edge weight
 //       |n_i . n_j| (1 - (|n_i . e| + |n_j . e|) / 2)); this erodes the patches that one
 //       tree edge across a gap narrower than the spacing turned inward. On the default body
 //       it leaves 232 of the 13253 well-estimated template normals inward (239 without),
 //       28 (50) of the 11057 vertices whose outward ray leaves the mesh.
+//       On a single view (the largest component's normals face one way on the whole), the
+//       other components take the sign that agrees with it (one_sided_mean).
 //   Viewpoint            every normal faces one viewpoint: n . (viewpoint - p) >= 0.
 //   SensorPositions      every normal faces its own sensor position (a scanner per point).
 //   Keep                 every normal takes the sign of a reference normal (existing ones).
@@ -42,6 +46,10 @@ struct NormalOrientationOptions {
   Triangles faces;
   // MinimumSpanningTree: the consistency sweeps after the tree.
   bool consistency_sweeps = true;
+  // MinimumSpanningTree: when the largest component's |mean unit normal| is above this (one
+  // side of a body seen, as in a single depth view), every other component takes the sign
+  // that agrees with that mean direction instead of its own seed's; 1 turns this off.
+  double one_sided_mean = 0.25;
   // Viewpoint: the viewpoint in metres.
   Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();
   // SensorPositions: #P by 3 sensor position per point.
