@@ -25,6 +25,7 @@ double triangleQuality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
 }
 
 SparseMatrix cotangentLaplacian(const TriangleMesh& mesh, const LaplacianOptions& options, LaplacianSummary* summary) {
+  validateLaplacianOptions(options);
   requireValidMesh(mesh, "cotangentLaplacian: ");
   const int num_vertices = mesh.numVertices();
   LaplacianSummary local_summary;
@@ -82,6 +83,7 @@ SparseMatrix cotangentLaplacian(const TriangleMesh& mesh, const LaplacianOptions
 }
 
 SparseMatrix massMatrix(const TriangleMesh& mesh, MassType type, const LaplacianOptions& options) {
+  validateLaplacianOptions(options);
   requireValidMesh(mesh, "massMatrix: ");
   const int num_vertices = mesh.numVertices();
   std::vector<Eigen::Triplet<double>> entries;

@@ -22,15 +22,9 @@ int firstPositive(const Eigenbasis& basis, const std::string& context) {
   throw Error(context + ": the eigenbasis has fewer than 2 non-zero eigenvalues; compute more eigenpairs");
 }
 
-void checkOptions(const DescriptorOptions& options, const std::string& context) {
-  if (options.num_scales < 1 || !(options.variance_factor > 0)) {
-    throw Error(context + ": num_scales must be >= 1 and variance_factor > 0");
-  }
-}
-
 // k by #scales: weights w(i, s) so that descriptor(x, s) = sum_i w(i, s) phi_i(x) phi_i(y).
 Eigen::MatrixXd heatWeights(const Eigenbasis& basis, const DescriptorOptions& options, const std::string& context) {
-  checkOptions(options, context);
+  validateDescriptorOptions(options);
   const int first = firstPositive(basis, context);
   const int k = basis.size();
   const double t_min = 4 * std::log(10.0) / basis.eigenvalues[k - 1];
@@ -45,7 +39,7 @@ Eigen::MatrixXd heatWeights(const Eigenbasis& basis, const DescriptorOptions& op
 }
 
 Eigen::MatrixXd waveWeights(const Eigenbasis& basis, const DescriptorOptions& options, const std::string& context) {
-  checkOptions(options, context);
+  validateDescriptorOptions(options);
   const int first = firstPositive(basis, context);
   const int k = basis.size();
   const double e_min = std::log(basis.eigenvalues[first]);

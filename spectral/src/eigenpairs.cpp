@@ -369,8 +369,9 @@ Eigenbasis laplacianEigenpairs(const SparseMatrix& laplacian, const SparseMatrix
                 std::to_string(laplacian.cols()) + " and M is " + std::to_string(mass.rows()) + "x" +
                 std::to_string(mass.cols()) + "; both must be #V by #V");
   }
+  validateEigenpairOptions(options);
   const int count = options.count;
-  if (count < 1 || count >= n) {
+  if (count >= n) {
     throw Error("laplacianEigenpairs: asked for " + std::to_string(count) + " eigenpairs of a " + std::to_string(n) +
                 "-vertex shape; ask for 1 to " + std::to_string(n - 1));
   }

@@ -41,6 +41,7 @@ Eigen::MatrixXd estimateFunctionalMap(const Eigenbasis& source, const SparseMatr
                                       const SparseMatrix& target_mass, double target_area,
                                       const Eigen::MatrixXd& target_descriptors, const FunctionalMapOptions& options,
                                       FunctionalMapSummary* summary) {
+  validateFunctionalMapOptions(options);
   const int ks = source.size(), kt = target.size();
   if (source_descriptors.cols() != target_descriptors.cols() || source_descriptors.cols() == 0) {
     throw Error("estimateFunctionalMap: " + std::to_string(source_descriptors.cols()) + " source and " +

@@ -43,9 +43,7 @@ HeatGeodesics::HeatGeodesics(const Points& points, const PointCloudOperators& op
 HeatGeodesics::HeatGeodesics(const Points& vertices, const Triangles& triangles, const Eigen::VectorXd& weights,
                              const HeatGeodesicOptions& options)
     : vertices_(vertices) {
-  if (!(options.time_factor > 0) || !std::isfinite(options.time_factor)) {
-    throw Error("HeatGeodesics: time_factor must be positive and finite, got " + std::to_string(options.time_factor));
-  }
+  validateHeatGeodesicOptions(options);
   const int n = static_cast<int>(vertices.rows());
   if (n == 0) throw Error("HeatGeodesics: the shape has no vertices");
   if (weights.size() != triangles.rows()) {

@@ -62,14 +62,7 @@ Eigen::Vector3d pcaNormal(const Points& points, int centre, const int* neighbors
 }
 
 void validate(const PointCloud& cloud, const PointCloudLaplacianOptions& options) {
-  if (options.neighbors < 4 || options.neighbors > 256) {
-    throw Error("pointCloudLaplacian: neighbors is " + std::to_string(options.neighbors) +
-                "; use 4..256 (30 is typical)");
-  }
-  if (!(options.minimum_face_quality >= 0 && options.minimum_face_quality < 1)) {
-    throw Error("pointCloudLaplacian: minimum_face_quality must be in [0, 1), got " +
-                std::to_string(options.minimum_face_quality));
-  }
+  validatePointCloudLaplacianOptions(options);
   const int n = cloud.numPoints();
   if (n < options.neighbors + 1) {
     throw Error("pointCloudLaplacian: the cloud has " + std::to_string(n) + " points, fewer than neighbors + 1 = " +

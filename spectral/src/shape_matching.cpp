@@ -40,14 +40,7 @@ std::string MatchResult::oneLine() const {
 
 MatchResult matchShapes(SpectralShape& source, SpectralShape& target, const std::vector<std::pair<int, int>>& landmarks,
                         const MatchOptions& options, const ProgressCallback& progress) {
-  if (options.initial_size < 2 || options.final_size < options.initial_size || options.descriptor_basis_size < 2 ||
-      options.descriptor_subsample < 1) {
-    throw Error(
-        "matchShapes: need 2 <= initial_size <= final_size, descriptor_basis_size >= 2 and "
-        "descriptor_subsample >= 1 (got initial_size " +
-        std::to_string(options.initial_size) + ", final_size " + std::to_string(options.final_size) +
-        ", descriptor_basis_size " + std::to_string(options.descriptor_basis_size) + ")");
-  }
+  validateMatchOptions(options);
   std::vector<int> source_landmarks, target_landmarks;
   for (std::size_t l = 0; l < landmarks.size(); ++l) {
     if (landmarks[l].first < 0 || landmarks[l].first >= source.numVertices() || landmarks[l].second < 0 ||

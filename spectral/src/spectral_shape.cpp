@@ -19,7 +19,9 @@ void hashBytes(std::uint64_t& hash, const void* data, std::size_t size) {
 }  // namespace
 
 SpectralShape::SpectralShape(TriangleMesh mesh, const SpectralShapeOptions& options)
-    : mesh_(std::move(mesh)), options_(options) {}
+    : mesh_(std::move(mesh)), options_(options) {
+  validateSpectralShapeOptions(options_);
+}
 
 SpectralShape SpectralShape::fromPointCloud(const PointCloud& cloud, const PointCloudLaplacianOptions& options) {
   TriangleMesh mesh;

@@ -18,6 +18,7 @@ std::string ZoomOutResult::oneLine() const {
 
 ZoomOutResult zoomOut(const Eigen::MatrixXd& initial_map, const Eigenbasis& source, const SparseMatrix& source_mass,
                       const Eigenbasis& target, const ZoomOutOptions& options, const ProgressCallback& progress) {
+  validateZoomOutOptions(options);
   const auto start = std::chrono::steady_clock::now();
   const int k0 = static_cast<int>(initial_map.rows());
   const int k1 = options.final_size;
@@ -25,9 +26,9 @@ ZoomOutResult zoomOut(const Eigen::MatrixXd& initial_map, const Eigenbasis& sour
     throw Error("zoomOut: the initial functional map must be square and non-empty, it is " +
                 std::to_string(initial_map.rows()) + " x " + std::to_string(initial_map.cols()));
   }
-  if (k1 < k0 || options.step < 1) {
+  if (k1 < k0) {
     throw Error("zoomOut: final_size (" + std::to_string(k1) + ") must be >= the initial size (" + std::to_string(k0) +
-                ") and step >= 1");
+                ")");
   }
   if (source.size() < k1 || target.size() < k1) {
     throw Error("zoomOut: final_size " + std::to_string(k1) + " needs that many eigenpairs, the bases have " +

@@ -47,6 +47,10 @@ struct LaplacianOptions {
   bool clamp_negative_weights = false;
 };
 
+// Checks minimum_face_quality in [0, 1]; throws humanfit::Error naming the field.
+// cotangentLaplacian and massMatrix call it.
+void validateLaplacianOptions(const LaplacianOptions& options);
+
 struct LaplacianSummary {
   int skipped_faces = 0;          // faces below minimum_face_quality
   int negative_weight_edges = 0;  // edges whose summed cotangent weight is negative

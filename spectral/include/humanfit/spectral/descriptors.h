@@ -23,6 +23,10 @@ struct DescriptorOptions {
   double variance_factor = 7.0;  // WKS bandwidth, in units of the energy spacing (Aubry et al.)
 };
 
+// Checks num_scales >= 1 and variance_factor finite and > 0; throws humanfit::Error naming
+// the field. The descriptor functions below call it.
+void validateDescriptorOptions(const DescriptorOptions& options);
+
 // #V by num_scales.
 Eigen::MatrixXd heatKernelSignature(const Eigenbasis& basis, const DescriptorOptions& options = {});
 Eigen::MatrixXd waveKernelSignature(const Eigenbasis& basis, const DescriptorOptions& options = {});

@@ -37,6 +37,11 @@ struct EigenpairOptions {
   double tolerance = 1e-12;
 };
 
+// Checks count >= 1, relative_shift and tolerance finite and > 0, slice_size and
+// subspace_size >= 0, max_iterations >= 1; throws humanfit::Error naming the field.
+// laplacianEigenpairs calls it (and checks count against the shape's size itself).
+void validateEigenpairOptions(const EigenpairOptions& options);
+
 struct EigenpairSummary {
   int count = 0;
   int iterations = 0;                   // Lanczos restarts

@@ -32,6 +32,10 @@ struct FunctionalMapOptions {
   bool orthogonal = false;
 };
 
+// Checks that the three weights are finite and >= 0; throws humanfit::Error naming the
+// field. estimateFunctionalMap calls it.
+void validateFunctionalMapOptions(const FunctionalMapOptions& options);
+
 struct FunctionalMapSummary {
   double descriptor_residual = 0;  // ||C B - A||_F / ||A||_F at the solution
   int num_descriptors = 0;

@@ -49,6 +49,10 @@ struct HeatGeodesicOptions {
   double minimum_face_quality = 1e-12;
 };
 
+// Checks time_factor finite and > 0 and minimum_face_quality in [0, 1]; throws
+// humanfit::Error naming the field. The HeatGeodesics constructors call it.
+void validateHeatGeodesicOptions(const HeatGeodesicOptions& options);
+
 class HeatGeodesics {
  public:
   // On a triangle mesh (faces weighted 1).

@@ -47,6 +47,10 @@ struct PointCloudLaplacianOptions {
   double minimum_face_quality = 1e-6;
 };
 
+// Checks neighbors in 4..256 and minimum_face_quality in [0, 1); throws humanfit::Error
+// naming the field. pointCloudLaplacian calls it.
+void validatePointCloudLaplacianOptions(const PointCloudLaplacianOptions& options);
+
 struct PointCloudLaplacianSummary {
   int local_triangles = 0;        // distinct triangles in the union of the 1-rings
   int triangle_appearances = 0;   // sum over triangles of the number of 1-rings containing it

@@ -33,6 +33,12 @@ struct MatchOptions {
   EigenpairOptions eigenpairs;
 };
 
+// Checks 2 <= initial_size <= final_size, descriptor_basis_size >= 2, zoomout_step and
+// descriptor_subsample >= 1, and the nested descriptor, functional-map and eigenpair
+// options (eigenpairs.count is not checked: matchShapes sets it to the basis size);
+// throws humanfit::Error naming the field. matchShapes calls it.
+void validateMatchOptions(const MatchOptions& options);
+
 struct MatchResult {
   Eigen::VectorXi point_map;               // #V_s target vertex per source vertex
   Eigen::MatrixXd initial_functional_map;  // k0 x k0

@@ -29,6 +29,10 @@ struct SpectralShapeOptions {
   MassType mass_type = MassType::Voronoi;
 };
 
+// Checks the Laplacian options (validateLaplacianOptions); throws humanfit::Error naming
+// the field. The SpectralShape constructor calls it.
+void validateSpectralShapeOptions(const SpectralShapeOptions& options);
+
 class SpectralShape {
  public:
   explicit SpectralShape(TriangleMesh mesh, const SpectralShapeOptions& options = {});

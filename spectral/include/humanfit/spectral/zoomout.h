@@ -18,6 +18,10 @@ struct ZoomOutOptions {
   int step = 1;          // basis growth per iteration (1 as in the paper; larger is faster)
 };
 
+// Checks final_size >= 1 and step >= 1; throws humanfit::Error naming the field. zoomOut
+// calls it (and checks final_size against the initial map and the bases itself).
+void validateZoomOutOptions(const ZoomOutOptions& options);
+
 struct ZoomOutResult {
   Eigen::MatrixXd functional_map;  // k1 by k1, convention of functional_map.h
   Eigen::VectorXi point_map;       // #V_s target vertices, from the final functional map
