@@ -36,11 +36,13 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
+// validateDataTermOptions, its message prefixed with the term's place in FitOptions.
 void validateTerm(const DataTermOptions& term, const std::string& name) {
-  if (!(term.weight >= 0.0) || !std::isfinite(term.weight)) {
-    throw Error("fit options: " + name + ".weight must be a finite value >= 0, got " + std::to_string(term.weight));
+  try {
+    validateDataTermOptions(term);
+  } catch (const Error& error) {
+    throw Error("fit options: " + name + ": " + error.what());
   }
-  makeRobustLoss(term.loss, term.loss_sigma);  // throws on a bad sigma
 }
 
 void validateInput(const BodyModel& model, const FitInput& input) {
@@ -543,15 +545,10 @@ void validateFitOptions(const FitOptions& options, const BodyModel& model) {
                 std::to_string(options.finger_min_scan_points));
   }
   for (const FitStageOptions& stage : options.stages) {
-    if (stage.iterations < 1 || stage.refresh_every < 1 || stage.max_points < 0) {
-      throw Error("fit options: stage '" + stage.name +
-                  "' needs iterations >= 1, refresh_every >= 1 and max_points >= 0 (0: every point)");
-    }
-    for (double scale : {stage.prior_scale, stage.final_prior_scale}) {
-      if (!(scale > 0.0) || !std::isfinite(scale)) {
-        throw Error("fit options: stage '" + stage.name + "' needs finite prior_scale and final_prior_scale > 0, got " +
-                    std::to_string(scale));
-      }
+    try {
+      validateFitStageOptions(stage);
+    } catch (const Error& error) {
+      throw Error("fit options: stage '" + stage.name + "': " + error.what());
     }
   }
   validateTerm(options.scan_to_model, "scan_to_model");
@@ -560,6 +557,14 @@ void validateFitOptions(const FitOptions& options, const BodyModel& model) {
   for (double w : {options.shape_prior_weight, options.pose_prior_weight, options.stiff_joint_prior_weight,
                    options.joint_limits_weight}) {
     if (!(w >= 0.0) || !std::isfinite(w)) throw Error("fit options: prior weights must be finite values >= 0");
+  }
+  if (!(options.normal_threshold_degrees >= 0.0 && options.normal_threshold_degrees <= 180.0)) {
+    throw Error("fit options: normal_threshold_degrees must be in [0, 180], got " +
+                std::to_string(options.normal_threshold_degrees));
+  }
+  if (!(options.outliers_model_to_scan_factor >= 0.0) || !std::isfinite(options.outliers_model_to_scan_factor)) {
+    throw Error("fit options: outliers_model_to_scan_factor must be finite and >= 0, got " +
+                std::to_string(options.outliers_model_to_scan_factor));
   }
   if (!(options.partial_support_distance >= 0.0) || !std::isfinite(options.partial_support_distance)) {
     throw Error("fit options: partial_support_distance must be a finite distance >= 0 (metres), got " +

@@ -90,14 +90,9 @@ double modelToScanScore(const Points& model_points, const KdTree& scan_tree, con
 
 InitialAlignment alignBodyToScan(const BodyModel& model, const Points& scan, const BodyParameters& start,
                                  const InitialAlignmentOptions& options, const Points& scan_normals) {
+  validateInitialAlignmentOptions(options);
   if (scan.rows() < 3) {
     throw Error("initial alignment: the scan has " + std::to_string(scan.rows()) + " points; at least 3 are needed");
-  }
-  if (options.num_rotations < 1 || options.icp_iterations < 1 || options.max_points < 3) {
-    throw Error("initial alignment: num_rotations and icp_iterations must be >= 1 and max_points >= 3");
-  }
-  if (!options.up.allFinite() || !(options.min_up_cosine >= -1.0 && options.min_up_cosine <= 1.0)) {
-    throw Error("initial alignment: up must be finite (zero: unknown) and min_up_cosine in [-1, 1]");
   }
   ForwardOptions no_blend_shapes;
   no_blend_shapes.use_pose_blend_shapes = false;  // as the fit evaluates the model

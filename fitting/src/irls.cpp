@@ -25,6 +25,7 @@ Eigen::VectorXd lossWeights(const RobustLoss& loss, const Eigen::VectorXd& resid
 }  // namespace
 
 LineIrlsResult fitLineIrls(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const IrlsOptions& options) {
+  validateIrlsOptions(options);
   if (x.size() != y.size()) {
     throw Error("fitLineIrls: x has " + std::to_string(x.size()) + " values but y has " + std::to_string(y.size()));
   }
@@ -54,6 +55,7 @@ LineIrlsResult fitLineIrls(const Eigen::VectorXd& x, const Eigen::VectorXd& y, c
 }
 
 PlaneIrlsResult fitPlaneIrls(const Points& points, const IrlsOptions& options) {
+  validateIrlsOptions(options);
   if (points.rows() < 3) throw Error("fitPlaneIrls: need at least 3 points, got " + std::to_string(points.rows()));
   const double extent = points.cwiseAbs().maxCoeff();
   PlaneIrlsResult result;

@@ -94,6 +94,7 @@ PlaneFit fitMembers(const Eigen::Ref<const LocalPoints>& local, const Eigen::Ref
 LmsPlaneFit fitLmsPlane(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& local,
                         const Eigen::Ref<const Eigen::VectorXd>& weights, const LmsPlaneOptions& options,
                         std::mt19937& random) {
+  validateLmsPlaneOptions(options);
   const int n = static_cast<int>(local.rows());
   const int minimum_region = std::max(4, n / 8);
   std::vector<int> remaining(n);

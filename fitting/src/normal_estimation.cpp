@@ -87,31 +87,7 @@ Eigen::Vector3d projectOnLocalQuadric(const LocalPoints& local, const PointFit& 
 }
 
 void validate(const Points& points, const NormalEstimationOptions& options) {
-  if (options.k < 3) throw Error("normal estimation: k must be at least 3, got " + std::to_string(options.k));
-  if (!(options.radius >= 0.0) || !std::isfinite(options.radius)) {
-    throw Error("normal estimation: the radius must be finite and >= 0, got " + std::to_string(options.radius));
-  }
-  if (!(options.localization_scale >= 0.0) || !std::isfinite(options.localization_scale)) {
-    throw Error("normal estimation: localization_scale must be finite and >= 0, got " +
-                std::to_string(options.localization_scale));
-  }
-  if (!(options.noise_scale >= 0.0) || !std::isfinite(options.noise_scale)) {
-    throw Error("normal estimation: noise_scale must be finite and >= 0, got " + std::to_string(options.noise_scale));
-  }
-  if (options.consensus_passes < 0 || !(options.consensus_threshold > 0.0)) {
-    throw Error("normal estimation: consensus_passes must be >= 0 and consensus_threshold positive, got " +
-                std::to_string(options.consensus_passes) + " and " + std::to_string(options.consensus_threshold));
-  }
-  if (options.robust_iterations < 0) {
-    throw Error("normal estimation: robust_iterations must be >= 0, got " + std::to_string(options.robust_iterations));
-  }
-  if (options.lms_samples < 1) {
-    throw Error("normal estimation: lms_samples must be >= 1, got " + std::to_string(options.lms_samples));
-  }
-  if (!(options.inlier_threshold > 0.0)) {
-    throw Error("normal estimation: inlier_threshold must be positive, got " +
-                std::to_string(options.inlier_threshold));
-  }
+  validateNormalEstimationOptions(options);
   if (points.rows() == 0) throw Error("normal estimation: the point cloud is empty");
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     if (!points.row(i).allFinite()) {

@@ -182,12 +182,12 @@ std::string NormalOrientationSummary::oneLine() const {
 }
 
 NormalOrientationSummary orientNormals(const Points& points, Points& normals, const NormalOrientationOptions& options) {
+  validateNormalOrientationOptions(options);
   const Eigen::Index n = points.rows();
   requireRows(normals, n, "the normals matrix");
   NormalOrientationSummary summary;
   switch (options.method) {
     case OrientationMethod::MinimumSpanningTree:
-      if (options.k < 1) throw Error("normal orientation: k must be at least 1, got " + std::to_string(options.k));
       if (n > 0) {
         const Points input = normals;
         if (options.faces.rows() > 0) {

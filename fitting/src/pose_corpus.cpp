@@ -62,13 +62,7 @@ std::string corpusScanKindName(CorpusScanKind kind) {
 
 std::vector<CorpusCase> corpusCases(const BodyModel& model, const std::vector<CorpusPose>& poses,
                                     const CorpusOptions& options) {
-  if (options.kinds.empty()) throw Error("corpusCases: options.kinds is empty");
-  if (options.scan_points < 100) {
-    throw Error("corpusCases: scan_points must be >= 100 (got " + std::to_string(options.scan_points) + ")");
-  }
-  if (!(options.noise_mm >= 0.0) || !std::isfinite(options.noise_mm)) {
-    throw Error("corpusCases: noise_mm must be finite and >= 0 (got " + std::to_string(options.noise_mm) + ")");
-  }
+  validateCorpusOptions(options);
   std::mt19937_64 random(options.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);

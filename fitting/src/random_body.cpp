@@ -9,14 +9,7 @@
 
 namespace humanfit {
 BodyParameters randomPlausibleBody(const BodyModel& model, uint64_t seed, const RandomBodyOptions& options) {
-  if (options.num_shape < 0 || !(options.shape_standard_deviation >= 0.0) || !(options.shape_clip >= 0.0) ||
-      !(options.pose_scale >= 0.0) || !(options.finger_standard_deviation >= 0.0) ||
-      !std::isfinite(options.shape_standard_deviation + options.shape_clip + options.pose_scale +
-                     options.finger_standard_deviation)) {
-    throw Error(
-        "randomPlausibleBody: num_shape, shape_standard_deviation, shape_clip, pose_scale and "
-        "finger_standard_deviation must be finite and >= 0");
-  }
+  validateRandomBodyOptions(options);
   std::mt19937_64 random(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   BodyParameters parameters = BodyParameters::restPose(model);

@@ -52,6 +52,10 @@ struct DataTermOptions {
   bool point_to_plane = true;  // false: point-to-point
 };
 
+// Checks weight finite and >= 0 and loss_sigma finite and > 0; throws humanfit::Error
+// naming the field. validateFitOptions calls it for each of the fit's data terms.
+void validateDataTermOptions(const DataTermOptions& options);
+
 struct FitStageOptions {
   std::string name;
   bool fit_pose = false;   // every joint's rotation (the global rotation is always free)
@@ -78,6 +82,11 @@ struct FitStageOptions {
   // (docs/fitting.md, "Fingers").
   bool fit_fingers = false;
 };
+
+// Checks iterations and refresh_every >= 1, max_points >= 0, prior_scale and
+// final_prior_scale finite and > 0; throws humanfit::Error naming the field.
+// validateFitOptions calls it for each stage.
+void validateFitStageOptions(const FitStageOptions& options);
 
 // The default stages: rigid (12 iterations, refresh every 3, 2000 points), pose (20,
 // refresh 5, prior x30, 5000 points), pose+shape (90, refresh 5, prior x10 annealed to x1,

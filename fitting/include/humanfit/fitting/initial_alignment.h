@@ -47,6 +47,12 @@ struct InitialAlignmentOptions {
   double min_up_cosine = -0.3;
 };
 
+// Checks num_rotations and icp_iterations >= 1, max_points >= 3, up finite, min_up_cosine
+// in [-1, 1] and, with outliers, outliers_cutoff_factor finite and > 0 and
+// outliers_min_cutoff finite and >= 0; throws humanfit::Error naming the field.
+// alignBodyToScan calls it.
+void validateInitialAlignmentOptions(const InitialAlignmentOptions& options);
+
 struct InitialAlignment {
   BodyParameters parameters;    // start with the root rotation, translation, scale replaced
   double score = 0.0;           // trimmed mean squared distance of the best candidate, m^2

@@ -27,6 +27,10 @@ struct IrlsOptions {
   double tolerance = 1e-10;
 };
 
+// Checks sigma and tolerance finite and >= 0 and max_iterations >= 0; throws
+// humanfit::Error naming the field. fitLineIrls and fitPlaneIrls call it.
+void validateIrlsOptions(const IrlsOptions& options);
+
 struct LineIrlsResult {
   double slope = 0.0;  // y = slope * x + intercept
   double intercept = 0.0;

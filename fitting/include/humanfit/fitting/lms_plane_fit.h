@@ -35,6 +35,11 @@ struct LmsPlaneOptions {
   int max_regions = 3;
 };
 
+// Checks num_samples and max_regions >= 1, inlier_threshold finite and > 0, noise_scale
+// and noise_floor finite and >= 0; throws humanfit::Error naming the field. fitLmsPlane
+// calls it.
+void validateLmsPlaneOptions(const LmsPlaneOptions& options);
+
 struct LmsPlaneFit {
   PlaneFit plane;            // the weighted PCA plane of the chosen region
   double sigma_noise = 0.0;  // that region's noise scale

@@ -90,6 +90,12 @@ struct NormalEstimationOptions {
   int num_threads = 0;
 };
 
+// Checks k >= 3, radius, localization_scale and noise_scale finite and >= 0,
+// robust_iterations and consensus_passes >= 0, consensus_threshold and inlier_threshold
+// finite and > 0, lms_samples >= 1 and num_threads >= 0; throws humanfit::Error naming the
+// field. estimateNormals calls it.
+void validateNormalEstimationOptions(const NormalEstimationOptions& options);
+
 struct NormalEstimationSummary {
   int num_points = 0;
   NormalMethod method = NormalMethod::Robust;

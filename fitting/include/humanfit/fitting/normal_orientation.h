@@ -51,6 +51,10 @@ struct NormalOrientationOptions {
   Points reference_normals;
 };
 
+// Checks k >= 1 for the minimum-spanning-tree method (the only one that uses it); throws
+// humanfit::Error naming the field. orientNormals calls it.
+void validateNormalOrientationOptions(const NormalOrientationOptions& options);
+
 struct NormalOrientationSummary {
   int num_flipped = 0;      // normals whose sign changed
   int num_components = 0;   // spanning trees (MinimumSpanningTree), else 0

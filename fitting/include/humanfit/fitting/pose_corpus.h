@@ -108,6 +108,10 @@ struct CorpusOptions {
   // about +Y.
 };
 
+// Checks kinds not empty, scan_points >= 100 and noise_mm finite and >= 0; throws
+// humanfit::Error naming the field. corpusCases calls it.
+void validateCorpusOptions(const CorpusOptions& options);
+
 struct CorpusCase {
   std::string name;
   std::string family;

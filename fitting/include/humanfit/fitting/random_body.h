@@ -34,6 +34,10 @@ struct RandomBodyOptions {
   double finger_standard_deviation = 0;  // radians; 0: the fingers as every other joint
 };
 
+// Checks num_shape >= 0 and the standard deviations, shape_clip and pose_scale finite and
+// >= 0; throws humanfit::Error naming the field. randomPlausibleBody calls it.
+void validateRandomBodyOptions(const RandomBodyOptions& options);
+
 // Throws humanfit::Error on negative or non-finite options.
 BodyParameters randomPlausibleBody(const BodyModel& model, uint64_t seed, const RandomBodyOptions& options = {});
 
