@@ -123,9 +123,7 @@ std::string batchStatusName(BatchStatus status) {
 
 BatchSummary runBatch(const std::vector<BatchItem>& items, const BatchJob& job, const CompletionCheck& is_complete,
                       const BatchOptions& options, const BatchItemCallback& on_item_done) {
-  if (options.jobs < 1) {
-    throw Error("batch: the number of parallel jobs must be at least 1, got " + std::to_string(options.jobs));
-  }
+  validateBatchOptions(options);
   if (!job) throw Error("batch: no job function given");
 
   const int total = static_cast<int>(items.size());

@@ -152,12 +152,7 @@ void validateShape(const TriangleMesh& shape, const ExtremityOptions& options) {
                 " vertices; at least 5 are needed for head, hands and feet");
   }
   requireValidMesh(shape, "findExtremities: ");
-  if (options.graph_neighbors < 1) {
-    throw Error("findExtremities: graph_neighbors must be >= 1, got " + std::to_string(options.graph_neighbors));
-  }
-  if (!(options.max_edge_factor > 0)) {
-    throw Error("findExtremities: max_edge_factor must be > 0, got " + std::to_string(options.max_edge_factor));
-  }
+  validateExtremityOptions(options);
 }
 
 }  // namespace

@@ -63,6 +63,7 @@ double normalMeanLength(const TriangleMesh& scan) {
 }
 
 PartialScan partialBeforeFit(const PreparedScan& scan, PartialMode mode, const PartialDetectionOptions& options) {
+  validatePartialDetectionOptions(options);
   PartialScan result;
   result.normal_mean = normalMeanLength(scan.mesh);
   const std::string figure = "mean normal " + fixed(result.normal_mean, 2);
@@ -82,6 +83,7 @@ PartialScan partialBeforeFit(const PreparedScan& scan, PartialMode mode, const P
 }
 
 PartialScan partialAfterFit(const SelfCheck& check, const SelfCheckOptions& options, double normal_mean) {
+  validateSelfCheckOptions(options);
   PartialScan result;
   result.normal_mean = normal_mean;
   const SelfCheckMeasures& m = check.measures;

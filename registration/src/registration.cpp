@@ -10,6 +10,7 @@
 #include "humanfit/bodymodel/body_transform.h"
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
+#include "humanfit/core/internal/option_checks.h"
 #include "humanfit/core/statistics.h"
 #include "humanfit/registration/loop_subdivision.h"
 
@@ -116,6 +117,8 @@ RegistrationTemplate::RegistrationTemplate(const BodyModel& model, const Spectra
     : model_(model), mesh_(templateMesh(model)) {
   const auto start = Clock::now();
   validateBodyModel(model);
+  validateSpectralInitialisationOptions(spectral);
+  validateExtremityOptions(extremity_options);
   shape_ = std::make_unique<SpectralShape>(mesh_);
   const MatchOptions& match = spectral.match;
   shape_->eigenbasis(std::max(match.final_size, match.descriptor_basis_size), match.eigenpairs);
@@ -512,6 +515,22 @@ void validateRegistrationOptions(const RegistrationOptions& options) {
   if (options.full_fits < 1 || options.retry_fits < 0) {
     throw Error("full_fits must be >= 1 and retry_fits >= 0 (got " + std::to_string(options.full_fits) + " and " +
                 std::to_string(options.retry_fits) + ")");
+  }
+  option_checks::requireAtLeast("RegistrationOptions", "max_map_correspondences", options.max_map_correspondences, 1);
+  option_checks::requireNonNegative("RegistrationOptions", "full_fit_margin", options.full_fit_margin);
+  option_checks::requireAtLeast("RegistrationOptions", "num_threads", options.num_threads, 1);
+  validatePreprocessOptions(options.preprocess);
+  validatePartialDetectionOptions(options.partial_detection);
+  validateSelfCheckOptions(options.self_check);
+  if (options.initialisation == Initialisation::Spectral) {
+    validateExtremityOptions(options.extremities);
+    validateSpectralInitialisationOptions(options.spectral);
+  }
+  if (options.hypotheses) validateHypothesisOptions(options.hypothesis);
+  if (options.refine) {
+    NonrigidOptions refinement = options.refinement;
+    refinement.num_threads = options.num_threads;  // as the finishing refinement runs it
+    validateNonrigidOptions(refinement);
   }
 }
 

@@ -161,11 +161,16 @@ const std::vector<std::string>& registrationOutputFiles() {
   return files;
 }
 
+void validateRegistrationOutputOptions(const RegistrationOutputOptions& options) {
+  if (options.preview) validatePreviewOptions(options.preview_options);
+}
+
 RegistrationPreviewOutcome writeRegistrationOutputs(const std::string& directory,
                                                     const RegistrationTemplate& model_template,
                                                     const TriangleMesh& scan, const std::string& scan_path,
                                                     const RegistrationResult& result,
                                                     const RegistrationOutputOptions& options) {
+  validateRegistrationOutputOptions(options);
   const fs::path folder(directory);
   std::error_code error;
   fs::create_directories(folder, error);

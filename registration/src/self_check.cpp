@@ -270,6 +270,7 @@ std::string SelfCheck::oneLine() const {
 
 SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, const TriangleMesh& result,
                             const BodyParameters& parameters, const SelfCheckOptions& options) {
+  validateSelfCheckOptions(options);
   if (scan.numVertices() == 0) throw Error("self-check: the scan has no points");
   if (result.numVertices() == 0 || result.numFaces() == 0) throw Error("self-check: the result has no faces");
   if (parameters.pose.size() != 3 * model.numJoints()) {

@@ -96,6 +96,7 @@ std::vector<FitStageOptions> defaultCoarseStages() {
 
 std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const TriangleMesh& scan,
                                              const HypothesisOptions& options) {
+  validateHypothesisOptions(options);
   std::vector<StartHypothesis> starts;
   for (const CanonicalPose& canonical : canonicalPoses(model)) {
     BodyParameters posed = BodyParameters::restPose(model);
@@ -122,6 +123,7 @@ std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const Trian
 std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMesh& scan,
                                         std::vector<StartHypothesis> starts, const FitOptions& fit_options,
                                         const HypothesisOptions& options) {
+  validateHypothesisOptions(options);
   FitOptions coarse = fit_options;
   coarse.stages = options.coarse_stages;
   coarse.model_to_scan_max_vertices = options.coarse_model_vertices;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/internal/option_checks.h"
 #include "humanfit/core/mesh_normals.h"
 #include "humanfit/core/shape_distance.h"
 #include "humanfit/render/color_map.h"
@@ -18,7 +19,14 @@ constexpr int kMaxDrawnCloudPoints = 50000;
 
 }  // namespace
 
+void validatePreviewOptions(const PreviewOptions& options) {
+  option_checks::requireAtLeast("PreviewOptions", "width", options.width, 1);
+  option_checks::requireAtLeast("PreviewOptions", "height", options.height, 1);
+  option_checks::requirePositive("PreviewOptions", "red_distance", options.red_distance);
+}
+
 Picture renderPreview(const PreviewInput& input, const PreviewOptions& options) {
+  validatePreviewOptions(options);
   if (input.result_distances.size() != input.result.numVertices()) {
     throw Error("preview: " + std::to_string(input.result_distances.size()) + " distances for a result of " +
                 std::to_string(input.result.numVertices()) + " vertices");

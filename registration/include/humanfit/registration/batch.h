@@ -134,6 +134,9 @@ struct BatchOptions {
   BatchWaitCallback on_wait;  // optional
 };
 
+// Checks jobs >= 1; throws humanfit::Error naming the field. runBatch calls it.
+void validateBatchOptions(const BatchOptions& options);
+
 struct BatchSummary {
   std::vector<BatchItemResult> results;  // one per item, in the order of the items given
   int registered = 0;                    // by this run's jobs

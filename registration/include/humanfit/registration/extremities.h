@@ -61,6 +61,11 @@ struct ExtremityOptions {
   double max_edge_factor = 4.0;
 };
 
+// Checks graph_neighbors >= 1 and max_edge_factor > 0 (infinity allowed); throws
+// humanfit::Error naming the field. findExtremities and the RegistrationTemplate
+// constructor call it.
+void validateExtremityOptions(const ExtremityOptions& options);
+
 struct ExtremityResult {
   Extremities extremities;
   // #V geodesic distance of every vertex from the nearest extremity or the centre seed

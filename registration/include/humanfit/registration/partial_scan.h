@@ -37,6 +37,10 @@ struct PartialDetectionOptions {
   double one_sided_normals = 0.25;  // |mean normal| above this: partial
 };
 
+// Checks one_sided_normals in [0, 1] (the length of a mean of unit normals); throws
+// humanfit::Error naming the field. partialBeforeFit calls it.
+void validatePartialDetectionOptions(const PartialDetectionOptions& options);
+
 struct PartialScan {
   bool partial = false;
   std::string reason;        // why it was (or was not) taken as partial

@@ -168,8 +168,12 @@ struct RegistrationResult {
   std::string summary() const;  // one line per stage
 };
 
-// Throws humanfit::Error naming the first of RegistrationOptions' own fields out of range
-// (subdivision_levels, full_fits, retry_fits); each stage checks its own options.
+// Throws humanfit::Error naming the first field out of range: RegistrationOptions' own
+// (subdivision_levels, full_fits, retry_fits, max_map_correspondences, full_fit_margin,
+// num_threads) and those of the nested options a registration with these settings uses
+// (preprocess, partial_detection, self_check; extremities and spectral for the spectral
+// initialisation, hypothesis with hypotheses, refinement with refine). The two FitOptions
+// depend on the model: the fitters check them (validateFitOptions). registerScan calls it.
 void validateRegistrationOptions(const RegistrationOptions& options);
 
 // Registers a scan (vertices, faces when a mesh, optional normals) to the model.

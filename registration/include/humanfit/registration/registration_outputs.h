@@ -46,6 +46,10 @@ struct RegistrationOutputOptions {
   PreviewOptions preview_options;
 };
 
+// Checks the preview options (validatePreviewOptions) when a preview is drawn; throws
+// humanfit::Error naming the field. writeRegistrationOutputs calls it.
+void validateRegistrationOutputOptions(const RegistrationOutputOptions& options);
+
 // What the preview cost, or why there is none.
 struct RegistrationPreviewOutcome {
   bool written = false;

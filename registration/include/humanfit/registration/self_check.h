@@ -73,6 +73,11 @@ struct SelfCheckOptions {
   double suspect_prior_distance = 4.0;
 };
 
+// Checks the distances finite and >= 0 (far_distance > 0), the shares of points and
+// vertices in [0, 1], the counts >= 0, partial_normal_cosine in [-1, 1]; throws
+// humanfit::Error naming the field. checkRegistration and partialAfterFit call it.
+void validateSelfCheckOptions(const SelfCheckOptions& options);
+
 struct PenetratingParts {
   std::string part, through;  // joint names: the part whose vertices are inside `through`
   int vertices = 0;

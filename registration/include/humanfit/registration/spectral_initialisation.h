@@ -39,6 +39,10 @@ struct SpectralInitialisationOptions {
   }
 };
 
+// Checks the match options (validateMatchOptions) and reliable_score finite; throws
+// humanfit::Error naming the field. The RegistrationTemplate constructor calls it.
+void validateSpectralInitialisationOptions(const SpectralInitialisationOptions& options);
+
 // Landmark vertex indices: head, then the hands, then the feet. On the template they are
 // ordered (left hand, right hand, left foot, right foot); on the scan in any order within
 // each pair.

@@ -61,6 +61,11 @@ struct FitScoreOptions {
   double partial_reach = 0.1;
 };
 
+// Checks sigma finite and > 0, max_body_vertices >= 1, max_normal_angle_degrees in
+// [0, 180], plane_radius and partial_reach finite and >= 0; throws humanfit::Error naming
+// the field. fitScore calls it.
+void validateFitScoreOptions(const FitScoreOptions& options);
+
 // Lower is better; 0 for a body on every scan point and every scan point on the body, at
 // most 2. body: the fitted mesh (model faces), metres.
 double fitScore(const ScoreSample& scan, const TriangleMesh& body, const FitScoreOptions& options = {});
@@ -100,6 +105,12 @@ struct HypothesisOptions {
   FitScoreOptions score;
   int score_points = 3000;
 };
+
+// Checks coarse_stages (not empty, each validateFitStageOptions), coarse_model_vertices >= 0,
+// alignment_rotations and score_points >= 1, up finite and the score options
+// (validateFitScoreOptions); throws humanfit::Error naming the field. canonicalStarts and
+// rankStarts call it.
+void validateHypothesisOptions(const HypothesisOptions& options);
 
 // The canonical poses placed on the scan, each facing the best way and the best way
 // facing away ("<pose>" and "<pose>, reversed"), as starts (not yet coarse-fitted).

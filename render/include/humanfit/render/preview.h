@@ -33,6 +33,11 @@ struct PreviewOptions {
   std::vector<ViewDirection> views = {ViewDirection::Front, ViewDirection::Side, ViewDirection::Back};
 };
 
+// Checks width and height >= 1 and red_distance finite and > 0; throws humanfit::Error
+// naming the field. renderPreview calls it (renderPicture then checks the size fits the
+// views).
+void validatePreviewOptions(const PreviewOptions& options);
+
 // Throws humanfit::Error when result_distances does not have one value per result vertex,
 // when the result has no faces, or for the reasons of renderPicture.
 Picture renderPreview(const PreviewInput& input, const PreviewOptions& options = {});
