@@ -18,11 +18,8 @@
 namespace humanfit {
 namespace {
 
-using testing::errorMessage;
-using testing::expectDefaultsPassAndEachBadFieldRefused;
 using ::testing::HasSubstr;
-using testing::kInf;
-using testing::kNan;
+using namespace testing;  // humanfit::testing: errorMessage, the option checks
 
 TEST(FittingOptionsValidation, DataTermAndStage) {
   expectDefaultsPassAndEachBadFieldRefused<DataTermOptions>(validateDataTermOptions,

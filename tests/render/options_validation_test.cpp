@@ -11,10 +11,8 @@
 namespace humanfit {
 namespace {
 
-using testing::errorMessage;
-using testing::expectDefaultsPassAndEachBadFieldRefused;
 using ::testing::HasSubstr;
-using testing::kNan;
+using namespace testing;  // humanfit::testing: errorMessage, the option checks
 
 TEST(RenderOptionsValidation, Preview) {
   expectDefaultsPassAndEachBadFieldRefused<PreviewOptions>(validatePreviewOptions,
