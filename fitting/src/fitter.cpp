@@ -544,13 +544,7 @@ void validateFitOptions(const FitOptions& options, const BodyModel& model) {
     throw Error("fit options: finger_min_scan_points must be >= 0, got " +
                 std::to_string(options.finger_min_scan_points));
   }
-  for (const FitStageOptions& stage : options.stages) {
-    try {
-      validateFitStageOptions(stage);
-    } catch (const Error& error) {
-      throw Error("fit options: stage '" + stage.name + "': " + error.what());
-    }
-  }
+  for (const FitStageOptions& stage : options.stages) validateFitStageOptions(stage);
   validateTerm(options.scan_to_model, "scan_to_model");
   validateTerm(options.model_to_scan, "model_to_scan");
   validateTerm(options.landmarks, "landmarks");

@@ -21,16 +21,24 @@ using namespace option_checks;
 
 void validateDataTermOptions(const DataTermOptions& options) {
   requireNonNegative("DataTermOptions", "weight", options.weight);
-  requirePositive("DataTermOptions", "loss_sigma", options.loss_sigma);
+  if (!(options.loss_sigma > 0.0) || !std::isfinite(options.loss_sigma)) {
+    throw Error("DataTermOptions.loss_sigma: the noise scale sigma must be positive and finite, got " +
+                shown(options.loss_sigma));
+  }
 }
 
 void validateFitStageOptions(const FitStageOptions& options) {
-  const std::string name = "FitStageOptions";
-  requireAtLeast(name, "iterations", options.iterations, 1);
-  requireAtLeast(name, "refresh_every", options.refresh_every, 1);
-  require(options.max_points >= 0, name, "max_points", options.max_points, ">= 0 (0: every point)");
-  requirePositive(name, "prior_scale", options.prior_scale);
-  requirePositive(name, "final_prior_scale", options.final_prior_scale);
+  const std::string stage = "FitStageOptions: stage '" + options.name + "'";
+  if (options.iterations < 1 || options.refresh_every < 1 || options.max_points < 0) {
+    throw Error(stage + " needs iterations >= 1, refresh_every >= 1 and max_points >= 0 (0: every point), got " +
+                shown(options.iterations) + ", " + shown(options.refresh_every) + " and " + shown(options.max_points));
+  }
+  for (double scale : {options.prior_scale, options.final_prior_scale}) {
+    if (!(scale > 0.0) || !std::isfinite(scale)) {
+      throw Error(stage + " needs finite prior_scale and final_prior_scale > 0, got " + shown(options.prior_scale) +
+                  " and " + shown(options.final_prior_scale));
+    }
+  }
 }
 
 void validateInitialAlignmentOptions(const InitialAlignmentOptions& options) {
@@ -90,8 +98,11 @@ void validateNormalEstimationOptions(const NormalEstimationOptions& options) {
   requireNonNegative(name, "localization_scale", options.localization_scale);
   requireNonNegative(name, "noise_scale", options.noise_scale);
   requireAtLeast(name, "robust_iterations", options.robust_iterations, 0);
-  requireAtLeast(name, "consensus_passes", options.consensus_passes, 0);
-  requirePositive(name, "consensus_threshold", options.consensus_threshold);
+  if (options.consensus_passes < 0 || !(options.consensus_threshold > 0.0) ||
+      !std::isfinite(options.consensus_threshold)) {
+    throw Error(name + ": consensus_passes must be >= 0 and consensus_threshold positive and finite, got " +
+                shown(options.consensus_passes) + " and " + shown(options.consensus_threshold));
+  }
   requireAtLeast(name, "lms_samples", options.lms_samples, 1);
   requirePositive(name, "inlier_threshold", options.inlier_threshold);
   require(options.num_threads >= 0, name, "num_threads", options.num_threads, ">= 0 (0: every core)");

@@ -35,13 +35,7 @@ void validateFitScoreOptions(const FitScoreOptions& options) {
 void validateHypothesisOptions(const HypothesisOptions& options) {
   const std::string name = "HypothesisOptions";
   if (options.coarse_stages.empty()) throw Error(name + ".coarse_stages is empty");
-  for (const FitStageOptions& stage : options.coarse_stages) {
-    try {
-      validateFitStageOptions(stage);
-    } catch (const Error& error) {
-      throw Error(name + ".coarse_stages '" + stage.name + "': " + error.what());
-    }
-  }
+  for (const FitStageOptions& stage : options.coarse_stages) validateFitStageOptions(stage);
   requireAtLeast(name, "coarse_model_vertices", options.coarse_model_vertices, 0);
   requireAtLeast(name, "alignment_rotations", options.alignment_rotations, 1);
   if (!options.up.allFinite()) throw Error(name + ".up must be finite (zero: unknown)");
@@ -76,8 +70,7 @@ void validateSelfCheckOptions(const SelfCheckOptions& options) {
 
 void validateBatchOptions(const BatchOptions& options) {
   if (options.jobs < 1) {
-    throw Error("BatchOptions.jobs (the number of parallel jobs) must be at least 1, got " +
-                std::to_string(options.jobs));
+    throw Error("batch: the number of parallel jobs must be at least 1, got " + std::to_string(options.jobs));
   }
 }
 

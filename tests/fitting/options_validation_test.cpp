@@ -29,8 +29,8 @@ TEST(FittingOptionsValidation, DataTermAndStage) {
   expectDefaultsPassAndEachBadFieldRefused<FitStageOptions>(
       validateFitStageOptions, {{"iterations", [](auto& o) { o.iterations = 0; }},
                                 {"refresh_every", [](auto& o) { o.refresh_every = 0; }},
-                                {"max_points", [](auto& o) { o.max_points = -1; }},
-                                {"final_prior_scale", [](auto& o) { o.final_prior_scale = kNan; }},
+                                {"got 10, 5 and -1", [](auto& o) { o.max_points = -1; }},
+                                {"final_prior_scale > 0, got 1 and nan", [](auto& o) { o.final_prior_scale = kNan; }},
                                 {"prior_scale", [](auto& o) { o.prior_scale = 0; }}});
 }
 
@@ -41,7 +41,7 @@ TEST(FittingOptionsValidation, FitOptionsCoverTheirTermsAndStages) {
       {{"num_shape", [](auto& o) { o.num_shape = 50; }},
        {"model_to_scan: DataTermOptions.weight", [](auto& o) { o.model_to_scan.weight = -1; }},
        {"landmarks: DataTermOptions.loss_sigma", [](auto& o) { o.landmarks.loss_sigma = kNan; }},
-       {"stage 'coarse': FitStageOptions.refresh_every",
+       {"stage 'coarse' needs iterations >= 1, refresh_every >= 1",
         [](auto& o) {
           o.stages.front().name = "coarse";
           o.stages.front().refresh_every = 0;

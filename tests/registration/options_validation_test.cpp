@@ -36,7 +36,7 @@ TEST(RegistrationOptionsValidation, FitScoreAndHypotheses) {
                                 {"partial_reach", [](auto& o) { o.partial_reach = kInf; }}});
   expectDefaultsPassAndEachBadFieldRefused<HypothesisOptions>(
       validateHypothesisOptions, {{"coarse_stages", [](auto& o) { o.coarse_stages.clear(); }},
-                                  {"FitStageOptions.iterations", [](auto& o) { o.coarse_stages[0].iterations = 0; }},
+                                  {"needs iterations >= 1", [](auto& o) { o.coarse_stages[0].iterations = 0; }},
                                   {"coarse_model_vertices", [](auto& o) { o.coarse_model_vertices = -1; }},
                                   {"alignment_rotations", [](auto& o) { o.alignment_rotations = 0; }},
                                   {"up", [](auto& o) { o.up.y() = kInf; }},
@@ -128,7 +128,7 @@ TEST(RegistrationOptionsValidation, TheConsumingFunctionsRefuseBadOptions) {
                 runBatch(
                     {}, [](const BatchItem&) { return BatchFields{}; }, {}, batch);
               }),
-              HasSubstr("BatchOptions.jobs"));
+              HasSubstr("the number of parallel jobs must be at least 1, got 0"));
 }
 
 }  // namespace
