@@ -35,7 +35,7 @@ TEST(FittingOptionsValidation, DataTermAndStage) {
 }
 
 TEST(FittingOptionsValidation, FitOptionsCoverTheirTermsAndStages) {
-  const BodyModel model = testing::randomModel({-1, 0, 1});
+  const BodyModel model = testing::randomModel({-1, 0, 1}, 50, 10);  // FitOptions::num_shape 10 fits
   expectDefaultsPassAndEachBadFieldRefused<FitOptions>(
       [&](const FitOptions& options) { validateFitOptions(options, model); },
       {{"num_shape", [](auto& o) { o.num_shape = 50; }},
