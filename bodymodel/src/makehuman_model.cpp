@@ -14,14 +14,7 @@ namespace humanfit {
 
 MakeHumanModel buildMakeHumanModel(const MakeHumanModelOptions& options, const ProgressCallback& progress) {
   using namespace makehuman;
-  if (options.population_size < options.num_shape_components + 1 || options.num_shape_components < 1 ||
-      options.held_out_size < 1) {
-    throw Error(
-        "MakeHuman model options: need num_shape_components >= 1, population_size > "
-        "num_shape_components and held_out_size >= 1 (got " +
-        std::to_string(options.num_shape_components) + ", " + std::to_string(options.population_size) + ", " +
-        std::to_string(options.held_out_size) + ")");
-  }
+  validateMakeHumanModelOptions(options);
   const std::string& assets = options.assets_directory;
   if (progress) progress("reading the MakeHuman assets", -1.0);
   MakeHumanShapeAssets shape_assets = readShapeAssets(assets);

@@ -61,6 +61,7 @@ double RetargetedFrame::maxJointError() const { return joint_errors.size() ? joi
 BvhRetargeter::BvhRetargeter(const BodyModel& model, const BvhMotion& motion, SkeletonMap map,
                              const RetargetOptions& options)
     : model_(model), motion_(motion), map_(std::move(map)), options_(options) {
+  validateRetargetOptions(options);
   if (motion.numJoints() == 0) throw Error("retargeting: the BVH has no joints");
   if (!(map_.metres_per_unit > 0) || !std::isfinite(map_.metres_per_unit)) {
     throw Error("skeleton map " + map_.name + ": metres_per_unit must be positive");

@@ -36,6 +36,10 @@ struct MakeHumanModelOptions {
   unsigned seed = 1;
 };
 
+// Checks num_shape_components >= 1, population_size > num_shape_components and
+// held_out_size >= 1; throws humanfit::Error naming the field. buildMakeHumanModel calls it.
+void validateMakeHumanModelOptions(const MakeHumanModelOptions& options);
+
 // How well the regressor reproduces one joint on the held-out bodies (metres).
 struct JointRegressorError {
   std::string joint_name;

@@ -127,6 +127,11 @@ struct RetargetOptions {
   double reported_excess = 0.01;
 };
 
+// Checks shape_components >= 0 and that shape_weight, driven_joint_weight and
+// reported_excess are finite and >= 0; throws humanfit::Error naming the field.
+// BvhRetargeter's constructor calls it.
+void validateRetargetOptions(const RetargetOptions& options);
+
 struct RetargetedFrame {
   BodyParameters parameters;  // shape, pose, translation (metres); scale 1
   // Joints whose analytic rotation (what the BVH asks for) was outside the joint limits by
