@@ -9,8 +9,9 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/core/mesh_checks.h"
+#include "humanfit/core/mesh_normals.h"
 #include "humanfit/core/statistics.h"
-#include "humanfit/fitting/fit_correspondences.h"
 
 namespace humanfit {
 namespace {
@@ -59,16 +60,11 @@ std::vector<std::vector<int>> neighborGraph(const Points& points, int k) {
 
 // The edges of a triangle mesh on the points (degenerate repeated corners skipped).
 std::vector<std::vector<int>> meshGraph(Eigen::Index num_points, const Triangles& faces) {
+  requireFaceIndicesInRange(faces, num_points, "normal orientation: ");
   std::vector<std::vector<int>> adjacency(num_points);
   for (Eigen::Index f = 0; f < faces.rows(); ++f) {
     for (int corner = 0; corner < 3; ++corner) {
       const int a = faces(f, corner), b = faces(f, (corner + 1) % 3);
-      for (const int vertex : {a, b}) {
-        if (vertex < 0 || vertex >= num_points) {
-          throw Error("normal orientation: face " + std::to_string(f) + " names vertex " + std::to_string(vertex) +
-                      " but there are " + std::to_string(num_points) + " points");
-        }
-      }
       if (a == b) continue;
       adjacency[a].push_back(b);
       adjacency[b].push_back(a);

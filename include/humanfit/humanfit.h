@@ -66,6 +66,7 @@
 #include "humanfit/fitting/irls.h"
 #include "humanfit/fitting/isolated_points.h"
 #include "humanfit/fitting/lms_plane_fit.h"
+#include "humanfit/fitting/model_point.h"
 #include "humanfit/fitting/normal_estimation.h"
 #include "humanfit/fitting/normal_orientation.h"
 #include "humanfit/fitting/plane_fit.h"

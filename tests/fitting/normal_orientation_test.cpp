@@ -171,7 +171,7 @@ TEST_F(NormalOrientationTest, MeshEdgesOrientTheClosedDefaultBodyOutward) {
     orientNormals(body.vertices, normals, options);
     FAIL();
   } catch (const Error& error) {
-    EXPECT_THAT(error.what(), HasSubstr("face 0 names vertex 13380 but there are 13380 points"));
+    EXPECT_THAT(error.what(), HasSubstr("normal orientation: face 0 refers to vertex 13380 but there are 13380 vertices"));
   }
 }
 

@@ -12,7 +12,7 @@
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/core/mesh.h"
 #include "humanfit/core/mesh_normals.h"  // faceNormals, vertexNormals
-#include "humanfit/fitting/internal/correspondence_costs.h"
+#include "humanfit/fitting/model_point.h"
 
 namespace humanfit {
 

@@ -18,14 +18,9 @@
 #include <vector>
 
 #include "humanfit/fitting/internal/body_evaluation_callback.h"
+#include "humanfit/fitting/model_point.h"
 
 namespace humanfit {
-
-struct ModelPoint {
-  int num_corners = 1;  // 1 (a vertex) or 3 (a point on a triangle)
-  int vertices[3] = {-1, -1, -1};
-  double weights[3] = {1.0, 0.0, 0.0};  // barycentrics, summing to one
-};
 
 class CorrespondenceCost : public ceres::CostFunction {
  public:
