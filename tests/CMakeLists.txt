@@ -131,8 +131,8 @@ set_tests_properties(installed_package PROPERTIES LABELS "e2e;package" SKIP_RETU
 # Batches under faults (tests/scripts/test_batch_*.sh, on small simulated scans with the
 # default model; skipped without it): SIGKILL at pseudo-random moments and reruns until
 # done (6 kills here; `test_batch_kill.sh HUMANFIT MODEL PYTHON3 24` is the long version),
-# a file-size limit and a full tmpfs, bad manifest entries, two processes on one OUTDIR,
-# and repeatability for one and two threads per registration and any --jobs.
+# a file-size limit and a full tmpfs, bad manifest entries, two processes on one OUTDIR
+# (and a single-scan run into a locked folder: test_register_lock.sh), and repeatability for one and two threads per registration and any --jobs.
 if(TARGET humanfit)
   set(_batch_faults "${CMAKE_CURRENT_SOURCE_DIR}/scripts")
   set(_batch_args "$<TARGET_FILE:humanfit>" "${HUMANFIT_DEFAULT_MODEL}" "${HUMANFIT_PYTHON3}")
@@ -140,6 +140,7 @@ if(TARGET humanfit)
   add_test(NAME batch_full_disk COMMAND bash "${_batch_faults}/test_batch_full_disk.sh" ${_batch_args})
   add_test(NAME batch_bad_entries COMMAND bash "${_batch_faults}/test_batch_bad_entries.sh" ${_batch_args})
   add_test(NAME batch_two_processes COMMAND bash "${_batch_faults}/test_batch_two_processes.sh" ${_batch_args})
+  add_test(NAME register_lock COMMAND bash "${_batch_faults}/test_register_lock.sh" ${_batch_args})
   add_test(NAME batch_determinism COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} same-threads)
   add_test(NAME batch_determinism_across_threads
     COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} across-threads)
@@ -148,7 +149,7 @@ if(TARGET humanfit)
   # `ctest -C across -R batch_determinism_full`.
   add_test(NAME batch_determinism_full_across_threads CONFIGURATIONS across
     COMMAND bash "${_batch_faults}/test_batch_determinism.sh" ${_batch_args} across-threads full)
-  set_tests_properties(batch_kill batch_full_disk batch_bad_entries batch_two_processes batch_determinism
+  set_tests_properties(batch_kill batch_full_disk batch_bad_entries batch_two_processes register_lock batch_determinism
     batch_determinism_across_threads batch_determinism_full_across_threads
     PROPERTIES LABELS "e2e;batch;faults" SKIP_RETURN_CODE 77 TIMEOUT 900 ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:")
   set_tests_properties(batch_kill batch_two_processes PROPERTIES PROCESSORS 2)

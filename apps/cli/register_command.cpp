@@ -103,8 +103,18 @@ void registerOne(const RegisterArguments& arguments, const RegistrationTemplate&
   const TriangleMesh scan = readScan(arguments.scan);
   ProgressPrinter printer;
   const RegistrationResult result = registerScan(model_template, scan, options, printer.callback());
-  const RegistrationPreviewOutcome preview = writeRegistrationOutputs(arguments.output_directory, model_template, scan,
-                                                                      arguments.scan, result, outputOptions(arguments));
+  // Under the folder's lock, as a batch writes its folders: two runs into one OUTDIR write
+  // one after the other, so the folder holds one run's whole set of files.
+  const std::string& folder = arguments.output_directory;
+  std::optional<FolderLock> lock = FolderLock::tryAcquire(folder);
+  if (!lock) {
+    std::cerr << "humanfit: " << folder << " is being written by " << folderLockHolder(folder)
+              << "; waiting for it to finish\n";
+    lock = FolderLock::acquire(folder);
+  }
+  removeAtomicWriteLeftovers(folder);
+  const RegistrationPreviewOutcome preview =
+      writeRegistrationOutputs(folder, model_template, scan, arguments.scan, result, outputOptions(arguments));
   char preview_note[64] = "";
   if (preview.written) std::snprintf(preview_note, sizeof preview_note, "preview.png (%.2f s), ", preview.file.seconds);
   if (!preview.error.empty()) std::cerr << "humanfit: warning: no preview.png: " << preview.error << "\n";
