@@ -1,5 +1,8 @@
 #include "humanfit/core/atomic_file.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -33,6 +36,27 @@ void removeQuietly(const std::string& path) {
   std::filesystem::remove(path, ignored);
 }
 
+// Flushes the file or folder `path` from the kernel's cache to the disk (fsync), so that a
+// power loss after the rename finds the content and the new name; throws naming `target`.
+// A file system that cannot sync a folder (EINVAL) is left as it is.
+void syncToDisk(const std::string& path, const std::string& target, bool folder) {
+  const int descriptor = ::open(path.c_str(), O_RDONLY | (folder ? O_DIRECTORY : 0));
+  if (descriptor < 0) {
+    throw Error("cannot write '" + target + "': cannot open '" + path + "' to sync it: " + std::strerror(errno));
+  }
+  const int result = ::fsync(descriptor);
+  const int error = errno;
+  ::close(descriptor);
+  if (result != 0 && !(folder && error == EINVAL)) {
+    throw Error("cannot write '" + target + "': syncing '" + path + "' to the disk failed: " + std::strerror(error));
+  }
+}
+
+std::string parentFolder(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? "." : parent.string();
+}
+
 }  // namespace
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
@@ -52,10 +76,12 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
     }
     stream.close();
     if (stream.fail()) throw Error("cannot write '" + path + "': closing the temporary file failed");
+    syncToDisk(temporary_path, path, false);
     if (std::rename(temporary_path.c_str(), path.c_str()) != 0) {
       throw Error("cannot write '" + path + "': renaming the temporary file '" + temporary_path +
                   "' onto it failed: " + std::strerror(errno));
     }
+    syncToDisk(parentFolder(path), path, true);
   } catch (...) {
     removeQuietly(temporary_path);
     throw;

@@ -14,10 +14,12 @@ namespace humanfit {
 //   path   file to create or replace
 //   write  writes the whole content to the given stream (opened in binary mode)
 // Effects: `write` fills a temporary file "<path>.tmp-<random>" in the same folder; after it
-// returns and the stream is flushed and closed without error, the temporary file is renamed
-// over `path` (an atomic replacement on POSIX file systems). If `write` throws, or any
-// write, close or rename fails, the temporary file is removed, `path` is left as it was,
-// and the exception propagates (I/O failures as humanfit::Error naming the file).
+// returns and the stream is flushed and closed without error, the temporary file is synced
+// to the disk (fsync) and renamed over `path` (an atomic replacement on POSIX file systems),
+// and the folder is synced, so that after a kill or a power loss `path` holds either the old
+// or the whole new content. If `write` throws, or any write, close, sync or rename fails,
+// the temporary file is removed, `path` is left as it was, and the exception propagates (I/O
+// failures as humanfit::Error naming the file).
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 // True when `name` (a file name, no folder) is one of writeFileAtomically's temporary files:
