@@ -1,7 +1,9 @@
-# The --config readers, in a library of their own so that tests/apps can check every key.
+# The --config, --landmarks and params.json readers, in a library of their own so that
+# tests/apps can check every key and fuzz/ can fuzz them.
 set(_config_sources cli/fit_config.cpp cli/register_config.cpp)
 add_library(humanfit_cli_config STATIC ${_config_sources})
 target_link_libraries(humanfit_cli_config PUBLIC humanfit_fitting humanfit_registration nlohmann_json::nlohmann_json)
+target_include_directories(humanfit_cli_config PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/cli")
 
 file(GLOB _cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
 list(REMOVE_ITEM _cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit_config.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/register_config.cpp)

@@ -10,11 +10,8 @@ foreach(_format stl gltf ply obj off xyz)
   target_link_libraries(fuzz_${_format} PRIVATE humanfit_core)
 endforeach()
 
-# The CLI's JSON readers (--config of fit and register, --landmarks, params.json) live in
-# apps/cli; the harnesses compile those files.
-add_library(humanfit_fuzz_cli_json STATIC ../apps/cli/fit_config.cpp ../apps/cli/register_config.cpp)
-target_include_directories(humanfit_fuzz_cli_json PUBLIC ../apps/cli)
-target_link_libraries(humanfit_fuzz_cli_json PUBLIC humanfit_fitting humanfit_registration nlohmann_json::nlohmann_json)
+# The CLI's JSON readers (--config of fit and register, --landmarks, params.json) are the
+# library humanfit_cli_config of apps/.
 
 add_executable(fuzz_npy fuzz_npy.cpp)
 add_executable(fuzz_npz fuzz_npz.cpp)
@@ -28,7 +25,7 @@ target_link_libraries(fuzz_bvh PRIVATE humanfit_bodymodel)
 target_link_libraries(fuzz_pose PRIVATE humanfit_bodymodel)
 foreach(_reader params landmarks fit_config register_config)
   add_executable(fuzz_${_reader} fuzz_${_reader}.cpp)
-  target_link_libraries(fuzz_${_reader} PRIVATE humanfit_fuzz_cli_json)
+  target_link_libraries(fuzz_${_reader} PRIVATE humanfit_cli_config)
 endforeach()
 add_executable(fuzz_manifest fuzz_manifest.cpp)
 target_link_libraries(fuzz_manifest PRIVATE humanfit_registration)

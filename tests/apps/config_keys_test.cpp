@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "../../apps/cli/fit_config.h"
-#include "../../apps/cli/register_config.h"
+#include "fit_config.h"
+#include "register_config.h"
 #include "humanfit/core/error.h"
 
 namespace humanfit::cli {
