@@ -74,7 +74,7 @@ humanfit_add_test_suite(bodymodel LIBRARIES humanfit_bodymodel nlohmann_json::nl
 humanfit_add_test_suite(fitting LIBRARIES humanfit_fitting
   E2E BodyJacobianTest.* FitterTest.* FitterModesTest.* FitterFingers.* RandomBody.* InitialAlignment.*
       IsolatedPointsTest.* NormalOrientationTest.* PoseCorpusTest.* VirtualScannerTest.*
-      NormalOrientationSign.RobustNormalsOfASphereWithNearSurfaceOutliersPointOutward)
+      NormalOrientationSign.RobustNormalsOfASphereWithNearSurfaceOutliersPointOutward FitOptionsEffect.*)
 humanfit_add_test_suite(spectral LIBRARIES humanfit_spectral humanfit_bodymodel
   E2E BodyMatching.* PointCloudMatching.* LaplacianEigenpairs.ThreeHundredPairsInSlicesMatchOneRun)
 humanfit_add_test_suite(registration LIBRARIES humanfit_registration

@@ -548,6 +548,10 @@ void validateFitOptions(const FitOptions& options, const BodyModel& model) {
   validateTerm(options.scan_to_model, "scan_to_model");
   validateTerm(options.model_to_scan, "model_to_scan");
   validateTerm(options.landmarks, "landmarks");
+  if (options.landmarks.point_to_plane) {
+    throw Error(
+        "fit options: landmarks.point_to_plane must be false: a landmark is a point, with no plane to slide on");
+  }
   for (double w : {options.shape_prior_weight, options.pose_prior_weight, options.stiff_joint_prior_weight,
                    options.joint_limits_weight}) {
     if (!(w >= 0.0) || !std::isfinite(w)) throw Error("fit options: prior weights must be finite values >= 0");

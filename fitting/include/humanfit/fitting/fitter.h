@@ -113,6 +113,7 @@ struct FitOptions {
   int model_to_scan_max_vertices = 4000;
   // Pairs with normals further apart than this (degrees) are dropped; 180 keeps all.
   double normal_threshold_degrees = 60.0;
+  // Landmarks are points: point_to_plane must stay false.
   DataTermOptions landmarks = {10.0, LossType::LeastSquares, 0.01, false};
 
   double shape_prior_weight = 1e-4;
