@@ -2,8 +2,8 @@
 // of a small scan with the field changed from its default gives another result than the
 // same fit with the defaults (the fitted parameters, or the isolated-point count or a
 // stage's detail). Fields that act only in a mode (the outlier and partial keys, the
-// fingers stage's point count, the landmark term) are changed with that mode on in both
-// fits. tests/apps/config_keys_test.cpp shows that each config key reaches its field.
+// fingers stage's point count, a term's loss_sigma under a robust loss) are changed with
+// that mode on in both fits. tests/apps/config_keys_test.cpp shows that each config key reaches its field.
 //
 // num_threads is the one field left out: by design the result does not depend on it
 // (fitter_test.cpp checks that repeated fits are identical, batch_determinism across
@@ -32,7 +32,9 @@ const BodyModel& defaultModel() {
 }
 
 // 2000 surface points of a random body with true normals, 2 mm noise and 5% outliers, and
-// two landmarks at true vertex positions.
+// two landmarks at true vertex positions. Body and scanner seed 2: a scan on which the
+// alignment trials (alignment_trial_points) pick the other of the two facings than the
+// alignment's own score does, so that field changes the fit too.
 const FitInput& smallScan() {
   static const FitInput input = [] {
     const BodyParameters truth = randomPlausibleBody(defaultModel(), 2);
