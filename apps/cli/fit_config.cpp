@@ -19,7 +19,8 @@ const char* const kConfigHelp =
     "outliers_isolation_factor, outliers_model_to_scan_factor, outliers_cutoff_factor, "
     "outliers_min_cutoff, alignment_rotations, alignment_iterations, alignment_points, alignment_trial_points, "
     "num_threads; "
-    "scan_to_model, model_to_scan, landmarks: objects with weight, loss, loss_sigma, point_to_plane; "
+    "scan_to_model, model_to_scan, landmarks: objects with weight, loss, loss_sigma, point_to_plane (false for "
+    "landmarks, which are points); "
     "stages: a list of objects with name, fit_pose, fit_shape, iterations, refresh_every, prior_scale, "
     "final_prior_scale, max_points, fit_fingers. "
     "An unknown key is an error.";
