@@ -161,12 +161,11 @@ LocalGeometry localGeometry(const Points& points, const Points& normals, const s
 // point qualifies, the farthest point.
 int signSeed(const Points& points, const Points& normals, const std::vector<std::vector<int>>& adjacency,
              const std::vector<int>& members, const Eigen::Vector3d& centroid) {
-  std::vector<LocalGeometry> local(members.size());
   std::vector<double> spacings(members.size()), off_planes(members.size());
   for (std::size_t m = 0; m < members.size(); ++m) {
-    local[m] = localGeometry(points, normals, adjacency[members[m]], members[m]);
-    spacings[m] = local[m].spacing;
-    off_planes[m] = local[m].off_plane;
+    const LocalGeometry local = localGeometry(points, normals, adjacency[members[m]], members[m]);
+    spacings[m] = local.spacing;
+    off_planes[m] = local.off_plane;
   }
   const double max_spacing = 2.0 * median(spacings);
   const double max_off_plane = median(off_planes);
@@ -182,8 +181,7 @@ int signSeed(const Points& points, const Points& normals, const std::vector<std:
       farthest = i;
     }
     const double normal_length = normals.row(i).norm();
-    const bool on_surface = normal_length > 0.0 && local[m].spacing <= max_spacing &&
-                            local[m].off_plane <= max_off_plane &&
+    const bool on_surface = normal_length > 0.0 && spacings[m] <= max_spacing && off_planes[m] <= max_off_plane &&
                             std::abs(normals.row(i).dot(away)) >= min_cosine * distance * normal_length;
     if (on_surface && distance > farthest_on_surface_distance) {
       farthest_on_surface_distance = distance;
@@ -222,12 +220,11 @@ void orientAlongTree(const Points& points, Points& normals, const std::vector<st
   const int n = static_cast<int>(points.rows());
   std::vector<int> component_of(n, -1);
   std::vector<char> in_tree(n, 0);
-  num_components = 0;
   using Candidate = std::pair<double, std::pair<int, int>>;  // cost, (tree point, new point)
   std::vector<std::vector<int>> components;
   for (int start = 0; start < n; ++start) {
     if (component_of[start] >= 0) continue;
-    components.push_back(component(adjacency, start, num_components++, component_of));
+    components.push_back(component(adjacency, start, static_cast<int>(components.size()), component_of));
     const std::vector<int>& members = components.back();
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (int i : members) centroid += points.row(i).transpose();
@@ -253,6 +250,7 @@ void orientAlongTree(const Points& points, Points& normals, const std::vector<st
   }
   if (sweeps) consistencySweeps(adjacency, points, normals);
   alignWithOneSidedLargest(components, one_sided_mean, normals);
+  num_components = static_cast<int>(components.size());
 }
 
 }  // namespace

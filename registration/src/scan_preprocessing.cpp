@@ -244,8 +244,8 @@ void computeNormals(TriangleMesh& mesh, bool is_mesh, const PreprocessOptions& o
   orientation.k = options.orientation_neighbors;
   orientNormals(mesh.vertices, mesh.normals, orientation);
   summary.normals_source = "estimated";
-  // The spanning tree makes the signs consistent, but its seed (a tip such as a fingertip,
-  // where the estimated normal is least reliable) can make them all inward. The divergence
+  // The spanning tree makes the signs consistent, but on an open scan its seeds cannot tell
+  // outward from inward, so they may all be inward. The divergence
   // theorem decides: for outward normals of a closed surface, the integral of n . (p - c)
   // is 3 times the enclosed volume, so positive (the points sample the surface about
   // evenly; for an open or partial scan the visible side still bulges outward).
