@@ -6,6 +6,7 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/spectral/map_conversion.h"
+#include "humanfit/spectral/orientation_operator.h"
 
 namespace humanfit {
 namespace {
@@ -27,6 +28,18 @@ Eigen::MatrixXd permutedBlocks(const Eigen::MatrixXd& descriptors, const std::ar
   result.leftCols(width) = descriptors.leftCols(width);
   for (int l = 0; l < 5; ++l)
     result.middleCols(width * (1 + l), width) = descriptors.middleCols(width * (1 + order[l]), width);
+  return result;
+}
+
+// The same reordering of one operator per descriptor column.
+std::vector<Eigen::MatrixXd> permutedBlocks(const std::vector<Eigen::MatrixXd>& operators,
+                                            const std::array<int, 5>& order) {
+  const std::size_t width = operators.size() / 6;
+  std::vector<Eigen::MatrixXd> result(operators.begin(), operators.begin() + width);
+  for (int l = 0; l < 5; ++l) {
+    const auto block = operators.begin() + width * (1 + order[l]);
+    result.insert(result.end(), block, block + width);
+  }
   return result;
 }
 
@@ -72,9 +85,19 @@ SpectralCorrespondences spectralCorrespondences(const OrientationTriples& triple
   const Eigen::MatrixXd scan_descriptors =
       matchingDescriptors(truncateEigenbasis(scan_basis, match.descriptor_basis_size), scan_ids, match);
 
-  // The four labellings of the scan's hands (slots 1, 2) and feet (slots 3, 4).
   const Eigenbasis template_small = truncateEigenbasis(template_basis, match.initial_size);
   const Eigenbasis scan_small = truncateEigenbasis(scan_basis, match.initial_size);
+  OrientationOperatorPairs template_and_scan_orientation;
+  if (match.functional_map.orientation_weight > 0) {
+    if (progress) progress("spectral: orientation operators", -1);
+    template_and_scan_orientation.source =
+        orientationOperators(triangleGradients(template_shape, outwardNormals(template_shape)),
+                             template_small.eigenvectors, template_shape.mass(), template_descriptors);
+    template_and_scan_orientation.target = orientationOperators(
+        triangleGradients(scan_shape, scan_normals), scan_small.eigenvectors, scan_shape.mass(), scan_descriptors);
+  }
+
+  // The four labellings of the scan's hands (slots 1, 2) and feet (slots 3, 4).
   SpectralCorrespondences result;
   Eigen::MatrixXd best_map;
   std::array<int, 5> best_order{};
@@ -84,9 +107,15 @@ SpectralCorrespondences spectralCorrespondences(const OrientationTriples& triple
     const bool swap_hands = labelling & 1, swap_feet = labelling & 2;
     const std::array<int, 5> order = {0, swap_hands ? 2 : 1, swap_hands ? 1 : 2, swap_feet ? 4 : 3, swap_feet ? 3 : 4};
     FunctionalMapSummary summary;
-    const Eigen::MatrixXd functional_map = estimateFunctionalMap(
-        template_small, template_shape.mass(), template_shape.area(), template_descriptors, scan_small,
-        scan_shape.mass(), scan_shape.area(), permutedBlocks(scan_descriptors, order), match.functional_map, &summary);
+    OrientationOperatorPairs orientation;
+    if (match.functional_map.orientation_weight > 0) {
+      orientation.source = template_and_scan_orientation.source;
+      orientation.target = permutedBlocks(template_and_scan_orientation.target, order);
+    }
+    const Eigen::MatrixXd functional_map =
+        estimateFunctionalMap(template_small, template_shape.mass(), template_shape.area(), template_descriptors,
+                              scan_small, scan_shape.mass(), scan_shape.area(), permutedBlocks(scan_descriptors, order),
+                              match.functional_map, &summary, &orientation);
     const Eigen::VectorXi point_map =
         pointMapFromFunctionalMap(functional_map, template_small.eigenvectors, scan_small.eigenvectors);
     const double score = orientationScore(triples, point_map, scan_shape.mesh().vertices, scan_normals);

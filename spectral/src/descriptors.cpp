@@ -1,5 +1,6 @@
 #include "humanfit/spectral/descriptors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -99,6 +100,16 @@ Eigen::MatrixXd landmarkWaveKernelMaps(const Eigenbasis& basis, const std::vecto
                                        const DescriptorOptions& options) {
   return landmarkMaps(basis, landmarks, waveWeights(basis, options, "landmarkWaveKernelMaps"),
                       "landmarkWaveKernelMaps");
+}
+
+Eigen::MatrixXd unitMassNormColumns(const Eigen::MatrixXd& functions, const SparseMatrix& mass) {
+  Eigen::MatrixXd result = functions;
+  const Eigen::MatrixXd weighted = mass * functions;
+  for (int c = 0; c < functions.cols(); ++c) {
+    const double norm = std::sqrt(std::max(0.0, functions.col(c).dot(weighted.col(c))));
+    if (norm > 0) result.col(c) /= norm;
+  }
+  return result;
 }
 
 Eigen::MatrixXd projectOntoBasis(const Eigen::MatrixXd& eigenvectors, const SparseMatrix& mass,

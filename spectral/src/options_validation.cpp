@@ -45,6 +45,7 @@ void validateFunctionalMapOptions(const FunctionalMapOptions& options) {
   requireNonNegative(name, "descriptor_weight", options.descriptor_weight);
   requireNonNegative(name, "laplacian_commutativity_weight", options.laplacian_commutativity_weight);
   requireNonNegative(name, "descriptor_commutativity_weight", options.descriptor_commutativity_weight);
+  requireNonNegative(name, "orientation_weight", options.orientation_weight);
 }
 
 void validateHeatGeodesicOptions(const HeatGeodesicOptions& options) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "humanfit/core/error.h"
+#include "humanfit/spectral/orientation_operator.h"
 
 namespace humanfit {
 namespace {
@@ -53,6 +54,9 @@ MatchResult matchShapes(SpectralShape& source, SpectralShape& target, const std:
     source_landmarks.push_back(landmarks[l].first);
     target_landmarks.push_back(landmarks[l].second);
   }
+  const bool oriented = options.functional_map.orientation_weight > 0;
+  const Points source_normals = oriented ? outwardNormals(source) : Points();
+  const Points target_normals = oriented ? outwardNormals(target) : Points();
   const int basis_size = std::max(options.final_size, options.descriptor_basis_size);
   if (progress) progress("source eigenpairs", -1);
   const Eigenbasis source_basis = source.eigenbasis(basis_size, options.eigenpairs);
@@ -64,11 +68,20 @@ MatchResult matchShapes(SpectralShape& source, SpectralShape& target, const std:
   const Eigen::MatrixXd target_descriptors =
       matchingDescriptors(truncateEigenbasis(target_basis, options.descriptor_basis_size), target_landmarks, options);
   MatchResult result;
+  const Eigenbasis source_small = truncateEigenbasis(source_basis, options.initial_size);
+  const Eigenbasis target_small = truncateEigenbasis(target_basis, options.initial_size);
+  OrientationOperatorPairs orientation;
+  if (oriented) {
+    if (progress) progress("orientation operators", -1);
+    orientation.source = orientationOperators(triangleGradients(source, source_normals), source_small.eigenvectors,
+                                              source.mass(), source_descriptors);
+    orientation.target = orientationOperators(triangleGradients(target, target_normals), target_small.eigenvectors,
+                                              target.mass(), target_descriptors);
+  }
   if (progress) progress("functional map", -1);
-  result.initial_functional_map =
-      estimateFunctionalMap(truncateEigenbasis(source_basis, options.initial_size), source.mass(), source.area(),
-                            source_descriptors, truncateEigenbasis(target_basis, options.initial_size), target.mass(),
-                            target.area(), target_descriptors, options.functional_map, &result.estimation);
+  result.initial_functional_map = estimateFunctionalMap(source_small, source.mass(), source.area(), source_descriptors,
+                                                        target_small, target.mass(), target.area(), target_descriptors,
+                                                        options.functional_map, &result.estimation, &orientation);
   ZoomOutOptions zoomout_options;
   zoomout_options.final_size = options.final_size;
   zoomout_options.step = options.zoomout_step;

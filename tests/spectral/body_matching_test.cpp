@@ -170,5 +170,31 @@ TEST_F(BodyMatching, RemeshedTargetOtherPoseAndShape) {
   EXPECT_GT(same_side, 0.97);
 }
 
+// Without landmarks the descriptors are left-right symmetric, so they cannot tell the map
+// from its mirror image; the orientation term (orientation_operator.h) can.
+TEST_F(BodyMatching, TheOrientationTermKeepsTheSidesWithoutLandmarks) {
+  const TriangleMesh source_mesh = templateMesh(model());
+  Points target_rest_points;
+  const TriangleMesh target_mesh = remeshed(posedMesh(model(), otherPoseAndShape()), target_rest_points);
+  const KdTree rest_tree(target_rest_points);
+  const Eigen::VectorXi ground_truth = rest_tree.nearestIndices(model().template_vertices);
+  SpectralShape source(source_mesh), target(target_mesh);
+  MatchOptions without = testOptions();
+  without.functional_map.orientation_weight = 0;
+  const MatchResult unoriented = matchShapes(source, target, {}, without);
+  const MatchResult oriented = matchShapes(source, target, {}, testOptions());
+  const MapQuality unoriented_quality = mapGeodesicError(target_mesh, unoriented.point_map, ground_truth);
+  const MapQuality quality = mapGeodesicError(target_mesh, oriented.point_map, ground_truth);
+  const double unoriented_side = sameSideFraction(unoriented.point_map, target_rest_points);
+  const double same_side = sameSideFraction(oriented.point_map, target_rest_points);
+  std::printf("no landmarks, orientation weight 0: %s, same side %.4f\n  orientation weight %g: %s, same side %.4f\n",
+              unoriented_quality.oneLine().c_str(), unoriented_side, testOptions().functional_map.orientation_weight,
+              quality.oneLine().c_str(), same_side);
+  // Measured: 0.147 and 0.891 without the term, 0.030 and 1.000 with it.
+  EXPECT_LT(quality.mean_error, 0.05);
+  EXPECT_GT(same_side, 0.99);
+  EXPECT_LT(quality.mean_error, 0.5 * unoriented_quality.mean_error);
+}
+
 }  // namespace
 }  // namespace humanfit

@@ -52,7 +52,8 @@ TEST(SpectralOptionsValidation, FunctionalMap) {
       validateFunctionalMapOptions,
       {{"descriptor_weight", [](auto& o) { o.descriptor_weight = -1; }},
        {"laplacian_commutativity_weight", [](auto& o) { o.laplacian_commutativity_weight = kNan; }},
-       {"descriptor_commutativity_weight", [](auto& o) { o.descriptor_commutativity_weight = kInf; }}});
+       {"descriptor_commutativity_weight", [](auto& o) { o.descriptor_commutativity_weight = kInf; }},
+       {"orientation_weight", [](auto& o) { o.orientation_weight = -0.1; }}});
 }
 
 TEST(SpectralOptionsValidation, HeatGeodesics) {

@@ -5,6 +5,7 @@
 // vertex i; a mapped cloud point is scored by the posed-mesh vertex nearest to it, so the
 // error is the edge-graph geodesic on the posed mesh, normalised by sqrt(its area). Also
 // scored on the cloud alone (mapGeodesicError on the point-cloud shape).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -15,6 +16,7 @@
 
 #include "humanfit/bodymodel/forward.h"
 #include "humanfit/bodymodel/model_io.h"
+#include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/spectral/map_quality.h"
 #include "humanfit/spectral/shape_matching.h"
@@ -85,6 +87,7 @@ TEST_F(PointCloudMatching, TemplateToPosedBodyPointCloud) {
   options.initial_size = 20;
   options.final_size = 50;
   options.zoomout_step = 5;
+  options.functional_map.orientation_weight = 0;  // the cloud has no normals
   const MatchResult result = matchShapes(source, target, landmarks, options);
   ASSERT_EQ(result.point_map.size(), source_mesh.numVertices());
   // Score on the posed mesh: each mapped cloud point stands for its nearest posed vertex.
@@ -121,6 +124,24 @@ TEST_F(PointCloudMatching, TemplateToPosedBodyPointCloud) {
   EXPECT_LT(quality.mean_error, 0.07);
   EXPECT_LT(on_cloud.mean_error, 0.07);
   EXPECT_GT(same_side, 0.97);
+}
+
+// The orientation term needs the cloud's sides; without normals matchShapes says so before
+// any eigenpairs are computed.
+TEST_F(PointCloudMatching, TheOrientationTermAsksForTheCloudsNormals) {
+  Points rest_points;
+  const PointCloud cloud = sampleSurface(posedMesh(model(), otherPoseAndShape()), 3000, 17, rest_points);
+  ASSERT_FALSE(cloud.hasNormals());
+  SpectralShape source(templateMesh(model()));
+  SpectralShape target = SpectralShape::fromPointCloud(cloud);
+  try {
+    matchShapes(source, target, {});
+    FAIL() << "matchShapes accepted a cloud without normals for the orientation term";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("outward normals"));
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("orientation_weight = 0"));
+  }
+  EXPECT_EQ(source.eigenbasisComputations(), 0);
 }
 
 }  // namespace

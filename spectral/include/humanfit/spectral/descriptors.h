@@ -38,6 +38,9 @@ Eigen::MatrixXd landmarkHeatKernelMaps(const Eigenbasis& basis, const std::vecto
 Eigen::MatrixXd landmarkWaveKernelMaps(const Eigenbasis& basis, const std::vector<int>& landmarks,
                                        const DescriptorOptions& options = {});
 
+// F with each column scaled to unit M-norm (columns of norm 0 left as they are).
+Eigen::MatrixXd unitMassNormColumns(const Eigen::MatrixXd& functions, const SparseMatrix& mass);
+
 // Coefficients Phi^T M F (k by #columns) of functions F (#V by #columns) in the basis.
 Eigen::MatrixXd projectOntoBasis(const Eigen::MatrixXd& eigenvectors, const SparseMatrix& mass,
                                  const Eigen::MatrixXd& functions);

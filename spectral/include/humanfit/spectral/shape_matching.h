@@ -29,8 +29,17 @@ struct MatchOptions {
   // signature itself and for each landmark's wave-kernel map).
   DescriptorOptions descriptors;
   int descriptor_subsample = 5;
-  FunctionalMapOptions functional_map;
+  // With the orientation term: left-right symmetric descriptors (the WKS) cannot tell a map
+  // from its mirror image, the term can. It needs both shapes' outward normals (a mesh's
+  // winding, or a cloud's own normals); set its weight to 0 for a cloud without them.
+  FunctionalMapOptions functional_map = defaultFunctionalMapOptions();
   EigenpairOptions eigenpairs;
+
+  static FunctionalMapOptions defaultFunctionalMapOptions() {
+    FunctionalMapOptions options;
+    options.orientation_weight = 0.1;
+    return options;
+  }
 };
 
 // Checks 2 <= initial_size <= final_size, descriptor_basis_size >= 2, zoomout_step and
