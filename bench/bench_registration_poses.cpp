@@ -25,10 +25,11 @@
 // MakeHuman poses, 96 cases in all), HUMANFIT_BENCH_SEED (default 1: the poses' and the cases' seed),
 // HUMANFIT_BENCH_POINTS (default 20000); HUMANFIT_BENCH_ONLY=TEXT registers only the cases
 // whose name contains TEXT (the others keep their shapes, headings and scans);
-// HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages. Prints one line per case as it finishes, then a
-// table per family and the total: cases, mean (over cases of the case's mean vertex error) and p95 (over all measured
-// vertices of the cases) with and without fingers, worst case mean, catastrophic cases, seconds per case (wall,
-// registration only). Counters: the same totals.
+// HUMANFIT_BENCH_ORIENTATION_WEIGHT (default: the pipeline's) sets the spectral stage's
+// orientation term (0 turns it off); HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages. Prints one line
+// per case as it finishes, then a table per family and the total: cases, mean (over cases of the case's mean vertex
+// error) and p95 (over all measured vertices of the cases) with and without fingers, worst case mean, catastrophic
+// cases, seconds per case (wall, registration only). Counters: the same totals.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -48,6 +49,7 @@
 namespace humanfit {
 namespace {
 
+using bench::environmentDouble;
 using bench::environmentInt;
 using bench::mean;
 using bench::percentile95;
@@ -122,7 +124,8 @@ void printSummaryRow(const std::string& label, const Summary& s) {
               s.failed, s.seconds);
 }
 
-CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options, const std::vector<bool>& fingers,
+CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,
+                        const RegistrationOptions& registration_options, const std::vector<bool>& fingers,
                         bool verbose) {
   const BodyModel& model = bench::defaultModel();
   CaseResult result;
@@ -137,7 +140,7 @@ CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options, const
     std::vector<int> measured(model.numVertices());
     std::iota(measured.begin(), measured.end(), 0);
     if (c.kind == CorpusScanKind::Depth) measured = scan.seenSurfaceVertices();
-    const RegistrationResult registration = registerScan(sharedTemplate(), input);
+    const RegistrationResult registration = registerScan(sharedTemplate(), input, registration_options);
     result.seconds = registration.seconds;
     result.start = registration.chosen_start;
     result.status = registration.check.status;
@@ -167,6 +170,9 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
   options.seed = static_cast<uint64_t>(environmentInt("HUMANFIT_BENCH_SEED", 1, 0));
   options.scan_points = environmentInt("HUMANFIT_BENCH_POINTS", 20000, 100);
   const bool verbose = std::getenv("HUMANFIT_BENCH_VERBOSE") != nullptr;
+  RegistrationOptions registration_options;
+  double& orientation_weight = registration_options.spectral.match.functional_map.orientation_weight;
+  orientation_weight = environmentDouble("HUMANFIT_BENCH_ORIENTATION_WEIGHT", orientation_weight);
   std::vector<CorpusPose> poses = wideRandomPoses(model, per_family, options.seed);
   const std::vector<CorpusPose> captured = motionCapturePoses(model, options.seed);
   poses.insert(poses.end(), captured.begin(), captured.end());
@@ -180,15 +186,17 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
   sharedTemplate();  // built before the first case's clock starts
 
   for (auto _ : state) {
-    std::printf("\n%zu cases (%d per family + %zu captured), seed %llu, %d scan points, %.1f mm noise; errors in mm\n",
-                cases.size(), per_family, captured.size(), static_cast<unsigned long long>(options.seed),
-                options.scan_points, options.noise_mm);
+    std::printf(
+        "\n%zu cases (%d per family + %zu captured), seed %llu, %d scan points, %.1f mm noise, orientation weight %g; "
+        "errors in mm\n",
+        cases.size(), per_family, captured.size(), static_cast<unsigned long long>(options.seed), options.scan_points,
+        options.noise_mm, orientation_weight);
     std::printf("%-22s %-7s %6s %8s %8s %8s %8s %7s  %s\n", "case", "kind", "points", "mean", "p95", "mean_nf",
                 "p95_nf", "seconds", "start");
     std::fflush(stdout);
     std::vector<CaseResult> results;
     for (const CorpusCase& c : cases) {
-      results.push_back(registerCase(c, options, fingers, verbose));
+      results.push_back(registerCase(c, options, registration_options, fingers, verbose));
       const CaseResult& r = results.back();
       std::printf("%-22s %-7s %6d %8.2f %8.2f %8.2f %8.2f %7.1f  %s%s\n", r.name.c_str(), r.kind.c_str(), r.scan_points,
                   1000 * r.mean_all, 1000 * r.p95_all, 1000 * r.mean_no_fingers, 1000 * r.p95_no_fingers, r.seconds,

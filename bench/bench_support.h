@@ -34,6 +34,12 @@ inline int environmentInt(const char* name, int fallback, int minimum) {
   return value ? std::max(minimum, std::atoi(value)) : fallback;
 }
 
+// The number in environment variable `name`, or `fallback` when unset.
+inline double environmentDouble(const char* name, double fallback) {
+  const char* value = std::getenv(name);
+  return value ? std::atof(value) : fallback;
+}
+
 inline double mean(const std::vector<double>& values) {
   return values.empty() ? 0.0 : std::accumulate(values.begin(), values.end(), 0.0) / values.size();
 }

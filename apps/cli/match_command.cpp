@@ -32,6 +32,7 @@ struct MatchArguments {
   int k = 50;
   std::string zoomout = "20:100";
   int step = 1;
+  double orientation_weight = MatchOptions::defaultFunctionalMapOptions().orientation_weight;
 };
 
 std::vector<std::pair<int, int>> readLandmarks(const std::string& path) {
@@ -84,6 +85,7 @@ void runMatch(const MatchArguments& arguments) {
   options.initial_size = k0;
   options.final_size = k1;
   options.zoomout_step = arguments.step;
+  options.functional_map.orientation_weight = arguments.orientation_weight;
   std::vector<std::pair<int, int>> landmarks;
   if (!arguments.landmarks_path.empty()) landmarks = readLandmarks(arguments.landmarks_path);
   SpectralShape source(readMatchMesh(arguments.source_path));
@@ -144,6 +146,12 @@ void addMatchCommand(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--step", arguments->step, "ZoomOut basis growth per iteration")
       ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  command
+      ->add_option("--orientation-weight", arguments->orientation_weight,
+                   "Weight of the term that keeps the map orientation-preserving, so not mirrored left for right "
+                   "(uses the faces' winding: counter-clockwise seen from outside); 0 turns it off")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   command->callback([arguments] { runMatch(*arguments); });
 }
