@@ -54,6 +54,7 @@
 #include "humanfit/spectral/heat_geodesics.h"
 #include "humanfit/spectral/map_conversion.h"
 #include "humanfit/spectral/map_quality.h"
+#include "humanfit/spectral/orientation_operator.h"
 #include "humanfit/spectral/point_cloud_laplacian.h"
 #include "humanfit/spectral/shape_matching.h"
 #include "humanfit/spectral/spectral_shape.h"
