@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies, fetches the body assets if the build would not find them, builds humanfit (Release) and
-# runs the whole test suite, then the quick unit tests of core, render and bodymodel again under AddressSanitizer and
-# UBSan (scripts/sanitize.sh, in BUILD_DIR-sanitize).
+# runs the whole test suite, then the quick unit tests again under AddressSanitizer and UBSan (scripts/sanitize.sh, in
+# BUILD_DIR-sanitize).
 # Usage: bash scripts/test.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,7 +16,8 @@ fi
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build_dir" -j "$jobs"
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
-# Within CI's 30 minutes (the Release build and suite take about 19 of them on 2 cores): the
-# folders of the readers of outside input, core (meshes, .npz) and bodymodel (models, poses,
-# BVH, JSON); all six folders' sanitizer build would take about 14 minutes more.
-HUMANFIT_SANITIZE_FOLDERS="${HUMANFIT_SANITIZE_FOLDERS:-core bodymodel}" bash scripts/sanitize.sh "$build_dir-sanitize"
+# Every library folder's unit tests again under ASan and UBSan (clang at -O0: about 5 minutes
+# to build on 2 cores, 2 to run). Left out there, as not quick at -O0 (40 to 95 s each) and
+# run above in Release: two brute-force comparisons and the sliced eigensolver's check.
+bash scripts/sanitize.sh "$build_dir-sanitize" -L unit \
+  -E '^(MeshClosestPoint\.MatchesBruteForceOnANoisySphere|LaplacianEigenpairs\.SpectrumSlicesGiveTheSamePairsAsOneRun|NormalEstimationTest\.LmsKeepsPointsNearCubeEdgesOnTheirOwnSide)$'

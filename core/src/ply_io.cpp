@@ -436,6 +436,8 @@ class PlyBodyReader {
     if (has_normals) cloud.normals.resize(rows, 3);
     if (has_colors) cloud.colors.resize(rows, 3);
 
+    // Column c of a row-major #rows by 3 array; no pointer for no rows (data() is then null).
+    auto column = [rows](double* data, int c) { return rows > 0 ? data + c : nullptr; };
     std::size_t offset = 0;
     for (std::size_t index = 0; index < element.properties.size(); ++index) {
       const PlyProperty& property = element.properties[index];
@@ -446,11 +448,11 @@ class PlyBodyReader {
       const int name = static_cast<int>(std::find(present, present + 9, static_cast<int>(index)) - present);
       if (name < 3) {
         slot.role = VertexRole::Coordinate;
-        slot.target = cloud.points.data() + name;
+        slot.target = column(cloud.points.data(), name);
         slot.stride = 3;
       } else if (name < 6) {
         slot.role = VertexRole::Normal;
-        slot.target = cloud.normals.data() + (name - 3);
+        slot.target = column(cloud.normals.data(), name - 3);
         slot.stride = 3;
       } else if (name < 9) {
         slot.role = name == 6 ? VertexRole::Red : name == 7 ? VertexRole::Green : VertexRole::Blue;

@@ -355,7 +355,8 @@ TEST(NpzErrors, BadMagic) {
 TEST(NpzErrors, UnsupportedDtypeIsNamed) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"<c16", "complex"}, {"|O", "Python objects"}, {"<f2", "float16"}, {"<M8[ns]", "'<M8[ns]'"}};
-  for (const auto& [descr, detail] : cases) {
+  for (const auto& [dtype, detail] : cases) {
+    const std::string descr = dtype;  // a lambda may not capture a structured binding before C++20
     SCOPED_TRACE(descr);
     const std::string message = errorMessage([&] {
       decodeNpy(craftNpy("{'descr': '" + descr + "', 'fortran_order': False, 'shape': (1,), }", std::string(16, '\0')),

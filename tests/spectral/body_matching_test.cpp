@@ -46,7 +46,9 @@ TriangleMesh remeshed(const TriangleMesh& posed, Points& rest_points) {
   std::vector<bool> used(mesh.numFaces(), false);
   std::uniform_real_distribution<double> uniform(0, 1);
   auto position = [&](int v) { return Eigen::Vector3d(mesh.vertices.row(v).transpose()); };
-  for (const auto& [edge, faces] : edge_faces) {
+  for (const auto& edge_and_faces : edge_faces) {
+    const std::pair<int, int>& edge = edge_and_faces.first;  // (lambdas capture no structured bindings before C++20)
+    const std::vector<int>& faces = edge_and_faces.second;
     if (faces.size() != 2 || used[faces[0]] || used[faces[1]] || uniform(random) > 0.5) continue;
     auto opposite = [&](int f) {
       for (int c = 0; c < 3; ++c) {
