@@ -4,8 +4,8 @@
 // and a ZoomOut from 20 to 100 between the template and a posed body; the point-cloud
 // Laplacian (build, and eigenpairs on a cloud of the template's size and of 100k points)
 // and heat-method geodesics (prefactorisation and one query) on the 100k-vertex torus and
-// a 100k-point cloud. Counters: cpu_s is the process CPU time of the timed region (all
-// threads). Run by hand: ./bench_spectral [--skip-scipy] [--benchmark_filter=...]
+// a 100k-point cloud; the k0 = 20 functional map with and without its orientation term.
+// Counters: cpu_s is the process CPU time of the timed region (all threads). Run by hand: ./bench_spectral [--skip-scipy] [--benchmark_filter=...]
 //
 // scipy comparison (optional, bench-only): when /usr/bin/python3 can import scipy (Debian
 // 12: `apt-get install python3-scipy`, not a project dependency), each mesh eigenpair case
@@ -38,7 +38,9 @@
 #include "humanfit/spectral/eigenpairs.h"
 #include "humanfit/spectral/heat_geodesics.h"
 #include "humanfit/spectral/map_conversion.h"
+#include "humanfit/spectral/orientation_operator.h"
 #include "humanfit/spectral/point_cloud_laplacian.h"
+#include "humanfit/spectral/shape_matching.h"
 #include "humanfit/spectral/spectral_shape.h"
 #include "humanfit/spectral/zoomout.h"
 #include "bench_support.h"
@@ -304,6 +306,39 @@ void BM_ZoomOutTemplateToPosed(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ZoomOutTemplateToPosed)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The pipeline's k0 = 20 functional map between the template and a posed body, with the
+// pipeline's 120 descriptors (WKS and five landmark maps from 50 eigenpairs): Arg 0 without
+// the orientation term, Arg 1 with it (its 2 x 120 operators included in the time).
+void BM_FunctionalMapTemplateToPosed(benchmark::State& state) {
+  BodyParameters parameters = BodyParameters::restPose(bench::defaultModel());
+  parameters.pose.segment<3>(3 * bench::defaultModel().jointIndex("lowerarm_l")) = Eigen::Vector3d(0, 0, 0.7);
+  SpectralShape source(templateMesh(bench::defaultModel())), target(posedMesh(bench::defaultModel(), parameters));
+  const Eigenbasis source_basis = source.eigenbasis(50), target_basis = target.eigenbasis(50);
+  MatchOptions match;
+  const std::vector<int> landmarks = {0, 100, 200, 300, 400};
+  const Eigen::MatrixXd source_descriptors = matchingDescriptors(source_basis, landmarks, match);
+  const Eigen::MatrixXd target_descriptors = matchingDescriptors(target_basis, landmarks, match);
+  const Eigenbasis source_small = truncateEigenbasis(source_basis, 20),
+                   target_small = truncateEigenbasis(target_basis, 20);
+  FunctionalMapOptions options = match.functional_map;
+  if (state.range(0) == 0) options.orientation_weight = 0;
+  const Points source_normals = outwardNormals(source), target_normals = outwardNormals(target);
+  for (auto _ : state) {
+    OrientationOperatorPairs orientation;
+    if (options.orientation_weight > 0) {
+      orientation.source = orientationOperators(triangleGradients(source, source_normals), source_small.eigenvectors,
+                                                source.mass(), source_descriptors);
+      orientation.target = orientationOperators(triangleGradients(target, target_normals), target_small.eigenvectors,
+                                                target.mass(), target_descriptors);
+    }
+    const Eigen::MatrixXd map =
+        estimateFunctionalMap(source_small, source.mass(), source.area(), source_descriptors, target_small,
+                              target.mass(), target.area(), target_descriptors, options, nullptr, &orientation);
+    benchmark::DoNotOptimize(map.data());
+  }
+}
+BENCHMARK(BM_FunctionalMapTemplateToPosed)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Building L and M of a point cloud on the unit sphere (k = 30 neighbours, PCA normals).
 void BM_PointCloudLaplacianSphere(benchmark::State& state) {

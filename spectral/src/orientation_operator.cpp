@@ -1,7 +1,6 @@
 #include "humanfit/spectral/orientation_operator.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCore>
 #include <string>
 
 #include "humanfit/core/error.h"
@@ -57,26 +56,40 @@ TriangleGradients::TriangleGradients(const Points& vertices, const Triangles& fa
 
 Eigen::MatrixXd TriangleGradients::orientationOperator(const Eigen::MatrixXd& eigenvectors,
                                                        const Eigen::VectorXd& function) const {
-  if (eigenvectors.rows() != num_vertices_ || function.size() != num_vertices_) {
-    throw Error("orientationOperator: a basis of " + std::to_string(eigenvectors.rows()) + " rows and a function of " +
-                std::to_string(function.size()) + " values for " + std::to_string(num_vertices_) + " vertices");
+  return orientationOperators(eigenvectors, function).front();
+}
+
+// O = sum over triangles of (area times phi_i's corner mean) <n x grad f, grad phi_j>, where
+// grad phi_j = sum_c phi_j(c) grad hat_c, so the second factor is sum_c s_c phi_j(c) with
+// s_c = <n x grad f, grad hat_c>: O = means along^T, two k by #triangles matrices.
+std::vector<Eigen::MatrixXd> TriangleGradients::orientationOperators(const Eigen::MatrixXd& eigenvectors,
+                                                                     const Eigen::MatrixXd& functions) const {
+  if (eigenvectors.rows() != num_vertices_ || functions.rows() != num_vertices_) {
+    throw Error("orientationOperator: a basis of " + std::to_string(eigenvectors.rows()) + " rows and functions of " +
+                std::to_string(functions.rows()) + " values for " + std::to_string(num_vertices_) + " vertices");
   }
-  // Per triangle, s_c = <n x grad f, grad hat_c>; then O = Phi^T W Phi with
-  // W(i, c) += area / 3 * s_c for each corner i (phi_i's mean over the triangle).
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<std::size_t>(corners_.rows()) * 9);
-  for (int t = 0; t < corners_.rows(); ++t) {
-    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-    for (int c = 0; c < 3; ++c) gradient += function[corners_(t, c)] * gradients_.row(t).segment<3>(3 * c).transpose();
-    const Eigen::Vector3d turned = normals_.row(t).transpose().cross(gradient);
-    for (int c = 0; c < 3; ++c) {
-      const double along = turned.dot(gradients_.row(t).segment<3>(3 * c));
-      for (int i = 0; i < 3; ++i) entries.emplace_back(corners_(t, i), corners_(t, c), areas_[t] / 3 * along);
+  const Eigen::MatrixXd by_vertex = eigenvectors.transpose();  // k by #V: a vertex's values contiguous
+  const Eigen::Index k = eigenvectors.cols(), count = corners_.rows();
+  Eigen::MatrixXd means(k, count);
+  for (int t = 0; t < count; ++t) {
+    means.col(t) =
+        areas_[t] / 3 * (by_vertex.col(corners_(t, 0)) + by_vertex.col(corners_(t, 1)) + by_vertex.col(corners_(t, 2)));
+  }
+  std::vector<Eigen::MatrixXd> operators;
+  Eigen::MatrixXd along(k, count);
+  for (Eigen::Index f = 0; f < functions.cols(); ++f) {
+    for (int t = 0; t < count; ++t) {
+      Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+      for (int c = 0; c < 3; ++c)
+        gradient += functions(corners_(t, c), f) * gradients_.row(t).segment<3>(3 * c).transpose();
+      const Eigen::Vector3d turned = normals_.row(t).transpose().cross(gradient);
+      along.col(t) = turned.dot(gradients_.row(t).segment<3>(0)) * by_vertex.col(corners_(t, 0)) +
+                     turned.dot(gradients_.row(t).segment<3>(3)) * by_vertex.col(corners_(t, 1)) +
+                     turned.dot(gradients_.row(t).segment<3>(6)) * by_vertex.col(corners_(t, 2));
     }
+    operators.push_back(means * along.transpose());
   }
-  SparseMatrix weights(num_vertices_, num_vertices_);
-  weights.setFromTriplets(entries.begin(), entries.end());
-  return eigenvectors.transpose() * (weights * eigenvectors);
+  return operators;
 }
 
 TriangleGradients triangleGradients(SpectralShape& shape, const Points& normals) {
@@ -102,10 +115,7 @@ Points outwardNormals(const SpectralShape& shape) {
 std::vector<Eigen::MatrixXd> orientationOperators(const TriangleGradients& triangles,
                                                   const Eigen::MatrixXd& eigenvectors, const SparseMatrix& mass,
                                                   const Eigen::MatrixXd& functions) {
-  const Eigen::MatrixXd unit = unitMassNormColumns(functions, mass);
-  std::vector<Eigen::MatrixXd> operators;
-  for (int d = 0; d < unit.cols(); ++d) operators.push_back(triangles.orientationOperator(eigenvectors, unit.col(d)));
-  return operators;
+  return triangles.orientationOperators(eigenvectors, unitMassNormColumns(functions, mass));
 }
 
 }  // namespace humanfit

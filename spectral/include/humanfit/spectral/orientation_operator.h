@@ -43,6 +43,9 @@ class TriangleGradients {
 
   // O_f in the basis `eigenvectors` (#V by k) for one function f (#V).
   Eigen::MatrixXd orientationOperator(const Eigen::MatrixXd& eigenvectors, const Eigen::VectorXd& function) const;
+  // One O_f per column of `functions` (#V by d).
+  std::vector<Eigen::MatrixXd> orientationOperators(const Eigen::MatrixXd& eigenvectors,
+                                                    const Eigen::MatrixXd& functions) const;
 
  private:
   int num_vertices_ = 0;
