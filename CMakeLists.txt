@@ -48,9 +48,10 @@ if(HUMANFIT_BUILD_FUZZERS)
     message(FATAL_ERROR "HUMANFIT_BUILD_FUZZERS needs clang: configure with -DCMAKE_CXX_COMPILER=clang++-14 "
                         "(Debian: clang-14 libclang-rt-14-dev), or use scripts/fuzz.sh")
   endif()
-  # Every target is instrumented for libFuzzer's coverage and checked by the sanitizers.
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # Every target is instrumented for libFuzzer's coverage and checked by the sanitizers; an
+  # UBSan report aborts (by default it prints and goes on, and libFuzzer would not see it).
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
