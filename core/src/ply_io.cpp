@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 #include "humanfit/core/error.h"
@@ -119,6 +120,15 @@ struct PlyHeader {
 };
 
 // "vertex 5", "face 17", "'edge' element 3".
+// A value from the file, for a message: an integer as one, anything else (a fraction, NaN,
+// a value beyond long long) as the stream writes it.
+std::string numberText(double value) {
+  if (std::abs(value) < 1e18 && value == std::floor(value)) return std::to_string(static_cast<long long>(value));
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
 std::string recordName(const PlyElement& element, long long index) {
   if (element.name == "vertex" || element.name == "face") return element.name + " " + std::to_string(index);
   return "'" + element.name + "' element " + std::to_string(index);
@@ -609,9 +619,9 @@ class PlyBodyReader {
   // Integer colours hold 0..255; floating-point colours 0..1 (clamped).
   unsigned char colorByte(double value, PlyType type, long long row, const char* channel) const {
     if (isIntegerType(type)) {
-      if (value < 0 || value > 255) {
-        failInFile(path_, "vertex " + std::to_string(row) + " has " + channel + " = " +
-                              std::to_string(static_cast<long long>(value)) + ", outside 0..255");
+      if (!(value >= 0 && value <= 255)) {
+        failInFile(path_, "vertex " + std::to_string(row) + " has " + channel + " = " + numberText(value) +
+                              ", outside 0..255");
       }
       return static_cast<unsigned char>(value);
     }
@@ -622,9 +632,8 @@ class PlyBodyReader {
 
   // Adds a vertex index to the current face, checking its range.
   void addCorner(double index, long long face) {
-    if (index < 0 || index >= static_cast<double>(vertex_count_)) {
-      failInFile(path_, "face " + std::to_string(face) + " refers to vertex " +
-                            std::to_string(static_cast<long long>(index)) + " but there are " +
+    if (!(index >= 0 && index < static_cast<double>(vertex_count_))) {
+      failInFile(path_, "face " + std::to_string(face) + " refers to vertex " + numberText(index) + " but there are " +
                             std::to_string(vertex_count_) + " vertices");
     }
     polygon_.push_back(static_cast<int>(index));

@@ -395,6 +395,19 @@ TEST(PlyReadErrors, IntegerColourOutOfRange) {
                             "property float z\nproperty ushort red\nproperty ushort green\n"
                             "property ushort blue\nend_header\n0 0 0 1 300 2\n"),
               HasSubstr("vertex 0 has green = 300, outside 0..255"));
+  // Beyond long long (found by the PLY fuzzer: the message's conversion was undefined).
+  EXPECT_THAT(readMeshError(folder,
+                            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                            "property float z\nproperty uchar red\nproperty uchar green\n"
+                            "property uchar blue\nend_header\n0 0 0 1 " +
+                                std::string(40, '6') + " 2\n"),
+              HasSubstr("vertex 0 has green = 6.66667e+39, outside 0..255"));
+}
+
+TEST(PlyReadErrors, FaceIndexBeyondLongLongIsNamed) {
+  TemporaryDirectory folder;
+  EXPECT_THAT(readMeshError(folder, asciiTriangle("0 0 0\n1 0 0\n0 1 0\n3 0 " + std::string(30, '9') + " 2\n")),
+              HasSubstr("face 0 refers to vertex 1e+30 but there are 3 vertices"));
 }
 
 }  // namespace
