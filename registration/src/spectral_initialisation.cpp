@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "humanfit/core/error.h"
@@ -49,6 +50,9 @@ std::string SpectralCorrespondences::oneLine() const {
   std::ostringstream out;
   out << std::fixed << std::setprecision(2) << "labelling scores";
   for (double score : labelling_scores) out << " " << score;
+  out << std::setprecision(4) << " (energies";
+  for (double energy : labelling_energies) out << " " << energy;
+  out << ")" << std::setprecision(2);
   out << "; " << zoomout.oneLine() << "; " << symmetry.oneLine() << "; " << std::setprecision(1) << seconds << " s";
   return out.str();
 }
@@ -101,7 +105,7 @@ SpectralCorrespondences spectralCorrespondences(const OrientationTriples& triple
   SpectralCorrespondences result;
   Eigen::MatrixXd best_map;
   std::array<int, 5> best_order{};
-  double best_score = -1;
+  double best_energy = std::numeric_limits<double>::infinity();
   for (int labelling = 0; labelling < 4; ++labelling) {
     if (progress) progress("spectral: functional maps", labelling / 4.0);
     const bool swap_hands = labelling & 1, swap_feet = labelling & 2;
@@ -120,8 +124,9 @@ SpectralCorrespondences spectralCorrespondences(const OrientationTriples& triple
         pointMapFromFunctionalMap(functional_map, template_small.eigenvectors, scan_small.eigenvectors);
     const double score = orientationScore(triples, point_map, scan_shape.mesh().vertices, scan_normals);
     result.labelling_scores[labelling] = score;
-    if (score > best_score) {
-      best_score = score;
+    result.labelling_energies[labelling] = summary.energy;
+    if (summary.energy < best_energy) {
+      best_energy = summary.energy;
       best_map = functional_map;
       best_order = order;
       result.estimation = summary;

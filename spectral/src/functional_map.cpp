@@ -126,6 +126,7 @@ Eigen::MatrixXd estimateFunctionalMap(const Eigenbasis& source, const SparseMatr
   const Eigen::MatrixXd bbt = options.descriptor_weight * (b * b.transpose());  // kt by kt
   const Eigen::MatrixXd abt = options.descriptor_weight * (a * b.transpose());  // ks by kt
   Eigen::MatrixXd c(ks, kt);
+  double energy = 0;
   if (options.descriptor_commutativity_weight == 0 && options.orientation_weight == 0) {
     // Row i: c_i (B B^T + w_l diag(difference_i)) = A_i B^T.
     for (int i = 0; i < ks; ++i) {
@@ -133,6 +134,8 @@ Eigen::MatrixXd estimateFunctionalMap(const Eigenbasis& source, const SparseMatr
       system.diagonal() += options.laplacian_commutativity_weight * difference.row(i).transpose();
       c.row(i) = system.ldlt().solve(abt.row(i).transpose()).transpose();
     }
+    energy = options.descriptor_weight * (c * b - a).squaredNorm() +
+             options.laplacian_commutativity_weight * (difference.array() * c.array().square()).sum();
   } else {
     const int n = ks * kt;
     if (n > 6400) {
@@ -166,6 +169,7 @@ Eigen::MatrixXd estimateFunctionalMap(const Eigenbasis& source, const SparseMatr
     const Eigen::VectorXd rhs = Eigen::Map<const Eigen::VectorXd>(abt.data(), n);
     const Eigen::VectorXd solution = system.ldlt().solve(rhs);
     c = Eigen::Map<const Eigen::MatrixXd>(solution.data(), ks, kt);
+    energy = solution.dot(system * solution) - 2 * rhs.dot(solution) + options.descriptor_weight * a.squaredNorm();
   }
   if (options.orthogonal) {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeThinU | Eigen::ComputeThinV);
@@ -174,6 +178,7 @@ Eigen::MatrixXd estimateFunctionalMap(const Eigenbasis& source, const SparseMatr
   if (summary != nullptr) {
     summary->num_descriptors = d;
     summary->descriptor_residual = (c * b - a).norm() / std::max(a.norm(), 1e-300);
+    summary->energy = energy;
   }
   return c;
 }

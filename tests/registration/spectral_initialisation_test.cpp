@@ -80,8 +80,12 @@ TEST_F(SpectralInitialisation, TheTemplateMatchedToItselfWithSwappedLabelsIsRela
   EXPECT_EQ(mapped, mesh.numVertices());
   EXPECT_LT(sum / mapped, 0.001);
   EXPECT_EQ(within, mapped);
-  // The four labellings' orientation scores (measured 0.02, 0.67, 0.34, 1.00): the one
-  // undoing both swaps stands out.
+  // The labelling undoing both swaps (3) is chosen by its map's energy, which stands out
+  // (measured 1.15, 5.39, 5.74, 0.00), as does its orientation score (0.47, 0.79, 0.50, 1.00).
+  std::array<double, 4> energies = map.labelling_energies;
+  EXPECT_EQ(std::min_element(energies.begin(), energies.end()) - energies.begin(), 3);
+  std::sort(energies.begin(), energies.end());
+  EXPECT_LT(energies[0], 0.1 * energies[1]);
   std::array<double, 4> scores = map.labelling_scores;
   std::sort(scores.begin(), scores.end());
   EXPECT_GT(scores[3], 0.9);

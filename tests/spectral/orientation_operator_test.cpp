@@ -182,9 +182,10 @@ TEST(OrientationOperator, TheFunctionalMapMinimisesTheOrientationTermExactly) {
   options.laplacian_commutativity_weight = 0;
   options.descriptor_commutativity_weight = 0;
   options.orientation_weight = 0.7;
+  FunctionalMapSummary summary;
   const Eigen::MatrixXd c =
       estimateFunctionalMap(identityBasis(ks), identityMass(ks), 1, source_descriptors, identityBasis(kt),
-                            identityMass(kt), 1, target_descriptors, options, nullptr, &operators);
+                            identityMass(kt), 1, target_descriptors, options, &summary, &operators);
 
   const Eigen::MatrixXd a = source_descriptors.colwise().normalized();
   const Eigen::MatrixXd b = target_descriptors.colwise().normalized();
@@ -210,6 +211,15 @@ TEST(OrientationOperator, TheFunctionalMapMinimisesTheOrientationTermExactly) {
   }
   const Eigen::VectorXd expected = rows.colPivHouseholderQr().solve(values);
   EXPECT_LT((Eigen::Map<const Eigen::VectorXd>(c.data(), n) - expected).norm(), 1e-9 * expected.norm());
+  const double energy = (rows * expected - values).squaredNorm();
+  EXPECT_NEAR(summary.energy, energy, 1e-9 * energy);
+
+  // Without the term the rows decouple; the energy is then the descriptor term alone.
+  options.orientation_weight = 0;
+  const Eigen::MatrixXd plain =
+      estimateFunctionalMap(identityBasis(ks), identityMass(ks), 1, source_descriptors, identityBasis(kt),
+                            identityMass(kt), 1, target_descriptors, options, &summary);
+  EXPECT_NEAR(summary.energy, (plain * b - a).squaredNorm(), 1e-12);
 }
 
 }  // namespace

@@ -6,10 +6,12 @@
 // (SpectralShape caches them; the template's are reused across scans). Descriptors are
 // the WKS plus one wave-kernel map per extremity landmark (head, two hands, two feet;
 // spectral/shape_matching.h). The scan's hands and feet come unlabelled (which is left is
-// not intrinsic), so the four labellings are each given a k0 x k0 functional map, its
-// point map is scored by the orientation test of symmetry_check.h, and the best labelling
-// is refined by ZoomOut (Melzi et al. 2019) to k1. The final point map then goes through
-// checkAndFixSymmetry, which fixes mirrored regions or marks them unreliable.
+// not intrinsic), so the four labellings are each given a k0 x k0 functional map with the
+// orientation-preserving term (orientation_operator.h), and the labelling whose map has the
+// lowest energy is refined by ZoomOut (Melzi et al. 2019) to k1: with the term, a labelling
+// that swaps one pair cannot be met by an orientation-preserving map. (Each labelling's
+// point map is also scored by the orientation test of symmetry_check.h, for the report.) The final point map then goes
+// through checkAndFixSymmetry, which fixes mirrored regions or marks them unreliable.
 
 #include <Eigen/Core>
 #include <array>
@@ -54,7 +56,8 @@ struct SpectralCorrespondences {
   Eigen::VectorXi template_to_scan;
   // Scan landmarks relabelled as (head, left hand, right hand, left foot, right foot).
   ExtremityVertices scan_landmarks{};
-  std::array<double, 4> labelling_scores{};  // orientation score of each hand/foot labelling
+  std::array<double, 4> labelling_scores{};    // orientation score of each hand/foot labelling
+  std::array<double, 4> labelling_energies{};  // its functional map's energy (FunctionalMapSummary)
   SymmetryReport symmetry;
   FunctionalMapSummary estimation;
   ZoomOutResult zoomout;

@@ -50,6 +50,7 @@ void validateFunctionalMapOptions(const FunctionalMapOptions& options);
 
 struct FunctionalMapSummary {
   double descriptor_residual = 0;  // ||C B - A||_F / ||A||_F at the solution
+  double energy = 0;               // the whole energy at the minimiser (before `orthogonal`)
   int num_descriptors = 0;
   std::string oneLine() const;
 };
