@@ -153,19 +153,22 @@ TEST_F(BodyMatching, SameConnectivityOtherPoseAndShape) {
   EXPECT_GT(same_side, 0.97);
 }
 
+// The other pose and shape, remeshed; ground truth: the target vertex whose rest-pose point
+// is nearest each template vertex.
+struct RemeshedTarget {
+  Points rest_points;
+  TriangleMesh mesh = remeshed(posedMesh(model(), otherPoseAndShape()), rest_points);
+  Eigen::VectorXi ground_truth = KdTree(rest_points).nearestIndices(model().template_vertices);
+};
+
 TEST_F(BodyMatching, RemeshedTargetOtherPoseAndShape) {
-  const TriangleMesh source_mesh = templateMesh(model());
-  Points target_rest_points;
-  const TriangleMesh target_mesh = remeshed(posedMesh(model(), otherPoseAndShape()), target_rest_points);
-  // Ground truth: the target vertex whose rest-pose point is nearest each template vertex.
-  const KdTree rest_tree(target_rest_points);
-  const Eigen::VectorXi ground_truth = rest_tree.nearestIndices(model().template_vertices);
-  SpectralShape source(source_mesh), target(target_mesh);
+  const RemeshedTarget pair;
+  SpectralShape source(templateMesh(model())), target(pair.mesh);
   std::vector<std::pair<int, int>> landmarks;
-  for (int l : templateLandmarks()) landmarks.emplace_back(l, ground_truth[l]);
+  for (int l : templateLandmarks()) landmarks.emplace_back(l, pair.ground_truth[l]);
   const MatchResult result = matchShapes(source, target, landmarks, testOptions());
-  const MapQuality quality = mapGeodesicError(target_mesh, result.point_map, ground_truth);
-  const double same_side = sameSideFraction(result.point_map, target_rest_points);
+  const MapQuality quality = mapGeodesicError(pair.mesh, result.point_map, pair.ground_truth);
+  const double same_side = sameSideFraction(result.point_map, pair.rest_points);
   std::printf("remeshed: ZoomOut 20->50 %s\n  same side %.4f; %s\n", quality.oneLine().c_str(), same_side,
               result.oneLine().c_str());
   EXPECT_LT(quality.mean_error, 0.05);
@@ -175,20 +178,16 @@ TEST_F(BodyMatching, RemeshedTargetOtherPoseAndShape) {
 // Without landmarks the descriptors are left-right symmetric, so they cannot tell the map
 // from its mirror image; the orientation term (orientation_operator.h) can.
 TEST_F(BodyMatching, TheOrientationTermKeepsTheSidesWithoutLandmarks) {
-  const TriangleMesh source_mesh = templateMesh(model());
-  Points target_rest_points;
-  const TriangleMesh target_mesh = remeshed(posedMesh(model(), otherPoseAndShape()), target_rest_points);
-  const KdTree rest_tree(target_rest_points);
-  const Eigen::VectorXi ground_truth = rest_tree.nearestIndices(model().template_vertices);
-  SpectralShape source(source_mesh), target(target_mesh);
+  const RemeshedTarget pair;
+  SpectralShape source(templateMesh(model())), target(pair.mesh);
   MatchOptions without = testOptions();
   without.functional_map.orientation_weight = 0;
   const MatchResult unoriented = matchShapes(source, target, {}, without);
   const MatchResult oriented = matchShapes(source, target, {}, testOptions());
-  const MapQuality unoriented_quality = mapGeodesicError(target_mesh, unoriented.point_map, ground_truth);
-  const MapQuality quality = mapGeodesicError(target_mesh, oriented.point_map, ground_truth);
-  const double unoriented_side = sameSideFraction(unoriented.point_map, target_rest_points);
-  const double same_side = sameSideFraction(oriented.point_map, target_rest_points);
+  const MapQuality unoriented_quality = mapGeodesicError(pair.mesh, unoriented.point_map, pair.ground_truth);
+  const MapQuality quality = mapGeodesicError(pair.mesh, oriented.point_map, pair.ground_truth);
+  const double unoriented_side = sameSideFraction(unoriented.point_map, pair.rest_points);
+  const double same_side = sameSideFraction(oriented.point_map, pair.rest_points);
   std::printf("no landmarks, orientation weight 0: %s, same side %.4f\n  orientation weight %g: %s, same side %.4f\n",
               unoriented_quality.oneLine().c_str(), unoriented_side, testOptions().functional_map.orientation_weight,
               quality.oneLine().c_str(), same_side);
