@@ -80,6 +80,7 @@ json reportJson(const RegistrationTemplate& model_template, const std::string& s
                           {"whole_body_after", symmetry.whole_body_after},
                           {"mirrored_whole_body", symmetry.mirrored_whole_body},
                           {"labelling_scores", result.spectral->labelling_scores},
+                          {"labelling_energies", result.spectral->labelling_energies},
                           {"fixes", symmetry.fixes},
                           {"regions", regions}};
   }

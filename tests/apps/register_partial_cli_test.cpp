@@ -87,6 +87,10 @@ TEST_F(RegisterPartialCliTest, WholeKeepsTheSpectralStageOnAView) {
   EXPECT_FALSE(report.at("partial").at("partial").get<bool>());
   EXPECT_THAT(report.at("partial").at("reason").get<std::string>(), HasSubstr("given as whole"));
   EXPECT_TRUE(report.contains("symmetry"));  // the spectral map ran
+  // Each hand/foot labelling's functional-map energy, which chose the labelling.
+  const auto energies = report.at("symmetry").at("labelling_energies").get<std::vector<double>>();
+  ASSERT_EQ(energies.size(), 4u);
+  for (double energy : energies) EXPECT_GT(energy, 0);
   const CommandResult both =
       run(registerCommand("'" + path("view.ply") + "' -o '" + path("out2") + "' --whole --partial"));
   EXPECT_NE(both.exit_code, 0);
