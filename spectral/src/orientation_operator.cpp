@@ -4,6 +4,7 @@
 #include <string>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/mesh_checks.h"
 #include "humanfit/core/mesh_normals.h"
 #include "humanfit/spectral/descriptors.h"
 #include "humanfit/spectral/spectral_shape.h"
@@ -23,13 +24,8 @@ TriangleGradients::TriangleGradients(const Points& vertices, const Triangles& fa
   areas_.resize(faces.rows());
   gradients_.resize(faces.rows(), 9);
   int kept = 0;
+  requireFaceIndicesInRange(faces, num_vertices_, "TriangleGradients: ");
   for (int f = 0; f < faces.rows(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      if (faces(f, c) < 0 || faces(f, c) >= num_vertices_) {
-        throw Error("TriangleGradients: face " + std::to_string(f) + " names vertex " + std::to_string(faces(f, c)) +
-                    "; there are " + std::to_string(num_vertices_));
-      }
-    }
     const Eigen::Vector3d a = vertices.row(faces(f, 0)), b = vertices.row(faces(f, 1)), c = vertices.row(faces(f, 2));
     const Eigen::Vector3d cross = (b - a).cross(c - a);
     const double twice_area = cross.norm();

@@ -118,7 +118,7 @@ TEST(OrientationOperator, RefusesMismatchedSizesAndFacesOutOfRange) {
     TriangleGradients(plane.vertices, bad, ones, normals);
     FAIL() << "a face index out of range was accepted";
   } catch (const Error& error) {
-    EXPECT_THAT(error.what(), HasSubstr("face 1 names vertex 9"));
+    EXPECT_THAT(error.what(), HasSubstr("TriangleGradients: face 1 refers to vertex 9 but there are 9 vertices"));
   }
   const TriangleGradients gradients(plane.vertices, plane.faces, ones, normals);
   EXPECT_THROW(gradients.orientationOperator(Eigen::MatrixXd::Ones(3, 2), Eigen::VectorXd::Ones(9)), Error);
