@@ -91,14 +91,15 @@ SpectralCorrespondences spectralCorrespondences(const OrientationTriples& triple
 
   const Eigenbasis template_small = truncateEigenbasis(template_basis, match.initial_size);
   const Eigenbasis scan_small = truncateEigenbasis(scan_basis, match.initial_size);
-  OrientationOperatorPairs template_and_scan_orientation;
+  // The template's operators pair with the scan's, which are reordered per labelling.
+  OrientationOperatorPairs orientation;
+  std::vector<Eigen::MatrixXd> scan_orientation;
   if (match.functional_map.orientation_weight > 0) {
     if (progress) progress("spectral: orientation operators", -1);
-    template_and_scan_orientation.source =
-        orientationOperators(triangleGradients(template_shape, outwardNormals(template_shape)),
-                             template_small.eigenvectors, template_shape.mass(), template_descriptors);
-    template_and_scan_orientation.target = orientationOperators(
-        triangleGradients(scan_shape, scan_normals), scan_small.eigenvectors, scan_shape.mass(), scan_descriptors);
+    orientation.source = orientationOperators(triangleGradients(template_shape, outwardNormals(template_shape)),
+                                              template_small.eigenvectors, template_shape.mass(), template_descriptors);
+    scan_orientation = orientationOperators(triangleGradients(scan_shape, scan_normals), scan_small.eigenvectors,
+                                            scan_shape.mass(), scan_descriptors);
   }
 
   // The four labellings of the scan's hands (slots 1, 2) and feet (slots 3, 4).
@@ -111,11 +112,7 @@ SpectralCorrespondences spectralCorrespondences(const OrientationTriples& triple
     const bool swap_hands = labelling & 1, swap_feet = labelling & 2;
     const std::array<int, 5> order = {0, swap_hands ? 2 : 1, swap_hands ? 1 : 2, swap_feet ? 4 : 3, swap_feet ? 3 : 4};
     FunctionalMapSummary summary;
-    OrientationOperatorPairs orientation;
-    if (match.functional_map.orientation_weight > 0) {
-      orientation.source = template_and_scan_orientation.source;
-      orientation.target = permutedBlocks(template_and_scan_orientation.target, order);
-    }
+    if (match.functional_map.orientation_weight > 0) orientation.target = permutedBlocks(scan_orientation, order);
     const Eigen::MatrixXd functional_map =
         estimateFunctionalMap(template_small, template_shape.mass(), template_shape.area(), template_descriptors,
                               scan_small, scan_shape.mass(), scan_shape.area(), permutedBlocks(scan_descriptors, order),
