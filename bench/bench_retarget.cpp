@@ -5,7 +5,10 @@
 //
 // Prints one line per file: frames, mean over frames of the mean joint error, the worst
 // frame's mean, the largest joint error, frames with a joint clamped to the limits (the
-// BVH bent it further), and milliseconds per frame; then totals per skeleton. The timed
+// BVH bent it further), frames whose posed body has one part inside another (the
+// self-check's interpenetration test, registration/self_check.h, on the body itself: a
+// hand inside the pelvis is a retargeting error, not a pose), and milliseconds per frame;
+// then totals per skeleton. The timed
 // loop (benchmark counters) retargets CMU frames one by one with a retargeter built once.
 //
 // benchmarkPosePriorStatistics prints the hand-set pose prior's spread beside the mean and
@@ -26,6 +29,7 @@
 #include "humanfit/bodymodel/bvh.h"
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/bodymodel/retarget.h"
+#include "humanfit/registration/self_check.h"
 
 namespace humanfit {
 namespace {
@@ -57,12 +61,19 @@ int every() {
 struct Totals {
   int frames = 0;
   double sum_of_means = 0, worst_mean = 0, worst_joint = 0, seconds = 0;
-  int clamped_frames = 0;
+  int clamped_frames = 0, penetrating_frames = 0;
 };
 
+// Whether the posed body has a part inside another, by the self-check's test.
+bool selfPenetrating(const BodyModel& model, const BodyParameters& parameters) {
+  const TriangleMesh body = posedMesh(model, parameters);
+  return !checkRegistration(model, body, body, parameters).measures.penetrations.empty();
+}
+
 void printRow(const std::string& name, const Totals& t) {
-  std::printf("%-22s %6d %9.2f %9.2f %9.2f %8d %9.1f\n", name.c_str(), t.frames, 1000 * t.sum_of_means / t.frames,
-              1000 * t.worst_mean, 1000 * t.worst_joint, t.clamped_frames, 1000 * t.seconds / t.frames);
+  std::printf("%-22s %6d %9.2f %9.2f %9.2f %8d %11d %9.1f\n", name.c_str(), t.frames, 1000 * t.sum_of_means / t.frames,
+              1000 * t.worst_mean, 1000 * t.worst_joint, t.clamped_frames, t.penetrating_frames,
+              1000 * t.seconds / t.frames);
 }
 
 void benchmarkRetargetAccuracy(benchmark::State& state) {
@@ -73,7 +84,7 @@ void benchmarkRetargetAccuracy(benchmark::State& state) {
     return;
   }
   for (auto _ : state) {
-    std::printf("file                   frames   mean_mm  worst_mm  joint_mm  clamped  ms/frame\n");
+    std::printf("file                   frames   mean_mm  worst_mm  joint_mm  clamped penetrating  ms/frame\n");
     std::map<std::string, Totals> by_map;
     for (const std::string& file : files) {
       const BvhMotion motion = readBvh(file);
@@ -88,6 +99,7 @@ void benchmarkRetargetAccuracy(benchmark::State& state) {
         totals.worst_mean = std::max(totals.worst_mean, frame.meanJointError());
         totals.worst_joint = std::max(totals.worst_joint, frame.maxJointError());
         totals.clamped_frames += frame.clamped_joints.empty() ? 0 : 1;
+        totals.penetrating_frames += selfPenetrating(model, frame.parameters);
       }
       printRow(std::filesystem::path(file).filename().string(), totals);
       Totals& all = by_map[retargeter.map().name];
@@ -96,12 +108,14 @@ void benchmarkRetargetAccuracy(benchmark::State& state) {
       all.worst_mean = std::max(all.worst_mean, totals.worst_mean);
       all.worst_joint = std::max(all.worst_joint, totals.worst_joint);
       all.clamped_frames += totals.clamped_frames;
+      all.penetrating_frames += totals.penetrating_frames;
       all.seconds += totals.seconds;
     }
     for (const auto& [name, totals] : by_map) {
       printRow("total " + name, totals);
       state.counters[name + "_mean_mm"] = 1000 * totals.sum_of_means / totals.frames;
       state.counters[name + "_worst_mean_mm"] = 1000 * totals.worst_mean;
+      state.counters[name + "_penetrating_frames"] = totals.penetrating_frames;
     }
   }
 }

@@ -240,8 +240,9 @@ Eigen::VectorXd BvhRetargeter::analyticPose(const Points& positions,
       if (model_bone.norm() >= kShortestBone && source_bone.norm() >= kShortestBone) {
         rotation = smallestRotation(rotation * model_bone, source_bone) * rotation;
       }
-    } else if (joint.mapped_children.empty() && parent >= 0) {
-      // A leaf: its BVH rotation relative to the mapped parent's driver, in the model's rest frame.
+    } else if (parent >= 0) {
+      // Not aligned to a bone (a leaf, a hand): its BVH rotation relative to the mapped
+      // ancestor's driver, in the model's rest frame.
       int ancestor = parent;
       while (mapped_index_[ancestor] < 0) ancestor = model_.parents[ancestor];
       const MappedJoint& above = joints_[mapped_index_[ancestor]];

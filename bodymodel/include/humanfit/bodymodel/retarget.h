@@ -18,11 +18,13 @@
 //     against CMU's arms-down pose) and C the smallest rotation that then puts the model's
 //     bone along the BVH's posed bone (so the driver's twist is kept). Otherwise (the
 //     pelvis, the chest and the hands, whose several children give no common direction
-//     across skeletons, and segments not aligned to their bone) A_k = C = I: the driver's
-//     rotation from its rest is copied. A mapped joint without mapped children (a leaf:
-//     the balls of the feet, the head) keeps its BVH rotation relative to its mapped
-//     parent's driver, turned by the parent's A. Joints without a mapped counterpart keep
-//     zero local rotation.
+//     across skeletons, leaves such as the balls of the feet and the head, and segments not
+//     aligned to their bone) A_k = C = I, and the joint keeps its BVH rotation relative to
+//     its mapped ancestor's driver, turned by that ancestor's A:
+//       W_k = W_a A_a^T (G_a^T G_d) A_a,
+//     so a hand below a forearm turned from CMU's hanging rest onto the model's A-pose
+//     keeps the BVH's wrist bend, not its world rotation. The root copies its driver's
+//     rotation. Joints without a mapped counterpart keep zero local rotation.
 //  3. Local pose p_k = log(W_parent^T W_k) (each joint's excess over the model's joint
 //     limits is reported), then refined: pose and translation fitted so that the posed
 //     same-place joints reach the BVH's (least squares, Ceres), held near the analytic pose
