@@ -26,7 +26,8 @@
 // HUMANFIT_BENCH_POINTS (default 20000); HUMANFIT_BENCH_ONLY=TEXT registers only the cases
 // whose name contains TEXT (the others keep their shapes, headings and scans);
 // HUMANFIT_BENCH_ORIENTATION_WEIGHT (default: the pipeline's) sets the spectral stage's
-// orientation term (0 turns it off); HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages. Prints one line
+// orientation term (0 turns it off); HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages;
+// HUMANFIT_BENCH_PREVIEWS=DIR writes each case's preview.png (registration_preview.h) as DIR/<case>.png. Prints one line
 // per case as it finishes, then a table per family and the total: cases, mean (over cases of the case's mean vertex
 // error) and p95 (over all measured vertices of the cases) with and without fingers, worst case mean, catastrophic
 // cases, seconds per case (wall, registration only). Counters: the same totals.
@@ -45,6 +46,7 @@
 #include "humanfit/fitting/pose_corpus.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/registration.h"
+#include "humanfit/registration/registration_preview.h"
 
 namespace humanfit {
 namespace {
@@ -126,7 +128,7 @@ void printSummaryRow(const std::string& label, const Summary& s) {
 
 CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,
                         const RegistrationOptions& registration_options, const std::vector<bool>& fingers,
-                        bool verbose) {
+                        bool verbose, const char* previews) {
   const BodyModel& model = bench::defaultModel();
   CaseResult result;
   result.name = c.name;
@@ -152,6 +154,7 @@ CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,
       if (!fingers[v]) result.errors_without_fingers.push_back(error);
     }
     if (verbose) std::fprintf(stderr, "%s:\n%s", c.name.c_str(), registration.summary().c_str());
+    if (previews) writeRegistrationPreview(std::string(previews) + "/" + c.name + ".png", registration, c.name);
   } catch (const std::exception& error) {
     result.failed = true;
     result.start = std::string("error: ") + error.what();
@@ -170,6 +173,7 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
   options.seed = static_cast<uint64_t>(environmentInt("HUMANFIT_BENCH_SEED", 1, 0));
   options.scan_points = environmentInt("HUMANFIT_BENCH_POINTS", 20000, 100);
   const bool verbose = std::getenv("HUMANFIT_BENCH_VERBOSE") != nullptr;
+  const char* previews = std::getenv("HUMANFIT_BENCH_PREVIEWS");
   RegistrationOptions registration_options;
   double& orientation_weight = registration_options.spectral.match.functional_map.orientation_weight;
   orientation_weight = environmentDouble("HUMANFIT_BENCH_ORIENTATION_WEIGHT", orientation_weight);
@@ -196,7 +200,7 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
     std::fflush(stdout);
     std::vector<CaseResult> results;
     for (const CorpusCase& c : cases) {
-      results.push_back(registerCase(c, options, registration_options, fingers, verbose));
+      results.push_back(registerCase(c, options, registration_options, fingers, verbose, previews));
       const CaseResult& r = results.back();
       std::printf("%-22s %-7s %6d %8.2f %8.2f %8.2f %8.2f %7.1f  %s%s\n", r.name.c_str(), r.kind.c_str(), r.scan_points,
                   1000 * r.mean_all, 1000 * r.p95_all, 1000 * r.mean_no_fingers, 1000 * r.p95_no_fingers, r.seconds,
