@@ -17,17 +17,24 @@
 // (all measured vertices) is over 5 cm; a case whose registration throws counts as
 // catastrophic and is left out of the error figures.
 //
+// A case whose true body passes through itself (the self-check's interpenetration test,
+// registration/self_check.h, on the truth: a retargeted CMU hand inside the thigh) is
+// registered and printed like the others, marked "truth passes through itself"; no scan of
+// a person looks like it, and a hand buried in the body is where no scan shows it. The
+// summary gives the total over every case and over the cases with plausible truths.
+//
 // Then the motion-capture poses (capturedPoses): MakeHuman's 15 poses and frames of the
 // three CMU takes, read from the assets the build used.
 //
 // Run: bench_registration_poses [--benchmark_filter=...]; HUMANFIT_BENCH_POSES_PER_FAMILY=N
 // (default 6: 66 cases), HUMANFIT_BENCH_CMU_FRAMES=N per CMU take (default 5: with the 15
 // MakeHuman poses, 96 cases in all), HUMANFIT_BENCH_SEED (default 1: the poses' and the cases' seed),
-// HUMANFIT_BENCH_POINTS (default 20000); HUMANFIT_BENCH_ONLY=TEXT registers only the cases
-// whose name contains TEXT (the others keep their shapes, headings and scans);
+// HUMANFIT_BENCH_POINTS (default 20000); HUMANFIT_BENCH_ONLY=TEXT[,TEXT...] registers only the
+// cases whose name contains one of the TEXTs (the others keep their shapes, headings and scans);
 // HUMANFIT_BENCH_ORIENTATION_WEIGHT (default: the pipeline's) sets the spectral stage's
 // orientation term (0 turns it off); HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages;
-// HUMANFIT_BENCH_PREVIEWS=DIR writes each case's preview.png (registration_preview.h) as DIR/<case>.png. Prints one line
+// HUMANFIT_BENCH_PREVIEWS=DIR writes each case's preview.png (registration_preview.h) as DIR/<case>.png, the
+// case's '/' written '-'. Prints one line
 // per case as it finishes, then a table per family and the total: cases, mean (over cases of the case's mean vertex
 // error) and p95 (over all measured vertices of the cases) with and without fingers, worst case mean, catastrophic
 // cases, seconds per case (wall, registration only). Counters: the same totals.
@@ -38,7 +45,9 @@
 #include <cstdlib>
 #include <map>
 #include <numeric>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench_support.h"
@@ -47,6 +56,7 @@
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/registration.h"
 #include "humanfit/registration/registration_preview.h"
+#include "humanfit/registration/self_check.h"
 
 namespace humanfit {
 namespace {
@@ -67,6 +77,7 @@ std::vector<CorpusPose> motionCapturePoses(const BodyModel& model, uint64_t seed
 
 struct CaseResult {
   std::string name, family, kind, start, check;
+  std::string truth_penetration;  // empty unless the true body passes through itself
   RegistrationStatus status = RegistrationStatus::Failed;
   int scan_points = 0;
   bool failed = false;
@@ -127,8 +138,8 @@ void printSummaryRow(const std::string& label, const Summary& s) {
 }
 
 CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,
-                        const RegistrationOptions& registration_options, const std::vector<bool>& fingers,
-                        bool verbose, const char* previews) {
+                        const RegistrationOptions& registration_options, const std::vector<bool>& fingers, bool verbose,
+                        const char* previews) {
   const BodyModel& model = bench::defaultModel();
   CaseResult result;
   result.name = c.name;
@@ -137,6 +148,11 @@ CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,
   try {
     const VirtualScan scan = scanCorpusCase(model, c, options);
     result.scan_points = scan.numPoints();
+    for (const PenetratingParts& pair :
+         checkRegistration(model, scan.surface, scan.surface, c.truth).measures.penetrations) {
+      result.truth_penetration +=
+          (result.truth_penetration.empty() ? "" : ", ") + pair.part + " through " + pair.through;
+    }
     TriangleMesh input = scan.mesh();
     input.normals.resize(0, 3);
     std::vector<int> measured(model.numVertices());
@@ -154,7 +170,11 @@ CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,
       if (!fingers[v]) result.errors_without_fingers.push_back(error);
     }
     if (verbose) std::fprintf(stderr, "%s:\n%s", c.name.c_str(), registration.summary().c_str());
-    if (previews) writeRegistrationPreview(std::string(previews) + "/" + c.name + ".png", registration, c.name);
+    if (previews) {
+      std::string file = c.name;  // "cmu/131_01@f26" -> "cmu-131_01@f26"
+      std::replace(file.begin(), file.end(), '/', '-');
+      writeRegistrationPreview(std::string(previews) + "/" + file + ".png", registration, c.name);
+    }
   } catch (const std::exception& error) {
     result.failed = true;
     result.start = std::string("error: ") + error.what();
@@ -182,9 +202,14 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
   poses.insert(poses.end(), captured.begin(), captured.end());
   std::vector<CorpusCase> cases = corpusCases(model, poses, options);
   if (const char* only = std::getenv("HUMANFIT_BENCH_ONLY")) {
-    cases.erase(std::remove_if(cases.begin(), cases.end(),
-                               [&](const CorpusCase& c) { return c.name.find(only) == std::string::npos; }),
-                cases.end());
+    std::vector<std::string> texts;
+    std::stringstream list(only);
+    for (std::string text; std::getline(list, text, ',');) texts.push_back(text);
+    const auto unwanted = [&](const CorpusCase& c) {
+      return std::none_of(texts.begin(), texts.end(),
+                          [&](const std::string& text) { return c.name.find(text) != std::string::npos; });
+    };
+    cases.erase(std::remove_if(cases.begin(), cases.end(), unwanted), cases.end());
   }
   const std::vector<bool> fingers = fingerVertices(model);
   sharedTemplate();  // built before the first case's clock starts
@@ -206,30 +231,43 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
                   1000 * r.mean_all, 1000 * r.p95_all, 1000 * r.mean_no_fingers, 1000 * r.p95_no_fingers, r.seconds,
                   r.start.c_str(), r.catastrophic() ? "  CATASTROPHIC" : "");
       if (!r.failed) std::printf("%-22s self-check %s\n", "", r.check.c_str());
+      if (!r.truth_penetration.empty()) {
+        std::printf("%-22s truth passes through itself: %s\n", "", r.truth_penetration.c_str());
+      }
       std::fflush(stdout);
     }
 
     // Families in order of first appearance, then the total.
     std::vector<std::string> families;
     std::map<std::string, std::vector<const CaseResult*>> by_family;
-    std::vector<const CaseResult*> everything;
+    std::vector<const CaseResult*> everything, plausible;
     for (const CaseResult& r : results) {
       if (by_family.find(r.family) == by_family.end()) families.push_back(r.family);
       by_family[r.family].push_back(&r);
       everything.push_back(&r);
+      if (r.truth_penetration.empty()) plausible.push_back(&r);
     }
     std::printf("\n%-16s %5s %8s %8s %8s %8s %8s %6s %6s %7s\n", "family", "cases", "mean", "p95", "mean_nf", "p95_nf",
                 "worst", "catas", "failed", "s/case");
     for (const std::string& family : families) printSummaryRow(family, summarise(by_family[family]));
     const Summary total = summarise(everything);
     printSummaryRow("total", total);
-    std::printf("(catastrophic: 95th percentile over 50 mm or registration failed; _nf: without finger vertices)\n");
-    std::printf("median seconds per case %.1f\n", total.median_seconds);
+    const Summary total_plausible = summarise(plausible);
+    printSummaryRow("plausible", total_plausible);
     std::printf(
-        "self-check: %d of %d good cases (95th percentile within 10 mm) flagged; %d called ok, %d of them "
-        "not good; %d of %d catastrophic cases flagged\n\n",
-        total.good_flagged, total.good, total.checked_ok, total.ok_but_bad, total.flagged_catastrophic,
-        total.catastrophic);
+        "(catastrophic: 95th percentile over 50 mm or registration failed; _nf: without finger vertices; "
+        "plausible: the %d cases whose truth does not pass through itself)\n",
+        total_plausible.cases);
+    std::printf("median seconds per case %.1f (plausible %.1f)\n", total.median_seconds,
+                total_plausible.median_seconds);
+    for (const auto& [label, summary] : {std::pair("all cases", total), std::pair("plausible", total_plausible)}) {
+      std::printf(
+          "self-check, %s: %d of %d good cases (95th percentile within 10 mm) flagged; %d called ok, %d of them "
+          "not good; %d of %d catastrophic cases flagged\n",
+          label, summary.good_flagged, summary.good, summary.checked_ok, summary.ok_but_bad,
+          summary.flagged_catastrophic, summary.catastrophic);
+    }
+    std::printf("\n");
     std::fflush(stdout);
 
     state.counters["cases"] = total.cases;
@@ -242,6 +280,10 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
     state.counters["s_per_case"] = total.seconds;
     state.counters["good_flagged"] = total.good_flagged;
     state.counters["ok_but_bad"] = total.ok_but_bad;
+    state.counters["plausible_cases"] = total_plausible.cases;
+    state.counters["plausible_catastrophic"] = total_plausible.catastrophic;
+    state.counters["plausible_mean_mm"] = 1000 * total_plausible.mean_all;
+    state.counters["plausible_mean_nf_mm"] = 1000 * total_plausible.mean_no_fingers;
   }
   state.SetLabel(std::to_string(cases.size()) + " cases, " + std::to_string(options.scan_points) + " points");
 }
