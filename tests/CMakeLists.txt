@@ -80,7 +80,7 @@ humanfit_add_test_suite(spectral LIBRARIES humanfit_spectral humanfit_bodymodel
 humanfit_add_test_suite(registration LIBRARIES humanfit_registration
   E2E Extremities.* LoopSubdivision.* NonrigidRefinement.* RegistrationTest.* SymmetryCheckTest.*
       ScanPreprocessing.* ScanPreprocessing/PointCloudNormals.* SelfCheckTest.* SpectralInitialisation.*
-      CanonicalPosesTest.* FitScoreTest.* RankStartsTest.* PartialScanTest.*)
+      CanonicalPosesTest.* FitScoreTest.* RankStartsTest.* PartialScanTest.* LimbSearchTest.*)
 humanfit_add_test_suite(apps LIBRARIES humanfit_cli_config humanfit_bodymodel humanfit_fitting humanfit_spectral humanfit_render nlohmann_json::nlohmann_json
   E2E *)
 if(TARGET humanfit_apps_tests)

@@ -88,7 +88,7 @@ const char* const kRegistrationConfigHelp =
     "zoomout_step, orientation_weight, reliable_score}, correspondence_fit and fit (FitOptions keys, as for 'humanfit fit --config'), "
     "refinement {rounds, iterations_per_round, normal_threshold_degrees, arap_weight, laplacian_weight, edge_weight, "
     "stiffness_start, scan_to_model and model_to_scan: {weight, loss, sigma}}, and the values "
-    "max_map_correspondences, hypotheses (true/false), full_fits, retry_fits, refine (true/false), subdivision_levels (0-2), initialisation (spectral|alignment), "
+    "max_map_correspondences, hypotheses (true/false), full_fits, retry_fits, limb_search (true/false), refine (true/false), subdivision_levels (0-2), initialisation (spectral|alignment), "
     "partial (auto|partial|whole). "
     "An unknown key is an error.";
 
@@ -106,6 +106,7 @@ void applyRegistrationConfig(const json& config, const std::string& where, Regis
     else if (key == "hypotheses") readField(value, at, options.hypotheses);
     else if (key == "full_fits") readField(value, at, options.full_fits);
     else if (key == "retry_fits") readField(value, at, options.retry_fits);
+    else if (key == "limb_search") readField(value, at, options.limb_search);
     else if (key == "subdivision_levels") readField(value, at, options.subdivision_levels);
     else if (key == "initialisation") {
       std::string name;

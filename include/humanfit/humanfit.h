@@ -80,6 +80,7 @@
 #include "humanfit/registration/batch_index.h"
 #include "humanfit/registration/batch_lock.h"
 #include "humanfit/registration/extremities.h"
+#include "humanfit/registration/limb_search.h"
 #include "humanfit/registration/loop_subdivision.h"
 #include "humanfit/registration/nonrigid_refinement.h"
 #include "humanfit/registration/partial_scan.h"

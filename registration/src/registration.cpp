@@ -506,6 +506,33 @@ void retryHypotheses(const Finisher& finishing, const RegistrationOptions& optio
   }
 }
 
+// Not ok on a whole scan: the chosen fit's limb candidates (limb_search.h) coarse-fitted
+// and ranked like the hypotheses; the best is fitted, refined and checked, and kept in
+// `chosen` when better.
+void searchChosenLimbs(const BodyModel& model, const Finisher& finishing, const RegistrationOptions& options,
+                       const RegistrationOptions& used, const PreparedScan& prepared, Registered& chosen,
+                       RegistrationResult& result) {
+  if (!options.limb_search || chosen.check.status == RegistrationStatus::Ok || result.partial.partial) return;
+  const auto stage_start = Clock::now();
+  std::vector<StartHypothesis> starts;
+  for (LimbCandidate& candidate :
+       limbCandidates(model, prepared.mesh.vertices, chosen.fit.parameters, options.limb_search_options)) {
+    starts.push_back({chosen.start + ", " + candidate.limb + " turned", std::move(candidate.parameters), {}, 0.0});
+  }
+  if (starts.empty()) return;
+  FitOptions coarse = used.chamfer_fit;
+  coarse.num_threads = options.num_threads;
+  const std::vector<StartHypothesis> ranked = rankStarts(model, prepared.mesh, starts, coarse, used.hypothesis);
+  result.stages.push_back({"limb search", secondsSince(stage_start),
+                           std::to_string(ranked.size()) + " limb starts coarse-fitted; best: " + ranked[0].name + " " +
+                               fixed(ranked[0].score, 3)});
+  Registered candidate = finishing.fit(ranked[0].name, ranked[0].coarse);
+  finishing.finish(candidate);
+  result.stages.push_back({"chamfer fit (limb search)", candidate.fit_seconds, fitDetail(candidate)});
+  recordFinish(candidate, options, " (limb search)", result);
+  if (better(candidate, chosen)) chosen = std::move(candidate);
+}
+
 }  // namespace
 
 void validateRegistrationOptions(const RegistrationOptions& options) {
@@ -527,6 +554,7 @@ void validateRegistrationOptions(const RegistrationOptions& options) {
     validateSpectralInitialisationOptions(options.spectral);
   }
   if (options.hypotheses) validateHypothesisOptions(options.hypothesis);
+  if (options.limb_search) validateLimbSearchOptions(options.limb_search_options);
   if (options.refine) {
     NonrigidOptions refinement = options.refinement;
     refinement.num_threads = options.num_threads;  // as the finishing refinement runs it
@@ -573,7 +601,9 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
       recordFinish(chosen, partial_options, " (partial)", result);
     }
   }
-  retryHypotheses(partial_finisher ? *partial_finisher : finisher, options, num_fitted, chosen, result);
+  const Finisher& finishing = partial_finisher ? *partial_finisher : finisher;
+  searchChosenLimbs(model, finishing, options, partial_finisher ? partial_options : used, prepared, chosen, result);
+  retryHypotheses(finishing, options, num_fitted, chosen, result);
 
   result.chosen_start = chosen.start;
   result.fit = std::move(chosen.fit);

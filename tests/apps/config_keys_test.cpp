@@ -194,6 +194,7 @@ std::vector<ConfigKey<RegistrationOptions>> registrationKeys() {
       {"hypotheses", !R().hypotheses, [](const R& o) { return json(o.hypotheses); }},
       {"full_fits", 7, [](const R& o) { return json(o.full_fits); }},
       {"retry_fits", 6, [](const R& o) { return json(o.retry_fits); }},
+      {"limb_search", !R().limb_search, [](const R& o) { return json(o.limb_search); }},
       {"subdivision_levels", 2, [](const R& o) { return json(o.subdivision_levels); }},
       {"initialisation", "alignment", [](const R& o) { return json(static_cast<int>(o.initialisation)); },
        static_cast<int>(Initialisation::Alignment)},

@@ -125,8 +125,9 @@ TEST_F(RegistrationTest, ADeepSquatRegistersFromTheCanonicalStartsAndChecksOk) {
 }
 
 // Registrations started on purpose from wrong fits (arms swapped, legs swapped, the body
-// turned round) and kept there (a rigid-only fit, no refinement) are flagged; the same from
-// the right fit is ok.
+// turned round) and kept there (a rigid-only fit, no limb search, no refinement) are
+// flagged; the same from the right fit is ok. With the limb search, the arms-swapped start
+// is mended: the left arm is turned up onto the scan's, the right one down.
 TEST_F(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
   const auto set = [](BodyParameters& body, const std::string& joint, const Eigen::Vector3d& value) {
     body.pose.segment<3>(3 * model().jointIndex(joint)) = value;
@@ -155,6 +156,7 @@ TEST_F(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
   rigid.max_points = 2000;
   options.chamfer_fit.stages = {rigid};
   options.refine = false;
+  options.limb_search = false;
   const auto check = [&](const BodyParameters& start) {
     options.initial_fit = start;
     return registerScan(registrationTemplate(), input, options).check;
@@ -169,6 +171,16 @@ TEST_F(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
     EXPECT_GT(wrong.measures.unexplained_scan_fraction, 0.03) << name << ": " << wrong.oneLine();
     std::printf("%s: %s\n", name.c_str(), wrong.oneLine().c_str());
   }
+
+  options.limb_search = true;
+  options.initial_fit = arms_swapped;
+  const RegistrationResult mended = registerScan(registrationTemplate(), input, options);
+  EXPECT_EQ(mended.check.status, RegistrationStatus::Ok) << mended.check.oneLine();
+  EXPECT_THAT(mended.chosen_start, ::testing::HasSubstr("turned"));
+  const double error = (mended.fitted.vertices - scan.surface.vertices).rowwise().norm().mean();
+  std::printf("arms swapped, limb search: %s, start %s, mean vertex error %.1f mm\n", mended.check.oneLine().c_str(),
+              mended.chosen_start.c_str(), 1000 * error);
+  EXPECT_LT(error, 0.02);
 }
 
 TEST_F(RegistrationTest, RefusesFitCountsThatCannotWork) {

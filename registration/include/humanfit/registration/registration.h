@@ -13,8 +13,9 @@
 //   5. refine       non-rigid refinement of the fitted mesh       (nonrigid_refinement.h),
 //                   optionally on a Loop-subdivided template      (loop_subdivision.h)
 //   6. self-check   ok, suspect or failed, with reasons           (self_check.h); when not
-//                   ok, up to retry_fits further hypotheses go through 4-6 and the best
-//                   result (status, then score) is kept
+//                   ok on a whole scan, the fit's limbs are searched (limb_search.h) and
+//                   the best limb start goes through 4-6; then up to retry_fits
+//                   further hypotheses do; the best result (status, then score) is kept
 //
 // Partial scans (partial_scan.h): a scan given as partial or found one-sided after step 1
 // skips steps 2-3, and its fits, refinement and self-check pull and judge the body only
@@ -46,6 +47,7 @@
 #include "humanfit/core/progress.h"
 #include "humanfit/fitting/fitter.h"
 #include "humanfit/registration/extremities.h"
+#include "humanfit/registration/limb_search.h"
 #include "humanfit/registration/nonrigid_refinement.h"
 #include "humanfit/registration/partial_scan.h"
 #include "humanfit/registration/scan_preprocessing.h"
@@ -83,6 +85,9 @@ struct RegistrationOptions {
   int full_fits = 2;  // >= 1
   double full_fit_margin = 0.15;
   int retry_fits = 2;  // further hypotheses tried when the self-check is not ok (>= 0)
+  // The limb search of a whole scan's result that the self-check did not call ok.
+  bool limb_search = true;
+  LimbSearchOptions limb_search_options;
   FitOptions chamfer_fit;
   // Step 5.
   bool refine = true;

@@ -1,0 +1,108 @@
+// The limb search (limb_search.h): a fit with an arm in the wrong place gets a candidate
+// with the arm turned towards the scan's, and the coarse fit of the best-ranked candidate
+// puts the hand where the scan's is.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "humanfit/core/error.h"
+#include "humanfit/core/mesh_normals.h"
+#include "humanfit/fitting/virtual_scanner.h"
+#include "humanfit/registration/limb_search.h"
+#include "humanfit/registration/start_hypotheses.h"
+#include "test_support/default_model_body.h"
+#include "test_support/default_model_test.h"
+#include "test_support/error_message.h"
+
+namespace humanfit {
+namespace {
+
+using ::testing::HasSubstr;
+
+const BodyModel& model() { return testing::defaultModel(); }
+
+// A remeshed surface of 6,000 vertices with its vertex normals, 1 mm noise.
+TriangleMesh scanOf(const BodyParameters& body) {
+  VirtualScanOptions options;
+  options.mode = ScanMode::RemeshedSurface;
+  options.remesh_vertices = 6000;
+  options.noise_mm = 1.0;
+  TriangleMesh mesh = virtualScanOfBody(model(), body, options).mesh();
+  mesh.normals = vertexNormals(mesh.vertices, mesh.faces);
+  return mesh;
+}
+
+Eigen::Vector3d handOf(const BodyParameters& body) {
+  return evaluateBody(model(), body).posed_joints.row(model().jointIndex("hand_l")).transpose();
+}
+
+// The rest pose with the left arm reaching forward, level with the shoulder (the scan),
+// and the rest pose itself (a fit that left the arm hanging).
+struct ReachingArm {
+  BodyParameters truth = BodyParameters::restPose(model());
+  BodyParameters hanging = BodyParameters::restPose(model());
+  ReachingArm() {
+    const Points joints = evaluateBody(model(), truth).rest_joints;
+    const int shoulder = model().jointIndex("upperarm_l"), elbow = model().jointIndex("lowerarm_l");
+    const Eigen::Vector3d bone = (joints.row(elbow) - joints.row(shoulder)).transpose();
+    const Eigen::AngleAxisd forward(Eigen::Quaterniond::FromTwoVectors(bone, Eigen::Vector3d::UnitZ()));
+    truth.pose.segment<3>(3 * shoulder) = forward.angle() * forward.axis();
+  }
+};
+
+using LimbSearchTest = testing::DefaultModelTest;
+
+TEST_F(LimbSearchTest, AHangingArmGetsACandidateReachingForwardAndItsFitFindsTheHand) {
+  const ReachingArm arm;
+  const TriangleMesh scan = scanOf(arm.truth);
+  LimbSearchOptions options;
+  const std::vector<LimbCandidate> candidates = limbCandidates(model(), scan.vertices, arm.hanging, options);
+  ASSERT_EQ(candidates.size(), 8u);  // two per limb: both arms, both legs
+  for (std::size_t c = 1; c < candidates.size(); ++c) EXPECT_LE(candidates[c - 1].score, candidates[c].score);
+
+  // The left arm's best candidate brings the hand within the directions' spacing (about
+  // 20 degrees of a 0.55 m arm) of the scan's; the hanging hand is 0.6 m from it.
+  const Eigen::Vector3d true_hand = handOf(arm.truth);
+  ASSERT_GT((handOf(arm.hanging) - true_hand).norm(), 0.5);
+  const auto left_arm =
+      std::find_if(candidates.begin(), candidates.end(), [](const LimbCandidate& c) { return c.limb == "upperarm_l"; });
+  ASSERT_NE(left_arm, candidates.end());
+  EXPECT_LT((handOf(left_arm->parameters) - true_hand).norm(), 0.2);
+  EXPECT_EQ(left_arm, candidates.begin());  // and it scores best of all limbs
+
+  // Ranked as the pipeline ranks them, the best start's coarse fit holds the hand within 3 cm.
+  std::vector<StartHypothesis> starts;
+  for (const LimbCandidate& candidate : candidates) starts.push_back({candidate.limb, candidate.parameters, {}, 0.0});
+  const std::vector<StartHypothesis> ranked = rankStarts(model(), scan, starts, FitOptions());
+  EXPECT_EQ(ranked.front().name, "upperarm_l");
+  EXPECT_LT((handOf(ranked.front().coarse) - true_hand).norm(), 0.03);
+}
+
+TEST_F(LimbSearchTest, AModelWithoutTheDefaultRigsLimbsGetsNoCandidates) {
+  BodyModel renamed = model();
+  for (std::string& name : renamed.joint_names) name = "joint_" + name;
+  const BodyParameters rest = BodyParameters::restPose(renamed);
+  EXPECT_TRUE(limbCandidates(renamed, scanOf(BodyParameters::restPose(model())).vertices, rest).empty());
+}
+
+TEST_F(LimbSearchTest, BadInputIsRefusedWithTheReason) {
+  const BodyParameters rest = BodyParameters::restPose(model());
+  const Points scan = scanOf(rest).vertices;
+  const auto message = [&](const Points& points, const BodyParameters& body, const LimbSearchOptions& options) {
+    return testing::errorMessage([&] { limbCandidates(model(), points, body, options); });
+  };
+  EXPECT_THAT(message(Points(0, 3), rest, {}), HasSubstr("the scan has no points"));
+  BodyParameters short_pose = rest;
+  short_pose.pose.resize(6);
+  EXPECT_THAT(message(scan, short_pose, {}), HasSubstr("the pose has 6 values"));
+  LimbSearchOptions no_directions;
+  no_directions.directions = 0;
+  EXPECT_THAT(message(scan, rest, no_directions), HasSubstr("directions"));
+  LimbSearchOptions bad_sigma;
+  bad_sigma.sigma = 0.0;
+  EXPECT_THAT(message(scan, rest, bad_sigma), HasSubstr("sigma"));
+}
+
+}  // namespace
+}  // namespace humanfit
