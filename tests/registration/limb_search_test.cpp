@@ -7,12 +7,11 @@
 #include <Eigen/Geometry>
 
 #include "humanfit/core/error.h"
-#include "humanfit/core/mesh_normals.h"
-#include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/limb_search.h"
 #include "humanfit/registration/start_hypotheses.h"
 #include "test_support/default_model_body.h"
 #include "test_support/default_model_test.h"
+#include "test_support/remeshed_scan.h"
 #include "test_support/error_message.h"
 
 namespace humanfit {
@@ -22,16 +21,7 @@ using ::testing::HasSubstr;
 
 const BodyModel& model() { return testing::defaultModel(); }
 
-// A remeshed surface of 6,000 vertices with its vertex normals, 1 mm noise.
-TriangleMesh scanOf(const BodyParameters& body) {
-  VirtualScanOptions options;
-  options.mode = ScanMode::RemeshedSurface;
-  options.remesh_vertices = 6000;
-  options.noise_mm = 1.0;
-  TriangleMesh mesh = virtualScanOfBody(model(), body, options).mesh();
-  mesh.normals = vertexNormals(mesh.vertices, mesh.faces);
-  return mesh;
-}
+TriangleMesh scanOf(const BodyParameters& body) { return testing::remeshedScanWithNormals(body); }
 
 Eigen::Vector3d handOf(const BodyParameters& body) {
   return evaluateBody(model(), body).posed_joints.row(model().jointIndex("hand_l")).transpose();

@@ -15,6 +15,7 @@
 #include "humanfit/registration/start_hypotheses.h"
 #include "test_support/default_model_body.h"
 #include "test_support/default_model_test.h"
+#include "test_support/remeshed_scan.h"
 
 namespace humanfit {
 namespace {
@@ -25,17 +26,7 @@ const BodyModel& model() { return testing::defaultModel(); }
 
 TriangleMesh bodyMesh(const BodyParameters& body) { return testing::defaultModelMesh(body); }
 
-// A remeshed surface of 6,000 vertices with its vertex normals (as preprocessing gives
-// every scan), 1 mm noise.
-TriangleMesh scanOf(const BodyParameters& body) {
-  VirtualScanOptions options;
-  options.mode = ScanMode::RemeshedSurface;
-  options.remesh_vertices = 6000;
-  options.noise_mm = 1.0;
-  TriangleMesh mesh = virtualScanOfBody(model(), body, options).mesh();
-  mesh.normals = vertexNormals(mesh.vertices, mesh.faces);
-  return mesh;
-}
+TriangleMesh scanOf(const BodyParameters& body) { return testing::remeshedScanWithNormals(body); }
 
 using FitScoreTest = testing::DefaultModelTest;
 
