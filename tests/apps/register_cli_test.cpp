@@ -333,9 +333,10 @@ TEST_F(RegisterCliTest, SubdivideRefinesALoopSubdividedTemplate) {
 }
 
 TEST_F(RegisterCliTest, InitAlignmentSkipsTheSpectralStagesAndStartsFromTheAlignment) {
-  // A 2000-vertex remeshed scan; no start hypotheses, no refinement and a three-iteration
-  // fit (which start is used is the point, not the result). The spectral default would
-  // add the landmarks, spectral and correspondence fit stages and start from "spectral".
+  // A 2000-vertex remeshed scan; no start hypotheses, no limb search, no refinement and a
+  // three-iteration fit (which start is used is the point, not the result). The spectral
+  // default would add the landmarks, spectral and correspondence fit stages and start from
+  // "spectral".
   VirtualScanOptions options;
   options.mode = ScanMode::RemeshedSurface;
   options.remesh_vertices = 2000;
@@ -344,7 +345,7 @@ TEST_F(RegisterCliTest, InitAlignmentSkipsTheSpectralStagesAndStartsFromTheAlign
   writeMesh(virtualScanOfBody(defaultModel(), randomPlausibleBody(defaultModel(), 51), options).mesh(),
             path("scan.ply"));
   const std::string config =
-      R"({"hypotheses": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
+      R"({"hypotheses": false, "limb_search": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
                                   "preprocess": {"working_vertices": 500})";
   // Asked for on the command line, and by the config's key alone.
   for (const std::string& way : {"flag", "config"}) {
