@@ -601,9 +601,8 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
       recordFinish(chosen, partial_options, " (partial)", result);
     }
   }
-  const Finisher& finishing = partial_finisher ? *partial_finisher : finisher;
-  searchChosenLimbs(model, finishing, options, partial_finisher ? partial_options : used, prepared, chosen, result);
-  retryHypotheses(finishing, options, num_fitted, chosen, result);
+  searchChosenLimbs(model, finisher, options, used, prepared, chosen, result);  // whole scans only
+  retryHypotheses(partial_finisher ? *partial_finisher : finisher, options, num_fitted, chosen, result);
 
   result.chosen_start = chosen.start;
   result.fit = std::move(chosen.fit);
