@@ -35,9 +35,9 @@ make_scans() {
   done
 }
 
-# A quick registration: no spectral map or start hypotheses, one short fit on a 500-vertex
-# working shape, no refinement, no preview, one thread (so results repeat bit for bit).
-QUICK_CONFIG='{"hypotheses": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 4}]},
+# A quick registration: no spectral map, start hypotheses or limb search, one short fit on a
+# 500-vertex working shape, no refinement, no preview, one thread (so results repeat bit for bit).
+QUICK_CONFIG='{"hypotheses": false, "limb_search": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 4}]},
                "preprocess": {"working_vertices": 500}}'
 
 # batch_command OUTDIR [ARGS...]: sets BATCH_COMMAND to the command line of the quick batch
