@@ -33,16 +33,17 @@
 // cases whose name contains one of the TEXTs (the others keep their shapes, headings and scans);
 // HUMANFIT_BENCH_ORIENTATION_WEIGHT (default: the pipeline's) sets the spectral stage's
 // orientation term (0 turns it off); HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages;
-// HUMANFIT_BENCH_PREVIEWS=DIR writes each case's preview.png (registration_preview.h) as DIR/<case>.png, the
-// case's '/' written '-'. Prints one line
-// per case as it finishes, then a table per family and the total: cases, mean (over cases of the case's mean vertex
-// error) and p95 (over all measured vertices of the cases) with and without fingers, worst case mean, catastrophic
-// cases, seconds per case (wall, registration only). Counters: the same totals.
+// HUMANFIT_BENCH_PREVIEWS=DIR writes each case's preview.png (registration_preview.h) as DIR/<case>.png (DIR made if
+// missing), the case's '/' written '-'. Prints one line per case as it finishes, then a table per family and the total:
+// cases, mean (over cases of the case's mean vertex error) and p95 (over all measured vertices of the cases) with and
+// without fingers, worst case mean, catastrophic cases, seconds per case (wall, registration only). Counters: the same
+// totals.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -211,6 +212,7 @@ void benchmarkRegistrationPoses(benchmark::State& state) {
     };
     cases.erase(std::remove_if(cases.begin(), cases.end(), unwanted), cases.end());
   }
+  if (previews) std::filesystem::create_directories(previews);
   const std::vector<bool> fingers = fingerVertices(model);
   sharedTemplate();  // built before the first case's clock starts
 
