@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 #include "humanfit/bodymodel/pose_prior.h"
@@ -15,7 +16,8 @@ namespace humanfit {
 namespace {
 
 struct Limb {
-  int root = -1, middle = -1;  // upperarm_l and lowerarm_l, thigh_l and calf_l, ...
+  int root = -1, middle = -1;                // upperarm_l and lowerarm_l, thigh_l and calf_l, ...
+  int mirror_root = -1, mirror_middle = -1;  // the other side's (upperarm_r and lowerarm_r, ...)
 };
 
 // The default rig's limbs the model has.
@@ -25,10 +27,10 @@ std::vector<Limb> modelLimbs(const BodyModel& model) {
     return found == model.joint_names.end() ? -1 : static_cast<int>(found - model.joint_names.begin());
   };
   std::vector<Limb> limbs;
-  for (const char* side : {"l", "r"}) {
+  for (const auto& [side, other] : {std::pair<std::string, std::string>{"l", "r"}, {"r", "l"}}) {
     for (const auto& [root, middle] :
          {std::pair<std::string, std::string>{"upperarm_", "lowerarm_"}, {"thigh_", "calf_"}}) {
-      const Limb limb{index(root + side), index(middle + side)};
+      const Limb limb{index(root + side), index(middle + side), index(root + other), index(middle + other)};
       if (limb.root >= 0 && limb.middle >= 0) limbs.push_back(limb);
     }
   }
@@ -46,6 +48,24 @@ std::vector<Eigen::Vector3d> sphereDirections(int count) {
   }
   return directions;
 }
+
+// The middle joint's bends a candidate tries: as fitted (nullopt), then `count` flexions spread
+// evenly over the joint's limits along its hinge frame's flexion axis (the first column),
+// from the straightest to the most bent.
+std::vector<std::optional<Eigen::Vector3d>> middleBends(const JointLimits& limits, int middle, int count) {
+  std::vector<std::optional<Eigen::Vector3d>> bends{std::nullopt};
+  const double lower = limits.lower()[3 * middle], upper = limits.upper()[3 * middle];
+  const Eigen::Vector3d flexion_axis = limits.frames()[middle].col(0);
+  for (int b = 0; b < count; ++b) {
+    const double t = count == 1 ? 0.0 : static_cast<double>(b) / (count - 1);
+    bends.emplace_back((lower + t * (upper - lower)) * flexion_axis);
+  }
+  return bends;
+}
+
+// A joint's rotation mirrored across the body's sagittal plane (x -> -x): R' = M R M with
+// M = diag(-1, 1, 1), whose axis-angle vector is -M w = (w_x, -w_y, -w_z).
+Eigen::Vector3d mirrored(const Eigen::Vector3d& rotation) { return {rotation.x(), -rotation.y(), -rotation.z()}; }
 
 double gemanMcClure(double squared_distance, double sigma) {
   return squared_distance / (squared_distance + sigma * sigma);
@@ -93,6 +113,7 @@ void validateLimbSearchOptions(const LimbSearchOptions& options) {
   option_checks::requireAtLeast(name, "score_vertices", options.score_vertices, 1);
   option_checks::requirePositive(name, "sigma", options.sigma);
   option_checks::requireAtLeast(name, "per_limb", options.per_limb, 1);
+  option_checks::requireAtLeast(name, "bends", options.bends, 1);
 }
 
 std::vector<LimbCandidate> limbCandidates(const BodyModel& model, const Points& scan, const BodyParameters& fitted,
@@ -111,13 +132,14 @@ std::vector<LimbCandidate> limbCandidates(const BodyModel& model, const Points& 
   std::vector<LimbCandidate> candidates;
   for (const Limb& limb : modelLimbs(model)) {
     const Eigen::Vector3d bone = (rest_joints.row(limb.middle) - rest_joints.row(limb.root)).transpose();
+    const std::vector<std::optional<Eigen::Vector3d>> bends = middleBends(limits, limb.middle, options.bends);
     std::vector<LimbCandidate> limb_candidates;
     for (const Eigen::Vector3d& direction : directions) {
       const Eigen::AngleAxisd turn(Eigen::Quaterniond::FromTwoVectors(bone, direction));
-      for (const bool straight : {false, true}) {
-        LimbCandidate candidate{model.joint_names[limb.root], fitted, 0.0};
+      for (const std::optional<Eigen::Vector3d>& bend : bends) {
+        LimbCandidate candidate{model.joint_names[limb.root], "turned", fitted, 0.0};
         candidate.parameters.pose.segment<3>(3 * limb.root) = turn.angle() * turn.axis();
-        if (straight) candidate.parameters.pose.segment<3>(3 * limb.middle).setZero();
+        if (bend) candidate.parameters.pose.segment<3>(3 * limb.middle) = *bend;
         candidate.parameters.pose = limits.clamp(candidate.parameters.pose);
         candidate.score = score(model, candidate.parameters);
         limb_candidates.push_back(std::move(candidate));
@@ -128,6 +150,15 @@ std::vector<LimbCandidate> limbCandidates(const BodyModel& model, const Points& 
                       [](const LimbCandidate& a, const LimbCandidate& b) { return a.score < b.score; });
     candidates.insert(candidates.end(), std::make_move_iterator(limb_candidates.begin()),
                       std::make_move_iterator(limb_candidates.begin() + kept));
+    if (limb.mirror_root >= 0 && limb.mirror_middle >= 0) {
+      LimbCandidate candidate{model.joint_names[limb.root], "mirrored", fitted, 0.0};
+      Eigen::VectorXd& pose = candidate.parameters.pose;
+      pose.segment<3>(3 * limb.root) = mirrored(fitted.pose.segment<3>(3 * limb.mirror_root));
+      pose.segment<3>(3 * limb.middle) = mirrored(fitted.pose.segment<3>(3 * limb.mirror_middle));
+      pose = limits.clamp(pose);
+      candidate.score = score(model, candidate.parameters);
+      candidates.push_back(std::move(candidate));
+    }
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const LimbCandidate& a, const LimbCandidate& b) { return a.score < b.score; });

@@ -506,7 +506,7 @@ void retryHypotheses(const Finisher& finishing, const RegistrationOptions& optio
   }
 }
 
-// Not ok on a whole scan: the chosen fit's limb candidates (limb_search.h) coarse-fitted
+// Not ok on a whole scan: the chosen result's limb candidates (limb_search.h) coarse-fitted
 // and ranked like the hypotheses; the best is fitted, refined and checked, and kept in
 // `chosen` when better.
 void searchChosenLimbs(const BodyModel& model, const Finisher& finishing, const RegistrationOptions& options,
@@ -517,7 +517,8 @@ void searchChosenLimbs(const BodyModel& model, const Finisher& finishing, const 
   std::vector<StartHypothesis> starts;
   for (LimbCandidate& candidate :
        limbCandidates(model, prepared.mesh.vertices, chosen.fit.parameters, options.limb_search_options)) {
-    starts.push_back({chosen.start + ", " + candidate.limb + " turned", std::move(candidate.parameters), {}, 0.0});
+    starts.push_back(
+        {chosen.start + ", " + candidate.limb + " " + candidate.change, std::move(candidate.parameters), {}, 0.0});
   }
   if (starts.empty()) return;
   FitOptions coarse = used.chamfer_fit;
@@ -601,8 +602,8 @@ RegistrationResult registerScan(const RegistrationTemplate& model_template, cons
       recordFinish(chosen, partial_options, " (partial)", result);
     }
   }
-  searchChosenLimbs(model, finisher, options, used, prepared, chosen, result);  // whole scans only
   retryHypotheses(partial_finisher ? *partial_finisher : finisher, options, num_fitted, chosen, result);
+  searchChosenLimbs(model, finisher, options, used, prepared, chosen, result);  // whole scans only
 
   result.chosen_start = chosen.start;
   result.fit = std::move(chosen.fit);

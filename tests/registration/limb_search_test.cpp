@@ -1,6 +1,7 @@
 // The limb search (limb_search.h): a fit with an arm in the wrong place gets a candidate
 // with the arm turned towards the scan's, and the coarse fit of the best-ranked candidate
-// puts the hand where the scan's is.
+// puts the hand where the scan's is; a leg left straight in a squat gets the other leg's
+// pose, mirrored.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -23,9 +24,10 @@ const BodyModel& model() { return testing::defaultModel(); }
 
 TriangleMesh scanOf(const BodyParameters& body) { return testing::remeshedScanWithNormals(body); }
 
-Eigen::Vector3d handOf(const BodyParameters& body) {
-  return evaluateBody(model(), body).posed_joints.row(model().jointIndex("hand_l")).transpose();
+Eigen::Vector3d jointOf(const BodyParameters& body, const std::string& joint) {
+  return evaluateBody(model(), body).posed_joints.row(model().jointIndex(joint)).transpose();
 }
+Eigen::Vector3d handOf(const BodyParameters& body) { return jointOf(body, "hand_l"); }
 
 // The rest pose with the left arm reaching forward, level with the shoulder (the scan),
 // and the rest pose itself (a fit that left the arm hanging).
@@ -48,7 +50,7 @@ TEST_F(LimbSearchTest, AHangingArmGetsACandidateReachingForwardAndItsFitFindsThe
   const TriangleMesh scan = scanOf(arm.truth);
   LimbSearchOptions options;
   const std::vector<LimbCandidate> candidates = limbCandidates(model(), scan.vertices, arm.hanging, options);
-  ASSERT_EQ(candidates.size(), 8u);  // two per limb: both arms, both legs
+  ASSERT_EQ(candidates.size(), 12u);  // per limb (both arms, both legs) two turned and one mirrored
   for (std::size_t c = 1; c < candidates.size(); ++c) EXPECT_LE(candidates[c - 1].score, candidates[c].score);
 
   // The left arm's best candidate brings the hand within the directions' spacing (about
@@ -67,6 +69,34 @@ TEST_F(LimbSearchTest, AHangingArmGetsACandidateReachingForwardAndItsFitFindsThe
   const std::vector<StartHypothesis> ranked = rankStarts(model(), scan, starts, FitOptions());
   EXPECT_EQ(ranked.front().name, "upperarm_l");
   EXPECT_LT((handOf(ranked.front().coarse) - true_hand).norm(), 0.03);
+}
+
+// A squat with the thighs forward and spread and the knees deeply bent (the scan), and a
+// fit that left the left leg straight: the left thigh's mirrored candidate takes the right
+// leg's pose across the body's plane of symmetry, which puts the left ankle on the scan's.
+TEST_F(LimbSearchTest, AStraightLegInASquatGetsTheOtherLegsPoseMirrored) {
+  BodyParameters squat = BodyParameters::restPose(model());
+  const auto set = [&](BodyParameters& body, const std::string& joint, const Eigen::Vector3d& rotation) {
+    body.pose.segment<3>(3 * model().jointIndex(joint)) = rotation;
+  };
+  set(squat, "thigh_r", {-1.6, 0.1, -0.3});
+  set(squat, "calf_r", {2.2, 0.0, 0.0});
+  set(squat, "thigh_l", {-1.6, -0.1, 0.3});  // (x, -y, -z) of the right's
+  set(squat, "calf_l", {2.2, 0.0, 0.0});
+  BodyParameters straight = squat;
+  set(straight, "thigh_l", Eigen::Vector3d::Zero());
+  set(straight, "calf_l", Eigen::Vector3d::Zero());
+  const Eigen::Vector3d true_ankle = jointOf(squat, "foot_l");
+  ASSERT_GT((jointOf(straight, "foot_l") - true_ankle).norm(), 0.4);
+
+  const std::vector<LimbCandidate> candidates = limbCandidates(model(), scanOf(squat).vertices, straight);
+  const auto mirrored = std::find_if(candidates.begin(), candidates.end(), [](const LimbCandidate& c) {
+    return c.limb == "thigh_l" && c.change == "mirrored";
+  });
+  ASSERT_NE(mirrored, candidates.end());
+  EXPECT_LT((jointOf(mirrored->parameters, "foot_l") - true_ankle).norm(), 0.01);  // the rest skeleton's asymmetry
+  EXPECT_TRUE(mirrored->parameters.pose.segment<3>(3 * model().jointIndex("thigh_r"))
+                  .isApprox(squat.pose.segment<3>(3 * model().jointIndex("thigh_r"))));  // the other leg untouched
 }
 
 TEST_F(LimbSearchTest, AModelWithoutTheDefaultRigsLimbsGetsNoCandidates) {
@@ -89,6 +119,9 @@ TEST_F(LimbSearchTest, BadInputIsRefusedWithTheReason) {
   LimbSearchOptions no_directions;
   no_directions.directions = 0;
   EXPECT_THAT(message(scan, rest, no_directions), HasSubstr("directions"));
+  LimbSearchOptions no_bends;
+  no_bends.bends = 0;
+  EXPECT_THAT(message(scan, rest, no_bends), HasSubstr("bends"));
   LimbSearchOptions bad_sigma;
   bad_sigma.sigma = 0.0;
   EXPECT_THAT(message(scan, rest, bad_sigma), HasSubstr("sigma"));

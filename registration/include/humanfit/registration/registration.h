@@ -13,9 +13,10 @@
 //   5. refine       non-rigid refinement of the fitted mesh       (nonrigid_refinement.h),
 //                   optionally on a Loop-subdivided template      (loop_subdivision.h)
 //   6. self-check   ok, suspect or failed, with reasons           (self_check.h); when not
-//                   ok on a whole scan, the fit's limbs are searched (limb_search.h) and
-//                   the best limb start goes through 4-6; then up to retry_fits
-//                   further hypotheses do; the best result (status, then score) is kept
+//                   ok, up to retry_fits further hypotheses go through 4-6; when the best
+//                   is still not ok on a whole scan, its limbs are searched
+//                   (limb_search.h) and the best limb start goes through 4-6; the best
+//                   result (status, then score) is kept
 //
 // Partial scans (partial_scan.h): a scan given as partial or found one-sided after step 1
 // skips steps 2-3, and its fits, refinement and self-check pull and judge the body only
