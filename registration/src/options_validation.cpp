@@ -66,6 +66,7 @@ void validateSelfCheckOptions(const SelfCheckOptions& options) {
   requireNonNegative(name, "limit_tolerance", options.limit_tolerance);
   requireAtLeast(name, "suspect_joints_at_limits", options.suspect_joints_at_limits, 0);
   requireNonNegative(name, "suspect_prior_distance", options.suspect_prior_distance);
+  requireNonNegative(name, "suspect_shape_distance", options.suspect_shape_distance);
 }
 
 void validateBatchOptions(const BatchOptions& options) {

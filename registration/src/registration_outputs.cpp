@@ -49,7 +49,8 @@ json selfCheckJson(const SelfCheck& check) {
           {"unsupported_parts", unsupported_parts},
           {"penetrations", penetrations},
           {"joints_at_limits", m.joints_at_limits},
-          {"prior_distance", m.prior_distance}};
+          {"prior_distance", m.prior_distance},
+          {"shape_distance", m.shape_distance}};
 }
 
 json reportJson(const RegistrationTemplate& model_template, const std::string& scan_path,

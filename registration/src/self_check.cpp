@@ -305,6 +305,7 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   m.unsupported_parts = unsupportedParts(model, part_of, to_scan.of(body), counted, options);
   m.joints_at_limits = jointsAtLimits(model, parameters, options);
   m.prior_distance = priorDistance(model, parameters, options);
+  m.shape_distance = parameters.shape.size() > 0 ? parameters.shape.squaredNorm() / parameters.shape.size() : 0.0;
 
   auto flag = [&](bool failed, bool suspect, const std::string& reason) {
     if (!failed && !suspect) return;
@@ -338,6 +339,10 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   prior << std::fixed << std::setprecision(2) << m.prior_distance;
   flag(false, m.prior_distance > options.suspect_prior_distance,
        "the pose is far from the prior (" + prior.str() + " per value)");
+  std::ostringstream shape;
+  shape << std::fixed << std::setprecision(2) << m.shape_distance;
+  flag(false, m.shape_distance > options.suspect_shape_distance,
+       "the shape is far from the prior (mean squared shape coefficient " + shape.str() + ")");
   return check;
 }
 

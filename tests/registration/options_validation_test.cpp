@@ -82,7 +82,8 @@ TEST(RegistrationOptionsValidation, SelfCheck) {
                                  {"partial_normal_cosine", [](auto& o) { o.partial_normal_cosine = 1.5; }},
                                  {"limit_tolerance", [](auto& o) { o.limit_tolerance = -1; }},
                                  {"suspect_joints_at_limits", [](auto& o) { o.suspect_joints_at_limits = -1; }},
-                                 {"suspect_prior_distance", [](auto& o) { o.suspect_prior_distance = kNan; }}});
+                                 {"suspect_prior_distance", [](auto& o) { o.suspect_prior_distance = kNan; }},
+                                 {"suspect_shape_distance", [](auto& o) { o.suspect_shape_distance = -1.0; }}});
 }
 
 TEST(RegistrationOptionsValidation, RegistrationCoversTheNestedOptions) {

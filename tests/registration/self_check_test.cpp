@@ -137,6 +137,24 @@ TEST_F(SelfCheckTest, AJointPastItsLimitIsReported) {
   EXPECT_THAT(check.oneLine(), HasSubstr("past their limits: calf_l"));
 }
 
+// A far-fetched shape fits its own scan perfectly and is still flagged; a shape 1.5 standard
+// deviations out in every coefficient (mean squared 2.25) is not.
+TEST_F(SelfCheckTest, AShapeFarFromThePriorIsReported) {
+  BodyParameters body = BodyParameters::restPose(model());
+  ASSERT_GE(body.shape.size(), 10);
+  for (Eigen::Index k = 0; k < body.shape.size(); ++k) body.shape[k] = k % 2 ? -1.5 : 1.5;
+  const double typical = 2.25;
+  const SelfCheck usual = checkRegistration(model(), scanOf(body), bodyMesh(body), body);
+  EXPECT_NEAR(usual.measures.shape_distance, typical, 1e-12);
+  EXPECT_EQ(usual.status, RegistrationStatus::Ok) << usual.oneLine();
+
+  body.shape.setConstant(2.0);  // mean squared coefficient 4
+  const SelfCheck check = checkRegistration(model(), scanOf(body), bodyMesh(body), body);
+  EXPECT_NEAR(check.measures.shape_distance, 4.0, 1e-12);
+  EXPECT_EQ(check.status, RegistrationStatus::Suspect);
+  EXPECT_THAT(check.oneLine(), HasSubstr("the shape is far from the prior (mean squared shape coefficient 4.00)"));
+}
+
 TEST_F(SelfCheckTest, RefusesEmptyInputsAndParametersOfAnotherModel) {
   const BodyParameters truth = BodyParameters::restPose(model());
   const TriangleMesh body = bodyMesh(truth);

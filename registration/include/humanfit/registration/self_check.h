@@ -8,6 +8,7 @@
 //                              inside a part that is not its neighbour in the skeleton
 //   joints at their limits     joints the fit pushed past defaultJointLimits
 //   a pose far from the prior  the pose prior's Mahalanobis distance per joint
+//   a shape far from the prior the mean squared shape coefficient (betas ~ N(0, I))
 //
 // A wrong registration (a limb in the wrong part of the scan, a body turned round, a
 // limb left outside the scan) shows in the first two as scan with no body near it and body
@@ -71,6 +72,11 @@ struct SelfCheckOptions {
   int suspect_joints_at_limits = 1;
   // Mean squared Mahalanobis distance per pose value of the non-root, non-finger joints.
   double suspect_prior_distance = 4.0;
+  // Mean squared shape coefficient of the fitted betas (about 1 for people drawn from the
+  // model's population; 3 is passed by one in a thousand of them with 10 betas). A fit that
+  // explains the surface with a far-fetched shape has the body's parts in the wrong places:
+  // arms overhead fitted with a short torso and long arms, the shoulders 4 to 8 cm off.
+  double suspect_shape_distance = 3.0;
 };
 
 // Checks the distances finite and >= 0 (far_distance > 0), the shares of points and
@@ -98,6 +104,7 @@ struct SelfCheckMeasures {
   std::vector<PenetratingParts> penetrations;      // worst first
   std::vector<std::string> joints_at_limits;
   double prior_distance = 0;
+  double shape_distance = 0;  // mean squared beta (0 without betas)
 };
 
 struct SelfCheck {
