@@ -11,6 +11,7 @@
 #include "humanfit/core/error.h"
 #include "humanfit/core/internal/option_checks.h"
 #include "humanfit/core/kd_tree.h"
+#include "geman_mcclure.h"
 
 namespace humanfit {
 namespace {
@@ -66,10 +67,6 @@ std::vector<std::optional<Eigen::Vector3d>> middleBends(const JointLimits& limit
 // A joint's rotation mirrored across the body's sagittal plane (x -> -x): R' = M R M with
 // M = diag(-1, 1, 1), whose axis-angle vector is -M w = (w_x, -w_y, -w_z).
 Eigen::Vector3d mirrored(const Eigen::Vector3d& rotation) { return {rotation.x(), -rotation.y(), -rotation.z()}; }
-
-double gemanMcClure(double squared_distance, double sigma) {
-  return squared_distance / (squared_distance + sigma * sigma);
-}
 
 // The two-sided vertex score of limb_search.h for one body.
 class VertexScore {

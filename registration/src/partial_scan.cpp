@@ -1,23 +1,12 @@
 #include "humanfit/registration/partial_scan.h"
 
 #include <Eigen/Geometry>
-#include <iomanip>
-#include <sstream>
 
 #include "humanfit/core/error.h"
+#include "number_text.h"
 
 namespace humanfit {
-namespace {
-
-std::string fixed(double value, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << value;
-  return out.str();
-}
-
-std::string percent(double fraction) { return fixed(100.0 * fraction, 1) + "%"; }
-
-}  // namespace
+namespace {}  // namespace
 
 PartialMode parsePartialMode(const std::string& name) {
   if (name == "auto") return PartialMode::Auto;

@@ -13,6 +13,7 @@
 #include "humanfit/core/internal/option_checks.h"
 #include "humanfit/core/statistics.h"
 #include "humanfit/registration/loop_subdivision.h"
+#include "number_text.h"
 
 namespace humanfit {
 namespace {
@@ -361,12 +362,6 @@ class Finisher {
 bool better(const Registered& a, const Registered& b) {
   if (a.check.status != b.check.status) return a.check.status < b.check.status;
   return a.score < b.score;
-}
-
-std::string fixed(double value, int decimals) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << value;
-  return out.str();
 }
 
 std::string fitDetail(const Registered& candidate) {

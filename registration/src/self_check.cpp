@@ -3,15 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <memory>
-#include <sstream>
 
 #include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/core/mesh_normals.h"
+#include "number_text.h"
 
 namespace humanfit {
 namespace {
@@ -236,17 +235,7 @@ double priorDistance(const BodyModel& model, const BodyParameters& parameters, c
   return counted > 0 ? prior.mahalanobisSquared(pose) / (3.0 * counted) : 0.0;
 }
 
-std::string percent(double fraction) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(1) << 100.0 * fraction << "%";
-  return out.str();
-}
-
-std::string millimetres(double metres) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(1) << 1000.0 * metres << " mm";
-  return out.str();
-}
+std::string millimetres(double metres) { return fixed(1000.0 * metres, 1) + " mm"; }
 
 }  // namespace
 
@@ -335,14 +324,10 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
     for (const std::string& name : m.joints_at_limits) names += (names.empty() ? "" : ", ") + name;
     flag(false, true, std::to_string(m.joints_at_limits.size()) + " joint(s) past their limits: " + names);
   }
-  std::ostringstream prior;
-  prior << std::fixed << std::setprecision(2) << m.prior_distance;
   flag(false, m.prior_distance > options.suspect_prior_distance,
-       "the pose is far from the prior (" + prior.str() + " per value)");
-  std::ostringstream shape;
-  shape << std::fixed << std::setprecision(2) << m.shape_distance;
+       "the pose is far from the prior (" + fixed(m.prior_distance, 2) + " per value)");
   flag(false, m.shape_distance > options.suspect_shape_distance,
-       "the shape is far from the prior (mean squared shape coefficient " + shape.str() + ")");
+       "the shape is far from the prior (mean squared shape coefficient " + fixed(m.shape_distance, 2) + ")");
   return check;
 }
 

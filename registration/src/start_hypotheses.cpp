@@ -8,6 +8,7 @@
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/initial_alignment.h"
+#include "geman_mcclure.h"
 
 namespace humanfit {
 namespace {
@@ -16,10 +17,6 @@ Points checkedSample(const TriangleMesh& scan, int max_points) {
   if (scan.numVertices() == 0) throw Error("fit score: the scan has no points");
   if (max_points < 1) throw Error("fit score: max_points must be >= 1");
   return evenlyStridedRows(scan.vertices, max_points);
-}
-
-double gemanMcClure(double squared_distance, double sigma) {
-  return squared_distance / (squared_distance + sigma * sigma);
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ void validateLimbSearchOptions(const LimbSearchOptions& options);
 struct LimbCandidate {
   std::string limb;           // the limb's root joint ("upperarm_l")
   std::string change;         // "turned" or "mirrored" (from the other side's limb)
-  BodyParameters parameters;  // the fitted body with that limb turned
+  BodyParameters parameters;  // the fitted body with that limb changed
   double score = 0.0;         // the vertex score, lower is better
 };
 
