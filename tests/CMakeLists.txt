@@ -22,6 +22,12 @@ function(humanfit_add_test_suite folder)
   add_executable(${_target} ${_sources})
   target_link_libraries(${_target} PRIVATE ${_suite_LIBRARIES} GTest::gtest GTest::gtest_main GTest::gmock)
   target_include_directories(${_target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  # The tests' own code is light next to the library it calls (built as configured): -O1
+  # builds it in three quarters of -O3's time. GoogleTest, Eigen and the standard headers
+  # every test uses are parsed once per program.
+  target_compile_options(${_target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+  target_precompile_headers(${_target} PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry>
+    <algorithm> <cmath> <filesystem> <fstream> <random> <string> <vector>)
   target_compile_definitions(${_target} PRIVATE
     HUMANFIT_TEST_DEFAULT_MODEL="${HUMANFIT_DEFAULT_MODEL}"
     HUMANFIT_TEST_ASSETS="${HUMANFIT_ASSETS}"
@@ -34,7 +40,9 @@ function(humanfit_add_test_suite folder)
   # A test that hangs (batch_test's waits for two jobs at once, with a serial runner) fails
   # after TIMEOUT seconds; the slowest tests take one to two minutes on two loaded cores.
   # Labels and the environment are set by the script written below: gtest_discover_tests
-  # splits list-valued properties apart.
+  # splits list-valued properties apart. COST makes `ctest -j` start the long end-to-end tests
+  # (and, above them, the scripts' batch and package tests) before the quick unit tests,
+  # which then fill the gaps: a clean build has no timings of its own to schedule by.
   list(JOIN _suite_E2E ":" _e2e_filter)
   set(_unit_filter "")
   if(_e2e_filter)
@@ -58,7 +66,7 @@ endif()
       TEST_FILTER "${_e2e_filter}"
       PROPERTIES ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:" TIMEOUT 600)
     file(APPEND "${_labels_script}" "if(${_target}_e2e)
-  set_tests_properties(\${${_target}_e2e} PROPERTIES LABELS \"e2e;${folder}\" ENVIRONMENT \"${_environment}\")
+  set_tests_properties(\${${_target}_e2e} PROPERTIES LABELS \"e2e;${folder}\" ENVIRONMENT \"${_environment}\" COST 10)
 endif()
 ")
   endif()
@@ -125,7 +133,7 @@ set_tests_properties(umbrella_header_lists_every_public_header readme_library_pr
 add_test(NAME installed_package
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_installed_package.sh"
           "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}" "${CMAKE_COMMAND}")
-set_tests_properties(installed_package PROPERTIES LABELS "e2e;package" SKIP_RETURN_CODE 77 PROCESSORS 2
+set_tests_properties(installed_package PROPERTIES LABELS "e2e;package" SKIP_RETURN_CODE 77 PROCESSORS 2 COST 50
   TIMEOUT 1200 ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:")
 
 # Batches under faults (tests/scripts/test_batch_*.sh, on small simulated scans with the
@@ -153,4 +161,5 @@ if(TARGET humanfit)
     batch_determinism_across_threads batch_determinism_full_across_threads
     PROPERTIES LABELS "e2e;batch;faults" SKIP_RETURN_CODE 77 TIMEOUT 900 ENVIRONMENT_MODIFICATION "HUMANFIT_MODEL=unset:")
   set_tests_properties(batch_kill batch_two_processes PROPERTIES PROCESSORS 2)
+  set_tests_properties(batch_kill batch_determinism batch_determinism_across_threads PROPERTIES COST 50)
 endif()

@@ -346,7 +346,7 @@ TEST_F(FitCliTest, PartialDropsTheModelToScanTerm) {
   writeText(folder.file("config.json"), "{" + stages + "}");
   writeText(folder.file("partial.json"), "{" + stages + R"(, "partial": true})");
   std::vector<double> initial_cost;
-  for (const std::string extra :
+  for (const std::string& extra :
        {"--config '" + folder.file("config.json") + "'", "--config '" + folder.file("config.json") + "' --partial",
         "--config '" + folder.file("partial.json") + "'"}) {
     const std::string output = folder.file("out" + std::to_string(initial_cost.size()));

@@ -348,7 +348,7 @@ TEST_F(RegisterCliTest, InitAlignmentSkipsTheSpectralStagesAndStartsFromTheAlign
       R"({"hypotheses": false, "limb_search": false, "refine": false, "fit": {"stages": [{"name": "only", "iterations": 3}]},
                                   "preprocess": {"working_vertices": 500})";
   // Asked for on the command line, and by the config's key alone.
-  for (const std::string& way : {"flag", "config"}) {
+  for (const std::string& way : std::vector<std::string>{"flag", "config"}) {
     writeText("config.json", way == "flag" ? config + "}" : config + R"(, "initialisation": "alignment"})");
     const std::string output = path("out-" + way);
     const CommandResult result =
