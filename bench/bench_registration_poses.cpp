@@ -32,7 +32,9 @@
 // HUMANFIT_BENCH_POINTS (default 20000); HUMANFIT_BENCH_ONLY=TEXT[,TEXT...] registers only the
 // cases whose name contains one of the TEXTs (the others keep their shapes, headings and scans);
 // HUMANFIT_BENCH_ORIENTATION_WEIGHT (default: the pipeline's) sets the spectral stage's
-// orientation term (0 turns it off); HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages;
+// orientation term (0 turns it off); HUMANFIT_BENCH_VERBOSE=1 also prints each registration's stages
+// and where its error is: the joints whose fitted rotation is farthest from the truth's and
+// the body parts (vertices by dominant joint) with the largest mean vertex error;
 // HUMANFIT_BENCH_PREVIEWS=DIR writes each case's preview.png (registration_preview.h) as DIR/<case>.png (DIR made if
 // missing), the case's '/' written '-'. Prints one line per case as it finishes, then a table per family and the total:
 // cases, mean (over cases of the case's mean vertex error) and p95 (over all measured vertices of the cases) with and
@@ -40,6 +42,7 @@
 // totals.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -138,6 +141,56 @@ void printSummaryRow(const std::string& label, const Summary& s) {
               s.failed, s.seconds);
 }
 
+// "calf_l 41 deg, ..." : the `count` joints (fingers left out) whose fitted local rotation is
+// farthest from the truth's, the angle of R_fit^T R_truth.
+std::string largestJointErrors(const BodyModel& model, const BodyParameters& fitted, const BodyParameters& truth,
+                               int count) {
+  std::vector<std::pair<double, int>> angles;
+  for (int j = 0; j < model.numJoints(); ++j) {
+    if (isFingerJoint(model.joint_names[j])) continue;
+    const auto rotation = [&](const BodyParameters& body) {
+      const Eigen::Vector3d w = body.pose.segment<3>(3 * j);
+      return w.norm() > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(w.norm(), w.normalized())) : Eigen::Matrix3d::Identity();
+    };
+    angles.emplace_back(Eigen::AngleAxisd(rotation(fitted).transpose() * rotation(truth)).angle(), j);
+  }
+  std::sort(angles.rbegin(), angles.rend());
+  std::string text;
+  for (int i = 0; i < std::min<int>(count, static_cast<int>(angles.size())); ++i) {
+    char entry[64];
+    std::snprintf(entry, sizeof entry, "%s%s %.0f deg", i ? ", " : "", model.joint_names[angles[i].second].c_str(),
+                  angles[i].first * 180 / M_PI);
+    text += entry;
+  }
+  return text;
+}
+
+// "foot_l 83 mm, ...": the `count` parts (vertices by dominant joint) of largest mean error.
+std::string largestPartErrors(const BodyModel& model, const std::vector<int>& measured,
+                              const std::vector<double>& errors, int count) {
+  const std::vector<int> parts = dominantJoints(model);
+  std::vector<double> sum(model.numJoints(), 0.0);
+  std::vector<int> vertices(model.numJoints(), 0);
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    if (parts[measured[i]] < 0) continue;
+    sum[parts[measured[i]]] += errors[i];
+    vertices[parts[measured[i]]] += 1;
+  }
+  std::vector<std::pair<double, int>> means;
+  for (int j = 0; j < model.numJoints(); ++j) {
+    if (vertices[j] > 0) means.emplace_back(sum[j] / vertices[j], j);
+  }
+  std::sort(means.rbegin(), means.rend());
+  std::string text;
+  for (int i = 0; i < std::min<int>(count, static_cast<int>(means.size())); ++i) {
+    char entry[64];
+    std::snprintf(entry, sizeof entry, "%s%s %.0f mm", i ? ", " : "", model.joint_names[means[i].second].c_str(),
+                  1000 * means[i].first);
+    text += entry;
+  }
+  return text;
+}
+
 CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,
                         const RegistrationOptions& registration_options, const std::vector<bool>& fingers, bool verbose,
                         const char* previews) {
@@ -170,7 +223,12 @@ CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,
       result.errors.push_back(error);
       if (!fingers[v]) result.errors_without_fingers.push_back(error);
     }
-    if (verbose) std::fprintf(stderr, "%s:\n%s", c.name.c_str(), registration.summary().c_str());
+    if (verbose) {
+      std::fprintf(stderr, "%s:\n%s", c.name.c_str(), registration.summary().c_str());
+      std::fprintf(stderr, "    farthest joints from the truth: %s\n    largest errors by part: %s\n",
+                   largestJointErrors(model, registration.parameters, c.truth, 6).c_str(),
+                   largestPartErrors(model, measured, result.errors, 6).c_str());
+    }
     if (previews) {
       std::string file = c.name;  // "cmu/131_01@f26" -> "cmu-131_01@f26"
       std::replace(file.begin(), file.end(), '/', '-');
