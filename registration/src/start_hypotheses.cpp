@@ -2,11 +2,13 @@
 #include "humanfit/registration/start_hypotheses.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_normals.h"
+#include "humanfit/core/parallel_for.h"
 #include "humanfit/fitting/initial_alignment.h"
 #include "geman_mcclure.h"
 
@@ -124,17 +126,30 @@ std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMe
   FitOptions coarse = fit_options;
   coarse.stages = options.coarse_stages;
   coarse.model_to_scan_max_vertices = options.coarse_model_vertices;
+  coarse.num_threads = 1;
   const Fitter fitter(model, coarse);
   const ScoreSample sample(scan, options.score_points);
   FitInput input;
   input.points = scan.vertices;
   input.normals = scan.normals;
-  for (StartHypothesis& start : starts) {
-    input.initial = start.start;
-    const FitResult fitted = fitter.fit(input);
-    start.coarse = fitted.parameters;
-    start.score = fitScore(sample, fitted.mesh, options.score);
-  }
+  // One start per thread at a time, each thread claiming the next when it is done (the fits'
+  // times differ).
+  std::atomic<std::size_t> next{0};
+  const int threads = std::max(1, std::min<int>(fit_options.num_threads, static_cast<int>(starts.size())));
+  parallelFor(
+      threads, 1,
+      [&](int first_thread, int end_thread) {
+        for (int thread = first_thread; thread < end_thread; ++thread) {
+          FitInput thread_input = input;
+          for (std::size_t s = next++; s < starts.size(); s = next++) {
+            thread_input.initial = starts[s].start;
+            const FitResult fitted = fitter.fit(thread_input);
+            starts[s].coarse = fitted.parameters;
+            starts[s].score = fitScore(sample, fitted.mesh, options.score);
+          }
+        }
+      },
+      threads);
   std::stable_sort(starts.begin(), starts.end(),
                    [](const StartHypothesis& a, const StartHypothesis& b) { return a.score < b.score; });
   return starts;

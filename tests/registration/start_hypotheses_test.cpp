@@ -11,6 +11,7 @@
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_normals.h"
 #include "humanfit/fitting/pose_corpus.h"
+#include "humanfit/fitting/random_body.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/start_hypotheses.h"
 #include "test_support/default_model_body.h"
@@ -106,6 +107,29 @@ TEST_F(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
       std::find_if(ranked.begin(), ranked.end(), [](const StartHypothesis& h) { return h.name == "standing"; });
   ASSERT_NE(standing, ranked.end());
   EXPECT_LT(ranked.front().score, standing->score - 0.3);
+}
+
+// The starts are coarse-fitted one per thread: the ranking, scores and fits are the same
+// bit for bit on any number of threads.
+TEST_F(RankStartsTest, TheRankingDoesNotDependOnTheNumberOfThreads) {
+  const TriangleMesh scan = scanOf(randomPlausibleBody(model(), 7));
+  std::vector<StartHypothesis> starts = canonicalStarts(model(), scan);
+  starts.resize(5);
+  FitOptions one_thread;
+  one_thread.num_threads = 1;
+  const std::vector<StartHypothesis> reference = rankStarts(model(), scan, starts, one_thread);
+  for (const int threads : {2, 3}) {
+    FitOptions options;
+    options.num_threads = threads;
+    const std::vector<StartHypothesis> ranked = rankStarts(model(), scan, starts, options);
+    ASSERT_EQ(ranked.size(), reference.size());
+    for (std::size_t h = 0; h < ranked.size(); ++h) {
+      EXPECT_EQ(ranked[h].name, reference[h].name) << threads << " threads";
+      EXPECT_EQ(ranked[h].score, reference[h].score) << ranked[h].name << ", " << threads << " threads";
+      EXPECT_EQ(ranked[h].coarse.pose, reference[h].coarse.pose) << ranked[h].name << ", " << threads << " threads";
+      EXPECT_EQ(ranked[h].coarse.shape, reference[h].coarse.shape) << ranked[h].name << ", " << threads << " threads";
+    }
+  }
 }
 
 TEST_F(RankStartsTest, AScanOfTheWrongSizeIsRefused) {

@@ -121,7 +121,9 @@ std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const Trian
                                              const HypothesisOptions& options = {});
 
 // Coarse-fits every start (fit_options with options.coarse_stages) and scores it; returns
-// them best first. scan: the preprocessed scan (points, normals), metres.
+// them best first. scan: the preprocessed scan (points, normals), metres. The starts are
+// fitted on fit_options.num_threads threads, one start per thread at a time (each fit on
+// one thread): the same results on any number of threads.
 std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMesh& scan,
                                         std::vector<StartHypothesis> starts, const FitOptions& fit_options,
                                         const HypothesisOptions& options = {});
