@@ -11,6 +11,7 @@
 #include "humanfit/core/error.h"
 #include "humanfit/core/internal/option_checks.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/core/parallel_for.h"
 #include "geman_mcclure.h"
 
 namespace humanfit {
@@ -111,6 +112,7 @@ void validateLimbSearchOptions(const LimbSearchOptions& options) {
   option_checks::requirePositive(name, "sigma", options.sigma);
   option_checks::requireAtLeast(name, "per_limb", options.per_limb, 1);
   option_checks::requireAtLeast(name, "bends", options.bends, 1);
+  option_checks::requireAtLeast(name, "num_threads", options.num_threads, 1);
 }
 
 std::vector<LimbCandidate> limbCandidates(const BodyModel& model, const Points& scan, const BodyParameters& fitted,
@@ -138,10 +140,15 @@ std::vector<LimbCandidate> limbCandidates(const BodyModel& model, const Points& 
         candidate.parameters.pose.segment<3>(3 * limb.root) = turn.angle() * turn.axis();
         if (bend) candidate.parameters.pose.segment<3>(3 * limb.middle) = *bend;
         candidate.parameters.pose = limits.clamp(candidate.parameters.pose);
-        candidate.score = score(model, candidate.parameters);
         limb_candidates.push_back(std::move(candidate));
       }
     }
+    parallelFor(
+        static_cast<int>(limb_candidates.size()), 8,
+        [&](int begin, int end) {
+          for (int c = begin; c < end; ++c) limb_candidates[c].score = score(model, limb_candidates[c].parameters);
+        },
+        options.num_threads);
     const std::size_t kept = std::min<std::size_t>(options.per_limb, limb_candidates.size());
     std::partial_sort(limb_candidates.begin(), limb_candidates.begin() + kept, limb_candidates.end(),
                       [](const LimbCandidate& a, const LimbCandidate& b) { return a.score < b.score; });

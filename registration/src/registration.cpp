@@ -510,8 +510,9 @@ void searchChosenLimbs(const BodyModel& model, const Finisher& finishing, const 
   if (!options.limb_search || chosen.check.status == RegistrationStatus::Ok || result.partial.partial) return;
   const auto stage_start = Clock::now();
   std::vector<StartHypothesis> starts;
-  for (LimbCandidate& candidate :
-       limbCandidates(model, prepared.mesh.vertices, chosen.fit.parameters, options.limb_search_options)) {
+  LimbSearchOptions search = options.limb_search_options;
+  search.num_threads = options.num_threads;
+  for (LimbCandidate& candidate : limbCandidates(model, prepared.mesh.vertices, chosen.fit.parameters, search)) {
     starts.push_back(
         {chosen.start + ", " + candidate.limb + " " + candidate.change, std::move(candidate.parameters), {}, 0.0});
   }

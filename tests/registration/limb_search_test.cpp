@@ -99,6 +99,23 @@ TEST_F(LimbSearchTest, AStraightLegInASquatGetsTheOtherLegsPoseMirrored) {
                   .isApprox(squat.pose.segment<3>(3 * model().jointIndex("thigh_r"))));  // the other leg untouched
 }
 
+TEST_F(LimbSearchTest, TheCandidatesDoNotDependOnTheNumberOfThreads) {
+  const ReachingArm arm;
+  const Points scan = scanOf(arm.truth).vertices;
+  LimbSearchOptions one_thread;
+  one_thread.num_threads = 1;
+  const std::vector<LimbCandidate> reference = limbCandidates(model(), scan, arm.hanging, one_thread);
+  LimbSearchOptions three_threads;
+  three_threads.num_threads = 3;
+  const std::vector<LimbCandidate> candidates = limbCandidates(model(), scan, arm.hanging, three_threads);
+  ASSERT_EQ(candidates.size(), reference.size());
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    EXPECT_EQ(candidates[c].limb + " " + candidates[c].change, reference[c].limb + " " + reference[c].change);
+    EXPECT_EQ(candidates[c].score, reference[c].score) << c;
+    EXPECT_EQ(candidates[c].parameters.pose, reference[c].parameters.pose) << c;
+  }
+}
+
 TEST_F(LimbSearchTest, AModelWithoutTheDefaultRigsLimbsGetsNoCandidates) {
   BodyModel renamed = model();
   for (std::string& name : renamed.joint_names) name = "joint_" + name;
@@ -122,6 +139,9 @@ TEST_F(LimbSearchTest, BadInputIsRefusedWithTheReason) {
   LimbSearchOptions no_bends;
   no_bends.bends = 0;
   EXPECT_THAT(message(scan, rest, no_bends), HasSubstr("bends"));
+  LimbSearchOptions no_threads;
+  no_threads.num_threads = 0;
+  EXPECT_THAT(message(scan, rest, no_threads), HasSubstr("num_threads"));
   LimbSearchOptions bad_sigma;
   bad_sigma.sigma = 0.0;
   EXPECT_THAT(message(scan, rest, bad_sigma), HasSubstr("sigma"));

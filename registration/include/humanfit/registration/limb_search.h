@@ -37,10 +37,11 @@ struct LimbSearchOptions {
   int score_points = 2000;    // scan points in the score (evenly strided)
   int score_vertices = 2000;  // body vertices in the score (evenly strided)
   double sigma = 0.03;        // metres
+  int num_threads = 2;        // threads scoring the candidates (the scores do not depend on it)
 };
 
-// Checks directions, bends, per_limb, score_points and score_vertices >= 1 and sigma finite and
-// > 0; throws humanfit::Error naming the field.
+// Checks directions, bends, per_limb, score_points, score_vertices and num_threads >= 1 and
+// sigma finite and > 0; throws humanfit::Error naming the field.
 void validateLimbSearchOptions(const LimbSearchOptions& options);
 
 struct LimbCandidate {

@@ -88,7 +88,7 @@ struct RegistrationOptions {
   int retry_fits = 2;  // further hypotheses tried when the self-check is not ok (>= 0)
   // The limb search of a whole scan's result that the self-check did not call ok.
   bool limb_search = true;
-  LimbSearchOptions limb_search_options;
+  LimbSearchOptions limb_search_options;  // its num_threads is replaced by this one's num_threads
   FitOptions chamfer_fit;
   // Step 5.
   bool refine = true;
