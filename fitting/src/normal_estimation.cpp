@@ -224,32 +224,21 @@ class NormalEstimator {
   // progress between its chunks.
   void runPass(const std::string& stage, const ProgressCallback& progress) {
     constexpr int kChunk = 256;
-    std::atomic<int> next_chunk{0};
     std::atomic<int> num_done{0};
+    int last_reported = 0;  // by thread 0
     const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    const int num_threads = options_.num_threads > 0 ? options_.num_threads : hardware;
-    // One parallelFor index per thread; index 0 runs on the calling thread.
-    parallelFor(
-        num_threads, 1,
-        [&](int first_thread, int end_thread) {
-          for (int thread = first_thread; thread < end_thread; ++thread) {
-            Workspace workspace;
-            int last_reported = 0;
-            for (;;) {
-              const long long begin =
-                  static_cast<long long>(kChunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
-              if (begin >= n_) break;
-              const int end = static_cast<int>(std::min<long long>(n_, begin + kChunk));
-              for (int position = static_cast<int>(begin); position < end; ++position) estimateAt(position, workspace);
-              const int done = num_done.fetch_add(end - static_cast<int>(begin)) + end - static_cast<int>(begin);
-              if (progress && thread == 0 && done < n_ && done - last_reported >= n_ / 100) {
-                progress(stage, static_cast<double>(done) / n_);
-                last_reported = done;
-              }
-            }
+    std::vector<Workspace> workspaces(options_.num_threads > 0 ? options_.num_threads : hardware);
+    parallelForClaimingChunks(
+        n_, kChunk,
+        [&](int thread, int begin, int end) {
+          for (int position = begin; position < end; ++position) estimateAt(position, workspaces[thread]);
+          const int done = num_done.fetch_add(end - begin) + end - begin;
+          if (progress && thread == 0 && done < n_ && done - last_reported >= n_ / 100) {
+            progress(stage, static_cast<double>(done) / n_);
+            last_reported = done;
           }
         },
-        num_threads);
+        options_.num_threads);
     if (progress) progress(stage, 1.0);
   }
 

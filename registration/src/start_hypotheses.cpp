@@ -2,7 +2,6 @@
 #include "humanfit/registration/start_hypotheses.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 
 #include "humanfit/core/closest_point.h"
@@ -132,24 +131,20 @@ std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMe
   FitInput input;
   input.points = scan.vertices;
   input.normals = scan.normals;
-  // One start per thread at a time, each thread claiming the next when it is done (the fits'
+  // One start per thread at a time, each thread taking the next when it is done (the fits'
   // times differ).
-  std::atomic<std::size_t> next{0};
-  const int threads = std::max(1, std::min<int>(fit_options.num_threads, static_cast<int>(starts.size())));
-  parallelFor(
-      threads, 1,
-      [&](int first_thread, int end_thread) {
-        for (int thread = first_thread; thread < end_thread; ++thread) {
-          FitInput thread_input = input;
-          for (std::size_t s = next++; s < starts.size(); s = next++) {
-            thread_input.initial = starts[s].start;
-            const FitResult fitted = fitter.fit(thread_input);
-            starts[s].coarse = fitted.parameters;
-            starts[s].score = fitScore(sample, fitted.mesh, options.score);
-          }
+  parallelForClaimingChunks(
+      static_cast<int>(starts.size()), 1,
+      [&](int, int begin, int end) {
+        for (int s = begin; s < end; ++s) {
+          FitInput start_input = input;
+          start_input.initial = starts[s].start;
+          const FitResult fitted = fitter.fit(start_input);
+          starts[s].coarse = fitted.parameters;
+          starts[s].score = fitScore(sample, fitted.mesh, options.score);
         }
       },
-      threads);
+      fit_options.num_threads);
   std::stable_sort(starts.begin(), starts.end(),
                    [](const StartHypothesis& a, const StartHypothesis& b) { return a.score < b.score; });
   return starts;

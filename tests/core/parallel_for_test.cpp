@@ -1,5 +1,6 @@
 // parallelFor: every index visited exactly once, the thread cap, short ranges on the
-// calling thread, and an exception of a worker's chunk rethrown after every thread joined.
+// calling thread, and an exception of a worker's chunk rethrown after every thread joined;
+// parallelForClaimingChunks: every index once, in chunks of the size, on numbered threads.
 #include "humanfit/core/parallel_for.h"
 
 #include <gtest/gtest.h>
@@ -71,6 +72,44 @@ TEST(ParallelFor, RethrowsAWorkersExceptionAfterTheOtherChunksFinish) {
   // Every index before the throwing chunk was visited: its threads were joined first.
   const int thrown_begin = std::stoi(message.substr(7));
   for (int i = 0; i < thrown_begin; ++i) ASSERT_EQ(visits[i].load(), 1) << i;
+}
+
+TEST(ParallelForClaimingChunks, VisitsEveryIndexOnceInChunksOfTheSizeOnNumberedThreads) {
+  for (int count : {1, 7, 1000, 12345}) {
+    std::vector<std::atomic<int>> visits(count);
+    std::mutex mutex;
+    std::vector<std::pair<int, int>> chunks;
+    std::set<int> thread_numbers;
+    parallelForClaimingChunks(
+        count, 16,
+        [&](int thread, int begin, int end) {
+          for (int i = begin; i < end; ++i) ++visits[i];
+          std::lock_guard<std::mutex> lock(mutex);
+          chunks.emplace_back(begin, end);
+          thread_numbers.insert(thread);
+        },
+        2);
+    for (int i = 0; i < count; ++i) ASSERT_EQ(visits[i].load(), 1) << "count " << count << ", index " << i;
+    for (const auto& [begin, end] : chunks) {
+      EXPECT_EQ(begin % 16, 0) << "count " << count;
+      EXPECT_EQ(end - begin, std::min(16, count - begin)) << "count " << count;
+    }
+    EXPECT_EQ(static_cast<int>(chunks.size()), (count + 15) / 16);
+    EXPECT_GE(*thread_numbers.begin(), 0);
+    EXPECT_LT(*thread_numbers.rbegin(), 2);
+  }
+  bool called = false;
+  parallelForClaimingChunks(0, 1, [&](int, int, int) { called = true; });
+  EXPECT_FALSE(called);
+}
+
+TEST(ParallelForClaimingChunks, RethrowsAChunksException) {
+  const std::string message = testing::errorMessage([&] {
+    parallelForClaimingChunks(100, 10, [&](int, int begin, int) {
+      if (begin == 50) throw Error("chunk at 50");
+    });
+  });
+  EXPECT_EQ(message, "chunk at 50");
 }
 
 }  // namespace

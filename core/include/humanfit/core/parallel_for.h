@@ -1,8 +1,10 @@
 #pragma once
 // Splits an index range over threads: the one parallel loop of humanfit (k-d tree batch
-// queries, closest points, the MakeHuman converter, normal estimation).
+// queries, closest points, the MakeHuman converter), and its variant for items of uneven cost
+// (normal estimation, the coarse fits of the registration's starts).
 
 #include <algorithm>
+#include <atomic>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -47,6 +49,33 @@ void parallelFor(int count, int min_chunk, const Body& body, int max_threads = 0
   run(0, std::min(count, chunk));
   for (std::thread& thread : threads) thread.join();
   if (first_error) std::rethrow_exception(first_error);
+}
+
+// Calls body(thread, begin, end) on chunks of `chunk` indices covering [0, count), on up to
+// num_threads threads (0: every core; at most std::thread::hardware_concurrency()), each
+// thread claiming the next chunk when it is done with its last: no thread waits while
+// another works through a share of slow items. thread, in [0, num_threads or the core
+// count), names the thread's own buffers; 0 is the calling thread. Exceptions as parallelFor's.
+template <typename Body>
+void parallelForClaimingChunks(int count, int chunk, const Body& body, int num_threads = 0) {
+  if (count <= 0) return;
+  chunk = std::max(1, chunk);
+  const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = std::min(num_threads > 0 ? num_threads : hardware, (count + chunk - 1) / chunk);
+  std::atomic<int> next_chunk{0};
+  // One parallelFor index per thread.
+  parallelFor(
+      threads, 1,
+      [&](int first_thread, int end_thread) {
+        for (int thread = first_thread; thread < end_thread; ++thread) {
+          for (;;) {
+            const long long begin = static_cast<long long>(chunk) * next_chunk.fetch_add(1, std::memory_order_relaxed);
+            if (begin >= count) break;
+            body(thread, static_cast<int>(begin), static_cast<int>(std::min<long long>(count, begin + chunk)));
+          }
+        }
+      },
+      threads);
 }
 
 }  // namespace humanfit
