@@ -56,6 +56,7 @@
 
 #include "bench_support.h"
 #include "registration_template.h"
+#include "humanfit/bodymodel/rotation.h"
 #include "humanfit/fitting/pose_corpus.h"
 #include "humanfit/fitting/virtual_scanner.h"
 #include "humanfit/registration/registration.h"
@@ -141,28 +142,33 @@ void printSummaryRow(const std::string& label, const Summary& s) {
               s.failed, s.seconds);
 }
 
-// "calf_l 41 deg, ..." : the `count` joints (fingers left out) whose fitted local rotation is
-// farthest from the truth's, the angle of R_fit^T R_truth.
+// "calf_l 41 deg, ...": the `count` largest (value, joint) entries, each value times `scale`
+// followed by `unit`.
+std::string largestByJoint(const BodyModel& model, std::vector<std::pair<double, int>> entries, int count, double scale,
+                           const char* unit) {
+  std::sort(entries.rbegin(), entries.rend());
+  std::string text;
+  for (int i = 0; i < std::min<int>(count, static_cast<int>(entries.size())); ++i) {
+    char entry[64];
+    std::snprintf(entry, sizeof entry, "%s%s %.0f %s", i ? ", " : "", model.joint_names[entries[i].second].c_str(),
+                  scale * entries[i].first, unit);
+    text += entry;
+  }
+  return text;
+}
+
+// The `count` joints (fingers left out) whose fitted local rotation is farthest from the
+// truth's, the angle of R_fit^T R_truth.
 std::string largestJointErrors(const BodyModel& model, const BodyParameters& fitted, const BodyParameters& truth,
                                int count) {
   std::vector<std::pair<double, int>> angles;
   for (int j = 0; j < model.numJoints(); ++j) {
     if (isFingerJoint(model.joint_names[j])) continue;
-    const auto rotation = [&](const BodyParameters& body) {
-      const Eigen::Vector3d w = body.pose.segment<3>(3 * j);
-      return w.norm() > 0 ? Eigen::Matrix3d(Eigen::AngleAxisd(w.norm(), w.normalized())) : Eigen::Matrix3d::Identity();
-    };
-    angles.emplace_back(Eigen::AngleAxisd(rotation(fitted).transpose() * rotation(truth)).angle(), j);
+    const Eigen::Matrix3d difference =
+        axisAngleToRotation(fitted.pose.data() + 3 * j).transpose() * axisAngleToRotation(truth.pose.data() + 3 * j);
+    angles.emplace_back(Eigen::AngleAxisd(difference).angle(), j);
   }
-  std::sort(angles.rbegin(), angles.rend());
-  std::string text;
-  for (int i = 0; i < std::min<int>(count, static_cast<int>(angles.size())); ++i) {
-    char entry[64];
-    std::snprintf(entry, sizeof entry, "%s%s %.0f deg", i ? ", " : "", model.joint_names[angles[i].second].c_str(),
-                  angles[i].first * 180 / M_PI);
-    text += entry;
-  }
-  return text;
+  return largestByJoint(model, std::move(angles), count, 180 / M_PI, "deg");
 }
 
 // "foot_l 83 mm, ...": the `count` parts (vertices by dominant joint) of largest mean error.
@@ -180,15 +186,7 @@ std::string largestPartErrors(const BodyModel& model, const std::vector<int>& me
   for (int j = 0; j < model.numJoints(); ++j) {
     if (vertices[j] > 0) means.emplace_back(sum[j] / vertices[j], j);
   }
-  std::sort(means.rbegin(), means.rend());
-  std::string text;
-  for (int i = 0; i < std::min<int>(count, static_cast<int>(means.size())); ++i) {
-    char entry[64];
-    std::snprintf(entry, sizeof entry, "%s%s %.0f mm", i ? ", " : "", model.joint_names[means[i].second].c_str(),
-                  1000 * means[i].first);
-    text += entry;
-  }
-  return text;
+  return largestByJoint(model, std::move(means), count, 1000, "mm");
 }
 
 CaseResult registerCase(const CorpusCase& c, const CorpusOptions& options,

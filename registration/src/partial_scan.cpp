@@ -6,7 +6,6 @@
 #include "number_text.h"
 
 namespace humanfit {
-namespace {}  // namespace
 
 PartialMode parsePartialMode(const std::string& name) {
   if (name == "auto") return PartialMode::Auto;
