@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iomanip>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/internal/option_checks.h"
+#include "humanfit/core/parallel_for.h"
 #include "humanfit/core/statistics.h"
 #include "humanfit/registration/loop_subdivision.h"
 #include "number_text.h"
@@ -307,15 +309,45 @@ class Finisher {
 
   // The chamfer fit from `start` (the fitter's own alignment when absent), scored.
   Registered fit(const std::string& name, const std::optional<BodyParameters>& start) const {
-    const auto stage_start = Clock::now();
-    Registered candidate;
-    candidate.start = name;
-    FitInput input = input_;
-    input.initial = start;
-    candidate.fit = fitter_.fit(input, stageProgress(progress_, "chamfer fit"));
-    candidate.score = fitScore(sample_, candidate.fit.mesh, options_.hypothesis.score);
-    candidate.fit_seconds = secondsSince(stage_start);
-    return candidate;
+    return fitWith(fitter_, name, start, stageProgress(progress_, "chamfer fit"));
+  }
+
+  // The chamfer fits of `starts`, in their order, as many at once as the registration has
+  // threads (each on its share of them). A fit does not depend on its thread count
+  // (fitter.cpp), so the results are those of fitting one after another. Progress reports
+  // the mean fraction of the fits, one call at a time.
+  std::vector<Registered> fitAll(const std::vector<StartHypothesis>& starts) const {
+    const int count = static_cast<int>(starts.size());
+    const int at_once = std::min(count, options_.num_threads);
+    std::vector<Registered> fitted(count);
+    if (at_once <= 1) {
+      for (int s = 0; s < count; ++s) fitted[s] = fit(starts[s].name, starts[s].coarse);
+      return fitted;
+    }
+    FitOptions shared = chamferOptions(options_);
+    shared.num_threads = options_.num_threads / at_once;
+    const Fitter fitter(model_, shared);
+    std::mutex progress_mutex;
+    std::vector<double> fractions(count, 0.0);
+    const std::string stage =
+        "chamfer fit: " + std::to_string(count) + " starts, " + std::to_string(at_once) + " at once";
+    parallelForClaimingChunks(
+        count, 1,
+        [&](int, int begin, int end) {
+          for (int s = begin; s < end; ++s) {
+            const auto report = [&, s](double fraction) {
+              const std::lock_guard<std::mutex> lock(progress_mutex);
+              fractions[s] = std::max(fractions[s], fraction);
+              progress_(stage, std::accumulate(fractions.begin(), fractions.end(), 0.0) / count);
+            };
+            ProgressCallback progress;
+            if (progress_) progress = [&report](const std::string&, double fraction) { report(fraction); };
+            fitted[s] = fitWith(fitter, starts[s].name, starts[s].coarse, progress);
+            if (progress_) report(1.0);  // a fit that converges early skips its last rounds
+          }
+        },
+        at_once);
+    return fitted;
   }
 
   // Refinement (step 5) and the self-check (step 6) of a fitted candidate.
@@ -343,6 +375,19 @@ class Finisher {
   }
 
  private:
+  Registered fitWith(const Fitter& fitter, const std::string& name, const std::optional<BodyParameters>& start,
+                     const ProgressCallback& progress) const {
+    const auto stage_start = Clock::now();
+    Registered candidate;
+    candidate.start = name;
+    FitInput input = input_;
+    input.initial = start;
+    candidate.fit = fitter.fit(input, progress);
+    candidate.score = fitScore(sample_, candidate.fit.mesh, options_.hypothesis.score);
+    candidate.fit_seconds = secondsSince(stage_start);
+    return candidate;
+  }
+
   static FitOptions chamferOptions(const RegistrationOptions& options) {
     FitOptions chamfer = options.chamfer_fit;
     chamfer.num_threads = options.num_threads;
@@ -466,11 +511,12 @@ std::vector<Registered> chamferFits(const Finisher& finisher, const Registration
     return fitted;
   }
   const std::size_t count = std::min<std::size_t>(options.full_fits, result.hypotheses.size());
+  std::vector<StartHypothesis> chosen;
   for (std::size_t h = 0; h < count; ++h) {
     if (h > 0 && result.hypotheses[h].score > result.hypotheses[0].score + options.full_fit_margin) break;
-    fitted.push_back(finisher.fit(result.hypotheses[h].name, result.hypotheses[h].coarse));
+    chosen.push_back(result.hypotheses[h]);
   }
-  return fitted;
+  return finisher.fitAll(chosen);
 }
 
 // The fit of the lowest score among `fitted`, noted in the stages.

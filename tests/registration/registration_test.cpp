@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <random>
 
@@ -181,6 +182,53 @@ TEST_F(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
   std::printf("arms swapped, limb search: %s, start %s, mean vertex error %.1f mm\n", mended.check.oneLine().c_str(),
               mended.chosen_start.c_str(), 1000 * error);
   EXPECT_LT(error, 0.02);
+}
+
+// The full fits run at once, one per thread, and give the fits made one after another on
+// one thread, bit for bit; their progress calls come one at a time, their fractions rising
+// to 1.
+TEST_F(RegistrationTest, FullFitsAtOnceGiveTheFitsMadeOneAfterAnother) {
+  VirtualScanOptions scan_options;
+  scan_options.num_points = 3000;
+  scan_options.noise_mm = 2.0;
+  scan_options.seed = 23;
+  const TriangleMesh scan = simulate(23, scan_options).scan;
+  RegistrationOptions options;
+  options.initialisation = Initialisation::Alignment;
+  options.full_fits = 3;
+  options.full_fit_margin = 1e9;
+  options.retry_fits = 0;
+  options.limb_search = false;
+  options.refine = false;
+  options.num_threads = 1;
+  const RegistrationResult one_thread = registerScan(registrationTemplate(), scan, options);
+
+  options.num_threads = 2;
+  std::atomic<int> inside{0};
+  bool overlapped = false;
+  std::vector<double> fractions;
+  const RegistrationResult two_threads =
+      registerScan(registrationTemplate(), scan, options, [&](const std::string& stage, double fraction) {
+        if (inside.fetch_add(1) != 0) overlapped = true;
+        if (stage == "chamfer fit: 3 starts, 2 at once") fractions.push_back(fraction);
+        inside.fetch_sub(1);
+      });
+  EXPECT_FALSE(overlapped);
+  ASSERT_FALSE(fractions.empty());
+  EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+  EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
+
+  const auto fitDetail = [](const RegistrationResult& result) {
+    for (const StageTiming& stage : result.stages) {
+      if (stage.name == "chamfer fit") return stage.detail;
+    }
+    return std::string("no chamfer fit stage");
+  };
+  EXPECT_EQ(fitDetail(one_thread), fitDetail(two_threads));
+  EXPECT_THAT(fitDetail(two_threads), ::testing::MatchesRegex("start: .*; start: .*; start: .*; kept .*"));
+  EXPECT_EQ(one_thread.chosen_start, two_threads.chosen_start);
+  EXPECT_EQ(one_thread.score, two_threads.score);
+  EXPECT_TRUE(one_thread.registered.vertices == two_threads.registered.vertices);
 }
 
 TEST_F(RegistrationTest, RefusesFitCountsThatCannotWork) {
