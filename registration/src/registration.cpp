@@ -501,8 +501,18 @@ Starts chooseStarts(const RegistrationTemplate& model_template, const Registrati
   return {};
 }
 
-// The chamfer fits of the best full_fits hypotheses within full_fit_margin of the best (or
-// of the single start), in the order tried.
+// The first full_fits of `ranked` whose coarse scores are within full_fit_margin of the first's.
+std::vector<StartHypothesis> bestStarts(const std::vector<StartHypothesis>& ranked,
+                                        const RegistrationOptions& options) {
+  std::vector<StartHypothesis> best;
+  for (std::size_t h = 0; h < std::min<std::size_t>(options.full_fits, ranked.size()); ++h) {
+    if (h > 0 && ranked[h].score > ranked[0].score + options.full_fit_margin) break;
+    best.push_back(ranked[h]);
+  }
+  return best;
+}
+
+// The chamfer fits of the best hypotheses (bestStarts), or of the single start.
 std::vector<Registered> chamferFits(const Finisher& finisher, const RegistrationOptions& options, const Starts& starts,
                                     const RegistrationResult& result) {
   std::vector<Registered> fitted;
@@ -510,13 +520,7 @@ std::vector<Registered> chamferFits(const Finisher& finisher, const Registration
     fitted.push_back(finisher.fit(starts.single_name, starts.single));
     return fitted;
   }
-  const std::size_t count = std::min<std::size_t>(options.full_fits, result.hypotheses.size());
-  std::vector<StartHypothesis> chosen;
-  for (std::size_t h = 0; h < count; ++h) {
-    if (h > 0 && result.hypotheses[h].score > result.hypotheses[0].score + options.full_fit_margin) break;
-    chosen.push_back(result.hypotheses[h]);
-  }
-  return finisher.fitAll(chosen);
+  return finisher.fitAll(bestStarts(result.hypotheses, options));
 }
 
 // The fit of the lowest score among `fitted`, noted in the stages.
@@ -531,14 +535,16 @@ Registered lowestScore(std::vector<Registered> fitted, double seconds, Registrat
   return std::move(fitted[best]);
 }
 
-// Not ok: the hypotheses from `next` on, each fitted, refined and checked, up to
-// retry_fits of them; the best result is kept in `chosen`.
+// Not ok: the hypotheses from `next` on, up to retry_fits of them, fitted at once, then
+// refined and checked in order until one is ok; the best result is kept in `chosen`.
 void retryHypotheses(const Finisher& finishing, const RegistrationOptions& options, std::size_t next,
                      Registered& chosen, RegistrationResult& result) {
-  for (int retry = 0;
-       retry < options.retry_fits && chosen.check.status != RegistrationStatus::Ok && next < result.hypotheses.size();
-       ++retry, ++next) {
-    Registered candidate = finishing.fit(result.hypotheses[next].name, result.hypotheses[next].coarse);
+  if (chosen.check.status == RegistrationStatus::Ok || next >= result.hypotheses.size()) return;
+  const std::size_t count = std::min<std::size_t>(options.retry_fits, result.hypotheses.size() - next);
+  const auto first = result.hypotheses.begin() + static_cast<std::ptrdiff_t>(next);
+  std::vector<Registered> fitted = finishing.fitAll({first, first + static_cast<std::ptrdiff_t>(count)});
+  for (std::size_t retry = 0; retry < count && chosen.check.status != RegistrationStatus::Ok; ++retry) {
+    Registered& candidate = fitted[retry];
     finishing.finish(candidate);
     const std::string suffix = " (retry " + std::to_string(retry + 1) + ")";
     result.stages.push_back({"chamfer fit" + suffix, candidate.fit_seconds, fitDetail(candidate)});
@@ -548,8 +554,8 @@ void retryHypotheses(const Finisher& finishing, const RegistrationOptions& optio
 }
 
 // Not ok on a whole scan: the chosen result's limb candidates (limb_search.h) coarse-fitted
-// and ranked like the hypotheses; the best is fitted, refined and checked, and kept in
-// `chosen` when better.
+// and ranked like the hypotheses; the best (bestStarts) are fitted at once, refined and
+// checked, and kept in `chosen` when better.
 void searchChosenLimbs(const BodyModel& model, const Finisher& finishing, const RegistrationOptions& options,
                        const RegistrationOptions& used, const PreparedScan& prepared, Registered& chosen,
                        RegistrationResult& result) {
@@ -569,11 +575,12 @@ void searchChosenLimbs(const BodyModel& model, const Finisher& finishing, const 
   result.stages.push_back({"limb search", secondsSince(stage_start),
                            std::to_string(ranked.size()) + " limb starts coarse-fitted; best: " + ranked[0].name + " " +
                                fixed(ranked[0].score, 3)});
-  Registered candidate = finishing.fit(ranked[0].name, ranked[0].coarse);
-  finishing.finish(candidate);
-  result.stages.push_back({"chamfer fit (limb search)", candidate.fit_seconds, fitDetail(candidate)});
-  recordFinish(candidate, options, " (limb search)", result);
-  if (better(candidate, chosen)) chosen = std::move(candidate);
+  for (Registered& candidate : finishing.fitAll(bestStarts(ranked, options))) {
+    finishing.finish(candidate);
+    result.stages.push_back({"chamfer fit (limb search)", candidate.fit_seconds, fitDetail(candidate)});
+    recordFinish(candidate, options, " (limb search)", result);
+    if (better(candidate, chosen)) chosen = std::move(candidate);
+  }
 }
 
 }  // namespace

@@ -8,15 +8,16 @@
 //   4. fit          the model fitted to the map's correspondences; that fit and the
 //                   canonical poses placed by a rotation search are the start hypotheses,
 //                   each coarse-fitted and ranked by one score (start_hypotheses.h); the
-//                   best full_fits are fitted by chamfer (fitting/fitter.h), with pose
-//                   prior, shape prior and joint limits, and the lowest score kept
+//                   best full_fits are fitted by chamfer (fitting/fitter.h), at once on
+//                   the registration's threads, with pose prior, shape prior and joint
+//                   limits, and the lowest score kept
 //   5. refine       non-rigid refinement of the fitted mesh       (nonrigid_refinement.h),
 //                   optionally on a Loop-subdivided template      (loop_subdivision.h)
 //   6. self-check   ok, suspect or failed, with reasons           (self_check.h); when not
 //                   ok, up to retry_fits further hypotheses go through 4-6; when the best
 //                   is still not ok on a whole scan, its limbs are searched
-//                   (limb_search.h) and the best limb start goes through 4-6; the best
-//                   result (status, then score) is kept
+//                   (limb_search.h) and the best full_fits limb starts go through 4-6;
+//                   the best result (status, then score) is kept
 //
 // Partial scans (partial_scan.h): a scan given as partial or found one-sided after step 1
 // skips steps 2-3, and its fits, refinement and self-check pull and judge the body only
@@ -82,7 +83,8 @@ struct RegistrationOptions {
   bool hypotheses = true;
   HypothesisOptions hypothesis;
   // The best-ranked hypothesis is taken to the chamfer fit, and with it up to full_fits - 1
-  // more whose coarse score is within full_fit_margin of the best's.
+  // more whose coarse score is within full_fit_margin of the best's; the limb search's
+  // starts likewise.
   int full_fits = 2;  // >= 1
   double full_fit_margin = 0.15;
   int retry_fits = 2;  // further hypotheses tried when the self-check is not ok (>= 0)
