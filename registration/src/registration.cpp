@@ -477,27 +477,57 @@ Starts chooseStarts(const RegistrationTemplate& model_template, const Registrati
   const BodyModel& model = model_template.model();
   if (options.initial_fit) return {options.initial_fit, "initial fit"};
   if (!options.landmarks.empty()) return {landmarkStart(model, used, progress, result), "landmarks"};
-  std::vector<StartHypothesis> starts;
-  if (options.initialisation == Initialisation::Spectral) {
-    if (std::optional<StartHypothesis> spectral = spectralHypothesis(model_template, options, progress, result)) {
-      starts.push_back(std::move(*spectral));
-    }
-  }
+  const bool spectral_stage = options.initialisation == Initialisation::Spectral;
   if (!options.hypotheses) {
-    if (starts.empty()) return {std::nullopt, "alignment"};
-    return {starts.front().start, starts.front().name};
+    std::optional<StartHypothesis> spectral;
+    if (spectral_stage) spectral = spectralHypothesis(model_template, options, progress, result);
+    if (!spectral) return {std::nullopt, "alignment"};
+    return {spectral->start, spectral->name};
   }
   const auto stage_start = Clock::now();
-  const std::vector<StartHypothesis> canonical = canonicalStarts(model, result.scan.mesh, used.hypothesis);
-  starts.insert(starts.end(), canonical.begin(), canonical.end());
+  // Work items, each on one thread, taken by the threads in turn: the spectral start found
+  // and coarse-fitted (while the spectral stage runs, the other threads place and
+  // coarse-fit canonical poses), then each canonical pose placed and coarse-fitted. Nothing
+  // depends on the thread count, so the ranking is the one of doing them in turn.
+  const std::vector<CanonicalPose> poses = canonicalPoses(model);
+  const int first_pose = spectral_stage ? 1 : 0;
+  std::vector<std::vector<StartHypothesis>> ranked(first_pose + poses.size());
+  RegistrationOptions one_thread = options;
+  one_thread.num_threads = 1;
   FitOptions coarse = used.chamfer_fit;
-  coarse.num_threads = options.num_threads;
-  result.hypotheses = rankStarts(model, result.scan.mesh, starts, coarse, used.hypothesis);
-  std::string detail = std::to_string(result.hypotheses.size()) + " starts coarse-fitted; best:";
+  coarse.num_threads = 1;
+  double spectral_seconds = 0.0;
+  parallelForClaimingChunks(
+      static_cast<int>(ranked.size()), 1,
+      [&](int, int begin, int end) {
+        for (int item = begin; item < end; ++item) {
+          std::vector<StartHypothesis> starts;
+          if (item < first_pose) {
+            const auto spectral_start = Clock::now();
+            std::optional<StartHypothesis> spectral = spectralHypothesis(model_template, one_thread, progress, result);
+            spectral_seconds = secondsSince(spectral_start);
+            if (spectral) starts.push_back(std::move(*spectral));
+          } else {
+            starts = placedPose(model, result.scan.mesh, poses[item - first_pose], used.hypothesis);
+          }
+          if (!starts.empty()) ranked[item] = rankStarts(model, result.scan.mesh, starts, coarse, used.hypothesis);
+        }
+      },
+      options.num_threads);
+  for (const std::vector<StartHypothesis>& item : ranked) {
+    result.hypotheses.insert(result.hypotheses.end(), item.begin(), item.end());
+  }
+  // Stable: equal scores keep the order of the items (the spectral start first).
+  std::stable_sort(result.hypotheses.begin(), result.hypotheses.end(),
+                   [](const StartHypothesis& a, const StartHypothesis& b) { return a.score < b.score; });
+  const bool beside_spectral = spectral_stage && options.num_threads > 1;
+  std::string detail = std::to_string(result.hypotheses.size()) + " starts coarse-fitted" +
+                       (beside_spectral ? " (at once with the spectral stage)" : "") + "; best:";
   for (std::size_t h = 0; h < std::min<std::size_t>(4, result.hypotheses.size()); ++h) {
     detail += (h == 0 ? " " : ", ") + result.hypotheses[h].name + " " + fixed(result.hypotheses[h].score, 3);
   }
-  result.stages.push_back({"hypotheses", secondsSince(stage_start), detail});
+  result.stages.push_back(
+      {"hypotheses", secondsSince(stage_start) - (beside_spectral ? 0.0 : spectral_seconds), detail});
   return {};
 }
 

@@ -92,28 +92,35 @@ std::vector<FitStageOptions> defaultCoarseStages() {
   return {rigid, pose};
 }
 
+std::vector<StartHypothesis> placedPose(const BodyModel& model, const TriangleMesh& scan,
+                                        const CanonicalPose& canonical, const HypothesisOptions& options) {
+  validateHypothesisOptions(options);
+  BodyParameters posed = BodyParameters::restPose(model);
+  posed.pose = canonical.pose;
+  InitialAlignmentOptions alignment_options;
+  alignment_options.num_rotations = options.alignment_rotations;
+  alignment_options.axes_from_start = true;
+  alignment_options.partial = options.score.partial;
+  alignment_options.up = options.up;
+  const InitialAlignment alignment =
+      alignBodyToScan(model, scan.vertices, posed, alignment_options, options.score.partial ? scan.normals : Points());
+  if (canonical.name == "standing" && (alignment.height_ratio > 3.0 || alignment.height_ratio < 1.0 / 3.0)) {
+    throw Error("the scan is " + std::to_string(alignment.height_ratio) +
+                " times as tall as the model; give the scan in metres or let preprocessing scale it");
+  }
+  std::vector<StartHypothesis> starts = {{canonical.name, alignment.parameters, {}, 0.0}};
+  if (std::isfinite(alignment.reversed_score)) {
+    starts.push_back({canonical.name + ", reversed", alignment.reversed, {}, 0.0});
+  }
+  return starts;
+}
+
 std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const TriangleMesh& scan,
                                              const HypothesisOptions& options) {
-  validateHypothesisOptions(options);
   std::vector<StartHypothesis> starts;
   for (const CanonicalPose& canonical : canonicalPoses(model)) {
-    BodyParameters posed = BodyParameters::restPose(model);
-    posed.pose = canonical.pose;
-    InitialAlignmentOptions alignment_options;
-    alignment_options.num_rotations = options.alignment_rotations;
-    alignment_options.axes_from_start = true;
-    alignment_options.partial = options.score.partial;
-    alignment_options.up = options.up;
-    const InitialAlignment alignment = alignBodyToScan(model, scan.vertices, posed, alignment_options,
-                                                       options.score.partial ? scan.normals : Points());
-    if (canonical.name == "standing" && (alignment.height_ratio > 3.0 || alignment.height_ratio < 1.0 / 3.0)) {
-      throw Error("the scan is " + std::to_string(alignment.height_ratio) +
-                  " times as tall as the model; give the scan in metres or let preprocessing scale it");
-    }
-    starts.push_back({canonical.name, alignment.parameters, {}, 0.0});
-    if (std::isfinite(alignment.reversed_score)) {
-      starts.push_back({canonical.name + ", reversed", alignment.reversed, {}, 0.0});
-    }
+    const std::vector<StartHypothesis> placed = placedPose(model, scan, canonical, options);
+    starts.insert(starts.end(), placed.begin(), placed.end());
   }
   return starts;
 }

@@ -184,19 +184,19 @@ TEST_F(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
   EXPECT_LT(error, 0.02);
 }
 
-// The full fits run at once, one per thread, and give the fits made one after another on
-// one thread, bit for bit; their progress calls come one at a time, their fractions rising
-// to 1.
-TEST_F(RegistrationTest, FullFitsAtOnceGiveTheFitsMadeOneAfterAnother) {
+// On two threads the spectral stage runs beside the canonical starts' coarse fits and the
+// full fits run at once, one per thread; the ranking and the fits are those of one thread,
+// bit for bit. The progress calls come one at a time, the full fits' fractions rising to 1.
+TEST_F(RegistrationTest, WorkAtOnceGivesTheResultsOfOneThread) {
   VirtualScanOptions scan_options;
   scan_options.num_points = 3000;
   scan_options.noise_mm = 2.0;
   scan_options.seed = 23;
   const TriangleMesh scan = simulate(23, scan_options).scan;
   RegistrationOptions options;
-  options.initialisation = Initialisation::Alignment;
   options.full_fits = 3;
   options.full_fit_margin = 1e9;
+  for (FitStageOptions& stage : options.chamfer_fit.stages) stage.iterations = std::min(stage.iterations, 12);
   options.retry_fits = 0;
   options.limb_search = false;
   options.refine = false;
@@ -226,6 +226,13 @@ TEST_F(RegistrationTest, FullFitsAtOnceGiveTheFitsMadeOneAfterAnother) {
   };
   EXPECT_EQ(fitDetail(one_thread), fitDetail(two_threads));
   EXPECT_THAT(fitDetail(two_threads), ::testing::MatchesRegex("start: .*; start: .*; start: .*; kept .*"));
+  ASSERT_EQ(one_thread.hypotheses.size(), two_threads.hypotheses.size());
+  EXPECT_TRUE(std::any_of(one_thread.hypotheses.begin(), one_thread.hypotheses.end(),
+                          [](const StartHypothesis& h) { return h.name == "spectral"; }));
+  for (std::size_t h = 0; h < one_thread.hypotheses.size(); ++h) {
+    EXPECT_EQ(one_thread.hypotheses[h].name, two_threads.hypotheses[h].name);
+    EXPECT_EQ(one_thread.hypotheses[h].score, two_threads.hypotheses[h].score);
+  }
   EXPECT_EQ(one_thread.chosen_start, two_threads.chosen_start);
   EXPECT_EQ(one_thread.score, two_threads.score);
   EXPECT_TRUE(one_thread.registered.vertices == two_threads.registered.vertices);

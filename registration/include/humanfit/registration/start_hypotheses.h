@@ -120,6 +120,10 @@ void validateHypothesisOptions(const HypothesisOptions& options);
 std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const TriangleMesh& scan,
                                              const HypothesisOptions& options = {});
 
+// canonicalStarts' starts of one pose: "<pose>" and, when one faces away, "<pose>, reversed".
+std::vector<StartHypothesis> placedPose(const BodyModel& model, const TriangleMesh& scan,
+                                        const CanonicalPose& canonical, const HypothesisOptions& options = {});
+
 // Coarse-fits every start (fit_options with options.coarse_stages) and scores it; returns
 // them best first. scan: the preprocessed scan (points, normals), metres. The starts are
 // fitted on fit_options.num_threads threads, one start per thread at a time (each fit on
