@@ -1,6 +1,8 @@
 // humanfit register: the registration pipeline (registration/registration.h) on one scan,
 // or on every scan of a manifest (registration/batch.h), writing the output folder of
 // registration_outputs.h per scan.
+#include <sched.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "commands.h"
 #include "humanfit/bodymodel/pose_prior.h"
@@ -50,8 +53,8 @@ struct RegisterArguments {
   bool strict = false;
   bool no_preview = false;
   int subdivide = 0;
-  int threads = 2;
-  int jobs = 1;
+  std::optional<int> threads;  // default: kOneScanThreads, or 1 with --manifest
+  std::optional<int> jobs;     // --manifest; default: the available cores divided by the threads
   std::string shard = "0/1";
 };
 
@@ -64,6 +67,30 @@ TriangleMesh readScan(const std::string& path) {
   scan.normals = cloud.normals;
   if (scan.numFaces() > 0) scan.colors = cloud.colors;
   return scan;
+}
+
+// One scan gets both cores of a 2-core machine. A batch defaults to one thread per scan and
+// a scan per core: a registration's threads idle between its whole-fit work items, and on 2
+// cores --jobs 2 --threads 1 registered 155-162 scans per hour against 150-152 for --jobs 1
+// --threads 2 (bench_batch_throughput).
+constexpr int kOneScanThreads = 2;
+
+int threadsPerRegistration(const RegisterArguments& arguments) {
+  if (arguments.threads) return *arguments.threads;
+  return arguments.manifest.empty() ? kOneScanThreads : 1;
+}
+
+// The cores this process may run on: its CPU affinity, which Slurm, taskset and container
+// cpusets restrict (std::thread::hardware_concurrency counts the whole machine's).
+int availableCores() {
+  cpu_set_t cores;
+  if (sched_getaffinity(0, sizeof(cores), &cores) == 0) return std::max(1, CPU_COUNT(&cores));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+int batchJobs(const RegisterArguments& arguments) {
+  if (arguments.jobs) return *arguments.jobs;
+  return std::max(1, availableCores() / threadsPerRegistration(arguments));
 }
 
 RegistrationOptions registrationOptions(const RegisterArguments& arguments, const BodyModel& model) {
@@ -80,7 +107,7 @@ RegistrationOptions registrationOptions(const RegisterArguments& arguments, cons
   }
   if (arguments.no_refine) options.refine = false;
   if (arguments.subdivide > 0) options.subdivision_levels = arguments.subdivide;
-  options.num_threads = std::max(1, arguments.threads);
+  options.num_threads = threadsPerRegistration(arguments);
   if (!arguments.landmarks_file.empty()) options.landmarks = readLandmarks(arguments.landmarks_file, model);
   if (!arguments.pose_prior_file.empty()) {
     const auto prior = std::make_shared<GaussianPosePrior>(readPosePriorJson(model, arguments.pose_prior_file));
@@ -148,7 +175,7 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
   const Shard shard = parseShard(arguments.shard);
   const std::vector<BatchItem> items = selectShard(readManifest(arguments.manifest, arguments.output_directory), shard);
   BatchOptions batch;
-  batch.jobs = std::max(1, arguments.jobs);
+  batch.jobs = batchJobs(arguments);
   batch.lock_output_dirs = true;
   batch.on_wait = [](const BatchItem& item, const std::string& holder) {
     std::cerr << "humanfit: " << item.output_dir << " is being written by " << holder
@@ -197,6 +224,9 @@ void registerManifest(const RegisterArguments& arguments, const RegistrationTemp
     }
     std::cerr << "\n";
   };
+  std::cerr << "registering " << items.size() << (items.size() == 1 ? " scan, " : " scans, ") << batch.jobs
+            << " at once (--jobs), " << options.num_threads << (options.num_threads == 1 ? " thread" : " threads")
+            << " each (--threads)\n";
   const BatchSummary summary = runBatch(items, job, complete, batch, report);
   std::map<std::string, int> checks;
   for (const BatchItemResult& result : summary.results) {
@@ -316,10 +346,17 @@ void addRegisterCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("--config", arguments->config_file, "Option overrides as JSON (see below)")
       ->check(CLI::ExistingFile);
-  command->add_option("--threads", arguments->threads, "Threads per registration")->capture_default_str();
+  command
+      ->add_option("--threads", arguments->threads,
+                   "Threads per registration (default 2; with --manifest 1, a scan per core being faster)")
+      ->check(CLI::Range(1, 1024));
   command->add_option("--manifest", arguments->manifest, "Text file of scan paths, one per line (batch mode)")
       ->check(CLI::ExistingFile);
-  command->add_option("--jobs", arguments->jobs, "Batch: scans registered at once")->capture_default_str();
+  command
+      ->add_option("--jobs", arguments->jobs,
+                   "Batch: scans registered at once (default: the cores this process may use divided by "
+                   "--threads)")
+      ->check(CLI::Range(1, 1024));
   command
       ->add_option("--shard", arguments->shard,
                    "Batch: I/N takes manifest entries I, I+N, I+2N, ... (0-based; e.g. Slurm's "

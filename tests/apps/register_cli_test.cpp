@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -138,6 +140,7 @@ TEST_F(RegisterCliTest, BatchRegistersTheGoodScansReportsTheCorruptOneAndResumes
   EXPECT_NE(first.exit_code, 0) << first.output;
   EXPECT_THAT(first.output, HasSubstr("2 registered, 0 resumed (complete before this run), 1 failed"));
   EXPECT_THAT(first.output, HasSubstr("1 of 3 scans failed"));
+  EXPECT_THAT(first.output, HasSubstr("registering 3 scans, 2 at once (--jobs), 1 thread each (--threads)"));
   const std::string summary = testing::readFileBytes(path("batch/summary.csv"));
   EXPECT_THAT(summary, HasSubstr("body31.ply"));
   // The broken file's row: status failed, and the reader's message saying what is wrong.
@@ -422,6 +425,32 @@ TEST_F(RegisterCliTest, TheRegisterScanExampleRegistersItsSimulatedScan) {
   // centimetres off).
   EXPECT_LT(error, 0.003);
   EXPECT_EQ(readJson(path("out/report.json")).at("status"), "ok");
+}
+
+// A batch defaults to one thread per scan and a scan per core the process may use (its CPU
+// affinity: taskset, Slurm); --threads alone divides those cores among them. (A broken
+// file: the batch fails it at once.)
+TEST_F(RegisterCliTest, BatchDefaultsToAScanPerAvailableCore) {
+  writeText("broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
+  writeText("list.txt", "broken.ply\n");
+  cpu_set_t affinity;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(affinity), &affinity), 0);
+  const int cores = CPU_COUNT(&affinity);
+  const std::string batch = registerCommand("--manifest '" + path("list.txt") + "' -o '" + path("batch") + "'");
+  const CommandResult defaults = run(batch);
+  EXPECT_NE(defaults.exit_code, 0);
+  EXPECT_THAT(defaults.output, HasSubstr("registering 1 scan, " + std::to_string(cores) +
+                                         " at once (--jobs), 1 thread each (--threads)"));
+  const CommandResult two_threads = run(batch + " --threads 2");
+  EXPECT_THAT(two_threads.output, HasSubstr("registering 1 scan, " + std::to_string(std::max(1, cores / 2)) +
+                                            " at once (--jobs), 2 threads each (--threads)"));
+  const CommandResult one_core = run("taskset -c 0 " + batch);
+  EXPECT_THAT(one_core.output, HasSubstr("registering 1 scan, 1 at once (--jobs), 1 thread each (--threads)"));
+  for (const char* option : {"--jobs 0", "--threads 0", "--jobs 2000"}) {
+    const CommandResult refused = run(batch + " " + option);
+    EXPECT_NE(refused.exit_code, 0) << option;
+    EXPECT_THAT(refused.output, HasSubstr("not in range 1 to 1024")) << option;
+  }
 }
 
 TEST_F(RegisterCliTest, RefusesBadArguments) {
