@@ -52,6 +52,8 @@ void validateSelfCheckOptions(const SelfCheckOptions& options) {
   requirePositive(name, "far_distance", options.far_distance);
   requireFraction(name, "suspect_unexplained_scan", options.suspect_unexplained_scan);
   requireFraction(name, "failed_unexplained_scan", options.failed_unexplained_scan);
+  requirePositive(name, "deep_distance", options.deep_distance);
+  requireFraction(name, "suspect_deep_unexplained_scan", options.suspect_deep_unexplained_scan);
   requireFraction(name, "suspect_unsupported_result", options.suspect_unsupported_result);
   requireFraction(name, "failed_unsupported_result", options.failed_unsupported_result);
   requireFraction(name, "suspect_unsupported_part", options.suspect_unsupported_part);

@@ -44,6 +44,7 @@ json selfCheckJson(const SelfCheck& check) {
           {"reasons", check.reasons},
           {"scan_to_result_m", {{"mean", m.scan_to_result_mean}, {"p95", m.scan_to_result_p95}}},
           {"unexplained_scan_fraction", m.unexplained_scan_fraction},
+          {"deep_unexplained_scan_fraction", m.deep_unexplained_scan_fraction},
           {"result_to_scan_m", {{"mean", m.result_to_scan_mean}, {"p95", m.result_to_scan_p95}}},
           {"unsupported_result_fraction", m.unsupported_result_fraction},
           {"unsupported_parts", unsupported_parts},

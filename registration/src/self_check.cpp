@@ -18,23 +18,29 @@ namespace {
 constexpr double kInsideCosine = 0.8;
 
 struct DistanceSummary {
-  double mean = 0, p95 = 0, far_fraction = 0;
+  double mean = 0, p95 = 0;
 };
 
-DistanceSummary summarise(std::vector<double> distances, double far_distance) {
+DistanceSummary summarise(std::vector<double> distances) {
   DistanceSummary summary;
   if (distances.empty()) return summary;
   double sum = 0;
-  int far = 0;
-  for (double d : distances) {
-    sum += d;
-    far += d > far_distance;
-  }
+  for (double d : distances) sum += d;
   std::sort(distances.begin(), distances.end());
   summary.mean = sum / distances.size();
   summary.p95 = distances[static_cast<std::size_t>(0.95 * (distances.size() - 1))];
-  summary.far_fraction = static_cast<double>(far) / distances.size();
   return summary;
+}
+
+// Share of the distances over far_distance, among those counted (all when counted is empty).
+double farFraction(const std::vector<double>& distances, const std::vector<bool>& counted, double far_distance) {
+  int total = 0, far = 0;
+  for (std::size_t v = 0; v < distances.size(); ++v) {
+    if (!counted.empty() && !counted[v]) continue;
+    ++total;
+    far += distances[v] > far_distance;
+  }
+  return total > 0 ? static_cast<double>(far) / total : 0.0;
 }
 
 std::vector<double> pointsToSurface(const Points& points, const TriangleMesh& surface) {
@@ -175,17 +181,6 @@ std::vector<bool> supportableVertices(const Points& vertices, const Triangles& f
   return supportable;
 }
 
-// The far fraction of the distances whose vertex is counted.
-double farFraction(const std::vector<double>& distances, const std::vector<bool>& counted, double far_distance) {
-  int total = 0, far = 0;
-  for (std::size_t v = 0; v < distances.size(); ++v) {
-    if (!counted[v]) continue;
-    ++total;
-    far += distances[v] > far_distance;
-  }
-  return total > 0 ? static_cast<double>(far) / total : 0.0;
-}
-
 // Parts (fingers counted with their hand) most of whose counted vertices have no scan near
 // them.
 std::vector<UnsupportedPart> unsupportedParts(const BodyModel& model, const std::vector<int>& part_of,
@@ -268,22 +263,24 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   }
   SelfCheck check;
   SelfCheckMeasures& m = check.measures;
-  const DistanceSummary scan_side = summarise(pointsToSurface(scan.vertices, result), options.far_distance);
+  const std::vector<double> scan_distances = pointsToSurface(scan.vertices, result);
+  const DistanceSummary scan_side = summarise(scan_distances);
   m.scan_to_result_mean = scan_side.mean;
   m.scan_to_result_p95 = scan_side.p95;
-  m.unexplained_scan_fraction = scan_side.far_fraction;
+  m.unexplained_scan_fraction = farFraction(scan_distances, {}, options.far_distance);
+  m.deep_unexplained_scan_fraction = farFraction(scan_distances, {}, options.deep_distance);
   const ScanDistances to_scan(scan);
   const std::vector<double> result_distances = to_scan.of(result.vertices);
-  const DistanceSummary result_side = summarise(result_distances, options.far_distance);
+  const DistanceSummary result_side = summarise(result_distances);
   m.result_to_scan_mean = result_side.mean;
   m.result_to_scan_p95 = result_side.p95;
   // Partial: one k-d tree of the scan serves the result's and the body's supportable vertices.
   const std::unique_ptr<KdTree> scan_tree = options.partial ? std::make_unique<KdTree>(scan.vertices) : nullptr;
   m.unsupported_result_fraction =
-      options.partial
-          ? farFraction(result_distances, supportableVertices(result.vertices, result.faces, scan, *scan_tree, options),
-                        options.far_distance)
-          : result_side.far_fraction;
+      farFraction(result_distances,
+                  options.partial ? supportableVertices(result.vertices, result.faces, scan, *scan_tree, options)
+                                  : std::vector<bool>(),
+                  options.far_distance);
   ForwardOptions no_blend_shapes;
   no_blend_shapes.use_pose_blend_shapes = false;  // the body as the fit evaluated it
   const Points body = evaluateBody(model, parameters, no_blend_shapes).vertices;
@@ -306,6 +303,9 @@ SelfCheck checkRegistration(const BodyModel& model, const TriangleMesh& scan, co
   flag(m.unexplained_scan_fraction > options.failed_unexplained_scan,
        m.unexplained_scan_fraction > options.suspect_unexplained_scan,
        percent(m.unexplained_scan_fraction) + " of the scan is farther than " + far + " from the result");
+  flag(false, m.deep_unexplained_scan_fraction > options.suspect_deep_unexplained_scan,
+       percent(m.deep_unexplained_scan_fraction) + " of the scan is farther than " +
+           millimetres(options.deep_distance) + " from the result");
   const std::string seen = options.partial ? " the scan could have seen" : "";
   flag(m.unsupported_result_fraction > options.failed_unsupported_result,
        m.unsupported_result_fraction > options.suspect_unsupported_result,

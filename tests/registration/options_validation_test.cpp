@@ -67,23 +67,26 @@ TEST(RegistrationOptionsValidation, Outputs) {
 
 TEST(RegistrationOptionsValidation, SelfCheck) {
   expectDefaultsPassAndEachBadFieldRefused<SelfCheckOptions>(
-      validateSelfCheckOptions, {{"far_distance", [](auto& o) { o.far_distance = 0; }},
-                                 {"suspect_unexplained_scan", [](auto& o) { o.suspect_unexplained_scan = 1.5; }},
-                                 {"failed_unexplained_scan", [](auto& o) { o.failed_unexplained_scan = -0.1; }},
-                                 {"suspect_unsupported_result", [](auto& o) { o.suspect_unsupported_result = kNan; }},
-                                 {"failed_unsupported_result", [](auto& o) { o.failed_unsupported_result = 2; }},
-                                 {"suspect_unsupported_part", [](auto& o) { o.suspect_unsupported_part = -1; }},
-                                 {"min_part_vertices", [](auto& o) { o.min_part_vertices = -1; }},
-                                 {"penetration_depth", [](auto& o) { o.penetration_depth = -1; }},
-                                 {"max_penetration_search", [](auto& o) { o.max_penetration_search = kNan; }},
-                                 {"min_tree_distance", [](auto& o) { o.min_tree_distance = -1; }},
-                                 {"suspect_penetrating_vertices", [](auto& o) { o.suspect_penetrating_vertices = -1; }},
-                                 {"partial_reach_distance", [](auto& o) { o.partial_reach_distance = kInf; }},
-                                 {"partial_normal_cosine", [](auto& o) { o.partial_normal_cosine = 1.5; }},
-                                 {"limit_tolerance", [](auto& o) { o.limit_tolerance = -1; }},
-                                 {"suspect_joints_at_limits", [](auto& o) { o.suspect_joints_at_limits = -1; }},
-                                 {"suspect_prior_distance", [](auto& o) { o.suspect_prior_distance = kNan; }},
-                                 {"suspect_shape_distance", [](auto& o) { o.suspect_shape_distance = -1.0; }}});
+      validateSelfCheckOptions,
+      {{"far_distance", [](auto& o) { o.far_distance = 0; }},
+       {"suspect_unexplained_scan", [](auto& o) { o.suspect_unexplained_scan = 1.5; }},
+       {"failed_unexplained_scan", [](auto& o) { o.failed_unexplained_scan = -0.1; }},
+       {"deep_distance", [](auto& o) { o.deep_distance = 0.0; }},
+       {"suspect_deep_unexplained_scan", [](auto& o) { o.suspect_deep_unexplained_scan = 2.0; }},
+       {"suspect_unsupported_result", [](auto& o) { o.suspect_unsupported_result = kNan; }},
+       {"failed_unsupported_result", [](auto& o) { o.failed_unsupported_result = 2; }},
+       {"suspect_unsupported_part", [](auto& o) { o.suspect_unsupported_part = -1; }},
+       {"min_part_vertices", [](auto& o) { o.min_part_vertices = -1; }},
+       {"penetration_depth", [](auto& o) { o.penetration_depth = -1; }},
+       {"max_penetration_search", [](auto& o) { o.max_penetration_search = kNan; }},
+       {"min_tree_distance", [](auto& o) { o.min_tree_distance = -1; }},
+       {"suspect_penetrating_vertices", [](auto& o) { o.suspect_penetrating_vertices = -1; }},
+       {"partial_reach_distance", [](auto& o) { o.partial_reach_distance = kInf; }},
+       {"partial_normal_cosine", [](auto& o) { o.partial_normal_cosine = 1.5; }},
+       {"limit_tolerance", [](auto& o) { o.limit_tolerance = -1; }},
+       {"suspect_joints_at_limits", [](auto& o) { o.suspect_joints_at_limits = -1; }},
+       {"suspect_prior_distance", [](auto& o) { o.suspect_prior_distance = kNan; }},
+       {"suspect_shape_distance", [](auto& o) { o.suspect_shape_distance = -1.0; }}});
 }
 
 TEST(RegistrationOptionsValidation, RegistrationCoversTheNestedOptions) {

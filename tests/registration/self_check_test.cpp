@@ -19,6 +19,7 @@ namespace humanfit {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const BodyModel& model() { return testing::defaultModel(); }
 
@@ -93,6 +94,29 @@ TEST_F(SelfCheckTest, AHandOffTheScanIsReportedByItsPart) {
   EXPECT_THAT(check.oneLine(), HasSubstr("of hand_l is farther than 20.0 mm from the scan"));
   // The true body: no part off the scan.
   EXPECT_TRUE(checkRegistration(model(), scanOf(truth), bodyMesh(truth), truth).measures.unsupported_parts.empty());
+}
+
+TEST_F(SelfCheckTest, ForearmsLeftOutsideTheResultAreDeepUnexplainedScan) {
+  // The scan's elbows are bent (forearms forward), the result's arms hang straight: the
+  // forearms of the scan, a small share of it, are far from every part of the result.
+  const JointLimits limits = defaultJointLimits(model());
+  BodyParameters bent = BodyParameters::restPose(model());
+  for (const char* name : {"lowerarm_l", "lowerarm_r"}) {
+    const int elbow = model().jointIndex(name);
+    bent.pose.segment<3>(3 * elbow) = limits.frames()[elbow] * Eigen::Vector3d(1.5, 0.0, 0.0);
+  }
+  const BodyParameters hanging = BodyParameters::restPose(model());
+  const SelfCheck check = checkRegistration(model(), scanOf(bent), bodyMesh(hanging), hanging);
+  EXPECT_GT(check.measures.deep_unexplained_scan_fraction, 0.005) << check.oneLine();
+  EXPECT_THAT(check.oneLine(), HasSubstr("of the scan is farther than 50.0 mm from the result"));
+
+  // A hand turned a little at the wrist leaves some scan past 2 cm but none past 5 cm.
+  BodyParameters wrist_turned = BodyParameters::restPose(model());
+  wrist_turned.pose.segment<3>(3 * model().jointIndex("hand_l")) = Eigen::Vector3d(0.0, 0.0, 0.35);
+  const SelfCheck hand_off = checkRegistration(model(), scanOf(wrist_turned), bodyMesh(hanging), hanging);
+  EXPECT_GT(hand_off.measures.unexplained_scan_fraction, 0.0) << hand_off.oneLine();
+  EXPECT_LT(hand_off.measures.deep_unexplained_scan_fraction, 0.0005) << hand_off.oneLine();
+  EXPECT_THAT(hand_off.oneLine(), Not(HasSubstr("50.0 mm")));
 }
 
 TEST_F(SelfCheckTest, AScanFarFromTheResultFails) {

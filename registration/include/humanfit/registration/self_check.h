@@ -1,7 +1,9 @@
 #pragma once
 // A registration's check of itself, from measures that need no ground truth:
 //
-//   scan left unexplained      scan points farther than far_distance from the result
+//   scan left unexplained      scan points farther than far_distance from the result, and
+//                              farther than deep_distance (a limb of the scan left without
+//                              body, not a hand's worth of scan a little off)
 //   result left unsupported    result vertices farther than far_distance from the scan,
 //                              over the whole body and per part (a hand off the scan)
 //   limbs through the body     vertices of one body part deeper than penetration_depth
@@ -37,6 +39,11 @@ struct SelfCheckOptions {
   // Fractions of the scan's points left unexplained (farther than far_distance).
   double suspect_unexplained_scan = 0.03;
   double failed_unexplained_scan = 0.15;
+  // Fraction of the scan's points farther than deep_distance from the result. On the pose
+  // corpus (20k-point scans), the registrations within 1 cm at the 95th percentile leave at
+  // most 0.005% of the scan that far; forearms bent forward and fitted hanging leave 0.9%.
+  double deep_distance = 0.05;  // metres
+  double suspect_deep_unexplained_scan = 0.005;
   // Fractions of the result's vertices without scan near them. A complete scan still
   // misses the soles, the armpits and between the fingers, and four depth views of a
   // crouching or lying body up to 15% of it (the true bodies of the pose corpus), so this
@@ -97,7 +104,8 @@ struct UnsupportedPart {
 
 struct SelfCheckMeasures {
   double scan_to_result_mean = 0, scan_to_result_p95 = 0;
-  double unexplained_scan_fraction = 0;
+  double unexplained_scan_fraction = 0;       // farther than far_distance
+  double deep_unexplained_scan_fraction = 0;  // farther than deep_distance
   double result_to_scan_mean = 0, result_to_scan_p95 = 0;
   double unsupported_result_fraction = 0;          // partial: of the vertices the scan could have seen
   std::vector<UnsupportedPart> unsupported_parts;  // past suspect_unsupported_part, worst first
