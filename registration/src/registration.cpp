@@ -517,9 +517,7 @@ Starts chooseStarts(const RegistrationTemplate& model_template, const Registrati
   for (const std::vector<StartHypothesis>& item : ranked) {
     result.hypotheses.insert(result.hypotheses.end(), item.begin(), item.end());
   }
-  // Stable: equal scores keep the order of the items (the spectral start first).
-  std::stable_sort(result.hypotheses.begin(), result.hypotheses.end(),
-                   [](const StartHypothesis& a, const StartHypothesis& b) { return a.score < b.score; });
+  sortByScore(result.hypotheses);  // equal scores keep the items' order (the spectral start first)
   const bool beside_spectral = spectral_stage && options.num_threads > 1;
   std::string detail = std::to_string(result.hypotheses.size()) + " starts coarse-fitted" +
                        (beside_spectral ? " (at once with the spectral stage)" : "") + "; best:";

@@ -125,6 +125,11 @@ std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const Trian
   return starts;
 }
 
+void sortByScore(std::vector<StartHypothesis>& starts) {
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const StartHypothesis& a, const StartHypothesis& b) { return a.score < b.score; });
+}
+
 std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMesh& scan,
                                         std::vector<StartHypothesis> starts, const FitOptions& fit_options,
                                         const HypothesisOptions& options) {
@@ -152,8 +157,7 @@ std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMe
         }
       },
       fit_options.num_threads);
-  std::stable_sort(starts.begin(), starts.end(),
-                   [](const StartHypothesis& a, const StartHypothesis& b) { return a.score < b.score; });
+  sortByScore(starts);
   return starts;
 }
 

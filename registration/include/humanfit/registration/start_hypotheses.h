@@ -124,8 +124,11 @@ std::vector<StartHypothesis> canonicalStarts(const BodyModel& model, const Trian
 std::vector<StartHypothesis> placedPose(const BodyModel& model, const TriangleMesh& scan,
                                         const CanonicalPose& canonical, const HypothesisOptions& options = {});
 
+// Orders starts best (lowest score) first; starts of equal score keep their order.
+void sortByScore(std::vector<StartHypothesis>& starts);
+
 // Coarse-fits every start (fit_options with options.coarse_stages) and scores it; returns
-// them best first. scan: the preprocessed scan (points, normals), metres. The starts are
+// them best first (sortByScore). scan: the preprocessed scan (points, normals), metres. The starts are
 // fitted on fit_options.num_threads threads, one start per thread at a time (each fit on
 // one thread): the same results on any number of threads.
 std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMesh& scan,
