@@ -1,7 +1,6 @@
 // humanfit register: the registration pipeline (registration/registration.h) on one scan,
 // or on every scan of a manifest (registration/batch.h), writing the output folder of
 // registration_outputs.h per scan.
-#include <sched.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/bodymodel/pose_io.h"
 #include "humanfit/core/atomic_file.h"
+#include "humanfit/core/available_cores.h"
 #include "humanfit/core/axis.h"
 #include "humanfit/core/error.h"
 #include "humanfit/core/mesh_io.h"
@@ -78,14 +78,6 @@ constexpr int kOneScanThreads = 2;
 int threadsPerRegistration(const RegisterArguments& arguments) {
   if (arguments.threads) return *arguments.threads;
   return arguments.manifest.empty() ? kOneScanThreads : 1;
-}
-
-// The cores this process may run on: its CPU affinity, which Slurm, taskset and container
-// cpusets restrict (std::thread::hardware_concurrency counts the whole machine's).
-int availableCores() {
-  cpu_set_t cores;
-  if (sched_getaffinity(0, sizeof(cores), &cores) == 0) return std::max(1, CPU_COUNT(&cores));
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 int batchJobs(const RegisterArguments& arguments) {

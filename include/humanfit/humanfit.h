@@ -7,6 +7,7 @@
 #include "humanfit/version.h"
 
 #include "humanfit/core/atomic_file.h"
+#include "humanfit/core/available_cores.h"
 #include "humanfit/core/axis.h"
 #include "humanfit/core/closest_point.h"
 #include "humanfit/core/error.h"

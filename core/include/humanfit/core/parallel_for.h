@@ -10,18 +10,19 @@
 #include <thread>
 #include <vector>
 
+#include "humanfit/core/available_cores.h"
+
 namespace humanfit {
 
 // Calls body(begin, end) on contiguous chunks covering [0, count), one chunk per thread,
-// on up to std::thread::hardware_concurrency() threads (and at most max_threads when it is
-// positive). Ranges shorter than
-// 2 * min_chunk run on the calling thread. body must be safe to call concurrently on
+// on up to availableCores() threads (and at most max_threads when it is positive). Ranges
+// shorter than 2 * min_chunk run on the calling thread. body must be safe to call concurrently on
 // disjoint ranges. The first exception thrown by any chunk is rethrown here after all
 // threads have joined.
 template <typename Body>
 void parallelFor(int count, int min_chunk, const Body& body, int max_threads = 0) {
   if (count <= 0) return;
-  int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  int hardware = availableCores();
   if (max_threads > 0) hardware = std::min(hardware, max_threads);
   const int num_threads = std::min(hardware, std::max(1, count / std::max(1, min_chunk)));
   if (num_threads <= 1) {
@@ -52,7 +53,7 @@ void parallelFor(int count, int min_chunk, const Body& body, int max_threads = 0
 }
 
 // Calls body(thread, begin, end) on chunks of `chunk` indices covering [0, count), on up to
-// num_threads threads (0: every core; at most std::thread::hardware_concurrency()), each
+// num_threads threads (0: every core availableCores() counts), each
 // thread claiming the next chunk when it is done with its last: no thread waits while
 // another works through a share of slow items. thread, in [0, num_threads or the core
 // count), names the thread's own buffers; 0 is the calling thread. Exceptions as parallelFor's.
@@ -60,8 +61,7 @@ template <typename Body>
 void parallelForClaimingChunks(int count, int chunk, const Body& body, int num_threads = 0) {
   if (count <= 0) return;
   chunk = std::max(1, chunk);
-  const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int threads = std::min(num_threads > 0 ? num_threads : hardware, (count + chunk - 1) / chunk);
+  const int threads = std::min(num_threads > 0 ? num_threads : availableCores(), (count + chunk - 1) / chunk);
   std::atomic<int> next_chunk{0};
   // One parallelFor index per thread.
   parallelFor(
