@@ -15,51 +15,16 @@
 #include "humanfit/core/mesh_checks.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/core/statistics.h"
+#include "edge_graph.h"
 
 namespace humanfit {
 namespace {
 
+using internal::Graph;
+using internal::graphFromEdges;
+using internal::meshGraph;
+
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-// Undirected weighted graph in compressed rows (both directions stored).
-struct Graph {
-  std::vector<int> offsets;
-  std::vector<int> neighbors;
-  std::vector<double> lengths;
-  int numVertices() const { return static_cast<int>(offsets.size()) - 1; }
-};
-
-Graph graphFromEdges(const Points& vertices, std::vector<std::pair<int, int>>& edges) {
-  const int n = static_cast<int>(vertices.rows());
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  Graph graph;
-  graph.offsets.assign(n + 1, 0);
-  for (const auto& edge : edges) ++graph.offsets[edge.first + 1];
-  for (int v = 0; v < n; ++v) graph.offsets[v + 1] += graph.offsets[v];
-  graph.neighbors.resize(edges.size());
-  graph.lengths.resize(edges.size());
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    graph.neighbors[e] = edges[e].second;
-    graph.lengths[e] = (vertices.row(edges[e].first) - vertices.row(edges[e].second)).norm();
-  }
-  return graph;
-}
-
-// The mesh's edges.
-Graph meshGraph(const TriangleMesh& shape) {
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(6 * shape.numFaces());
-  for (int f = 0; f < shape.numFaces(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      const int a = shape.faces(f, c), b = shape.faces(f, (c + 1) % 3);
-      if (a == b) continue;
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
-    }
-  }
-  return graphFromEdges(shape.vertices, edges);
-}
 
 // Symmetric k-nearest-neighbour graph without edges longer than max_edge_factor times the
 // median edge.

@@ -263,8 +263,17 @@ void buildWorkingShape(PreparedScan& prepared, bool is_mesh, const PreprocessOpt
     prepared.working = mesh;
     prepared.working_to_mesh = Eigen::VectorXi::LinSpaced(mesh.numVertices(), 0, mesh.numVertices() - 1);
   } else if (is_mesh) {
-    preprocessing::DecimatedMesh decimated =
-        preprocessing::decimateMesh(mesh, options.working_vertices, options.max_normal_deviation_degrees);
+    const bool cluster = options.cluster_above_vertices > 0 && mesh.numVertices() > options.cluster_above_vertices;
+    preprocessing::DecimatedMesh clustered;
+    if (cluster) {
+      clustered = preprocessing::clusterMesh(mesh, std::max(options.clustered_vertices, options.working_vertices));
+    }
+    preprocessing::DecimatedMesh decimated = preprocessing::decimateMesh(
+        cluster ? clustered.mesh : mesh, options.working_vertices, options.max_normal_deviation_degrees);
+    if (cluster) {
+      for (int& v : decimated.original) v = clustered.original[v];
+      prepared.summary.working_clustered_vertices = clustered.mesh.numVertices();
+    }
     prepared.working.vertices = std::move(decimated.mesh.vertices);
     prepared.working.faces = std::move(decimated.mesh.faces);
     prepared.working_to_mesh = std::move(decimated.original);
@@ -337,6 +346,8 @@ void validatePreprocessOptions(const PreprocessOptions& options) {
   if (options.component_neighbors < 1) fail("component_neighbors", options.component_neighbors, ">= 1");
   if (options.orientation_neighbors < 1) fail("orientation_neighbors", options.orientation_neighbors, ">= 1");
   if (options.working_vertices < 10) fail("working_vertices", options.working_vertices, ">= 10");
+  if (options.cluster_above_vertices < 0) fail("cluster_above_vertices", options.cluster_above_vertices, ">= 0");
+  if (options.clustered_vertices < 10) fail("clustered_vertices", options.clustered_vertices, ">= 10");
   if (!(options.max_normal_deviation_degrees > 0 && options.max_normal_deviation_degrees < 180)) {
     fail("max_normal_deviation_degrees", options.max_normal_deviation_degrees, "in (0, 180)");
   }
@@ -368,6 +379,8 @@ std::string PreprocessSummary::oneLine() const {
           (borrowed_normals > 0 ? " (" + std::to_string(borrowed_normals) + " borrowed from a neighbour)" : "") +
           ", working " + std::to_string(working_vertices) + " vertices";
   if (is_mesh) line += " / " + std::to_string(working_faces) + " faces";
+  if (working_clustered_vertices > 0)
+    line += " (decimated from " + std::to_string(working_clustered_vertices) + " clustered vertices)";
   if (working_refused_faces > 0) line += " (" + std::to_string(working_refused_faces) + " non-manifold faces left out)";
   line += ", " + format("%.2f s", seconds);
   return line;

@@ -1,6 +1,7 @@
 #pragma once
 // Pieces of preprocessScan (scan_preprocessing.h) in files of their own: connected
-// components (scan_cleaning.cpp) and the working shape (working_shape.cpp).
+// components (scan_cleaning.cpp) and the working shape (working_shape.cpp,
+// mesh_clustering.cpp).
 
 #include <Eigen/Core>
 #include <vector>
@@ -38,6 +39,13 @@ struct DecimatedMesh {
 // normal by more than max_normal_deviation_degrees). Throws humanfit::Error when OpenMesh
 // cannot initialise the decimater.
 DecimatedMesh decimateMesh(const TriangleMesh& mesh, int target_vertices, double max_normal_deviation_degrees);
+
+// Coarsens a large mesh to about target_vertices of its own vertices, fast and
+// deterministically, for decimateMesh to finish: seeds spaced evenly (one pass in vertex
+// order), each vertex given to the seed nearest along the edges, and a triangle for every
+// three regions meeting at a face (in its winding, repeats merged). `original` holds the
+// seeds. Regions meeting in a non-manifold way give faces decimateMesh refuses (counted).
+DecimatedMesh clusterMesh(const TriangleMesh& mesh, int target_vertices);
 
 // Farthest-point sampling (Euclidean) of `count` points, starting at the point farthest
 // from the centroid. Each new sample only lowers the distances of points closer to it than

@@ -19,6 +19,7 @@
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/fitting/virtual_scanner.h"
+#include "humanfit/registration/loop_subdivision.h"
 #include "humanfit/registration/scan_preprocessing.h"
 #include "test_support/default_model_test.h"
 #include "test_support/error_message.h"
@@ -441,6 +442,22 @@ TEST_P(PointCloudNormals, AreOutward) {
 
 INSTANTIATE_TEST_SUITE_P(ScanPreprocessing, PointCloudNormals, ::testing::Values(7, 4));
 
+// Distances from the cleaned scan's vertices to the working mesh, ascending.
+std::vector<double> scanToWorkingMesh(const PreparedScan& prepared) {
+  const MeshClosestPoint working(prepared.working);
+  std::vector<double> distances(prepared.mesh.numVertices());
+  for (int v = 0; v < prepared.mesh.numVertices(); ++v) {
+    distances[v] = std::sqrt(working.closest(prepared.mesh.vertices.row(v).transpose()).squared_distance);
+  }
+  std::sort(distances.begin(), distances.end());
+  std::printf("scan to working mesh: median %.2f mm, 99%% %.2f mm, max %.2f mm\n",
+              1000 * distances[distances.size() / 2], 1000 * distances[static_cast<int>(0.99 * (distances.size() - 1))],
+              1000 * distances.back());
+  return distances;
+}
+
+double percentile99(const std::vector<double>& sorted) { return sorted[static_cast<int>(0.99 * (sorted.size() - 1))]; }
+
 TEST_F(ScanPreprocessing, WorkingMeshIsDecimatedAndStaysOnTheScan) {
   const TriangleMesh& scan = reference();
   PreprocessOptions options;
@@ -449,23 +466,49 @@ TEST_F(ScanPreprocessing, WorkingMeshIsDecimatedAndStaysOnTheScan) {
   std::printf("%s\n", prepared.summary.oneLine().c_str());
   EXPECT_NEAR(prepared.working.numVertices(), 6000, 60);
   EXPECT_GT(prepared.working.numFaces(), 11000);
+  EXPECT_EQ(prepared.summary.working_clustered_vertices, 0);  // 13,380 vertices: under clustered_vertices
   expectConsistentIndexMaps(scan, prepared);
   // Every scan vertex is near the working surface.
-  const MeshClosestPoint working(prepared.working);
-  std::vector<double> distances(prepared.mesh.numVertices());
-  for (int v = 0; v < prepared.mesh.numVertices(); ++v) {
-    distances[v] = std::sqrt(working.closest(prepared.mesh.vertices.row(v).transpose()).squared_distance);
-  }
-  std::sort(distances.begin(), distances.end());
-  const double p99 = distances[static_cast<int>(0.99 * (distances.size() - 1))];
-  std::printf("scan to working mesh: median %.2f mm, 99%% %.2f mm, max %.2f mm\n",
-              1000 * distances[distances.size() / 2], 1000 * p99, 1000 * distances.back());
-  EXPECT_LT(p99, 0.002);
+  const std::vector<double> distances = scanToWorkingMesh(prepared);
+  EXPECT_LT(percentile99(distances), 0.002);
   EXPECT_LT(distances.back(), 0.006);
   // Working normals are the cleaned mesh's normals at those vertices.
   for (int w = 0; w < prepared.working.numVertices(); w += 13) {
     EXPECT_EQ((prepared.working.normals.row(w) - prepared.mesh.normals.row(prepared.working_to_mesh[w])).norm(), 0.0);
   }
+}
+
+TEST_F(ScanPreprocessing, ALargeMeshIsClusteredThenDecimatedAndStaysOnTheScan) {
+  // The reference subdivided once (53k vertices), clustered, then decimated to 6,000.
+  const TriangleMesh scan = loopSubdivide(reference());
+  PreprocessOptions options;
+  const PreparedScan prepared = preprocessScan(scan, reference(), options);
+  std::printf("%s\n", prepared.summary.oneLine().c_str());
+  ASSERT_GT(scan.numVertices(), options.cluster_above_vertices);
+  // About clustered_vertices (12,000): 14,228 measured.
+  EXPECT_GT(prepared.summary.working_clustered_vertices, 9000);
+  EXPECT_LT(prepared.summary.working_clustered_vertices, 15000);
+  EXPECT_NEAR(prepared.working.numVertices(), 6000, 60);
+  EXPECT_THAT(prepared.summary.oneLine(), ::testing::HasSubstr("clustered vertices"));
+  // Regions meeting in a non-manifold way leave a few faces out: under 2% of the mesh's.
+  EXPECT_GT(prepared.working.numFaces(), 11500);
+  EXPECT_LT(prepared.summary.working_refused_faces, 0.02 * prepared.working.numFaces());
+  expectConsistentIndexMaps(scan, prepared);
+  const std::vector<double> distances = scanToWorkingMesh(prepared);
+  EXPECT_LT(percentile99(distances), 0.004);
+  EXPECT_LT(distances.back(), 0.01);
+  // Deterministic: the same working shape again.
+  const PreparedScan again = preprocessScan(scan, reference(), options);
+  EXPECT_EQ(again.working_to_mesh, prepared.working_to_mesh);
+  EXPECT_EQ(again.working.faces, prepared.working.faces);
+
+  options.clustered_vertices = 5;
+  EXPECT_THAT(testing::errorMessage([&] { preprocessScan(scan, reference(), options); }),
+              ::testing::HasSubstr("clustered_vertices = 5 is invalid"));
+  options = PreprocessOptions();
+  options.cluster_above_vertices = -1;
+  EXPECT_THAT(testing::errorMessage([&] { preprocessScan(scan, reference(), options); }),
+              ::testing::HasSubstr("cluster_above_vertices = -1 is invalid"));
 }
 
 TEST_F(ScanPreprocessing, WorkingCloudIsAnEvenSubsample) {

@@ -46,18 +46,16 @@
 //      of them inside the template's mouth cavity (an inner pocket).
 //   6. Working shape for the spectral stage: meshes decimated to working_vertices by
 //      OpenMesh quadric edge collapses (Garland and Heckbert 1997) that turn no face normal
-//      by more than 60 degrees; point clouds subsampled by farthest-point sampling
-//      (Euclidean; Eldar et al. 1997), which spreads the samples evenly. Both keep a subset
-//      of the cleaned vertices, so working_to_mesh is exact. A scan with at most
-//      working_vertices vertices is used as it is.
-// Cost (one run each, CPU seconds, shared machine): a 100k-point cloud 2.7 s (normals and
-// their orientation about 60%, farthest-point sampling the rest); a 100k-vertex mesh 4.7-5.4 s,
-// almost all of it the OpenMesh decimation to 6000 vertices (a 200k-vertex mesh 17.5 s on a
-// Zen 3 VM, where a profile put a third of it in OpenMesh 9's is_collapse_ok, including
-// the malloc and memcmp it calls on every candidate collapse. OpenMesh's mixed decimater,
-// 80% of the collapses by random multiple choice, took that preprocessing from 19.1 to
-// 12.0 s with the same registration error, but it draws with the process-wide rand(), so
-// concurrent registrations would not be reproducible: not used).
+//      by more than 60 degrees; a mesh of more than cluster_above_vertices vertices is
+//      first clustered to about clustered_vertices (seeds spaced evenly, regions grown along its edges,
+//      one triangle per three regions meeting at a face: Valette and Chassery 2004), as
+//      each collapse costs about 50 microseconds in OpenMesh; point clouds subsampled by
+//      farthest-point sampling (Euclidean; Eldar et al. 1997), which spreads the samples
+//      evenly. All keep a subset of the cleaned vertices, so working_to_mesh is exact, and
+//      are deterministic. A scan with at most working_vertices vertices is used as it is.
+// Cost (bench_preprocess, one run each, wall seconds, a 2-core VM): remeshed scans of 54k
+// and 214k vertices 0.41 and 1.27 s; clouds of 100k and 200k points 1.8 and 4.8 s (normals
+// and their orientation, then farthest-point sampling).
 // Non-manifold faces that OpenMesh refuses are left out of the working mesh (counted).
 
 #include <Eigen/Core>
@@ -102,6 +100,14 @@ struct PreprocessOptions {
   int working_vertices = 6000;
   // Decimation: no collapse turns a face normal by more than this (degrees, in (0, 180)).
   double max_normal_deviation_degrees = 60.0;
+  // Meshes of more than cluster_above_vertices vertices are clustered to about
+  // clustered_vertices (>= 10; working_vertices if that is more) before their decimation
+  // (step 6); 0 decimates every mesh from its own vertices. Smaller meshes are decimated from their
+  // own: the clustering spaces its vertices evenly, and on a mesh with fine and coarse
+  // parts (the model's, 13k vertices) it leaves the working shape 3.3 mm from 1% of the
+  // scan against the decimation's 1.1 mm.
+  int cluster_above_vertices = 50000;
+  int clustered_vertices = 12000;
 };
 
 struct PreprocessSummary {
@@ -126,7 +132,8 @@ struct PreprocessSummary {
                                            // normals) that took the nearest vertex's
   int working_vertices = 0;
   int working_faces = 0;
-  int working_refused_faces = 0;  // faces OpenMesh refused (non-manifold), not in the working mesh
+  int working_clustered_vertices = 0;  // vertices of the clustered mesh decimated (0: not clustered)
+  int working_refused_faces = 0;       // faces OpenMesh refused (non-manifold), not in the working mesh
   double seconds = 0.0;
   // "preprocess: 50000 points -> 49810 (12 duplicates, 1 component of 178 points), scale 0.001 (...), ..."
   std::string oneLine() const;
