@@ -15,7 +15,7 @@ const char* const kConfigHelp =
     "--config FILE.json overrides FitOptions fields (fitting/include/humanfit/fitting/fitter.h) by name; "
     "keys: num_shape, fit_scale, distance_scale, model_to_scan_max_vertices, normal_threshold_degrees, "
     "shape_prior_weight, pose_prior_weight, joint_limits_weight, stiff_joint_prior_weight, stiff_joint_prefixes (a list "
-    "of joint-name prefixes), finger_min_scan_points, partial, partial_support_distance, outliers, outliers_isolation_k, "
+    "of joint-name prefixes), finger_min_scan_points, finger_max_scan_points, partial, partial_support_distance, outliers, outliers_isolation_k, "
     "outliers_isolation_factor, outliers_model_to_scan_factor, outliers_cutoff_factor, "
     "outliers_min_cutoff, alignment_rotations, alignment_iterations, alignment_points, alignment_trial_points, "
     "num_threads; "
@@ -96,6 +96,7 @@ void applyFitConfig(const json& config, const std::string& where, FitOptions& op
     else if (key == "outliers_min_cutoff") readField(value, at, options.outliers_min_cutoff);
     else if (key == "alignment_trial_points") readField(value, at, options.alignment_trial_points);
     else if (key == "finger_min_scan_points") readField(value, at, options.finger_min_scan_points);
+    else if (key == "finger_max_scan_points") readField(value, at, options.finger_max_scan_points);
     else if (key == "partial") readField(value, at, options.partial);
     else if (key == "partial_support_distance") readField(value, at, options.partial_support_distance);
     else if (key == "outliers") readField(value, at, options.outliers);

@@ -23,9 +23,12 @@ void applyPreprocess(const json& config, const std::string& where, PreprocessOpt
     } else if (key == "duplicate_distance") readField(value, at, options.duplicate_distance);
     else if (key == "min_component_fraction") readField(value, at, options.min_component_fraction);
     else if (key == "working_vertices") readField(value, at, options.working_vertices);
+    else if (key == "cluster_above_vertices") readField(value, at, options.cluster_above_vertices);
+    else if (key == "clustered_vertices") readField(value, at, options.clustered_vertices);
     else {
       throw Error(where + ": unknown key '" + key +
-                  "' (valid: scale_mode, duplicate_distance, min_component_fraction, working_vertices)");
+                  "' (valid: scale_mode, duplicate_distance, min_component_fraction, working_vertices, "
+                  "cluster_above_vertices, clustered_vertices)");
     }
   }
 }
@@ -84,7 +87,7 @@ void applySpectral(const json& config, const std::string& where, SpectralInitial
 
 const char* const kRegistrationConfigHelp =
     "a JSON object with any of the sections preprocess {scale_mode: auto|area|height|none, duplicate_distance, "
-    "min_component_fraction, working_vertices}, spectral {descriptor_basis_size, initial_size, final_size, "
+    "min_component_fraction, working_vertices, cluster_above_vertices, clustered_vertices}, spectral {descriptor_basis_size, initial_size, final_size, "
     "zoomout_step, orientation_weight, reliable_score}, correspondence_fit and fit (FitOptions keys, as for 'humanfit fit --config'), "
     "refinement {rounds, iterations_per_round, normal_threshold_degrees, arap_weight, laplacian_weight, edge_weight, "
     "stiffness_start, scan_to_model and model_to_scan: {weight, loss, sigma}}, and the values "

@@ -297,7 +297,7 @@ std::optional<StageData> stageData(const FitSetup& setup, const FitStageOptions&
   }
   body.evaluate(false);
   const ResolvedHands hands = resolvedHands(setup.model, setup.hand_regions, body.vertices(), setup.scan_tree,
-                                            setup.options.finger_min_scan_points);
+                                            setup.options.finger_min_scan_points, setup.options.finger_max_scan_points);
   report.detail = hands.detail;
   if (hands.vertices.empty()) return std::nullopt;
   data.scan =
@@ -540,6 +540,10 @@ void validateFitOptions(const FitOptions& options, const BodyModel& model) {
     throw Error("fit options: outliers_cutoff_factor must be positive and outliers_min_cutoff >= 0");
   }
   if (options.stages.empty()) throw Error("fit options: no stages");
+  if (options.finger_max_scan_points < 0) {
+    throw Error("fit options: finger_max_scan_points must be >= 0, got " +
+                std::to_string(options.finger_max_scan_points));
+  }
   if (options.finger_min_scan_points < 0) {
     throw Error("fit options: finger_min_scan_points must be >= 0, got " +
                 std::to_string(options.finger_min_scan_points));

@@ -1,5 +1,7 @@
 #include "hand_regions.h"
 
+#include <algorithm>
+
 namespace humanfit {
 namespace {
 
@@ -35,7 +37,7 @@ HandRegions::HandRegions(const BodyModel& model, const std::vector<std::string>&
 }
 
 ResolvedHands resolvedHands(const BodyModel& model, const HandRegions& regions, const Points& vertices,
-                            const KdTree& scan_tree, int min_points) {
+                            const KdTree& scan_tree, int min_points, int max_points_per_hand) {
   ResolvedHands resolved;
   resolved.free_joint.assign(model.numJoints(), 0);
   std::vector<int> hand_vertices;
@@ -69,11 +71,22 @@ ResolvedHands resolvedHands(const BodyModel& model, const HandRegions& regions, 
   for (int v : hand_vertices) {
     if (resolved.free_joint[regions.hand_of_vertex[v]]) resolved.vertices.push_back(v);
   }
+  std::vector<std::vector<Eigen::Index>> reached(model.numJoints());  // per hand joint
   for (Eigen::Index i = 0; i < nearest.size(); ++i) {
-    if (squared[i] <= kReach * kReach && resolved.free_joint[regions.hand_of_vertex[hand_vertices[nearest[i]]]]) {
-      resolved.scan_rows.push_back(i);
+    const int hand = regions.hand_of_vertex[hand_vertices[nearest[i]]];
+    if (squared[i] <= kReach * kReach && resolved.free_joint[hand]) reached[hand].push_back(i);
+  }
+  for (int hand : regions.hands) {
+    const std::vector<Eigen::Index>& rows = reached[hand];
+    const std::size_t used =
+        max_points_per_hand > 0 ? std::min<std::size_t>(rows.size(), max_points_per_hand) : rows.size();
+    for (std::size_t k = 0; k < used; ++k) resolved.scan_rows.push_back(rows[k * rows.size() / used]);
+    if (used < rows.size()) {
+      resolved.detail += "; " + model.joint_names[hand] + ": " + std::to_string(used) + " of its " +
+                         std::to_string(rows.size()) + " scan points within 3 cm used";
     }
   }
+  std::sort(resolved.scan_rows.begin(), resolved.scan_rows.end());
   return resolved;
 }
 

@@ -32,8 +32,9 @@ struct ResolvedHands {
 // (posed as `vertices`): fewer cannot pin its 15 joints (a 4,000-point scan of a body
 // leaves about 90 per hand, a 50,000-point one about 1,000). Scan points within 3 cm of a
 // fitted hand's vertices join the stage's data (the fingers move less than that from a
-// body fit).
+// body fit); of more than max_points_per_hand such points (0: no limit) an evenly strided
+// subset of that many joins, so that a dense scan's hands do not set the stage's cost.
 ResolvedHands resolvedHands(const BodyModel& model, const HandRegions& regions, const Points& vertices,
-                            const KdTree& scan_tree, int min_points);
+                            const KdTree& scan_tree, int min_points, int max_points_per_hand);
 
 }  // namespace humanfit

@@ -110,6 +110,7 @@ struct FieldChange {
 void noMode(FitOptions&) {}
 void outliersOn(FitOptions& o) { o.outliers = true; }
 void partialOn(FitOptions& o) { o.partial = true; }
+void everyHandFitted(FitOptions& o) { o.finger_min_scan_points = 0; }
 
 std::vector<FieldChange> fieldChanges() {
   std::vector<FieldChange> changes = {
@@ -124,6 +125,7 @@ std::vector<FieldChange> fieldChanges() {
       {"stiff_joint_prior_weight", noMode, [](FitOptions& o) { o.stiff_joint_prior_weight = 1e-5; }},
       {"stiff_joint_prefixes", noMode, [](FitOptions& o) { o.stiff_joint_prefixes = {"thumb_"}; }},
       {"finger_min_scan_points", noMode, [](FitOptions& o) { o.finger_min_scan_points = 100000; }},
+      {"finger_max_scan_points", everyHandFitted, [](FitOptions& o) { o.finger_max_scan_points = 20; }},
       {"partial", noMode, [](FitOptions& o) { o.partial = true; }},
       {"partial_support_distance", partialOn, [](FitOptions& o) { o.partial_support_distance = 0.03; }},
       {"outliers", noMode, [](FitOptions& o) { o.outliers = true; }},

@@ -20,6 +20,7 @@ namespace {
 using testing::defaultModel;
 using testing::defaultModelMesh;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 BodyParameters bodyWithPosedFingers(uint64_t seed) {
   RandomBodyOptions options;
@@ -48,7 +49,8 @@ double meanHandError(const TriangleMesh& fitted, const TriangleMesh& truth) {
 }
 
 // Only the default fitter's fingers stage, from `start`.
-FitResult fitFingersOnly(const BodyParameters& truth, const BodyParameters& start, int scan_points) {
+FitResult fitFingersOnly(const BodyParameters& truth, const BodyParameters& start, int scan_points,
+                         int max_points_per_hand = FitOptions().finger_max_scan_points) {
   VirtualScanOptions scan;
   scan.num_points = scan_points;
   scan.noise_mm = 2.0;
@@ -58,6 +60,7 @@ FitResult fitFingersOnly(const BodyParameters& truth, const BodyParameters& star
   input.initial = start;
   FitOptions options;
   options.stages = {options.stages.back()};
+  options.finger_max_scan_points = max_points_per_hand;
   EXPECT_TRUE(options.stages[0].fit_fingers);
   return Fitter(defaultModel(), options).fit(input);
 }
@@ -80,6 +83,19 @@ TEST_F(FitterFingers, RecoversPosedFingersFromADenseScan) {
   EXPECT_LT(meanHandError(fit.mesh, true_mesh), 0.004);
 }
 
+TEST_F(FitterFingers, ADenseScanGivesEachHandAtMostItsShareOfPoints) {
+  // The dense scan above, each hand's scan points within reach (about 700) strided to 300.
+  const BodyParameters truth = bodyWithPosedFingers(1);
+  const TriangleMesh true_mesh = defaultModelMesh(truth);
+  const FitResult fit = fitFingersOnly(truth, withFingersAtRest(truth), 30000, 300);
+  ASSERT_EQ(fit.stages.size(), 1u);
+  EXPECT_THAT(fit.stages[0].detail, HasSubstr("hand_l: 300 of its "));
+  EXPECT_THAT(fit.stages[0].detail, HasSubstr("hand_r: 300 of its "));
+  EXPECT_LT(meanHandError(fit.mesh, true_mesh), 0.0045);
+  // The default share takes every point of this scan.
+  EXPECT_THAT(fitFingersOnly(truth, withFingersAtRest(truth), 30000).stages[0].detail, Not(HasSubstr(" used")));
+}
+
 TEST_F(FitterFingers, HoldsTheFingersOnACoarseScan) {
   const BodyParameters truth = bodyWithPosedFingers(3);
   const BodyParameters start = withFingersAtRest(truth);
@@ -96,6 +112,10 @@ TEST_F(FitterFingers, RefusesANegativePointThreshold) {
   options.finger_min_scan_points = -1;
   EXPECT_THAT(testing::errorMessage([&] { Fitter(defaultModel(), options); }),
               HasSubstr("finger_min_scan_points must be >= 0"));
+  options = FitOptions();
+  options.finger_max_scan_points = -1;
+  EXPECT_THAT(testing::errorMessage([&] { Fitter(defaultModel(), options); }),
+              HasSubstr("finger_max_scan_points must be >= 0"));
 }
 
 using RandomBody = testing::DefaultModelTest;

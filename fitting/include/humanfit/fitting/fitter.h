@@ -132,6 +132,11 @@ struct FitOptions {
   // A fingers stage fits a hand only when at least this many scan points lie within 1 cm
   // of its vertices; the others keep their stiff prior.
   int finger_min_scan_points = 300;
+  // Of the scan points within 3 cm of a fitted hand, a fingers stage uses at most this many
+  // per hand (evenly strided; 0: all): the stage's cost grows with them, and a dense scan
+  // has many (a 50,000-point cloud about 1,000 within 1 cm of each hand, a remeshed scan
+  // of 214,000 vertices, dense at the fingers, 23,000 to 29,000).
+  int finger_max_scan_points = 5000;
   double joint_limits_weight = 1.0;
 
   // Partial scans (single views, cropped scans): the scan pulls the model everywhere, but
