@@ -41,6 +41,7 @@ void validateHypothesisOptions(const HypothesisOptions& options) {
   if (!options.up.allFinite()) throw Error(name + ".up must be finite (zero: unknown)");
   validateFitScoreOptions(options.score);
   requireAtLeast(name, "score_points", options.score_points, 1);
+  requireAtLeast(name, "coarse_scan_points", options.coarse_scan_points, 1);
 }
 
 void validatePartialDetectionOptions(const PartialDetectionOptions& options) {

@@ -141,8 +141,8 @@ std::vector<StartHypothesis> rankStarts(const BodyModel& model, const TriangleMe
   const Fitter fitter(model, coarse);
   const ScoreSample sample(scan, options.score_points);
   FitInput input;
-  input.points = scan.vertices;
-  input.normals = scan.normals;
+  input.points = evenlyStridedRows(scan.vertices, options.coarse_scan_points);
+  input.normals = evenlyStridedRows(scan.normals, options.coarse_scan_points);
   // One start per thread at a time, each thread taking the next when it is done (the fits'
   // times differ).
   parallelForClaimingChunks(

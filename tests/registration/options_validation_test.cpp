@@ -41,7 +41,8 @@ TEST(RegistrationOptionsValidation, FitScoreAndHypotheses) {
                                   {"alignment_rotations", [](auto& o) { o.alignment_rotations = 0; }},
                                   {"up", [](auto& o) { o.up.y() = kInf; }},
                                   {"FitScoreOptions.sigma", [](auto& o) { o.score.sigma = kNan; }},
-                                  {"score_points", [](auto& o) { o.score_points = 0; }}});
+                                  {"score_points", [](auto& o) { o.score_points = 0; }},
+                                  {"coarse_scan_points", [](auto& o) { o.coarse_scan_points = 0; }}});
 }
 
 TEST(RegistrationOptionsValidation, PartialDetectionBatchExtremities) {

@@ -107,6 +107,14 @@ TEST_F(RankStartsTest, ASquattingScanRanksABentLegStartFirst) {
       std::find_if(ranked.begin(), ranked.end(), [](const StartHypothesis& h) { return h.name == "standing"; });
   ASSERT_NE(standing, ranked.end());
   EXPECT_LT(ranked.front().score, standing->score - 0.3);
+
+  // The coarse fits on a quarter of the scan's points reach the same ranking's head.
+  HypothesisOptions quarter;
+  quarter.coarse_scan_points = scan.numVertices() / 4;
+  const std::vector<StartHypothesis> subset = rankStarts(model(), scan, starts, FitOptions(), quarter);
+  EXPECT_EQ(subset.front().name.substr(0, subset.front().name.find(',')),
+            ranked.front().name.substr(0, ranked.front().name.find(',')));
+  EXPECT_NEAR(subset.front().score, ranked.front().score, 0.05);
 }
 
 // The starts are coarse-fitted one per thread: the ranking, scores and fits are the same

@@ -98,7 +98,11 @@ struct HypothesisOptions {
   // fit's): defaultCoarseStages().
   std::vector<FitStageOptions> coarse_stages = defaultCoarseStages();
   int coarse_model_vertices = 1500;  // FitOptions::model_to_scan_max_vertices of the coarse fit
-  int alignment_rotations = 8;       // headings tried per canonical pose
+  // Scan points the coarse fits see: all of a scan with at most this many, else an evenly
+  // strided subset (the coarse stages use 1000; the rest only costs the fit's set-up and
+  // its final distances, 0.5 s per start on a 214k-vertex mesh).
+  int coarse_scan_points = 30000;
+  int alignment_rotations = 8;  // headings tried per canonical pose
   // The scan's up direction when known (zero: unknown): no canonical pose is placed upside
   // down (InitialAlignmentOptions::up).
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
@@ -107,7 +111,7 @@ struct HypothesisOptions {
 };
 
 // Checks coarse_stages (not empty, each validateFitStageOptions), coarse_model_vertices >= 0,
-// alignment_rotations and score_points >= 1, up finite and the score options
+// alignment_rotations, coarse_scan_points and score_points >= 1, up finite and the score options
 // (validateFitScoreOptions); throws humanfit::Error naming the field. canonicalStarts and
 // rankStarts call it.
 void validateHypothesisOptions(const HypothesisOptions& options);
