@@ -108,23 +108,41 @@ std::vector<int> component(const std::vector<std::vector<int>>& adjacency, int s
 // erode the wrong patch from there. Stops when a sweep flips nothing (at most 100 sweeps).
 void consistencySweeps(const std::vector<std::vector<int>>& adjacency, const Points& points, Points& normals) {
   const int n = static_cast<int>(points.rows());
+  // The weights do not depend on the signs, and a flip only negates cosines: each edge's
+  // weight and cosine sign are taken once, the sweeps then track the flips.
+  std::vector<int> offsets(n + 1, 0);
+  for (int i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + static_cast<int>(adjacency[i].size());
+  std::vector<int> other(offsets[n]);
+  std::vector<double> weight(offsets[n]);
+  std::vector<signed char> sign(offsets[n]);
+  for (int i = 0; i < n; ++i) {
+    for (int e = offsets[i]; e < offsets[i + 1]; ++e) {
+      const int j = adjacency[i][e - offsets[i]];
+      const double cosine = normals.row(i).dot(normals.row(j));
+      const Eigen::RowVector3d edge = (points.row(j) - points.row(i)).normalized();
+      other[e] = j;
+      weight[e] =
+          std::abs(cosine) * (1.0 - 0.5 * (std::abs(normals.row(i).dot(edge)) + std::abs(normals.row(j).dot(edge))));
+      sign[e] = cosine < 0.0 ? -1 : 1;
+    }
+  }
+  std::vector<signed char> flipped(n, 1);  // -1 once the point has flipped an odd number of times
   for (int sweep = 0; sweep < 100; ++sweep) {
     int changes = 0;
     for (int i = 0; i < n; ++i) {
       double agree = 0.0, disagree = 0.0;
-      for (int j : adjacency[i]) {
-        const double cosine = normals.row(i).dot(normals.row(j));
-        const Eigen::RowVector3d edge = (points.row(j) - points.row(i)).normalized();
-        const double weight =
-            std::abs(cosine) * (1.0 - 0.5 * (std::abs(normals.row(i).dot(edge)) + std::abs(normals.row(j).dot(edge))));
-        (cosine < 0.0 ? disagree : agree) += weight;
+      for (int e = offsets[i]; e < offsets[i + 1]; ++e) {
+        (sign[e] * flipped[i] * flipped[other[e]] < 0 ? disagree : agree) += weight[e];
       }
       if (disagree > agree) {
-        normals.row(i) *= -1.0;
+        flipped[i] = static_cast<signed char>(-flipped[i]);
         ++changes;
       }
     }
     if (changes == 0) break;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (flipped[i] < 0) normals.row(i) *= -1.0;
   }
 }
 
@@ -213,14 +231,51 @@ void alignWithOneSidedLargest(const std::vector<std::vector<int>>& components, d
   }
 }
 
+// The minimum spanning forest of the graph under edgeCost (Kruskal: the edges by
+// ascending cost, ties by their ends, joined by union-find), as adjacency lists.
+std::vector<std::vector<int>> minimumSpanningForest(const Points& points, const Points& normals,
+                                                    const std::vector<std::vector<int>>& adjacency) {
+  struct Edge {
+    double cost;
+    int i, j;
+    bool operator<(const Edge& other) const {
+      return cost != other.cost ? cost < other.cost : (i != other.i ? i < other.i : j < other.j);
+    }
+  };
+  const int n = static_cast<int>(points.rows());
+  std::vector<Edge> edges;
+  for (int i = 0; i < n; ++i) {
+    for (int j : adjacency[i]) {
+      if (i < j) edges.push_back({edgeCost(points, normals, i, j), i, j});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<int> root(n);
+  for (int i = 0; i < n; ++i) root[i] = i;
+  const auto find = [&root](int i) {
+    while (root[i] != i) i = root[i] = root[root[i]];  // path halving
+    return i;
+  };
+  std::vector<std::vector<int>> forest(n);
+  for (const Edge& edge : edges) {
+    const int a = find(edge.i), b = find(edge.j);
+    if (a == b) continue;
+    root[a] = b;
+    forest[edge.i].push_back(edge.j);
+    forest[edge.j].push_back(edge.i);
+  }
+  return forest;
+}
+
 // Makes the signs of normals consistent along a minimum spanning tree of the graph, one
-// tree per connected component, each seeded outward at signSeed.
+// tree per connected component, each seeded outward at signSeed: each point takes the sign
+// of its parent on the tree's path from the seed.
 void orientAlongTree(const Points& points, Points& normals, const std::vector<std::vector<int>>& adjacency, bool sweeps,
                      double one_sided_mean, int& num_components) {
   const int n = static_cast<int>(points.rows());
+  const std::vector<std::vector<int>> forest = minimumSpanningForest(points, normals, adjacency);
   std::vector<int> component_of(n, -1);
-  std::vector<char> in_tree(n, 0);
-  using Candidate = std::pair<double, std::pair<int, int>>;  // cost, (tree point, new point)
+  std::vector<char> reached(n, 0);
   std::vector<std::vector<int>> components;
   for (int start = 0; start < n; ++start) {
     if (component_of[start] >= 0) continue;
@@ -231,21 +286,16 @@ void orientAlongTree(const Points& points, Points& normals, const std::vector<st
     centroid /= static_cast<double>(members.size());
     const int seed = signSeed(points, normals, adjacency, members, centroid);
     faceDirection(normals, seed, points.row(seed).transpose() - centroid);
-    // Prim's algorithm; each point, when reached, takes the sign of its tree parent.
-    std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> queue;
-    auto reach = [&](int i) {
-      in_tree[i] = 1;
-      for (int j : adjacency[i]) {
-        if (!in_tree[j]) queue.push({edgeCost(points, normals, i, j), {i, j}});
+    std::vector<int> order = {seed};
+    reached[seed] = 1;
+    for (std::size_t head = 0; head < order.size(); ++head) {
+      const int parent = order[head];
+      for (int child : forest[parent]) {
+        if (reached[child]) continue;
+        reached[child] = 1;
+        faceDirection(normals, child, normals.row(parent).transpose());
+        order.push_back(child);
       }
-    };
-    reach(seed);
-    while (!queue.empty()) {
-      const auto [parent, child] = queue.top().second;
-      queue.pop();
-      if (in_tree[child]) continue;
-      faceDirection(normals, child, normals.row(parent).transpose());
-      reach(child);
     }
   }
   if (sweeps) consistencySweeps(adjacency, points, normals);

@@ -4,7 +4,7 @@
 //   MinimumSpanningTree  Hoppe, DeRose, Duchamp, McDonald and Stuetzle 1992, "Surface
 //       reconstruction from unorganized points", section 3.3: over the symmetric
 //       k-nearest-neighbour graph with edge cost 1 - |n_i . n_j|, the sign propagates along
-//       a minimum spanning tree (Prim), so it crosses the surface where normals agree best.
+//       a minimum spanning tree (Kruskal), so it crosses the surface where normals agree best.
 //       The cost adds (|n_i . e| + |n_j . e|) / 2, e the unit edge direction, which keeps
 //       the tree from jumping across thin gaps (opposite sheets have parallel normals).
 //       One tree per connected component of the graph, seeded at the component's point
