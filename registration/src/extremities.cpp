@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "humanfit/core/error.h"
+#include "humanfit/core/internal/edge_graph.h"
 #include "humanfit/core/mesh_checks.h"
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/core/statistics.h"
-#include "edge_graph.h"
 
 namespace humanfit {
 namespace {

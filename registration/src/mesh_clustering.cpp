@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "edge_graph.h"
+#include "humanfit/core/internal/edge_graph.h"
 #include "humanfit/core/mesh_area.h"
 #include "scan_preprocessing_internal.h"
 

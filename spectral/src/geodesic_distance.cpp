@@ -13,28 +13,7 @@ namespace humanfit {
 
 EdgeGraph::EdgeGraph(const TriangleMesh& mesh) {
   requireFaceIndicesInRange(mesh.faces, mesh.numVertices(), "EdgeGraph: ");
-  const int n = mesh.numVertices();
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(6 * mesh.numFaces());
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    for (int c = 0; c < 3; ++c) {
-      const int a = mesh.faces(f, c), b = mesh.faces(f, (c + 1) % 3);
-      if (a == b) continue;
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  offsets_.assign(n + 1, 0);
-  for (const auto& edge : edges) ++offsets_[edge.first + 1];
-  for (int v = 0; v < n; ++v) offsets_[v + 1] += offsets_[v];
-  neighbors_.resize(edges.size());
-  lengths_.resize(edges.size());
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    neighbors_[e] = edges[e].second;
-    lengths_[e] = (mesh.vertices.row(edges[e].first) - mesh.vertices.row(edges[e].second)).norm();
-  }
+  graph_ = internal::meshGraph(mesh);
 }
 
 Eigen::VectorXd EdgeGraph::distancesFrom(const std::vector<int>& sources, double max_distance) const {
@@ -55,11 +34,11 @@ Eigen::VectorXd EdgeGraph::distancesFrom(const std::vector<int>& sources, double
     const auto [d, v] = queue.top();
     queue.pop();
     if (d > distance[v] || d > max_distance) continue;
-    for (int e = offsets_[v]; e < offsets_[v + 1]; ++e) {
-      const double candidate = d + lengths_[e];
-      if (candidate < distance[neighbors_[e]]) {
-        distance[neighbors_[e]] = candidate;
-        queue.emplace(candidate, neighbors_[e]);
+    for (int e = graph_.offsets[v]; e < graph_.offsets[v + 1]; ++e) {
+      const double candidate = d + graph_.lengths[e];
+      if (candidate < distance[graph_.neighbors[e]]) {
+        distance[graph_.neighbors[e]] = candidate;
+        queue.emplace(candidate, graph_.neighbors[e]);
       }
     }
   }
@@ -86,12 +65,12 @@ double EdgeGraph::distance(int a, int b) const {
     queue.pop();
     if (v == b) return d;
     if (d > distance[v]) continue;
-    for (int e = offsets_[v]; e < offsets_[v + 1]; ++e) {
-      const double candidate = d + lengths_[e];
-      auto found = distance.find(neighbors_[e]);
+    for (int e = graph_.offsets[v]; e < graph_.offsets[v + 1]; ++e) {
+      const double candidate = d + graph_.lengths[e];
+      auto found = distance.find(graph_.neighbors[e]);
       if (found == distance.end() || candidate < found->second) {
-        distance[neighbors_[e]] = candidate;
-        queue.emplace(candidate, neighbors_[e]);
+        distance[graph_.neighbors[e]] = candidate;
+        queue.emplace(candidate, graph_.neighbors[e]);
       }
     }
   }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "humanfit/core/internal/edge_graph.h"
 #include "humanfit/core/mesh.h"
 
 namespace humanfit {
@@ -26,16 +27,14 @@ Eigen::VectorXd dijkstraDistances(const TriangleMesh& mesh, const std::vector<in
 class EdgeGraph {
  public:
   explicit EdgeGraph(const TriangleMesh& mesh);
-  int numVertices() const { return static_cast<int>(offsets_.size()) - 1; }
+  int numVertices() const { return graph_.numVertices(); }
   // Distance from a to b (Dijkstra from a, stopped when b is settled); +infinity when b is
   // not reachable. Safe to call from several threads at once.
   double distance(int a, int b) const;
   Eigen::VectorXd distancesFrom(const std::vector<int>& sources, double max_distance) const;
 
  private:
-  std::vector<int> offsets_;  // CSR adjacency
-  std::vector<int> neighbors_;
-  std::vector<double> lengths_;
+  internal::Graph graph_;  // the mesh's edges
 };
 
 }  // namespace humanfit

@@ -1,5 +1,5 @@
 // Graphs of a shape's edges (edge_graph.h).
-#include "edge_graph.h"
+#include "humanfit/core/internal/edge_graph.h"
 
 #include <algorithm>
 

@@ -1,6 +1,7 @@
 #pragma once
-// A weighted graph of a shape's points in compressed rows, for shortest paths along a
-// mesh's edges or a neighbour graph (extremities.cpp, mesh_clustering.cpp).
+// Internal, not part of humanfit's API (docs/library.md): a weighted graph of a shape's
+// points in compressed rows, for shortest paths along a mesh's edges or a neighbour graph
+// (spectral's EdgeGraph, registration's extremities and mesh clustering).
 #include <utility>
 #include <vector>
 
