@@ -19,10 +19,7 @@
 #include "scan_preprocessing_internal.h"
 
 namespace humanfit::preprocessing {
-namespace {
 
-// Seeds by one pass over the vertices in index order: a vertex becomes a seed when no seed
-// is within `radius` of it (a hash grid of cell `radius` finds the seeds near it).
 std::vector<int> spacedSeeds(const Points& vertices, double radius) {
   const auto cellOf = [radius](const Eigen::RowVector3d& p) {
     return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(p.x() / radius)),
@@ -59,6 +56,8 @@ std::vector<int> spacedSeeds(const Points& vertices, double radius) {
   }
   return seeds;
 }
+
+namespace {
 
 // Region of every vertex: the seed nearest along the mesh's edges (Dijkstra from all seeds
 // at once). A vertex no seed reaches (its piece of the mesh has none) seeds a region of

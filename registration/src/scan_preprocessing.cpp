@@ -279,7 +279,12 @@ void buildWorkingShape(PreparedScan& prepared, bool is_mesh, const PreprocessOpt
     prepared.working_to_mesh = std::move(decimated.original);
     prepared.summary.working_refused_faces = decimated.refused_faces;
   } else {
-    prepared.working_to_mesh = preprocessing::farthestPointSample(mesh.vertices, options.working_vertices);
+    const bool thin = options.cluster_above_vertices > 0 && mesh.numVertices() > options.cluster_above_vertices;
+    const int thinned = std::max(options.clustered_vertices, options.working_vertices);
+    prepared.working_to_mesh =
+        thin ? preprocessing::thinnedFarthestPointSample(mesh.vertices, options.working_vertices, thinned,
+                                                         &prepared.summary.working_clustered_vertices)
+             : preprocessing::farthestPointSample(mesh.vertices, options.working_vertices);
     prepared.working.vertices.resize(prepared.working_to_mesh.size(), 3);
     for (int i = 0; i < prepared.working_to_mesh.size(); ++i) {
       prepared.working.vertices.row(i) = mesh.vertices.row(prepared.working_to_mesh[i]);
@@ -379,8 +384,10 @@ std::string PreprocessSummary::oneLine() const {
           (borrowed_normals > 0 ? " (" + std::to_string(borrowed_normals) + " borrowed from a neighbour)" : "") +
           ", working " + std::to_string(working_vertices) + " vertices";
   if (is_mesh) line += " / " + std::to_string(working_faces) + " faces";
-  if (working_clustered_vertices > 0)
-    line += " (decimated from " + std::to_string(working_clustered_vertices) + " clustered vertices)";
+  if (working_clustered_vertices > 0) {
+    line += is_mesh ? " (decimated from " + std::to_string(working_clustered_vertices) + " clustered vertices)"
+                    : " (sampled from " + std::to_string(working_clustered_vertices) + " evenly spaced points)";
+  }
   if (working_refused_faces > 0) line += " (" + std::to_string(working_refused_faces) + " non-manifold faces left out)";
   line += ", " + format("%.2f s", seconds);
   return line;

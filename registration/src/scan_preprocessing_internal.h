@@ -40,6 +40,11 @@ struct DecimatedMesh {
 // cannot initialise the decimater.
 DecimatedMesh decimateMesh(const TriangleMesh& mesh, int target_vertices, double max_normal_deviation_degrees);
 
+// One pass over the points in index order: a point is kept when no kept point is within
+// `radius` of it (a hash grid of cell `radius` finds them). Returns the kept indices,
+// ascending; on a body's surface about one per 2.6 radius^2.
+std::vector<int> spacedSeeds(const Points& points, double radius);
+
 // Coarsens a large mesh to about target_vertices of its own vertices, fast and
 // deterministically, for decimateMesh to finish: seeds spaced evenly (one pass in vertex
 // order), each vertex given to the seed nearest along the edges, and a triangle for every
@@ -52,5 +57,11 @@ DecimatedMesh clusterMesh(const TriangleMesh& mesh, int target_vertices);
 // the current largest distance, so a k-d tree radius search bounds the work.
 // Returns `count` distinct indices (all points when count >= #P).
 Eigen::VectorXi farthestPointSample(const Points& points, int count);
+
+// farthestPointSample of the points spacedSeeds keeps, about thinned_points of them (at
+// least 1.5 count, else all points; *kept_points says how many): a pass over a large cloud
+// instead of a radius search per sample. The spacing is guessed from the points' height
+// and made smaller until enough are kept (a partial scan has less area than a body).
+Eigen::VectorXi thinnedFarthestPointSample(const Points& points, int count, int thinned_points, int* kept_points);
 
 }  // namespace humanfit::preprocessing

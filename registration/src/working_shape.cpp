@@ -15,6 +15,7 @@
 
 #include "humanfit/core/error.h"
 #include "humanfit/core/kd_tree.h"
+#include "humanfit/registration/scan_preprocessing.h"
 #include "scan_preprocessing_internal.h"
 
 namespace humanfit::preprocessing {
@@ -103,6 +104,27 @@ DecimatedMesh decimateMesh(const TriangleMesh& input, int target_vertices, doubl
     ++row;
   }
   return result;
+}
+
+Eigen::VectorXi thinnedFarthestPointSample(const Points& points, int count, int thinned_points, int* kept_points) {
+  // A body's area is about 0.65 height^2 (1.8 m^2 at 1.66 m); a partial scan has less, and
+  // gets a smaller spacing until the thinned points are enough.
+  const double height = principalHeight(points);
+  double radius = std::sqrt(0.38 * 0.65 * height * height / std::max(1, thinned_points));
+  for (int attempt = 0; attempt < 4 && radius > 0; ++attempt) {
+    const std::vector<int> kept = spacedSeeds(points, radius);
+    if (2 * static_cast<int>(kept.size()) >= 3 * count) {
+      *kept_points = static_cast<int>(kept.size());
+      Points thinned(static_cast<Eigen::Index>(kept.size()), 3);
+      for (std::size_t k = 0; k < kept.size(); ++k) thinned.row(static_cast<Eigen::Index>(k)) = points.row(kept[k]);
+      Eigen::VectorXi samples = farthestPointSample(thinned, count);
+      for (int& sample : samples) sample = kept[sample];
+      return samples;
+    }
+    radius *= std::sqrt(static_cast<double>(std::max<std::size_t>(kept.size(), 1)) / thinned_points);
+  }
+  *kept_points = static_cast<int>(points.rows());
+  return farthestPointSample(points, count);
 }
 
 Eigen::VectorXi farthestPointSample(const Points& points, int count) {

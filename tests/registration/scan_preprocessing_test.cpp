@@ -529,6 +529,37 @@ TEST_F(ScanPreprocessing, WorkingCloudIsAnEvenSubsample) {
   std::printf("cloud to working subsample: max %.2f mm\n", 1000 * std::sqrt(squared.maxCoeff()));
   EXPECT_LT(std::sqrt(squared.maxCoeff()), 0.02);
 
+  // Thinned first (as a cloud of more than cluster_above_vertices points is): from about
+  // clustered_vertices evenly spaced points, a cover within 2 cm (15.8 mm measured).
+  options.cluster_above_vertices = 10000;
+  options.clustered_vertices = 12000;
+  const PreparedScan thinned = preprocessScan(cloud, reference(), options);
+  std::printf("%s\n", thinned.summary.oneLine().c_str());
+  EXPECT_EQ(thinned.working.numVertices(), 6000);
+  EXPECT_GE(thinned.summary.working_clustered_vertices, 9000);
+  EXPECT_LE(thinned.summary.working_clustered_vertices, 16000);
+  EXPECT_THAT(thinned.summary.oneLine(), ::testing::HasSubstr("evenly spaced points"));
+  expectConsistentIndexMaps(cloud, thinned);
+  const KdTree thinned_samples(thinned.working.vertices);
+  thinned_samples.nearestIndices(thinned.mesh.vertices, &squared);
+  std::printf("cloud to thinned working subsample: max %.2f mm\n", 1000 * std::sqrt(squared.maxCoeff()));
+  EXPECT_LT(std::sqrt(squared.maxCoeff()), 0.02);
+  // Half a body (less area than the spacing's guess) still gives every sample.
+  TriangleMesh half;
+  std::vector<int> front;
+  for (Eigen::Index i = 0; i < cloud.vertices.rows(); ++i) {
+    if (cloud.vertices(i, 2) > cloud.vertices.col(2).mean()) front.push_back(static_cast<int>(i));
+  }
+  half.vertices.resize(static_cast<Eigen::Index>(front.size()), 3);
+  for (std::size_t k = 0; k < front.size(); ++k) half.vertices.row(k) = cloud.vertices.row(front[k]);
+  options.working_vertices = 5000;
+  options.cluster_above_vertices = 5000;
+  const PreparedScan half_thinned = preprocessScan(half, reference(), options);
+  EXPECT_EQ(half_thinned.working.numVertices(), 5000);
+  EXPECT_GE(half_thinned.summary.working_clustered_vertices, 7500);
+  options = PreprocessOptions();
+  options.normals.method = NormalMethod::Pca;
+
   // A scan smaller than the working size is kept as it is.
   options.working_vertices = 30000;
   const PreparedScan whole = preprocessScan(cloud, reference(), options);

@@ -51,7 +51,9 @@
 //      one triangle per three regions meeting at a face: Valette and Chassery 2004), as
 //      each collapse costs about 50 microseconds in OpenMesh; point clouds subsampled by
 //      farthest-point sampling (Euclidean; Eldar et al. 1997), which spreads the samples
-//      evenly. All keep a subset of the cleaned vertices, so working_to_mesh is exact, and
+//      evenly, from about clustered_vertices points kept by one pass (each at least a
+//      spacing from those kept before it) when the cloud has more than
+//      cluster_above_vertices. All keep a subset of the cleaned vertices, so working_to_mesh is exact, and
 //      are deterministic. A scan with at most working_vertices vertices is used as it is.
 // Cost (bench_preprocess, one run each, wall seconds, a 2-core VM): remeshed scans of 54k
 // and 214k vertices 0.41 and 1.27 s; clouds of 100k and 200k points 1.8 and 4.8 s (normals
@@ -100,12 +102,11 @@ struct PreprocessOptions {
   int working_vertices = 6000;
   // Decimation: no collapse turns a face normal by more than this (degrees, in (0, 180)).
   double max_normal_deviation_degrees = 60.0;
-  // Meshes of more than cluster_above_vertices vertices are clustered to about
-  // clustered_vertices (>= 10; working_vertices if that is more) before their decimation
-  // (step 6); 0 decimates every mesh from its own vertices. Smaller meshes are decimated from their
-  // own: the clustering spaces its vertices evenly, and on a mesh with fine and coarse
-  // parts (the model's, 13k vertices) it leaves the working shape 3.3 mm from 1% of the
-  // scan against the decimation's 1.1 mm.
+  // Scans of more than cluster_above_vertices points are thinned to about
+  // clustered_vertices (>= 10; working_vertices if that is more) before the working shape
+  // is made from them (step 6): meshes clustered, clouds spaced evenly; 0: never. Smaller meshes are decimated from
+  // their own: the clustering spaces its vertices evenly, and on a mesh with fine and coarse parts (the model's, 13k
+  // vertices) it leaves the working shape 3.3 mm from 1% of the scan against the decimation's 1.1 mm.
   int cluster_above_vertices = 50000;
   int clustered_vertices = 12000;
 };
@@ -132,7 +133,8 @@ struct PreprocessSummary {
                                            // normals) that took the nearest vertex's
   int working_vertices = 0;
   int working_faces = 0;
-  int working_clustered_vertices = 0;  // vertices of the clustered mesh decimated (0: not clustered)
+  int working_clustered_vertices = 0;  // vertices of the clustered mesh decimated, or points of the
+                                       // evenly spaced cloud sampled (0: neither)
   int working_refused_faces = 0;       // faces OpenMesh refused (non-manifold), not in the working mesh
   double seconds = 0.0;
   // "preprocess: 50000 points -> 49810 (12 duplicates, 1 component of 178 points), scale 0.001 (...), ..."
