@@ -3,15 +3,19 @@
 //   Mesh/N    a remeshed surface of about N vertices (another connectivity than the model's)
 //   Cloud/N   N uniform surface samples (a point cloud without faces)
 // The scans are made before the clock starts. Counters from the summary: working_vertices,
-// clustered_vertices (the clustered mesh decimated; 0 when not clustered), refused_faces.
+// clustered_vertices (of the clustered mesh decimated, or the thinned cloud sampled; 0:
+// neither), refused_faces.
 //
-// HUMANFIT_BENCH_SCAN=FILE also times the preprocessing of that scan file (BM_PreprocessFile).
+// HUMANFIT_BENCH_SCAN=FILE also times the preprocessing of that scan file, mesh or point
+// cloud (BM_PreprocessFile).
 //
 // Run: bench_preprocess [--benchmark_filter=...] [--benchmark_repetitions=N].
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <map>
+#include <string>
+#include <utility>
 
 #include "bench_support.h"
 #include "registration_template.h"
@@ -57,20 +61,31 @@ void preprocess(benchmark::State& state, const TriangleMesh& scan) {
 
 void BM_PreprocessMesh(benchmark::State& state) { preprocess(state, simulatedScan(true, state.range(0))); }
 void BM_PreprocessCloud(benchmark::State& state) { preprocess(state, simulatedScan(false, state.range(0))); }
-void BM_PreprocessFile(benchmark::State& state) {
-  const char* path = std::getenv("HUMANFIT_BENCH_SCAN");
-  if (!path) {
-    state.SkipWithError("HUMANFIT_BENCH_SCAN is not set");
-    return;
-  }
-  preprocess(state, readMesh(path));
+// A scan file, mesh or point cloud, with its normals when it has them.
+void BM_PreprocessFile(benchmark::State& state, const std::string& path) {
+  TriangleMesh scan;
+  PointCloud cloud = readPointCloud(path, scan.faces);
+  scan.vertices = std::move(cloud.points);
+  scan.normals = std::move(cloud.normals);
+  preprocess(state, scan);
 }
 
 BENCHMARK(BM_PreprocessMesh)->Arg(54000)->Arg(214000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_PreprocessCloud)->Arg(100000)->Arg(200000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_PreprocessFile)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace humanfit
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  if (const char* path = std::getenv("HUMANFIT_BENCH_SCAN")) {
+    benchmark::RegisterBenchmark("BM_PreprocessFile", humanfit::BM_PreprocessFile, std::string(path))
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(1);
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
