@@ -154,6 +154,16 @@ std::vector<LimbCandidate> limbCandidates(const BodyModel& model, const Points& 
                       [](const LimbCandidate& a, const LimbCandidate& b) { return a.score < b.score; });
     candidates.insert(candidates.end(), std::make_move_iterator(limb_candidates.begin()),
                       std::make_move_iterator(limb_candidates.begin() + kept));
+    std::optional<LimbCandidate> best_bent;
+    for (const std::optional<Eigen::Vector3d>& bend : bends) {
+      if (!bend) continue;
+      LimbCandidate candidate{model.joint_names[limb.root], "bent", fitted, 0.0};
+      candidate.parameters.pose.segment<3>(3 * limb.middle) = *bend;
+      candidate.parameters.pose = limits.clamp(candidate.parameters.pose);
+      candidate.score = score(model, candidate.parameters);
+      if (!best_bent || candidate.score < best_bent->score) best_bent = std::move(candidate);
+    }
+    if (best_bent) candidates.push_back(std::move(*best_bent));
     if (limb.mirror_root >= 0 && limb.mirror_middle >= 0) {
       LimbCandidate candidate{model.joint_names[limb.root], "mirrored", fitted, 0.0};
       Eigen::VectorXd& pose = candidate.parameters.pose;

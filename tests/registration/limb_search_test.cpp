@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "humanfit/bodymodel/pose_prior.h"
 #include "humanfit/core/error.h"
 #include "humanfit/registration/limb_search.h"
 #include "humanfit/registration/start_hypotheses.h"
@@ -50,7 +51,7 @@ TEST_F(LimbSearchTest, AHangingArmGetsACandidateReachingForwardAndItsFitFindsThe
   const TriangleMesh scan = scanOf(arm.truth);
   LimbSearchOptions options;
   const std::vector<LimbCandidate> candidates = limbCandidates(model(), scan.vertices, arm.hanging, options);
-  ASSERT_EQ(candidates.size(), 12u);  // per limb (both arms, both legs) two turned and one mirrored
+  ASSERT_EQ(candidates.size(), 16u);  // per limb (both arms, both legs) two turned, one bent, one mirrored
   for (std::size_t c = 1; c < candidates.size(); ++c) EXPECT_LE(candidates[c - 1].score, candidates[c].score);
 
   // The left arm's best candidate brings the hand within the directions' spacing (about
@@ -69,6 +70,30 @@ TEST_F(LimbSearchTest, AHangingArmGetsACandidateReachingForwardAndItsFitFindsThe
   const std::vector<StartHypothesis> ranked = rankStarts(model(), scan, starts, FitOptions());
   EXPECT_EQ(ranked.front().name, "upperarm_l");
   EXPECT_LT((handOf(ranked.front().coarse) - true_hand).norm(), 0.03);
+}
+
+TEST_F(LimbSearchTest, AStraightElbowGetsABentCandidateThatKeepsTheUpperArm) {
+  // The scan's left elbow bent 1.5 rad (the forearm forward), the fit's straight, with the
+  // upper arm turned about its bone (a twist the rest bone does not have).
+  const JointLimits limits = defaultJointLimits(model());
+  const int shoulder = model().jointIndex("upperarm_l"), elbow = model().jointIndex("lowerarm_l");
+  BodyParameters fitted = BodyParameters::restPose(model());
+  const Points joints = evaluateBody(model(), fitted).rest_joints;
+  const Eigen::Vector3d bone = (joints.row(elbow) - joints.row(shoulder)).transpose().normalized();
+  fitted.pose.segment<3>(3 * shoulder) = 0.3 * bone;
+  BodyParameters truth = fitted;
+  truth.pose.segment<3>(3 * elbow) = limits.frames()[elbow].col(0) * 1.5;
+  const Eigen::Vector3d true_hand = handOf(truth);
+  ASSERT_GT((handOf(fitted) - true_hand).norm(), 0.2);
+
+  const std::vector<LimbCandidate> candidates = limbCandidates(model(), scanOf(truth).vertices, fitted);
+  const auto left_arm = std::find_if(candidates.begin(), candidates.end(), [](const LimbCandidate& c) {
+    return c.limb == "upperarm_l" && c.change == "bent";
+  });
+  ASSERT_NE(left_arm, candidates.end());
+  EXPECT_EQ(left_arm->parameters.pose.segment<3>(3 * shoulder), fitted.pose.segment<3>(3 * shoulder));
+  // The nearest of the four flexions spread over the elbow's limits.
+  EXPECT_LT((handOf(left_arm->parameters) - true_hand).norm(), 0.1);
 }
 
 // A squat with the thighs forward and spread and the knees deeply bent (the scan), and a

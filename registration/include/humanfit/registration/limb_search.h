@@ -14,9 +14,12 @@
 // body by a two-sided vertex distance: the mean Geman-McClure loss rho(d) = d^2 / (d^2 +
 // sigma^2) of a scan sample's distances to the nearest body vertex, plus that of a body
 // vertex sample's distances to the nearest scan point. The best per_limb candidates of
-// each limb are kept, and one more: the limb given the other side's root and middle
-// rotations mirrored across the body's plane of symmetry (a crouch's leg left straight
-// below the body gets the fitted other leg's pose). They are starts: a limb turned onto
+// each limb are kept, and two more: the best of the limb's root as fitted with the middle
+// joint at each of those flexions ("bent": a forearm forward from an upper arm fitted
+// hanging, which the turns from the rest bone, losing the fitted twist, outscore), and the
+// limb given the other side's root and middle rotations mirrored across the body's plane
+// of symmetry (a crouch's leg left straight below the body gets the fitted other leg's
+// pose). They are starts: a limb turned onto
 // the right part of the scan but not yet fitted usually scores worse than the wrong fit,
 // so the pipeline coarse-fits them and compares the fits (registration.h), not these
 // scores.
@@ -46,12 +49,12 @@ void validateLimbSearchOptions(const LimbSearchOptions& options);
 
 struct LimbCandidate {
   std::string limb;           // the limb's root joint ("upperarm_l")
-  std::string change;         // "turned" or "mirrored" (from the other side's limb)
+  std::string change;         // "turned", "bent" (the middle joint only) or "mirrored" (from the other side's limb)
   BodyParameters parameters;  // the fitted body with that limb changed
   double score = 0.0;         // the vertex score, lower is better
 };
 
-// The best per_limb turned candidates and the mirrored one of every limb of the default rig
+// The best per_limb turned candidates, the best bent one and the mirrored one of every limb of the default rig
 // the model has (upperarm_l/r with lowerarm_l/r, thigh_l/r with calf_l/r), best score
 // first; none for a model without them.
 // scan: the preprocessed scan's points (metres); fitted: the fit to start from.
