@@ -57,6 +57,8 @@ std::vector<int> spacedSeeds(const Points& vertices, double radius) {
   return seeds;
 }
 
+double seedSpacing(double area, int count) { return std::sqrt(0.38 * area / std::max(1, count)); }
+
 namespace {
 
 // Region of every vertex: the seed nearest along the mesh's edges (Dijkstra from all seeds
@@ -103,11 +105,8 @@ std::vector<int> growRegions(const internal::Graph& graph, std::vector<int>& see
 }  // namespace
 
 DecimatedMesh clusterMesh(const TriangleMesh& mesh, int target_vertices) {
-  // The spacing leaves about one seed per 2.6 r^2 of surface (measured on remeshed scans of
-  // the default body at 54k and 214k vertices: 11.0k and 11.9k seeds for 12k). Fewer where
-  // the mesh's edges are longer than r: only vertices can be seeds.
-  const double radius = std::sqrt(0.38 * surfaceArea(mesh) / std::max(1, target_vertices));
-  std::vector<int> seeds = spacedSeeds(mesh.vertices, radius);
+  // Fewer seeds where the mesh's edges are longer than the spacing: only vertices can be seeds.
+  std::vector<int> seeds = spacedSeeds(mesh.vertices, seedSpacing(surfaceArea(mesh), target_vertices));
   const std::vector<int> region = growRegions(internal::meshGraph(mesh), seeds);
 
   // One triangle per triple of regions meeting at a face, in the face's winding, started

@@ -259,18 +259,18 @@ void computeNormals(TriangleMesh& mesh, bool is_mesh, const PreprocessOptions& o
 
 void buildWorkingShape(PreparedScan& prepared, bool is_mesh, const PreprocessOptions& options) {
   const TriangleMesh& mesh = prepared.mesh;
+  // Large scans are thinned first: meshes clustered, clouds spaced evenly.
+  const bool thin = options.cluster_above_vertices > 0 && mesh.numVertices() > options.cluster_above_vertices;
+  const int thinned = std::max(options.clustered_vertices, options.working_vertices);
   if (mesh.numVertices() <= options.working_vertices) {
     prepared.working = mesh;
     prepared.working_to_mesh = Eigen::VectorXi::LinSpaced(mesh.numVertices(), 0, mesh.numVertices() - 1);
   } else if (is_mesh) {
-    const bool cluster = options.cluster_above_vertices > 0 && mesh.numVertices() > options.cluster_above_vertices;
     preprocessing::DecimatedMesh clustered;
-    if (cluster) {
-      clustered = preprocessing::clusterMesh(mesh, std::max(options.clustered_vertices, options.working_vertices));
-    }
+    if (thin) clustered = preprocessing::clusterMesh(mesh, thinned);
     preprocessing::DecimatedMesh decimated = preprocessing::decimateMesh(
-        cluster ? clustered.mesh : mesh, options.working_vertices, options.max_normal_deviation_degrees);
-    if (cluster) {
+        thin ? clustered.mesh : mesh, options.working_vertices, options.max_normal_deviation_degrees);
+    if (thin) {
       for (int& v : decimated.original) v = clustered.original[v];
       prepared.summary.working_clustered_vertices = clustered.mesh.numVertices();
     }
@@ -279,8 +279,6 @@ void buildWorkingShape(PreparedScan& prepared, bool is_mesh, const PreprocessOpt
     prepared.working_to_mesh = std::move(decimated.original);
     prepared.summary.working_refused_faces = decimated.refused_faces;
   } else {
-    const bool thin = options.cluster_above_vertices > 0 && mesh.numVertices() > options.cluster_above_vertices;
-    const int thinned = std::max(options.clustered_vertices, options.working_vertices);
     prepared.working_to_mesh =
         thin ? preprocessing::thinnedFarthestPointSample(mesh.vertices, options.working_vertices, thinned,
                                                          &prepared.summary.working_clustered_vertices)

@@ -45,6 +45,11 @@ DecimatedMesh decimateMesh(const TriangleMesh& mesh, int target_vertices, double
 // ascending; on a body's surface about one per 2.6 radius^2.
 std::vector<int> spacedSeeds(const Points& points, double radius);
 
+// The radius for which spacedSeeds keeps about `count` points of a surface of `area`
+// (measured on remeshed scans of the default body at 54k and 214k vertices: 11.0k and
+// 11.9k kept for 12k).
+double seedSpacing(double area, int count);
+
 // Coarsens a large mesh to about target_vertices of its own vertices, fast and
 // deterministically, for decimateMesh to finish: seeds spaced evenly (one pass in vertex
 // order), each vertex given to the seed nearest along the edges, and a triangle for every
@@ -59,7 +64,7 @@ DecimatedMesh clusterMesh(const TriangleMesh& mesh, int target_vertices);
 Eigen::VectorXi farthestPointSample(const Points& points, int count);
 
 // farthestPointSample of the points spacedSeeds keeps, about thinned_points of them (at
-// least 1.5 count, else all points; *kept_points says how many): a pass over a large cloud
+// least 1.5 count, else all points; *kept_points says how many, 0 for all): a pass over a large cloud
 // instead of a radius search per sample. The spacing is guessed from the points' height
 // and made smaller until enough are kept (a partial scan has less area than a body).
 Eigen::VectorXi thinnedFarthestPointSample(const Points& points, int count, int thinned_points, int* kept_points);

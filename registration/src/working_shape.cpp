@@ -110,7 +110,7 @@ Eigen::VectorXi thinnedFarthestPointSample(const Points& points, int count, int 
   // A body's area is about 0.65 height^2 (1.8 m^2 at 1.66 m); a partial scan has less, and
   // gets a smaller spacing until the thinned points are enough.
   const double height = principalHeight(points);
-  double radius = std::sqrt(0.38 * 0.65 * height * height / std::max(1, thinned_points));
+  double radius = seedSpacing(0.65 * height * height, thinned_points);
   for (int attempt = 0; attempt < 4 && radius > 0; ++attempt) {
     const std::vector<int> kept = spacedSeeds(points, radius);
     if (2 * static_cast<int>(kept.size()) >= 3 * count) {
@@ -123,7 +123,7 @@ Eigen::VectorXi thinnedFarthestPointSample(const Points& points, int count, int 
     }
     radius *= std::sqrt(static_cast<double>(std::max<std::size_t>(kept.size(), 1)) / thinned_points);
   }
-  *kept_points = static_cast<int>(points.rows());
+  *kept_points = 0;  // not thinned
   return farthestPointSample(points, count);
 }
 
