@@ -222,8 +222,11 @@ TEST_F(RegisterCliTest, AStartTurnedRoundIsFlaggedAndStrictMakesItAnError) {
   const Eigen::AngleAxisd turned_root(root);
   turned.pose.segment<3>(0) = turned_root.angle() * turned_root.axis();
   writeText("turned.json", bodyParametersToJson(defaultModel(), turned).dump());
+  // No limb search: the check of the fit from this start is what is tested.
+  writeText("config.json", R"({"limb_search": false})");
 
-  const std::string arguments = "'" + path("scan.ply") + "' --initial '" + path("turned.json") + "' --no-refine";
+  const std::string arguments = "'" + path("scan.ply") + "' --initial '" + path("turned.json") +
+                                "' --no-refine --config '" + path("config.json") + "'";
   const CommandResult warned = run(registerCommand(arguments + " -o '" + path("out") + "'"));
   ASSERT_EQ(warned.exit_code, 0) << warned.output;
   EXPECT_THAT(warned.output, ::testing::ContainsRegex("warning: the registration is (suspect|failed): .*of the scan is "

@@ -19,7 +19,7 @@ make_scans "$SCANS"
 
 case "$PIPELINE" in
   quick)
-    echo '{"hypotheses": false, "fit": {"stages": [{"name": "only", "iterations": 4}]},
+    echo '{"hypotheses": false, "limb_search": false, "fit": {"stages": [{"name": "only", "iterations": 4}]},
            "preprocess": {"working_vertices": 500}, "refinement": {"rounds": 1, "iterations_per_round": 2}}' \
       > "$WORK/config.json"
     PIPELINE_ARGS=(--config "$WORK/config.json" --init alignment)
