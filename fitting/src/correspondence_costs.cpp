@@ -1,44 +1,62 @@
-// Point-to-point and point-to-plane residuals read from the evaluated body.
+// Groups of point-to-point or point-to-plane residuals read from the evaluated body.
 #include "humanfit/fitting/internal/correspondence_costs.h"
 
 #include <algorithm>
+#include <cmath>
+#include <iterator>
 
 namespace humanfit {
+namespace {
 
-CorrespondenceCost::CorrespondenceCost(const BodyEvaluationCallback& body, const ModelPoint& model_point,
-                                       const Eigen::Vector3d& target, const Eigen::Vector3d* normal,
-                                       double distance_scale)
+using RowMajor3 = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
+using RowMajor33 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+}  // namespace
+
+std::vector<int> jointsMoving(const BodyEvaluationCallback& body, const ModelPoint& model_point) {
+  std::vector<int> joints;
+  for (int c = 0; c < model_point.num_corners; ++c) {
+    const int vertex = model_point.vertices[c];
+    const int* first = body.influencingJoints(vertex);
+    std::vector<int> merged;
+    std::set_union(joints.begin(), joints.end(), first, first + body.numInfluencingJoints(vertex),
+                   std::back_inserter(merged));
+    joints.swap(merged);
+  }
+  return joints;
+}
+
+CorrespondenceGroupCost::CorrespondenceGroupCost(const BodyEvaluationCallback& body, std::vector<int> joints,
+                                                 const RobustLoss& loss, bool point_to_plane, double distance_scale)
     : body_(body),
-      model_point_(model_point),
-      target_(target),
-      point_to_plane_(normal != nullptr),
-      normal_(normal ? *normal : Eigen::Vector3d::Zero()),
+      joints_(std::move(joints)),
+      loss_(loss),
+      point_to_plane_(point_to_plane),
       inverse_scale_(1.0 / distance_scale) {
-  for (int c = 0; c < model_point_.num_corners; ++c) {
-    const int vertex = model_point_.vertices[c];
-    const int* joints = body.influencingJoints(vertex);
-    joints_.insert(joints_.end(), joints, joints + body.numInfluencingJoints(vertex));
-  }
-  std::sort(joints_.begin(), joints_.end());
-  joints_.erase(std::unique(joints_.begin(), joints_.end()), joints_.end());
-  terms_.resize(joints_.size());
-  for (int c = 0; c < model_point_.num_corners; ++c) {
-    const int vertex = model_point_.vertices[c];
-    const int* joints = body.influencingJoints(vertex);
-    for (int s = 0; s < body.numInfluencingJoints(vertex); ++s) {
-      const int block = static_cast<int>(std::lower_bound(joints_.begin(), joints_.end(), joints[s]) - joints_.begin());
-      terms_[block].push_back({c, s});
-    }
-  }
-  set_num_residuals(point_to_plane_ ? 1 : 3);
   std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
   sizes->assign(joints_.size(), 3);
   if (body.numShape() > 0) sizes->push_back(body.numShape());
   sizes->push_back(3);
   sizes->push_back(1);
+  set_num_residuals(0);
 }
 
-std::vector<double*> CorrespondenceCost::parameterBlocks(BodyParameterBlocks& blocks) const {
+void CorrespondenceGroupCost::addPair(const ModelPoint& model_point, const Eigen::Vector3d& target,
+                                      const Eigen::Vector3d& normal, double weight) {
+  Pair pair{model_point, target, normal, weight};
+  double r[3];
+  Eigen::Matrix3d rows;
+  const int count = rawResidual(pair, r, rows);
+  double s = 0.0;
+  for (int i = 0; i < count; ++i) s += r[i] * r[i];
+  double rho[3];
+  loss_.evaluateSquared(s, rho);
+  pair.weight = weight * rho[1];
+  pairs_.push_back(pair);
+  set_num_residuals(numPairs() * (point_to_plane_ ? 1 : 3));
+}
+
+std::vector<double*> CorrespondenceGroupCost::parameterBlocks(BodyParameterBlocks& blocks) const {
   std::vector<double*> pointers;
   for (int joint : joints_) pointers.push_back(blocks.jointBlock(joint));
   if (body_.numShape() > 0) pointers.push_back(blocks.shape.data());
@@ -47,72 +65,87 @@ std::vector<double*> CorrespondenceCost::parameterBlocks(BodyParameterBlocks& bl
   return pointers;
 }
 
-Eigen::Vector3d CorrespondenceCost::modelPoint() const {
+int CorrespondenceGroupCost::rawResidual(const Pair& pair, double* r, Eigen::Matrix3d& rows) const {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
-  for (int c = 0; c < model_point_.num_corners; ++c) {
-    point += model_point_.weights[c] * body_.vertices().row(model_point_.vertices[c]).transpose();
+  for (int c = 0; c < pair.model_point.num_corners; ++c) {
+    point += pair.model_point.weights[c] * body_.vertices().row(pair.model_point.vertices[c]).transpose();
   }
-  return point;
+  const Eigen::Vector3d difference = point - pair.target;
+  if (point_to_plane_) {
+    r[0] = inverse_scale_ * pair.normal.dot(difference);
+    rows.row(0) = inverse_scale_ * pair.normal.transpose();
+    return 1;
+  }
+  for (int i = 0; i < 3; ++i) r[i] = inverse_scale_ * difference[i];
+  rows = inverse_scale_ * Eigen::Matrix3d::Identity();
+  return 3;
 }
 
-bool CorrespondenceCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  // The values come from the callback, which evaluated the body at `parameters`.
-  const Eigen::Vector3d difference = modelPoint() - target_;
+bool CorrespondenceGroupCost::Evaluate(double const* const* /*parameters*/, double* residuals,
+                                       double** jacobians) const {
+  // The values come from the callback, which evaluated the body at the parameters.
   if (point_to_plane_) {
-    residuals[0] = inverse_scale_ * normal_.dot(difference);
+    evaluatePairs<1>(residuals, jacobians);
   } else {
-    Eigen::Map<Eigen::Vector3d> point_residuals(residuals);
-    point_residuals = inverse_scale_ * difference;
-  }
-  if (jacobians == nullptr) return true;
-
-  // J_m (3 by n) of one block, then the residual rows: n^T J_m or J_m, scaled.
-  using RowMajor3 = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
-  auto store = [&](const RowMajor3& point_jacobian, double* out) {
-    const Eigen::Index n = point_jacobian.cols();
-    if (point_to_plane_) {
-      Eigen::Map<Eigen::RowVectorXd>(out, n) = inverse_scale_ * normal_.transpose() * point_jacobian;
-    } else {
-      Eigen::Map<RowMajor3>(out, 3, n) = inverse_scale_ * point_jacobian;
-    }
-  };
-  RowMajor3 point_jacobian;
-  const int num_joint_blocks = static_cast<int>(joints_.size());
-  for (int b = 0; b < num_joint_blocks; ++b) {
-    if (jacobians[b] == nullptr) continue;
-    point_jacobian.setZero(3, 3);
-    for (const JointTerm& term : terms_[b]) {
-      const int vertex = model_point_.vertices[term.corner];
-      point_jacobian +=
-          model_point_.weights[term.corner] *
-          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(body_.poseJacobian(vertex, term.slot));
-    }
-    store(point_jacobian, jacobians[b]);
-  }
-  int block = num_joint_blocks;
-  const int num_shape = body_.numShape();
-  if (num_shape > 0) {
-    if (jacobians[block] != nullptr) {
-      point_jacobian.setZero(3, num_shape);
-      for (int c = 0; c < model_point_.num_corners; ++c) {
-        point_jacobian += model_point_.weights[c] *
-                          Eigen::Map<const RowMajor3>(body_.shapeJacobian(model_point_.vertices[c]), 3, num_shape);
-      }
-      store(point_jacobian, jacobians[block]);
-    }
-    ++block;
-  }
-  if (jacobians[block] != nullptr) store(RowMajor3::Identity(3, 3), jacobians[block]);
-  ++block;
-  if (jacobians[block] != nullptr) {
-    point_jacobian.setZero(3, 1);
-    for (int c = 0; c < model_point_.num_corners; ++c) {
-      point_jacobian +=
-          model_point_.weights[c] * Eigen::Map<const RowMajor3>(body_.scaleJacobian(model_point_.vertices[c]), 3, 1);
-    }
-    store(point_jacobian, jacobians[block]);
+    evaluatePairs<3>(residuals, jacobians);
   }
   return true;
+}
+
+template <int Rows>
+void CorrespondenceGroupCost::evaluatePairs(double* residuals, double** jacobians) const {
+  using BlockRows = Eigen::Matrix<double, Rows, 3, Eigen::RowMajor>;
+  using ShapeRows = Eigen::Matrix<double, Rows, Eigen::Dynamic, Eigen::RowMajor>;
+  const int num_joint_blocks = static_cast<int>(joints_.size());
+  const int num_shape = body_.numShape();
+  const int translation_block = num_joint_blocks + (num_shape > 0 ? 1 : 0);
+  RowMajor3 shape_jacobian(3, num_shape);
+  for (int p = 0; p < numPairs(); ++p) {
+    const Pair& pair = pairs_[p];
+    const ModelPoint& model_point = pair.model_point;
+    double r[3];
+    Eigen::Matrix3d to_residual;
+    rawResidual(pair, r, to_residual);
+    const double root_weight = std::sqrt(pair.weight);
+    for (int i = 0; i < Rows; ++i) residuals[Rows * p + i] = root_weight * r[i];
+    if (jacobians == nullptr) continue;
+    // d residuals / d model point; each block's rows are m times d model point / d block.
+    const BlockRows m = root_weight * to_residual.topRows<Rows>();
+    const auto rowsOf = [&](int block) { return Eigen::Map<BlockRows>(jacobians[block] + 3 * Rows * p); };
+    for (int b = 0; b < num_joint_blocks; ++b) {
+      if (jacobians[b] != nullptr) rowsOf(b).setZero();
+    }
+    for (int c = 0; c < model_point.num_corners; ++c) {
+      const int vertex = model_point.vertices[c];
+      const int* joints = body_.influencingJoints(vertex);
+      const int num_influencing = body_.numInfluencingJoints(vertex);
+      const BlockRows weighted = model_point.weights[c] * m;
+      int b = 0;
+      for (int slot = 0; slot < num_influencing; ++slot) {
+        while (joints_[b] != joints[slot]) ++b;  // both ascending; the group holds every joint
+        if (jacobians[b] == nullptr) continue;
+        rowsOf(b).noalias() += weighted * Eigen::Map<const RowMajor33>(body_.poseJacobian(vertex, slot));
+      }
+    }
+    if (num_shape > 0 && jacobians[num_joint_blocks] != nullptr) {
+      shape_jacobian.setZero();
+      for (int c = 0; c < model_point.num_corners; ++c) {
+        shape_jacobian += model_point.weights[c] *
+                          Eigen::Map<const RowMajor3>(body_.shapeJacobian(model_point.vertices[c]), 3, num_shape);
+      }
+      Eigen::Map<ShapeRows>(jacobians[num_joint_blocks] + Rows * num_shape * p, Rows, num_shape).noalias() =
+          m * shape_jacobian;
+    }
+    if (jacobians[translation_block] != nullptr) rowsOf(translation_block) = m;
+    if (jacobians[translation_block + 1] != nullptr) {
+      Eigen::Vector3d unscaled = Eigen::Vector3d::Zero();
+      for (int c = 0; c < model_point.num_corners; ++c) {
+        unscaled +=
+            model_point.weights[c] * Eigen::Map<const Eigen::Vector3d>(body_.scaleJacobian(model_point.vertices[c]));
+      }
+      Eigen::Map<Eigen::Matrix<double, Rows, 1>>(jacobians[translation_block + 1] + Rows * p) = m * unscaled;
+    }
+  }
 }
 
 }  // namespace humanfit

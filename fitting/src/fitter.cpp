@@ -4,7 +4,6 @@
 #include "hand_regions.h"
 #include "trimmed_mean.h"
 
-#include <ceres/loss_function.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 
@@ -13,6 +12,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -171,27 +171,33 @@ class RoundProblem {
   RoundProblem(BodyEvaluationCallback& body, BodyParameterBlocks& blocks) : body_(body), blocks_(blocks) {
     ceres::Problem::Options options;
     options.evaluation_callback = &body;
-    options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_ = std::make_unique<ceres::Problem>(options);
   }
 
-  // Pairs of one data term; weights[n] multiplies pair n's term weight (empty: all 1).
+  // Pairs of one data term; confidences[scan index] multiplies a pair's term weight (empty:
+  // all 1). Pairs moved by the same joints share one residual block.
   void addPairs(const std::vector<Correspondence>& pairs, const Points& targets, const DataTermOptions& term,
                 double weight, double distance_scale, bool point_to_plane, const Eigen::VectorXd& confidences) {
     if (pairs.empty() || weight <= 0.0) return;
     const RobustLoss loss = makeRobustLoss(term.loss, term.loss_sigma / distance_scale);
-    base_losses_.push_back(makeCeresLoss(loss));
-    ceres::LossFunction* base = base_losses_.back().get();
     const double pair_weight = weight / static_cast<double>(pairs.size());
+    std::map<std::vector<int>, std::unique_ptr<CorrespondenceGroupCost>> groups;
     for (const Correspondence& pair : pairs) {
       double w = pair_weight;
       if (confidences.size() > 0) w *= confidences[pair.scan_index];
       if (w <= 0.0) continue;
-      auto* cost = new CorrespondenceCost(body_, pair.model_point, targets.row(pair.scan_index).transpose(),
-                                          point_to_plane ? &pair.normal : nullptr, distance_scale);
-      scaled_losses_.push_back(std::make_unique<ceres::ScaledLoss>(base, w, ceres::DO_NOT_TAKE_OWNERSHIP));
-      problem_->AddResidualBlock(cost, scaled_losses_.back().get(), cost->parameterBlocks(blocks_));
+      std::vector<int> joints = jointsMoving(body_, pair.model_point);
+      std::unique_ptr<CorrespondenceGroupCost>& group = groups[joints];
+      if (!group) {
+        group =
+            std::make_unique<CorrespondenceGroupCost>(body_, std::move(joints), loss, point_to_plane, distance_scale);
+      }
+      group->addPair(pair.model_point, targets.row(pair.scan_index).transpose(), pair.normal, w);
       for (int c = 0; c < pair.model_point.num_corners; ++c) used_vertices_.push_back(pair.model_point.vertices[c]);
+    }
+    for (auto& [joints, group] : groups) {
+      const std::vector<double*> blocks = group->parameterBlocks(blocks_);
+      problem_->AddResidualBlock(group.release(), nullptr, blocks);
     }
   }
 
@@ -201,9 +207,7 @@ class RoundProblem {
  private:
   BodyEvaluationCallback& body_;
   BodyParameterBlocks& blocks_;
-  std::vector<std::unique_ptr<ceres::LossFunction>> base_losses_;
-  std::vector<std::unique_ptr<ceres::LossFunction>> scaled_losses_;
-  std::unique_ptr<ceres::Problem> problem_;  // destroyed first (declared last)
+  std::unique_ptr<ceres::Problem> problem_;
   std::vector<int> used_vertices_;
 };
 

@@ -1,9 +1,11 @@
-// The fitter's analytic Jacobians (BodyEvaluationCallback, CorrespondenceCost) against
+// The fitter's analytic Jacobians (BodyEvaluationCallback, CorrespondenceGroupCost) against
 // ceres::Jet through evaluateBody<T> and against central finite differences, on the
 // default model at a random pose, shape, translation and scale (seeded).
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <random>
 
 #include "humanfit/bodymodel/model_io.h"
@@ -128,27 +130,50 @@ TEST_F(BodyJacobianTest, AnalyticMatchesJetsAndFiniteDifferences) {
   EXPECT_LT(worst_numeric, 1e-6);
 }
 
-// A triangle point, point-to-plane and point-to-point: the cost's Jacobian blocks against
-// central differences of its residuals (the callback re-evaluated at each step).
-TEST_F(BodyJacobianTest, CorrespondenceCostMatchesFiniteDifferences) {
+// One group of pairs under the Cauchy loss, point-to-plane and point-to-point: a triangle
+// point far from its target (the loss's flat part), a vertex on its target (s = 0) and a
+// vertex a little off. Each pair's squared residuals are a rho'(s) s (the IRLS weight
+// times its squared distance), and the Jacobian blocks match central differences of the
+// residuals (the callback re-evaluated at each step).
+TEST_F(BodyJacobianTest, CorrespondenceGroupCostMatchesFiniteDifferences) {
   const BodyModel& model = defaultModel();
   BodyParameterBlocks blocks = randomBlocks(model, 21);
   BodyEvaluationCallback body(model, blocks);
+  body.evaluate(false);
   const int face = 1234;
-  ModelPoint model_point;
-  model_point.num_corners = 3;
-  for (int c = 0; c < 3; ++c) model_point.vertices[c] = model.faces(face, c);
-  model_point.weights[0] = 0.2;
-  model_point.weights[1] = 0.5;
-  model_point.weights[2] = 0.3;
-  body.setJacobianVertices({model_point.vertices[0], model_point.vertices[1], model_point.vertices[2]});
-  const Eigen::Vector3d target(0.05, 0.9, 0.1);
+  ModelPoint triangle;
+  triangle.num_corners = 3;
+  for (int c = 0; c < 3; ++c) triangle.vertices[c] = model.faces(face, c);
+  triangle.weights[0] = 0.2;
+  triangle.weights[1] = 0.5;
+  triangle.weights[2] = 0.3;
+  ModelPoint on_target, near_target;
+  on_target.vertices[0] = model.faces(face, 1);
+  near_target.vertices[0] = model.faces(face + 1, 2);
+  const std::vector<ModelPoint> points = {triangle, on_target, near_target};
+  const std::vector<Eigen::Vector3d> targets = {
+      Eigen::Vector3d(0.05, 0.9, 0.1), body.vertices().row(on_target.vertices[0]).transpose(),
+      body.vertices().row(near_target.vertices[0]).transpose() + Eigen::Vector3d(0.004, -0.002, 0.003)};
+  const std::vector<double> weights = {0.7, 1.3, 0.4};
+  std::vector<int> joints, used;
+  for (const ModelPoint& point : points) {
+    const std::vector<int> moving = jointsMoving(body, point);
+    std::vector<int> merged;
+    std::set_union(joints.begin(), joints.end(), moving.begin(), moving.end(), std::back_inserter(merged));
+    joints = merged;
+    for (int c = 0; c < point.num_corners; ++c) used.push_back(point.vertices[c]);
+  }
+  body.setJacobianVertices(used);
+  const double distance_scale = 0.01;
+  const RobustLoss loss = makeRobustLoss(LossType::Cauchy, 0.02 / distance_scale);
   const Eigen::Vector3d normal = Eigen::Vector3d(0.3, -0.4, 0.8).normalized();
-  for (const Eigen::Vector3d* plane : {&normal, static_cast<const Eigen::Vector3d*>(nullptr)}) {
-    const CorrespondenceCost cost(body, model_point, target, plane, 0.01);
+  for (const bool point_to_plane : {true, false}) {
+    CorrespondenceGroupCost cost(body, joints, loss, point_to_plane, distance_scale);
+    for (size_t n = 0; n < points.size(); ++n) cost.addPair(points[n], targets[n], normal, weights[n]);
     std::vector<double*> pointers = cost.parameterBlocks(blocks);
+    const int rows = point_to_plane ? 1 : 3;
     const int num_residuals = cost.num_residuals();
-    ASSERT_EQ(num_residuals, plane ? 1 : 3);
+    ASSERT_EQ(num_residuals, rows * 3);
     ASSERT_EQ(pointers.size(), cost.parameter_block_sizes().size());
     body.evaluate(true);
     std::vector<std::vector<double>> jacobians(pointers.size());
@@ -159,6 +184,22 @@ TEST_F(BodyJacobianTest, CorrespondenceCostMatchesFiniteDifferences) {
     }
     std::vector<double> residuals(num_residuals);
     ASSERT_TRUE(cost.Evaluate(pointers.data(), residuals.data(), jacobian_pointers.data()));
+    for (size_t n = 0; n < points.size(); ++n) {
+      Eigen::Vector3d point = Eigen::Vector3d::Zero();
+      for (int c = 0; c < points[n].num_corners; ++c) {
+        point += points[n].weights[c] * body.vertices().row(points[n].vertices[c]).transpose();
+      }
+      const Eigen::Vector3d raw = (point - targets[n]) / distance_scale;
+      const double s = point_to_plane ? std::pow(normal.dot(raw), 2) : raw.squaredNorm();
+      double rho[3];
+      loss.evaluateSquared(s, rho);
+      double squared = 0.0;
+      for (int r = 0; r < rows; ++r) squared += std::pow(residuals[rows * n + r], 2);
+      EXPECT_NEAR(squared, weights[n] * rho[1] * s, 1e-12 * std::max(1.0, s)) << "pair " << n;
+      if (n == 0) {
+        EXPECT_LT(rho[1], 0.5) << "the far pair is down-weighted";
+      }
+    }
     double worst = 0.0;
     for (size_t b = 0; b < pointers.size(); ++b) {
       const int size = cost.parameter_block_sizes()[b];
@@ -180,7 +221,8 @@ TEST_F(BodyJacobianTest, CorrespondenceCostMatchesFiniteDifferences) {
         }
       }
     }
-    EXPECT_LT(worst, 1e-6) << (plane ? "point-to-plane" : "point-to-point");
+    body.evaluate(false);
+    EXPECT_LT(worst, 1e-6) << (point_to_plane ? "point-to-plane" : "point-to-point");
   }
 }
 

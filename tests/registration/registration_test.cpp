@@ -177,7 +177,7 @@ TEST_F(RegistrationTest, TheSelfCheckFlagsRegistrationsStartedFromWrongFits) {
   options.initial_fit = arms_swapped;
   const RegistrationResult mended = registerScan(registrationTemplate(), input, options);
   EXPECT_EQ(mended.check.status, RegistrationStatus::Ok) << mended.check.oneLine();
-  EXPECT_THAT(mended.chosen_start, ::testing::HasSubstr("turned"));
+  EXPECT_THAT(mended.chosen_start, ::testing::ContainsRegex("upperarm_[lr] "));  // an arm's candidate won
   const double error = (mended.fitted.vertices - scan.surface.vertices).rowwise().norm().mean();
   std::printf("arms swapped, limb search: %s, start %s, mean vertex error %.1f mm\n", mended.check.oneLine().c_str(),
               mended.chosen_start.c_str(), 1000 * error);

@@ -4,7 +4,7 @@
 // The body model evaluated once per Ceres evaluation (docs/ARCHITECTURE.md, "Fitting with Ceres"):
 // a ceres::EvaluationCallback that computes the posed vertices and, when Ceres asks for
 // Jacobians, the analytic derivatives of the vertices that correspondences use, which the
-// per-point cost functions (correspondence_costs.h) then only read.
+// correspondence costs (correspondence_costs.h) then only read.
 //
 // Parameter blocks (BodyParameterBlocks): one axis-angle 3-vector per joint (joint 0 is
 // the global rotation about the root joint), the first num_shape betas, the translation

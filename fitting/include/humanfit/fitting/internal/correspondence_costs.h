@@ -2,15 +2,23 @@
 // Internal: the fitter's Ceres plumbing, not part of humanfit's API (docs/library.md).
 //
 // Residual blocks of the fit that read the body model evaluated by a
-// BodyEvaluationCallback: one block per correspondence, so a robust loss applies per point.
+// BodyEvaluationCallback. One block holds every pair of one data term whose model points
+// move with the same joints, so a round of the fit has a few hundred blocks instead of one
+// per pair (Ceres' per-block work, its J^T J structure above all, is then small).
 //
 // A correspondence pairs a model point m = sum_c w_c v_c (one vertex, or a point of a
 // model triangle with barycentrics w) with a fixed target point q:
-//   point-to-point  r = (m - q) / distance_scale                          (3 residuals)
-//   point-to-plane  r = n . (m - q) / distance_scale, n a fixed unit normal (1 residual)
-// Parameter blocks, in order: the influencing joints of the corners (ascending joint
-// index, 3 values each), then the shape (if the callback has betas), the translation (3)
-// and the scale (1). parameterBlocks() gives the matching pointers for AddResidualBlock.
+//   point-to-point  r = (m - q) / distance_scale                          (3 values)
+//   point-to-plane  r = n . (m - q) / distance_scale, n a fixed unit normal (1 value)
+// With pair weight a and the data term's robust loss rho on s = |r|^2 (robust_loss.h),
+// a pair's residuals are sqrt(a rho'(s0)) r, s0 its s when added (the body as evaluated
+// then): iteratively reweighted least squares, the weights fixed for a round of the fit.
+// For the concave losses of the zoo, a rho'(s0) s / 2 plus a constant lies above
+// a rho(s) / 2 and touches it at s0, so a round that lowers its cost lowers the robust
+// cost too (majorize-minimize; the IRLS of Zhang 1997, "Parameter estimation techniques").
+// Parameter blocks, in order: the group's joints (ascending joint index, 3 values each),
+// then the shape (if the callback has betas), the translation (3) and the scale (1).
+// parameterBlocks() gives the matching pointers for AddResidualBlock.
 
 #include <ceres/cost_function.h>
 
@@ -19,15 +27,26 @@
 
 #include "humanfit/fitting/internal/body_evaluation_callback.h"
 #include "humanfit/fitting/model_point.h"
+#include "humanfit/fitting/robust_loss.h"
 
 namespace humanfit {
 
-class CorrespondenceCost : public ceres::CostFunction {
+// The ascending union of the influencing joints of a model point's corners.
+std::vector<int> jointsMoving(const BodyEvaluationCallback& body, const ModelPoint& model_point);
+
+class CorrespondenceGroupCost : public ceres::CostFunction {
  public:
-  // body must outlive the cost; its Jacobian vertices must include the corners.
-  // normal: nullptr for point-to-point, else the unit plane normal (point-to-plane).
-  CorrespondenceCost(const BodyEvaluationCallback& body, const ModelPoint& model_point, const Eigen::Vector3d& target,
-                     const Eigen::Vector3d* normal, double distance_scale);
+  // An empty group of pairs moved by `joints` (a superset of jointsMoving of each pair's
+  // model point). body must outlive the cost; its Jacobian vertices must include every
+  // pair's corners.
+  CorrespondenceGroupCost(const BodyEvaluationCallback& body, std::vector<int> joints, const RobustLoss& loss,
+                          bool point_to_plane, double distance_scale);
+
+  // Adds a pair of weight a > 0, weighted a rho'(s0) at the body as evaluated now; normal is
+  // its unit plane normal (read when point-to-plane).
+  void addPair(const ModelPoint& model_point, const Eigen::Vector3d& target, const Eigen::Vector3d& normal,
+               double weight);
+  int numPairs() const { return static_cast<int>(pairs_.size()); }
 
   // The parameter-block pointers in this cost's order.
   std::vector<double*> parameterBlocks(BodyParameterBlocks& blocks) const;
@@ -35,21 +54,25 @@ class CorrespondenceCost : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
-  // For a joint block: which corner and which of its influencing-joint slots.
-  struct JointTerm {
-    int corner;
-    int slot;
+  struct Pair {
+    ModelPoint model_point;
+    Eigen::Vector3d target;
+    Eigen::Vector3d normal;
+    double weight;  // a rho'(s0)
   };
-  Eigen::Vector3d modelPoint() const;
+  // The pair's residuals before weighting (r above, 1 or 3 values) and their Jacobian with
+  // respect to the model point (the top 1 or 3 rows of `rows`); returns their count.
+  int rawResidual(const Pair& pair, double* r, Eigen::Matrix3d& rows) const;
+  // Evaluate for pairs of Rows residuals each (1: point-to-plane, 3: point-to-point).
+  template <int Rows>
+  void evaluatePairs(double* residuals, double** jacobians) const;
 
   const BodyEvaluationCallback& body_;
-  ModelPoint model_point_;
-  Eigen::Vector3d target_;
+  std::vector<int> joints_;
+  RobustLoss loss_;
   bool point_to_plane_;
-  Eigen::Vector3d normal_;
   double inverse_scale_;
-  std::vector<int> joints_;                    // joint of each joint block
-  std::vector<std::vector<JointTerm>> terms_;  // per joint block
+  std::vector<Pair> pairs_;
 };
 
 }  // namespace humanfit
