@@ -28,19 +28,30 @@ using RowTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor
 
 Eigen::VectorXi pointMapFromFunctionalMap(const Eigen::MatrixXd& functional_map,
                                           const Eigen::MatrixXd& source_eigenvectors,
-                                          const Eigen::MatrixXd& target_eigenvectors) {
+                                          const Eigen::MatrixXd& target_eigenvectors, const Eigen::VectorXi* guess) {
   const int ks = static_cast<int>(functional_map.rows()), kt = static_cast<int>(functional_map.cols());
   if (ks < 1 || kt < 1 || ks > source_eigenvectors.cols() || kt > target_eigenvectors.cols()) {
     throw Error("pointMapFromFunctionalMap: the functional map is " + std::to_string(ks) + " x " + std::to_string(kt) +
                 " but the bases have " + std::to_string(source_eigenvectors.cols()) + " (source) and " +
                 std::to_string(target_eigenvectors.cols()) + " (target) columns");
   }
+  const int num_source = static_cast<int>(source_eigenvectors.rows());
+  const int num_target = static_cast<int>(target_eigenvectors.rows());
+  if (guess) {
+    if (guess->size() != num_source) {
+      throw Error("pointMapFromFunctionalMap: the guess has " + std::to_string(guess->size()) +
+                  " entries but the source has " + std::to_string(num_source) + " vertices");
+    }
+    if (num_source > 0 && (guess->minCoeff() < 0 || guess->maxCoeff() >= num_target)) {
+      throw Error("pointMapFromFunctionalMap: the guess names a target vertex outside [0, " +
+                  std::to_string(num_target) + ")");
+    }
+  }
   const RowMatrix embedding = target_eigenvectors.leftCols(kt) * functional_map.transpose();  // #V_t by ks
   const RowMatrix queries = source_eigenvectors.leftCols(ks);
   const RowCloud cloud{embedding};
   RowTree tree(ks, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
-  const int num_source = static_cast<int>(queries.rows());
   Eigen::VectorXi map(num_source);
   parallelFor(num_source, 256, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
@@ -48,6 +59,11 @@ Eigen::VectorXi pointMapFromFunctionalMap(const Eigen::MatrixXd& functional_map,
       double distance = 0;
       nanoflann::KNNResultSet<double, int> result(1);
       result.init(&index, &distance);
+      if (guess) {
+        // Only nearer points can replace the guess: the search prunes every box farther away.
+        const int g = (*guess)[i];
+        result.addPoint((embedding.row(g) - queries.row(i)).squaredNorm(), g);
+      }
       tree.findNeighbors(result, queries.row(i).data(), nanoflann::SearchParams());
       map[i] = index;
     }

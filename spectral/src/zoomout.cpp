@@ -37,17 +37,18 @@ ZoomOutResult zoomOut(const Eigen::MatrixXd& initial_map, const Eigenbasis& sour
   ZoomOutResult result;
   result.functional_map = initial_map;
   int size = k0;
+  Eigen::VectorXi map = pointMapFromFunctionalMap(result.functional_map, source.eigenvectors, target.eigenvectors);
   while (size < k1) {
     const int next = std::min(k1, size + options.step);
-    const Eigen::VectorXi map =
-        pointMapFromFunctionalMap(result.functional_map, source.eigenvectors, target.eigenvectors);
     result.functional_map =
         functionalMapFromPointMap(map, source.eigenvectors, source_mass, next, target.eigenvectors, next);
+    // Each step's map is near the last one's, which starts its search.
+    map = pointMapFromFunctionalMap(result.functional_map, source.eigenvectors, target.eigenvectors, &map);
     size = next;
     ++result.iterations;
     if (progress) progress("ZoomOut", static_cast<double>(size - k0) / std::max(1, k1 - k0));
   }
-  result.point_map = pointMapFromFunctionalMap(result.functional_map, source.eigenvectors, target.eigenvectors);
+  result.point_map = std::move(map);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -49,6 +49,40 @@ TEST(MapConversion, IdentityRoundTrips) {
       HasSubstr("source vertex 3 maps to 589 but the target has 589 vertices"));
 }
 
+// A guess only starts the search: a near guess (the map of a nearby functional map), a
+// poor one (every vertex guessed as vertex 0) and none give the same map. A guess of the
+// wrong size or out of range is refused.
+TEST(MapConversion, AGuessGivesTheSameMap) {
+  SpectralShape source(test::rectangle(1.0, 0.6, 30, 18));
+  SpectralShape target(test::rectangle(1.0, 0.6, 23, 14));
+  const Eigenbasis source_basis = source.eigenbasis(20), target_basis = target.eigenbasis(20);
+  Eigen::MatrixXd c = Eigen::MatrixXd::Identity(20, 20);
+  c(3, 4) = 0.3;
+  c(7, 6) = -0.2;
+  Eigen::MatrixXd nearby = c;
+  nearby(10, 10) = 0.8;
+  const Eigen::VectorXi unguided = pointMapFromFunctionalMap(c, source_basis.eigenvectors, target_basis.eigenvectors);
+  const Eigen::VectorXi near_guess =
+      pointMapFromFunctionalMap(nearby.topLeftCorner(15, 15), source_basis.eigenvectors, target_basis.eigenvectors);
+  ASSERT_NE(near_guess, unguided);
+  const Eigen::VectorXi zeros = Eigen::VectorXi::Zero(source.numVertices());
+  for (const Eigen::VectorXi* guess : {&near_guess, &zeros}) {
+    EXPECT_EQ(pointMapFromFunctionalMap(c, source_basis.eigenvectors, target_basis.eigenvectors, guess), unguided);
+  }
+  const auto message = [&](const Eigen::VectorXi& guess) {
+    try {
+      pointMapFromFunctionalMap(c, source_basis.eigenvectors, target_basis.eigenvectors, &guess);
+    } catch (const Error& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(message(Eigen::VectorXi::Zero(5)), HasSubstr("the guess has 5 entries but the source has 589 vertices"));
+  Eigen::VectorXi outside = zeros;
+  outside[2] = target.numVertices();
+  EXPECT_THAT(message(outside), HasSubstr("outside [0, 360)"));
+}
+
 TEST(Descriptors, InvariantToEigenvectorSigns) {
   SpectralShape shape(test::icosphere(2));
   Eigenbasis basis = shape.eigenbasis(20);

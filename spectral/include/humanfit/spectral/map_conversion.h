@@ -16,10 +16,15 @@ namespace humanfit {
 //   functional_map       C, k_s by k_t with k_s <= source columns, k_t <= target columns
 //   source_eigenvectors  #V_s by >= k_s (only the first k_s columns are used)
 //   target_eigenvectors  #V_t by >= k_t
+//   guess                (optional) #V_s target vertices near each answer, such as the map
+//                        of the previous ZoomOut step: the search starts from each guess's
+//                        distance, which prunes most of the tree; the answer is the same
 // Returns #V_s target vertex indices.
+// Throws humanfit::Error on sizes that do not fit or a guess out of range.
 Eigen::VectorXi pointMapFromFunctionalMap(const Eigen::MatrixXd& functional_map,
                                           const Eigen::MatrixXd& source_eigenvectors,
-                                          const Eigen::MatrixXd& target_eigenvectors);
+                                          const Eigen::MatrixXd& target_eigenvectors,
+                                          const Eigen::VectorXi* guess = nullptr);
 
 // The functional map of a point map by M-weighted projection: C = Phi_s^T M_s Phi_t[pi]
 // (k_s by k_t: the first k_s / k_t columns).
