@@ -73,12 +73,13 @@ void applySpectral(const json& config, const std::string& where, SpectralInitial
     else if (key == "initial_size") readField(value, at, options.match.initial_size);
     else if (key == "final_size") readField(value, at, options.match.final_size);
     else if (key == "zoomout_step") readField(value, at, options.match.zoomout_step);
+    else if (key == "zoomout_sample_vertices") readField(value, at, options.match.zoomout_sample_vertices);
     else if (key == "orientation_weight") readField(value, at, options.match.functional_map.orientation_weight);
     else if (key == "reliable_score") readField(value, at, options.reliable_score);
     else {
       throw Error(where + ": unknown key '" + key +
-                  "' (valid: descriptor_basis_size, initial_size, final_size, zoomout_step, orientation_weight, "
-                  "reliable_score)");
+                  "' (valid: descriptor_basis_size, initial_size, final_size, zoomout_step, "
+                  "zoomout_sample_vertices, orientation_weight, reliable_score)");
     }
   }
 }
@@ -88,7 +89,7 @@ void applySpectral(const json& config, const std::string& where, SpectralInitial
 const char* const kRegistrationConfigHelp =
     "a JSON object with any of the sections preprocess {scale_mode: auto|area|height|none, duplicate_distance, "
     "min_component_fraction, working_vertices, cluster_above_vertices, clustered_vertices}, spectral {descriptor_basis_size, initial_size, final_size, "
-    "zoomout_step, orientation_weight, reliable_score}, correspondence_fit and fit (FitOptions keys, as for 'humanfit fit --config'), "
+    "zoomout_step, zoomout_sample_vertices, orientation_weight, reliable_score}, correspondence_fit and fit (FitOptions keys, as for 'humanfit fit --config'), "
     "refinement {rounds, iterations_per_round, normal_threshold_degrees, arap_weight, laplacian_weight, edge_weight, "
     "stiffness_start, scan_to_model and model_to_scan: {weight, loss, sigma}}, and the values "
     "max_map_correspondences, hypotheses (true/false), full_fits, retry_fits, limb_search (true/false), refine (true/false), subdivision_levels (0-2), initialisation (spectral|alignment), "

@@ -134,6 +134,7 @@ SpectralCorrespondences spectralCorrespondences(const OrientationTriples& triple
   ZoomOutOptions zoomout_options;
   zoomout_options.final_size = match.final_size;
   zoomout_options.step = match.zoomout_step;
+  zoomout_options.sample_vertices = match.zoomout_sample_vertices;
   auto zoomout_progress = [&](const std::string&, double fraction) {
     if (progress) progress("spectral: ZoomOut", fraction);
   };

@@ -33,6 +33,7 @@ void validateEigenpairOptions(const EigenpairOptions& options) {
 void validateZoomOutOptions(const ZoomOutOptions& options) {
   requireAtLeast("ZoomOutOptions", "final_size", options.final_size, 1);
   requireAtLeast("ZoomOutOptions", "step", options.step, 1);
+  requireAtLeast("ZoomOutOptions", "sample_vertices", options.sample_vertices, 0);
 }
 
 void validateDescriptorOptions(const DescriptorOptions& options) {
@@ -80,6 +81,7 @@ void validateMatchOptions(const MatchOptions& options) {
         std::to_string(options.descriptor_subsample) + ")");
   }
   requireAtLeast("MatchOptions", "zoomout_step", options.zoomout_step, 1);
+  requireAtLeast("MatchOptions", "zoomout_sample_vertices", options.zoomout_sample_vertices, 0);
   validateDescriptorOptions(options.descriptors);
   validateFunctionalMapOptions(options.functional_map);
   EigenpairOptions eigenpairs = options.eigenpairs;

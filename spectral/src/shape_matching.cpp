@@ -85,6 +85,7 @@ MatchResult matchShapes(SpectralShape& source, SpectralShape& target, const std:
   ZoomOutOptions zoomout_options;
   zoomout_options.final_size = options.final_size;
   zoomout_options.step = options.zoomout_step;
+  zoomout_options.sample_vertices = options.zoomout_sample_vertices;
   result.zoomout =
       zoomOut(result.initial_functional_map, source_basis, source.mass(), target_basis, zoomout_options, progress);
   result.functional_map = result.zoomout.functional_map;

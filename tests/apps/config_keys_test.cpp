@@ -171,6 +171,8 @@ std::vector<ConfigKey<RegistrationOptions>> registrationKeys() {
       {"spectral.initial_size", 11, [](const R& o) { return json(o.spectral.match.initial_size); }},
       {"spectral.final_size", 66, [](const R& o) { return json(o.spectral.match.final_size); }},
       {"spectral.zoomout_step", 3, [](const R& o) { return json(o.spectral.match.zoomout_step); }},
+      {"spectral.zoomout_sample_vertices", 777,
+       [](const R& o) { return json(o.spectral.match.zoomout_sample_vertices); }},
       {"spectral.orientation_weight", 0.37,
        [](const R& o) { return json(o.spectral.match.functional_map.orientation_weight); }},
       {"spectral.reliable_score", 0.123, [](const R& o) { return json(o.spectral.reliable_score); }},

@@ -17,6 +17,7 @@
 #include "humanfit/core/kd_tree.h"
 #include "humanfit/spectral/cotangent_laplacian.h"
 #include "humanfit/spectral/map_conversion.h"
+#include "humanfit/spectral/zoomout.h"
 #include "humanfit/spectral/map_quality.h"
 #include "humanfit/spectral/shape_matching.h"
 #include "spectral/body_pair.h"
@@ -151,6 +152,33 @@ TEST_F(BodyMatching, SameConnectivityOtherPoseAndShape) {
   EXPECT_LT(quality.mean_error, 0.03);
   EXPECT_LT(quality.mean_error, initial.mean_error);
   EXPECT_GT(same_side, 0.97);
+}
+
+// ZoomOut iterated on 3000 of the template's 13380 vertices, then one full point map: as
+// accurate as iterating on every vertex (the registration's setting).
+TEST_F(BodyMatching, ZoomOutOnSampledVerticesMapsAsWellAsOnAll) {
+  const TriangleMesh source_mesh = templateMesh(model());
+  const TriangleMesh target_mesh = posedMesh(model(), otherPoseAndShape());
+  SpectralShape source(source_mesh), target(target_mesh);
+  std::vector<std::pair<int, int>> landmarks;
+  for (int l : templateLandmarks()) landmarks.emplace_back(l, l);
+  const MatchOptions options = testOptions();
+  const MatchResult full = matchShapes(source, target, landmarks, options);
+  ZoomOutOptions sampled_options;
+  sampled_options.final_size = options.final_size;
+  sampled_options.step = options.zoomout_step;
+  sampled_options.sample_vertices = 3000;
+  const ZoomOutResult sampled = zoomOut(full.initial_functional_map, source.eigenbasis(50), source.mass(),
+                                        target.eigenbasis(50), sampled_options);
+  ASSERT_EQ(sampled.point_map.size(), source_mesh.numVertices());
+  Eigen::VectorXi identity(source_mesh.numVertices());
+  std::iota(identity.data(), identity.data() + identity.size(), 0);
+  const MapQuality full_quality = mapGeodesicError(target_mesh, full.point_map, identity);
+  const MapQuality sampled_quality = mapGeodesicError(target_mesh, sampled.point_map, identity);
+  std::printf("ZoomOut on every vertex: %s (%.2f s)\n  on 3000: %s (%.2f s)\n", full_quality.oneLine().c_str(),
+              full.zoomout.seconds, sampled_quality.oneLine().c_str(), sampled.seconds);
+  EXPECT_LT(sampled_quality.mean_error, 0.03);
+  EXPECT_LT(sampled_quality.mean_error, 1.2 * full_quality.mean_error);
 }
 
 // The other pose and shape, remeshed; ground truth: the target vertex whose rest-pose point

@@ -36,8 +36,9 @@ TEST(SpectralOptionsValidation, Eigenpairs) {
 
 TEST(SpectralOptionsValidation, ZoomOut) {
   expectDefaultsPassAndEachBadFieldRefused<ZoomOutOptions>(
-      validateZoomOutOptions,
-      {{"final_size", [](auto& o) { o.final_size = 0; }}, {"step", [](auto& o) { o.step = 0; }}});
+      validateZoomOutOptions, {{"final_size", [](auto& o) { o.final_size = 0; }},
+                               {"step", [](auto& o) { o.step = 0; }},
+                               {"sample_vertices", [](auto& o) { o.sample_vertices = -1; }}});
 }
 
 TEST(SpectralOptionsValidation, Descriptors) {
@@ -86,6 +87,7 @@ TEST(SpectralOptionsValidation, MatchCoversTheNestedOptions) {
                              {"descriptor_basis_size", [](auto& o) { o.descriptor_basis_size = 1; }},
                              {"descriptor_subsample", [](auto& o) { o.descriptor_subsample = 0; }},
                              {"zoomout_step", [](auto& o) { o.zoomout_step = 0; }},
+                             {"zoomout_sample_vertices", [](auto& o) { o.zoomout_sample_vertices = -1; }},
                              {"num_scales", [](auto& o) { o.descriptors.num_scales = 0; }},
                              {"descriptor_weight", [](auto& o) { o.functional_map.descriptor_weight = -1; }},
                              {"tolerance", [](auto& o) { o.eigenpairs.tolerance = 0; }}});

@@ -25,6 +25,8 @@ struct MatchOptions {
   // k1: ZoomOut end; the shapes' eigenbases are computed up to max(k1, descriptor_basis_size).
   int final_size = 100;
   int zoomout_step = 1;
+  // ZoomOut's iterations on this many strided source vertices (ZoomOutOptions); 0: all.
+  int zoomout_sample_vertices = 0;
   // WKS energies per descriptor, of which every descriptor_subsample-th is used (for the
   // signature itself and for each landmark's wave-kernel map).
   DescriptorOptions descriptors;
@@ -43,7 +45,7 @@ struct MatchOptions {
 };
 
 // Checks 2 <= initial_size <= final_size, descriptor_basis_size >= 2, zoomout_step and
-// descriptor_subsample >= 1, and the nested descriptor, functional-map and eigenpair
+// descriptor_subsample >= 1, zoomout_sample_vertices >= 0, and the nested descriptor, functional-map and eigenpair
 // options (eigenpairs.count is not checked: matchShapes sets it to the basis size);
 // throws humanfit::Error naming the field. matchShapes calls it.
 void validateMatchOptions(const MatchOptions& options);

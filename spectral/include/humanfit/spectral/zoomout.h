@@ -16,9 +16,14 @@ namespace humanfit {
 struct ZoomOutOptions {
   int final_size = 100;  // k1; both bases need at least this many eigenpairs
   int step = 1;          // basis growth per iteration (1 as in the paper; larger is faster)
+  // 0: every iteration maps every source vertex. Else (when the source has more) the
+  // iterations map an evenly strided subset of this many source vertices, each functional
+  // map being the mass-weighted least-squares fit Phi_s[S] C = Phi_t[pi(S)] on the subset;
+  // only the final point map is searched for every source vertex.
+  int sample_vertices = 0;
 };
 
-// Checks final_size >= 1 and step >= 1; throws humanfit::Error naming the field. zoomOut
+// Checks final_size >= 1, step >= 1 and sample_vertices >= 0; throws humanfit::Error naming the field. zoomOut
 // calls it (and checks final_size against the initial map and the bases itself).
 void validateZoomOutOptions(const ZoomOutOptions& options);
 
