@@ -43,17 +43,8 @@ CorrespondenceGroupCost::CorrespondenceGroupCost(const BodyEvaluationCallback& b
 
 void CorrespondenceGroupCost::addPair(const ModelPoint& model_point, const Eigen::Vector3d& target,
                                       const Eigen::Vector3d& normal, double weight) {
-  Pair pair{model_point, target, normal, weight};
-  double r[3];
-  Eigen::Matrix3d rows;
-  const int count = rawResidual(pair, r, rows);
-  double s = 0.0;
-  for (int i = 0; i < count; ++i) s += r[i] * r[i];
-  double rho[3];
-  loss_.evaluateSquared(s, rho);
-  pair.weight = weight * rho[1];
-  pairs_.push_back(pair);
-  set_num_residuals(numPairs() * (point_to_plane_ ? 1 : 3));
+  pairs_.push_back({model_point, target, normal, weight});
+  set_num_residuals(numPairs() * (point_to_plane_ ? 1 : 3) + 1);
 }
 
 std::vector<double*> CorrespondenceGroupCost::parameterBlocks(BodyParameterBlocks& blocks) const {
@@ -100,13 +91,19 @@ void CorrespondenceGroupCost::evaluatePairs(double* residuals, double** jacobian
   const int num_shape = body_.numShape();
   const int translation_block = num_joint_blocks + (num_shape > 0 ? 1 : 0);
   RowMajor3 shape_jacobian(3, num_shape);
+  double rest = 0.0;  // sum of a (rho(s) - rho'(s) s)
   for (int p = 0; p < numPairs(); ++p) {
     const Pair& pair = pairs_[p];
     const ModelPoint& model_point = pair.model_point;
     double r[3];
     Eigen::Matrix3d to_residual;
     rawResidual(pair, r, to_residual);
-    const double root_weight = std::sqrt(pair.weight);
+    double squared = 0.0;
+    for (int i = 0; i < Rows; ++i) squared += r[i] * r[i];
+    double rho[3];
+    loss_.evaluateSquared(squared, rho);
+    rest += pair.weight * std::max(0.0, rho[0] - rho[1] * squared);
+    const double root_weight = std::sqrt(pair.weight * rho[1]);
     for (int i = 0; i < Rows; ++i) residuals[Rows * p + i] = root_weight * r[i];
     if (jacobians == nullptr) continue;
     // d residuals / d model point; each block's rows are m times d model point / d block.
@@ -145,6 +142,13 @@ void CorrespondenceGroupCost::evaluatePairs(double* residuals, double** jacobian
       }
       Eigen::Map<Eigen::Matrix<double, Rows, 1>>(jacobians[translation_block + 1] + Rows * p) = m * unscaled;
     }
+  }
+  const int last = Rows * numPairs();
+  residuals[last] = std::sqrt(rest);
+  if (jacobians == nullptr) return;
+  const std::vector<int32_t>& sizes = parameter_block_sizes();
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    if (jacobians[b] != nullptr) std::fill_n(jacobians[b] + last * sizes[b], sizes[b], 0.0);
   }
 }
 

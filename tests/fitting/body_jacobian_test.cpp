@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <iterator>
 #include <random>
+#include <string>
 
 #include "humanfit/bodymodel/model_io.h"
 #include "humanfit/fitting/internal/body_evaluation_callback.h"
@@ -130,11 +131,64 @@ TEST_F(BodyJacobianTest, AnalyticMatchesJetsAndFiniteDifferences) {
   EXPECT_LT(worst_numeric, 1e-6);
 }
 
-// One group of pairs under the Cauchy loss, point-to-plane and point-to-point: a triangle
-// point far from its target (the loss's flat part), a vertex on its target (s = 0) and a
-// vertex a little off. Each pair's squared residuals are a rho'(s) s (the IRLS weight
-// times its squared distance), and the Jacobian blocks match central differences of the
-// residuals (the callback re-evaluated at each step).
+// A group cost's residuals and Jacobian blocks at the blocks' values (the body evaluated
+// there with Jacobians).
+struct GroupEvaluation {
+  std::vector<double> residuals;
+  std::vector<Eigen::MatrixXd> jacobians;  // per parameter block: residuals by block size
+};
+GroupEvaluation evaluateGroup(const CorrespondenceGroupCost& cost, std::vector<double*>& pointers,
+                              BodyEvaluationCallback& body) {
+  body.evaluate(true);
+  const int num_residuals = cost.num_residuals();
+  GroupEvaluation result;
+  result.residuals.resize(num_residuals);
+  std::vector<std::vector<double>> storage(pointers.size());
+  std::vector<double*> jacobian_pointers;
+  for (size_t b = 0; b < pointers.size(); ++b) {
+    storage[b].resize(num_residuals * cost.parameter_block_sizes()[b]);
+    jacobian_pointers.push_back(storage[b].data());
+  }
+  EXPECT_TRUE(cost.Evaluate(pointers.data(), result.residuals.data(), jacobian_pointers.data()));
+  for (size_t b = 0; b < pointers.size(); ++b) {
+    const int size = cost.parameter_block_sizes()[b];
+    result.jacobians.push_back(Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        storage[b].data(), num_residuals, size));
+  }
+  return result;
+}
+
+// Central differences of the residuals with respect to block b's values (the callback
+// re-evaluated at each step): residuals by block size.
+Eigen::MatrixXd numericJacobian(const CorrespondenceGroupCost& cost, std::vector<double*>& pointers,
+                                BodyEvaluationCallback& body, int b) {
+  const int size = cost.parameter_block_sizes()[b];
+  const int num_residuals = cost.num_residuals();
+  Eigen::MatrixXd jacobian(num_residuals, size);
+  for (int p = 0; p < size; ++p) {
+    const double saved = pointers[b][p];
+    const double step = 1e-6;
+    Eigen::VectorXd forward(num_residuals), backward(num_residuals);
+    pointers[b][p] = saved + step;
+    body.evaluate(false);
+    cost.Evaluate(pointers.data(), forward.data(), nullptr);
+    pointers[b][p] = saved - step;
+    body.evaluate(false);
+    cost.Evaluate(pointers.data(), backward.data(), nullptr);
+    pointers[b][p] = saved;
+    jacobian.col(p) = (forward - backward) / (2 * step);
+  }
+  body.evaluate(false);
+  return jacobian;
+}
+
+// Three pairs in one group, point-to-plane and point-to-point: a triangle point far from its
+// target (the Cauchy loss's flat part), a vertex on its target (s = 0) and a vertex a little
+// off. Under least squares with unit weights the rows are the plain residuals and their
+// Jacobian blocks match central differences. Under the Cauchy loss with pair weights a, as
+// Ceres' loss handling would give: the cost is sum a rho(s) / 2, the rows are
+// sqrt(a rho'(s)) times the plain ones, the last row has a zero Jacobian, and the gradient
+// J^T r matches central differences of the cost.
 TEST_F(BodyJacobianTest, CorrespondenceGroupCostMatchesFiniteDifferences) {
   const BodyModel& model = defaultModel();
   BodyParameterBlocks blocks = randomBlocks(model, 21);
@@ -165,64 +219,81 @@ TEST_F(BodyJacobianTest, CorrespondenceGroupCostMatchesFiniteDifferences) {
   }
   body.setJacobianVertices(used);
   const double distance_scale = 0.01;
-  const RobustLoss loss = makeRobustLoss(LossType::Cauchy, 0.02 / distance_scale);
+  const RobustLoss least_squares(LossType::LeastSquares, 1.0);
+  const RobustLoss cauchy = makeRobustLoss(LossType::Cauchy, 0.02 / distance_scale);
   const Eigen::Vector3d normal = Eigen::Vector3d(0.3, -0.4, 0.8).normalized();
   for (const bool point_to_plane : {true, false}) {
-    CorrespondenceGroupCost cost(body, joints, loss, point_to_plane, distance_scale);
-    for (size_t n = 0; n < points.size(); ++n) cost.addPair(points[n], targets[n], normal, weights[n]);
-    std::vector<double*> pointers = cost.parameterBlocks(blocks);
+    const std::string mode = point_to_plane ? "point-to-plane" : "point-to-point";
     const int rows = point_to_plane ? 1 : 3;
-    const int num_residuals = cost.num_residuals();
-    ASSERT_EQ(num_residuals, rows * 3);
-    ASSERT_EQ(pointers.size(), cost.parameter_block_sizes().size());
-    body.evaluate(true);
-    std::vector<std::vector<double>> jacobians(pointers.size());
-    std::vector<double*> jacobian_pointers;
-    for (size_t b = 0; b < pointers.size(); ++b) {
-      jacobians[b].resize(num_residuals * cost.parameter_block_sizes()[b]);
-      jacobian_pointers.push_back(jacobians[b].data());
-    }
-    std::vector<double> residuals(num_residuals);
-    ASSERT_TRUE(cost.Evaluate(pointers.data(), residuals.data(), jacobian_pointers.data()));
+    CorrespondenceGroupCost plain(body, joints, least_squares, point_to_plane, distance_scale);
+    CorrespondenceGroupCost robust(body, joints, cauchy, point_to_plane, distance_scale);
     for (size_t n = 0; n < points.size(); ++n) {
-      Eigen::Vector3d point = Eigen::Vector3d::Zero();
-      for (int c = 0; c < points[n].num_corners; ++c) {
-        point += points[n].weights[c] * body.vertices().row(points[n].vertices[c]).transpose();
-      }
-      const Eigen::Vector3d raw = (point - targets[n]) / distance_scale;
-      const double s = point_to_plane ? std::pow(normal.dot(raw), 2) : raw.squaredNorm();
+      plain.addPair(points[n], targets[n], normal, 1.0);
+      robust.addPair(points[n], targets[n], normal, weights[n]);
+    }
+    ASSERT_EQ(robust.num_residuals(), 3 * rows + 1);
+    std::vector<double*> pointers = robust.parameterBlocks(blocks);
+    ASSERT_EQ(pointers.size(), robust.parameter_block_sizes().size());
+    const GroupEvaluation raw = evaluateGroup(plain, pointers, body);
+    const GroupEvaluation weighted = evaluateGroup(robust, pointers, body);
+
+    double worst = 0.0, worst_gradient = 0.0;
+    double cost = 0.0;
+    std::vector<double> root_weights;
+    for (size_t n = 0; n < points.size(); ++n) {
+      double s = 0.0;
+      for (int r = 0; r < rows; ++r) s += std::pow(raw.residuals[rows * n + r], 2);
       double rho[3];
-      loss.evaluateSquared(s, rho);
-      double squared = 0.0;
-      for (int r = 0; r < rows; ++r) squared += std::pow(residuals[rows * n + r], 2);
-      EXPECT_NEAR(squared, weights[n] * rho[1] * s, 1e-12 * std::max(1.0, s)) << "pair " << n;
+      cauchy.evaluateSquared(s, rho);
+      cost += 0.5 * weights[n] * rho[0];
+      root_weights.push_back(std::sqrt(weights[n] * rho[1]));
       if (n == 0) {
         EXPECT_LT(rho[1], 0.5) << "the far pair is down-weighted";
       }
     }
-    double worst = 0.0;
+    EXPECT_NEAR(
+        0.5 * Eigen::Map<const Eigen::VectorXd>(weighted.residuals.data(), robust.num_residuals()).squaredNorm(), cost,
+        1e-12 * cost)
+        << mode;
     for (size_t b = 0; b < pointers.size(); ++b) {
-      const int size = cost.parameter_block_sizes()[b];
+      const Eigen::MatrixXd numeric = numericJacobian(plain, pointers, body, static_cast<int>(b));
+      worst = std::max(
+          worst, (raw.jacobians[b] - numeric).cwiseAbs().maxCoeff() / std::max(1.0, numeric.cwiseAbs().maxCoeff()));
+      for (size_t n = 0; n < points.size(); ++n) {
+        const Eigen::MatrixXd expected = root_weights[n] * raw.jacobians[b].middleRows(rows * n, rows);
+        EXPECT_LT((weighted.jacobians[b].middleRows(rows * n, rows) - expected).cwiseAbs().maxCoeff(), 1e-12)
+            << mode << ", block " << b << ", pair " << n;
+      }
+      EXPECT_EQ(weighted.jacobians[b].bottomRows(1).cwiseAbs().maxCoeff(), 0.0) << mode;
+      // The robust cost's gradient: J^T r against central differences of 0.5 |r|^2.
+      const Eigen::VectorXd residuals =
+          Eigen::Map<const Eigen::VectorXd>(weighted.residuals.data(), robust.num_residuals());
+      const Eigen::VectorXd gradient = weighted.jacobians[b].transpose() * residuals;
+      const int size = robust.parameter_block_sizes()[b];
       for (int p = 0; p < size; ++p) {
         const double saved = pointers[b][p];
         const double step = 1e-6;
-        std::vector<double> forward(num_residuals), backward(num_residuals);
+        std::vector<double> forward(robust.num_residuals()), backward(robust.num_residuals());
         pointers[b][p] = saved + step;
         body.evaluate(false);
-        cost.Evaluate(pointers.data(), forward.data(), nullptr);
+        robust.Evaluate(pointers.data(), forward.data(), nullptr);
         pointers[b][p] = saved - step;
         body.evaluate(false);
-        cost.Evaluate(pointers.data(), backward.data(), nullptr);
+        robust.Evaluate(pointers.data(), backward.data(), nullptr);
         pointers[b][p] = saved;
-        for (int r = 0; r < num_residuals; ++r) {
-          const double numeric = (forward[r] - backward[r]) / (2 * step);
-          const double analytic = jacobians[b][r * size + p];
-          worst = std::max(worst, std::abs(analytic - numeric) / std::max(1.0, std::abs(numeric)));
+        double forward_cost = 0.0, backward_cost = 0.0;
+        for (int r = 0; r < robust.num_residuals(); ++r) {
+          forward_cost += 0.5 * forward[r] * forward[r];
+          backward_cost += 0.5 * backward[r] * backward[r];
         }
+        const double numeric_gradient = (forward_cost - backward_cost) / (2 * step);
+        worst_gradient = std::max(worst_gradient,
+                                  std::abs(gradient[p] - numeric_gradient) / std::max(1.0, std::abs(numeric_gradient)));
       }
+      body.evaluate(false);
     }
-    body.evaluate(false);
-    EXPECT_LT(worst, 1e-6) << (point_to_plane ? "point-to-plane" : "point-to-point");
+    EXPECT_LT(worst, 1e-6) << mode;
+    EXPECT_LT(worst_gradient, 1e-6) << mode;
   }
 }
 

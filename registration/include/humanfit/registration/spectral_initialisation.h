@@ -26,8 +26,11 @@ namespace humanfit {
 struct SpectralInitialisationOptions {
   // Basis sizes: descriptors from 50 eigenpairs, k0 = 20, ZoomOut to k1 = 50 in steps of 5
   // (the map only starts the model fit: on a 100k-point cloud, 20 -> 60 in steps of 4
-  // cost 8 s more and gave the same fit), its iterations on 3000 template vertices (a
-  // posed body's map: 0.8% more geodesic error than on all 13,380, in half the time).
+  // cost 8 s more and gave the same fit). ZoomOut iterates on every template vertex: on
+  // 3000 of them (MatchOptions::zoomout_sample_vertices) it takes half the time for 0.8%
+  // more geodesic error on a posed body, but moved the spectral start of the corpus's
+  // hard cases enough to change which starts are retried (deep_squat-1 went from 5 to
+  // 72 mm).
   MatchOptions match = defaultMatchOptions();
   // A region whose orientation score stays below this is not used (symmetry_check.h).
   double reliable_score = 0.6;
@@ -38,7 +41,6 @@ struct SpectralInitialisationOptions {
     options.initial_size = 20;
     options.final_size = 50;
     options.zoomout_step = 5;
-    options.zoomout_sample_vertices = 3000;
     return options;
   }
 };

@@ -11,13 +11,15 @@
 //   point-to-point  r = (m - q) / distance_scale                          (3 values)
 //   point-to-plane  r = n . (m - q) / distance_scale, n a fixed unit normal (1 value)
 // With pair weight a and the data term's robust loss rho on s = |r|^2 (robust_loss.h),
-// a pair's residuals are sqrt(a rho'(s0)) r, s0 its s when added (the body as evaluated
-// then): iteratively reweighted least squares, the weights fixed for a round of the fit.
-// For the concave losses of the zoo, a rho'(s0) s / 2 plus a constant lies above
-// a rho(s) / 2 and touches it at s0, so a round that lowers its cost lowers the robust
-// cost too (majorize-minimize; the IRLS of Zhang 1997, "Parameter estimation techniques").
+// a pair's cost is a rho(s) / 2. Ceres applies a loss to a whole block, so a block writes
+// what Ceres' own loss handling (ceres/internal/corrector.cc, for rho'' <= 0 as every loss
+// of the zoo has) would make of each pair: the rows sqrt(a rho'(s)) r with Jacobian
+// sqrt(a rho'(s)) dr/dx, the Gauss-Newton model of iteratively reweighted least squares,
+// and one last row sqrt(sum of a (rho(s) - rho'(s) s)) with a zero Jacobian, so that the
+// block's cost is the robust cost sum a rho(s) / 2 and its gradient the robust gradient.
 // Parameter blocks, in order: the group's joints (ascending joint index, 3 values each),
 // then the shape (if the callback has betas), the translation (3) and the scale (1).
+// Residuals: 1 (point-to-plane) or 3 per pair in order, then the last row.
 // parameterBlocks() gives the matching pointers for AddResidualBlock.
 
 #include <ceres/cost_function.h>
@@ -42,8 +44,7 @@ class CorrespondenceGroupCost : public ceres::CostFunction {
   CorrespondenceGroupCost(const BodyEvaluationCallback& body, std::vector<int> joints, const RobustLoss& loss,
                           bool point_to_plane, double distance_scale);
 
-  // Adds a pair of weight a > 0, weighted a rho'(s0) at the body as evaluated now; normal is
-  // its unit plane normal (read when point-to-plane).
+  // Adds a pair of weight a > 0; normal is its unit plane normal (read when point-to-plane).
   void addPair(const ModelPoint& model_point, const Eigen::Vector3d& target, const Eigen::Vector3d& normal,
                double weight);
   int numPairs() const { return static_cast<int>(pairs_.size()); }
@@ -58,7 +59,7 @@ class CorrespondenceGroupCost : public ceres::CostFunction {
     ModelPoint model_point;
     Eigen::Vector3d target;
     Eigen::Vector3d normal;
-    double weight;  // a rho'(s0)
+    double weight;  // a
   };
   // The pair's residuals before weighting (r above, 1 or 3 values) and their Jacobian with
   // respect to the model point (the top 1 or 3 rows of `rows`); returns their count.
