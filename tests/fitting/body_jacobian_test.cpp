@@ -265,32 +265,15 @@ TEST_F(BodyJacobianTest, CorrespondenceGroupCostMatchesFiniteDifferences) {
             << mode << ", block " << b << ", pair " << n;
       }
       EXPECT_EQ(weighted.jacobians[b].bottomRows(1).cwiseAbs().maxCoeff(), 0.0) << mode;
-      // The robust cost's gradient: J^T r against central differences of 0.5 |r|^2.
+      // The robust cost's gradient: J^T r against central differences of 0.5 |r|^2, which
+      // are r^T times the central differences of r.
       const Eigen::VectorXd residuals =
           Eigen::Map<const Eigen::VectorXd>(weighted.residuals.data(), robust.num_residuals());
       const Eigen::VectorXd gradient = weighted.jacobians[b].transpose() * residuals;
-      const int size = robust.parameter_block_sizes()[b];
-      for (int p = 0; p < size; ++p) {
-        const double saved = pointers[b][p];
-        const double step = 1e-6;
-        std::vector<double> forward(robust.num_residuals()), backward(robust.num_residuals());
-        pointers[b][p] = saved + step;
-        body.evaluate(false);
-        robust.Evaluate(pointers.data(), forward.data(), nullptr);
-        pointers[b][p] = saved - step;
-        body.evaluate(false);
-        robust.Evaluate(pointers.data(), backward.data(), nullptr);
-        pointers[b][p] = saved;
-        double forward_cost = 0.0, backward_cost = 0.0;
-        for (int r = 0; r < robust.num_residuals(); ++r) {
-          forward_cost += 0.5 * forward[r] * forward[r];
-          backward_cost += 0.5 * backward[r] * backward[r];
-        }
-        const double numeric_gradient = (forward_cost - backward_cost) / (2 * step);
-        worst_gradient = std::max(worst_gradient,
-                                  std::abs(gradient[p] - numeric_gradient) / std::max(1.0, std::abs(numeric_gradient)));
-      }
-      body.evaluate(false);
+      const Eigen::VectorXd numeric_gradient =
+          numericJacobian(robust, pointers, body, static_cast<int>(b)).transpose() * residuals;
+      worst_gradient = std::max(worst_gradient, (gradient - numeric_gradient).cwiseAbs().maxCoeff() /
+                                                    std::max(1.0, numeric_gradient.cwiseAbs().maxCoeff()));
     }
     EXPECT_LT(worst, 1e-6) << mode;
     EXPECT_LT(worst_gradient, 1e-6) << mode;
