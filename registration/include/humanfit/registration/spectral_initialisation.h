@@ -28,9 +28,8 @@ struct SpectralInitialisationOptions {
   // (the map only starts the model fit: on a 100k-point cloud, 20 -> 60 in steps of 4
   // cost 8 s more and gave the same fit). ZoomOut iterates on every template vertex: on
   // 3000 of them (MatchOptions::zoomout_sample_vertices) it takes half the time for 0.8%
-  // more geodesic error on a posed body, but moved the spectral start of the corpus's
-  // hard cases enough to change which starts are retried (deep_squat-1 went from 5 to
-  // 72 mm).
+  // more geodesic error on a posed body, but it moves the spectral start, and the
+  // corpus's hard cases depend on which starts are retried; not yet measured there.
   MatchOptions match = defaultMatchOptions();
   // A region whose orientation score stays below this is not used (symmetry_check.h).
   double reliable_score = 0.6;
