@@ -155,7 +155,8 @@ TEST_F(BodyMatching, SameConnectivityOtherPoseAndShape) {
 }
 
 // ZoomOut iterated on 3000 of the template's 13380 vertices, then one full point map: as
-// accurate as iterating on every vertex (the registration's setting).
+// accurate as iterating on every vertex (ZoomOutOptions::sample_vertices; the registration
+// iterates on every vertex).
 TEST_F(BodyMatching, ZoomOutOnSampledVerticesMapsAsWellAsOnAll) {
   const TriangleMesh source_mesh = templateMesh(model());
   const TriangleMesh target_mesh = posedMesh(model(), otherPoseAndShape());
